@@ -1,0 +1,96 @@
+# libenvmap — environment-map conversion, baking, sampling analysis and preview.
+#
+#   cmake -B build && cmake --build build      ->  build/bin/envmap
+#
+# Required: OpenImageIO (+ OpenEXR/Imath), GLM.
+# Optional back-ends switch on when found and never fail the configure step:
+#   ENVMAP_WITH_OCIO    OpenColorIO 2.x   (8-bit file colour transforms; without it a built-in sRGB curve is used)
+#   ENVMAP_WITH_GL      EGL + OpenGL 4.5  (GPU conversion, raster baking, GPU preview)
+#   ENVMAP_WITH_EMBREE  Embree 3          (ray-traced baking, CPU preview of meshes)
+# `envmap --version` reports which of them this build carries.
+cmake_minimum_required(VERSION 3.20)
+project(libenvmap VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(ENVMAP_WITH_OCIO "Use OpenColorIO for 8-bit colour transforms (if found)" ON)
+option(ENVMAP_WITH_GL "Build the EGL/OpenGL GPU back-end (if found)" ON)
+option(ENVMAP_WITH_EMBREE "Build the Embree ray-tracing back-end (if found)" ON)
+option(ENVMAP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ENVMAP_BUILD_BENCH "Build the Google Benchmark programs (if found)" ON)
+option(ENVMAP_WERROR "Treat warnings as errors" OFF)
+set(ENVMAP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(ENVMAP_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+# Debian ships OpenColorIO's CMake config in /usr/share/cmake.
+list(APPEND CMAKE_PREFIX_PATH /usr/share/cmake)
+
+add_library(envmap_warnings INTERFACE)
+target_compile_options(envmap_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local -Wno-missing-field-initializers)
+if(ENVMAP_WERROR)
+  target_compile_options(envmap_warnings INTERFACE -Werror)
+endif()
+if(ENVMAP_SANITIZE)
+  add_compile_options(-fsanitize=${ENVMAP_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${ENVMAP_SANITIZE})
+endif()
+
+find_package(Threads REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+
+set(ENVMAP_HAS_OCIO OFF)
+if(ENVMAP_WITH_OCIO)
+  find_package(OpenColorIO CONFIG QUIET)
+  if(OpenColorIO_FOUND)
+    set(ENVMAP_HAS_OCIO ON)
+  else()
+    message(STATUS "OpenColorIO not found: 8-bit files use the built-in sRGB curve")
+  endif()
+endif()
+
+set(ENVMAP_HAS_GL OFF)
+if(ENVMAP_WITH_GL)
+  find_package(OpenGL COMPONENTS OpenGL EGL QUIET)
+  if(OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND)
+    set(ENVMAP_HAS_GL ON)
+  else()
+    message(STATUS "EGL/OpenGL not found: the GPU back-end is not built")
+  endif()
+endif()
+
+set(ENVMAP_HAS_EMBREE OFF)
+if(ENVMAP_WITH_EMBREE)
+  find_package(embree 3 CONFIG QUIET)
+  if(embree_FOUND)
+    set(ENVMAP_HAS_EMBREE ON)
+  else()
+    message(STATUS "Embree 3 not found: ray-traced baking is not built")
+  endif()
+endif()
+
+message(STATUS "libenvmap back-ends: OCIO=${ENVMAP_HAS_OCIO} GL=${ENVMAP_HAS_GL} Embree=${ENVMAP_HAS_EMBREE}")
+
+add_subdirectory(libenvmap)
+add_subdirectory(tools)
+
+if(ENVMAP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ENVMAP_BUILD_BENCH)
+  find_package(benchmark CONFIG QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

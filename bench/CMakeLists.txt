@@ -1,0 +1,6 @@
+# Google Benchmark programs (bench/*.cpp -> envmap_bench). Results: bench/results/.
+file(GLOB ENVMAP_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
+if(ENVMAP_BENCH_SOURCES)
+  add_executable(envmap_bench ${ENVMAP_BENCH_SOURCES})
+  target_link_libraries(envmap_bench PRIVATE envmap envmap_warnings benchmark::benchmark)
+endif()

@@ -1,0 +1,69 @@
+// CPU resampling between formats.
+//
+// Every output texel centre is mapped to its direction (output format's toDirection),
+// rotated, and looked up in the source (source format's toFace) with the chosen filter:
+//   Nearest   the texel containing the point.
+//   Bilinear  continuous everywhere on the sphere: across cube edges (seamless, as
+//             GL_TEXTURE_CUBE_MAP_SEAMLESS), across the lat-long seam and over the poles,
+//             and at paraboloid/sphere rims (guard texels). Its cost per output texel does
+//             not depend on the source size.
+//   Area      (convert_area.cpp) the solid-angle-weighted mean of the source over the
+//             output texel's footprint on the sphere.
+// Output texels outside a disk domain are filled per OutsidePolicy.
+#pragma once
+
+#include "envmap/envmap.h"
+
+#include <functional>
+#include <optional>
+#include <string_view>
+
+namespace envmap {
+
+enum class Filter : std::uint8_t { Nearest, Bilinear, Bicubic, Area };
+std::string_view toString(Filter f);
+std::optional<Filter> parseFilter(std::string_view s);
+
+enum class Outside : std::uint8_t {
+    Extend,  // paraboloid: the continuation of the mapping; sphere: the rim's direction (-Z)
+    Zero,    // zero in every channel
+};
+
+// How non-finite source texels are treated (the same by every filter and device).
+enum class NanPolicy : std::uint8_t {
+    Repair,  // replaced by 0 before filtering (the count is reported); the default
+    Keep,    // passed through: a NaN reaches every output texel whose filter touches it
+    Error,   // conversion fails with Error(Numeric) naming the count
+};
+std::optional<NanPolicy> parseNanPolicy(std::string_view s);
+
+struct ConvertOptions {
+    Format to = Format::Cube;
+    int size = 0;                    // 0: matched to the source (defaultSize)
+    Filter filter = Filter::Bilinear;
+    Grid grid = Grid::Cell;          // texel grid of the output
+    Mat3d rotation{1.0};             // out(d) = in(rotation^T d): rotates the environment by `rotation`
+    Outside outside = Outside::Extend;
+    NanPolicy nan = NanPolicy::Repair;
+    int threads = 0;                 // 0: all hardware threads; output is identical for any count
+    std::function<bool(double)> progress;  // called with the fraction done; return false to cancel
+};
+
+struct ConvertStats {
+    std::int64_t nonFiniteSource = 0;  // NaN/Inf texels found in the source
+    double seconds = 0.0;
+};
+
+// The output --size that keeps the angular resolution at the centre of the source's faces:
+// cube N  ~  lat-long 4N  ~  sphere 2N  ~  paraboloid 2N.
+int defaultSize(Format from, int fromSize, Format to);
+
+// Throws Error(Usage) for invalid sizes, Error(Numeric) under NanPolicy::Error,
+// Error(Output) "cancelled" when progress returns false.
+EnvMap convert(const EnvMap& src, const ConvertOptions& options, ConvertStats* stats = nullptr);
+
+// Rotation from yaw (about +Y), pitch (about +X) and roll (about +Z), in degrees, applied
+// in that order: R = Ry(yaw) * Rx(pitch) * Rz(roll).
+Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg);
+
+}  // namespace envmap

@@ -1,0 +1,28 @@
+// The library's one error type. Policy (docs/architecture.md): libenvmap never prints and
+// never exits; every failure is thrown as envmap::Error, whose message names the file (if
+// any), the problem and what was expected. The CLI maps Error::Kind to its exit codes.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace envmap {
+
+class Error : public std::runtime_error {
+public:
+    enum class Kind {
+        Usage,        // an argument or option is invalid (bad size, unknown format name, ...)
+        Input,        // an input file is missing, unreadable, corrupt or of the wrong shape
+        Output,       // an output could not be written
+        Unsupported,  // a valid request this build or machine cannot serve (no GL, no Embree)
+        Numeric,      // NaN/Inf policy "error" tripped, or a result is not representable
+        Internal,     // a bug: an invariant of the library failed
+    };
+    Error(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+    Kind kind() const noexcept { return kind_; }
+
+private:
+    Kind kind_;
+};
+
+}  // namespace envmap

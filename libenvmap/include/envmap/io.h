@@ -1,0 +1,74 @@
+// File access. Reads and writes every file format OpenImageIO handles (EXR, HDR, PNG, JPEG,
+// TIFF, ...). 8-bit and 16-bit integer files are decoded to scene-linear through OpenColorIO
+// (config in data/ocio/) and encoded back on write; float files are taken as linear.
+// Outputs are written atomically: a temporary file in the same folder, then rename(2), so a
+// failed or killed run never leaves a half-written file or destroys an existing one.
+//
+// Files written by libenvmap carry string attributes envmap:format, envmap:layout and
+// envmap:grid, and EXR files OpenEXR's standard `envmap` attribute (latlong / cube), so that
+// every file reads back unambiguously. No OpenImageIO type appears in this header.
+#pragma once
+
+#include "envmap/envmap.h"
+#include "envmap/layout.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace envmap {
+
+struct FileInfo {
+    std::string path;
+    std::string fileFormat;   // OpenImageIO's format name: "openexr", "hdr", "png", ...
+    int width = 0, height = 0, channels = 0;
+    std::string pixelType;    // "half", "float", "uint8", ...
+    std::string colorspace;   // colour space the pixels were decoded from
+    std::string exrEnvmap;    // OpenEXR envmap attribute: "latlong", "cube" or ""
+    std::optional<Format> taggedFormat;  // from envmap:format / the EXR attribute
+    std::optional<Layout> taggedLayout;
+    std::optional<Grid> taggedGrid;
+};
+
+struct ReadOptions {
+    std::optional<Format> format;  // force the format (needed for 2:1 paraboloids without tags)
+    Layout layout = Layout::Auto;  // force the layout
+    std::optional<Grid> grid;      // force the texel grid
+    std::string colorspace;        // decode from this colour space ("" = from the file / its type)
+};
+
+struct WriteOptions {
+    Layout layout = Layout::Auto;  // Auto: defaultLayout(format, extension)
+    bool half = false;             // EXR: 16-bit half floats (values clamped to +-65504)
+    std::string colorspace;        // encode to this colour space ("" = sRGB for 8/16-bit files)
+};
+
+struct WriteReport {
+    std::vector<std::string> files;   // files written
+    std::int64_t clampedHalf = 0;     // texels clamped to the half range
+    std::int64_t clampedLdr = 0;      // texel channels outside [0,1] clipped by an 8-bit encode
+};
+
+// Reads an image file as linear float. Throws Error(Input) naming the file and the problem.
+Image readImage(const std::string& path, const std::string& colorspace = "", FileInfo* info = nullptr);
+// Reads just the header (no pixels).
+FileInfo readFileInfo(const std::string& path);
+
+// Reads an environment map. A path containing '%' reads Layout::Separate files. The layout
+// comes from (in order) options, the file's tags, the OpenEXR envmap attribute, the aspect
+// ratio; an ambiguous or impossible shape is Error(Input) saying what was expected.
+EnvMap readEnvMap(const std::string& path, const ReadOptions& options = {}, FileInfo* info = nullptr);
+
+// Writes an environment map atomically. Layout::Separate needs a '%' in the path.
+WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options = {});
+
+// Writes one image atomically, with optional string attributes (name, value).
+WriteReport writeImage(const Image& image, const std::string& path, const WriteOptions& options = {},
+                       const std::vector<std::pair<std::string, std::string>>& attributes = {});
+
+// The OpenColorIO config in use ("" when OCIO is not built in), and the colour spaces it offers.
+std::string ocioConfigPath();
+std::vector<std::string> colorspaces();
+
+}  // namespace envmap

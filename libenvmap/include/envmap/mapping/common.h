@@ -1,0 +1,87 @@
+// Shared pieces of the sphere parameterisations: vector types, texel grids, robust helpers.
+//
+// Every mapping in this folder is a pair of pure functions between unit directions and
+// image coordinates (u, v) in [0,1]^2 of one face, plus a domain test. Conventions that
+// hold for all of them (drawn in docs/conventions.md):
+//
+//   * World frame: right-handed, +Y up. The "front" of a lat-long map is +Z.
+//   * Images are stored top row first. u grows to the right (column), v grows DOWN (row).
+//     Face images are uploaded to OpenGL as stored (no flip), so for a cube face v is GL's t;
+//     for 2D formats GL's t = v as well, because the shaders use the same (u, v) formulas.
+//   * Texel (i, j) of an n x m face has its centre at u = gridCentre(i, n), v = gridCentre(j, m).
+//     Two grids exist:
+//       Grid::Cell — texel EDGES lie on the domain boundary, centres at (i + 1/2) / n.
+//                    OpenGL textures, and our default for every format.
+//       Grid::Node — texel CENTRES lie on the boundary, centres at i / (n - 1).
+//                    OpenEXR's ImfEnvmap (LatLongMap and CubeMap both use (size - 1) spans),
+//                    so EXR files whose `envmap` attribute is set are read and written with it.
+//   * The mappings are templates on the scalar (float or double) so the same code serves the
+//     CPU conversion (double), the tests and the GLSL mirror in shaders/mapping/*.glsl.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string_view>
+
+namespace envmap {
+
+template <class T> using Vec2 = glm::vec<2, T, glm::defaultp>;
+template <class T> using Vec3 = glm::vec<3, T, glm::defaultp>;
+using Vec3d = Vec3<double>;
+using Vec3f = Vec3<float>;
+using Vec2d = Vec2<double>;
+using Mat3d = glm::dmat3;
+
+template <class T> inline constexpr T kPi = T(3.141592653589793238462643383279502884L);
+
+// Where texel centres sit on a face (see the header comment).
+enum class Grid : std::uint8_t { Cell, Node };
+
+std::string_view toString(Grid g);
+std::optional<Grid> parseGrid(std::string_view s);
+
+// Continuous coordinate of texel i's centre on an n-texel axis.
+template <class T> constexpr T gridCentre(Grid g, int i, int n) {
+    if (g == Grid::Cell) return (T(i) + T(0.5)) / T(n);
+    return n > 1 ? T(i) / T(n - 1) : T(0.5);
+}
+
+// Continuous coordinate -> "texel space" where texel centres are at integers 0..n-1.
+template <class T> constexpr T gridToTexel(Grid g, T u, int n) {
+    if (g == Grid::Cell) return u * T(n) - T(0.5);
+    return n > 1 ? u * T(n - 1) : T(0);
+}
+
+// Continuous coordinates of the edges of texel i (for solid-angle integration). For the
+// node grid the texel's footprint is clipped to [0,1]: the boundary texels are half texels.
+template <class T> constexpr Vec2<T> gridTexelBounds(Grid g, int i, int n) {
+    if (g == Grid::Cell) return {T(i) / T(n), T(i + 1) / T(n)};
+    if (n <= 1) return {T(0), T(1)};
+    T c = T(i) / T(n - 1), h = T(0.5) / T(n - 1);
+    return {c - h < T(0) ? T(0) : c - h, c + h > T(1) ? T(1) : c + h};
+}
+
+// Normalises v; a zero, denormal-only or non-finite vector gives std::nullopt.
+template <class T> std::optional<Vec3<T>> safeNormalize(Vec3<T> v) {
+    if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z))) return std::nullopt;
+    T m = std::max(std::abs(v.x), std::max(std::abs(v.y), std::abs(v.z)));
+    if (!(m > T(0))) return std::nullopt;
+    v /= m;  // rescale first so that tiny (denormal) and huge inputs normalise exactly
+    return v / std::sqrt(glm::dot(v, v));
+}
+
+}  // namespace envmap
+
+namespace envmap {
+
+// A point on one face of a map: face index (0 for single-image formats) and (u, v) in [0,1]^2.
+template <class T> struct FaceUV {
+    int face = 0;
+    T u = T(0.5), v = T(0.5);
+};
+
+}  // namespace envmap

@@ -1,0 +1,88 @@
+// Cube map: six faces +X, -X, +Y, -Y, +Z, -Z, exactly as OpenGL samples a cube texture.
+//
+// Source: OpenGL 4.5 core specification, section 8.13 "Cube Map Texture Selection",
+// table 8.19. The major axis is the component of largest magnitude; then
+//
+//     face  major   sc    tc    ma           s = (sc / |ma| + 1) / 2
+//     +X    +rx    -rz   -ry    rx           t = (tc / |ma| + 1) / 2
+//     -X    -rx    +rz   -ry    rx
+//     +Y    +ry    +rx   +rz    ry           (s, t) are this library's (u, v):
+//     -Y    -ry    +rx   -rz    ry           u right, v down the stored face image,
+//     +Z    +rz    +rx   -ry    rz           because glTexImage2D takes the first stored
+//     -Z    -rz    -rx   -ry    rz           row as t = 0 (as the seed's loadCubemap does).
+//
+// Seen from the cube's centre, every face is mirrored left-right (OpenGL inherits
+// RenderMan's left-handed cube convention); the faces still join up in the usual cross:
+//
+//              +----+
+//              | +Y |                   Each face as stored (GL orientation):
+//         +----+----+----+----+          +X: u -> -Z, v -> -Y    -X: u -> +Z, v -> -Y
+//         | -X | +Z | +X | -Z |          +Y: u -> +X, v -> +Z    -Y: u -> +X, v -> -Z
+//         +----+----+----+----+          +Z: u -> +X, v -> -Y    -Z: u -> -X, v -> -Y
+//              | -Y |
+//              +----+
+//
+// Ties (|x| = |y| etc., which the spec leaves to the implementation) go to X before Y
+// before Z, like OpenEXR's ImfEnvmap and Mesa. The zero vector and non-finite vectors map to
+// the centre of +X. OpenEXR's cube faces are the same faces flipped (see layout.h) and use
+// Grid::Node; the mapping here is the same for both grids.
+#pragma once
+
+#include "envmap/mapping/common.h"
+
+namespace envmap::cube {
+
+enum Face : int { PosX = 0, NegX = 1, PosY = 2, NegY = 3, PosZ = 4, NegZ = 5 };
+inline constexpr int kFaces = 6;
+
+// Face name as exrenvmap writes it into file names: "+X", "-X", ...
+std::string_view faceName(int face);
+
+// direction -> (face, u, v). d need not be normalised.
+template <class T> FaceUV<T> toFace(Vec3<T> d) {
+    const T ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
+    if (!(std::isfinite(ax) && std::isfinite(ay) && std::isfinite(az))) return {PosX, T(0.5), T(0.5)};
+    int face;
+    T sc, tc, ma;
+    if (ax >= ay && ax >= az) {
+        if (ax == T(0)) return {PosX, T(0.5), T(0.5)};
+        ma = ax;
+        if (d.x > T(0)) { face = PosX; sc = -d.z; tc = -d.y; }
+        else            { face = NegX; sc = d.z;  tc = -d.y; }
+    } else if (ay >= az) {
+        ma = ay;
+        if (d.y > T(0)) { face = PosY; sc = d.x; tc = d.z; }
+        else            { face = NegY; sc = d.x; tc = -d.z; }
+    } else {
+        ma = az;
+        if (d.z > T(0)) { face = PosZ; sc = d.x;  tc = -d.y; }
+        else            { face = NegZ; sc = -d.x; tc = -d.y; }
+    }
+    // |sc|, |tc| <= ma, so the quotients lie in [-1, 1] exactly (IEEE division is monotone).
+    return {face, (sc / ma + T(1)) * T(0.5), (tc / ma + T(1)) * T(0.5)};
+}
+
+// (face, u, v) -> point on the cube surface [-1,1]^3 (not normalised). The inverse of toFace.
+template <class T> Vec3<T> toCubePoint(int face, T u, T v) {
+    const T sc = T(2) * u - T(1), tc = T(2) * v - T(1);
+    switch (face) {
+        case PosX: return {T(1), -tc, -sc};
+        case NegX: return {T(-1), -tc, sc};
+        case PosY: return {sc, T(1), tc};
+        case NegY: return {sc, T(-1), -tc};
+        case PosZ: return {sc, -tc, T(1)};
+        default:   return {-sc, -tc, T(-1)};
+    }
+}
+
+// (face, u, v) -> unit direction.
+template <class T> Vec3<T> toDirection(int face, T u, T v) {
+    return glm::normalize(toCubePoint(face, u, v));
+}
+
+// Every (u, v) of a face is in the domain.
+template <class T> constexpr bool inDomain(T u, T v) {
+    return u >= T(0) && u <= T(1) && v >= T(0) && v <= T(1);
+}
+
+}  // namespace envmap::cube

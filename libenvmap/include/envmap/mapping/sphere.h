@@ -1,0 +1,77 @@
+// Sphere map (GL_SPHERE_MAP, "mirror ball"): the picture of a perfectly reflecting sphere
+// seen by an orthographic viewer looking down -Z. The map's local frame is the eye frame;
+// a rotation (EnvMap::rotation, `--rotate`) places the viewer anywhere.
+//
+// Source: OpenGL 2.1 specification, section 2.11.4 "Generating Texture Coordinates"
+// (GL_SPHERE_MAP), and the GL 4.5 compatibility profile, section 12.1.3:
+//     r = u - 2 n (n . u)                      reflection of the eye vector u about n
+//     m = 2 sqrt(rx^2 + ry^2 + (rz + 1)^2)
+//     s = rx / m + 1/2,   t = ry / m + 1/2
+// The lecture (shared/seed) writes m = sqrt(...) without the factor 2: its s, t then span
+// [-1/2, 3/2] and only the middle half of the image is addressed. (It also writes
+// r = 2 (n.u) n - u, the negated reflection.) We follow the specification.
+//
+// Derivation of the inverse: the disk point (X, Y) = (2s - 1, 2t - 1) is the sphere normal
+// n = (X, Y, sqrt(1 - X^2 - Y^2)); reflecting the view ray (0, 0, -1) about it gives
+//     r = (2 X sqrt(1 - rho^2), 2 Y sqrt(1 - rho^2), 1 - 2 rho^2),   rho^2 = X^2 + Y^2.
+// Writing theta for the angle between r and +Z, rho = sin(theta / 2): the map is
+// equidistant in sin(theta/2), so the centre is +Z (towards the viewer) and the whole rim
+// rho = 1 is the single direction -Z (the direction the viewer looks in, hidden behind the
+// ball). That direction is singular: toFace maps it, and anything within rounding of it, to
+// the rim point (u, v) = (1, 1/2) without producing NaN.
+//
+//           v = 0  (+Y)
+//          .-'''-.             u right = +X, v down = -Y (image top is +Y, as in a photo
+//        /  +Y    \            of a mirror ball). GL's t = 1 - v: images are stored top row
+//   -X  |   +Z     |  +X       first, so the shader flips nothing and uses (u, v) directly.
+//        \  -Y    /
+//          '-...-'             outside the disk: not in the domain (see EnvMap guard fill)
+//           v = 1  (-Y)
+#pragma once
+
+#include "envmap/mapping/common.h"
+
+namespace envmap::sphere {
+
+// direction -> (u, v). d need not be normalised; zero and non-finite vectors give the centre.
+template <class T> FaceUV<T> toFace(Vec3<T> d) {
+    auto n = safeNormalize(d);
+    if (!n) return {};
+    const Vec3<T> r = *n;
+    T X, Y;
+    if (r.z >= T(0)) {
+        // Far from the singularity: the specification's formula, with 2 sqrt(2 (1 + rz))
+        // equal to m for a unit vector.
+        const T m = T(2) * std::sqrt(T(2) * (T(1) + r.z));
+        X = T(2) * r.x / m;
+        Y = T(2) * r.y / m;
+    } else {
+        // Near -Z, 1 + rz cancels. rho = sin(theta/2) = sqrt((1 - rz) / 2) has no
+        // cancellation there, and the in-disk direction is (rx, ry) / hypot(rx, ry).
+        const T h = std::hypot(r.x, r.y);
+        const T rho = std::sqrt((T(1) - r.z) * T(0.5));
+        if (h == T(0)) { X = T(1); Y = T(0); }  // exactly -Z: one defined point of the rim
+        else { X = rho * (r.x / h); Y = rho * (r.y / h); }
+    }
+    return {0, (X + T(1)) * T(0.5), (T(1) - Y) * T(0.5)};
+}
+
+// Disk coordinates (X, Y) in [-1,1]^2 of image coordinates (u, v).
+template <class T> constexpr Vec2<T> toDisk(T u, T v) { return {T(2) * u - T(1), T(1) - T(2) * v}; }
+
+template <class T> constexpr bool inDomain(T u, T v) {
+    const Vec2<T> p = toDisk(u, v);
+    return p.x * p.x + p.y * p.y <= T(1);
+}
+
+// (u, v) -> unit direction. Outside the disk, the radius is clamped to 1, which gives -Z:
+// the value the rim converges to.
+template <class T> Vec3<T> toDirection(T u, T v) {
+    const Vec2<T> p = toDisk(u, v);
+    const T rho2 = std::min(T(1), p.x * p.x + p.y * p.y);
+    const T nz = std::sqrt(T(1) - rho2);
+    Vec3<T> r{T(2) * p.x * nz, T(2) * p.y * nz, T(1) - T(2) * rho2};
+    return glm::normalize(r);  // removes the last ulp of drift so that |r| = 1
+}
+
+}  // namespace envmap::sphere

@@ -1,0 +1,113 @@
+#include "envmap/convert.h"
+
+#include "envmap/error.h"
+#include "envmap/parallel.h"
+#include "envmap/sampler.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+namespace envmap {
+
+int defaultSize(Format from, int fromSize, Format to) {
+    // Cube-equivalent face size: texels per unit of tan at the centre of a face.
+    double e = fromSize;
+    if (from == Format::LatLong) e = fromSize / 4.0;
+    else if (from == Format::Sphere || from == Format::Paraboloid) e = fromSize / 2.0;
+    switch (to) {
+        case Format::Cube: return std::max(1, int(std::lround(e)));
+        case Format::LatLong: return std::max(2, 2 * int(std::lround(2 * e)));
+        default: return std::max(1, int(std::lround(2 * e)));
+    }
+}
+
+Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg) {
+    const double k = kPi<double> / 180.0;
+    const double cy = std::cos(yawDeg * k), sy = std::sin(yawDeg * k);
+    const double cp = std::cos(pitchDeg * k), sp = std::sin(pitchDeg * k);
+    const double cr = std::cos(rollDeg * k), sr = std::sin(rollDeg * k);
+    // glm matrices are column-major: Mat3d(col0, col1, col2).
+    const Mat3d ry(Vec3d(cy, 0, -sy), Vec3d(0, 1, 0), Vec3d(sy, 0, cy));
+    const Mat3d rx(Vec3d(1, 0, 0), Vec3d(0, cp, sp), Vec3d(0, -sp, cp));
+    const Mat3d rz(Vec3d(cr, sr, 0), Vec3d(-sr, cr, 0), Vec3d(0, 0, 1));
+    return ry * rx * rz;
+}
+
+namespace {
+
+std::int64_t countNonFinite(const Image& img) {
+    std::int64_t n = 0;
+    for (float v : img.pixels()) n += !std::isfinite(v);
+    return n;
+}
+
+bool isIdentity(const Mat3d& m) { return m == Mat3d(1.0); }
+
+}  // namespace
+
+EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (src.empty()) throw Error(Error::Kind::Usage, "convert: the source map is empty");
+    if (o.filter == Filter::Area || o.filter == Filter::Bicubic)
+        throw Error(Error::Kind::Unsupported, "convert: filter '" + std::string(toString(o.filter)) +
+                                                  "' is not available in this build (use nearest or bilinear)");
+    const int size = o.size > 0 ? o.size : defaultSize(src.format(), src.size(), o.to);
+    EnvMap dst(o.to, size, src.channels(), o.grid);
+
+    // NaN/Inf policy, applied before any filtering so that every filter sees the same data.
+    const std::int64_t bad = countNonFinite(src.storage());
+    std::optional<EnvMap> repaired;
+    if (bad > 0 && o.nan == NanPolicy::Error)
+        throw Error(Error::Kind::Numeric, "convert: the source has " + std::to_string(bad) +
+                                              " NaN/Inf values (use --nan repair or keep)");
+    if (bad > 0 && o.nan == NanPolicy::Repair) {
+        repaired = src;
+        for (float& v : repaired->storage().pixels())
+            if (!std::isfinite(v)) v = 0.0f;
+    }
+    const EnvMap& source = repaired ? *repaired : src;
+    const EnvSampler sampler(source, o.filter);
+
+    const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
+    const bool disk = o.to == Format::Sphere || o.to == Format::Paraboloid;
+    const bool rotate = !isIdentity(o.rotation);
+    const Mat3d inv = glm::transpose(o.rotation);
+    const std::int64_t rows = std::int64_t(fh) * dst.faceCount();
+    std::atomic<std::int64_t> done{0};
+    std::atomic<bool> cancelled{false};
+
+    parallelFor(
+        rows, o.threads,
+        [&](std::int64_t begin, std::int64_t end, int worker) {
+            for (std::int64_t r = begin; r < end; ++r) {
+                const int face = int(r / fh), y = int(r % fh);
+                const double v = gridCentre<double>(o.grid, y, fh);
+                float* out = dst.face(face).row(y);
+                for (int x = 0; x < fw; ++x, out += channels) {
+                    const double u = gridCentre<double>(o.grid, x, fw);
+                    if (disk && o.outside == Outside::Zero && !uvInDomain(o.to, u, v)) {
+                        std::fill_n(out, channels, 0.0f);
+                        continue;
+                    }
+                    Vec3d d = faceToDirection(o.to, face, u, v);
+                    if (rotate) d = inv * d;
+                    sampler.sample(d, out);
+                }
+            }
+            const std::int64_t n = done.fetch_add(end - begin) + (end - begin);
+            if (worker == 0 && o.progress && !o.progress(double(n) / double(rows))) cancelled = true;
+        },
+        0, [&] { return cancelled.load(); });
+    if (cancelled) throw Error(Error::Kind::Output, "convert: cancelled");
+    if (o.progress) o.progress(1.0);
+
+    if (stats) {
+        stats->nonFiniteSource = bad;
+        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return dst;
+}
+
+}  // namespace envmap

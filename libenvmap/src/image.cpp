@@ -1,0 +1,40 @@
+#include "envmap/image.h"
+
+#include "envmap/error.h"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+namespace envmap {
+
+void checkImageSize(std::int64_t width, std::int64_t height, int channels, const char* what) {
+    if (width <= 0 || height <= 0)
+        throw Error(Error::Kind::Usage, std::string(what) + ": size " + std::to_string(width) + "x" +
+                                            std::to_string(height) + " is not positive");
+    if (channels < 1 || channels > 4)
+        throw Error(Error::Kind::Usage, std::string(what) + ": " + std::to_string(channels) +
+                                            " channels; expected 1 to 4");
+    // width, height < 2^31 each, so the product cannot overflow int64.
+    if (width * height > kMaxPixels)
+        throw Error(Error::Kind::Usage, std::string(what) + ": " + std::to_string(width) + "x" +
+                                            std::to_string(height) + " exceeds the limit of " +
+                                            std::to_string(kMaxPixels) + " pixels");
+}
+
+Image::Image(int width, int height, int channels, float fill) {
+    checkImageSize(width, height, channels);
+    width_ = width;
+    height_ = height;
+    channels_ = channels;
+    pixels_.assign(std::size_t(width) * std::size_t(height) * std::size_t(channels), fill);
+}
+
+void copyPixels(ConstImageView src, ImageView dst) {
+    if (src.width != dst.width || src.height != dst.height || src.channels != dst.channels)
+        throw Error(Error::Kind::Internal, "copyPixels: views differ in size or channels");
+    const std::size_t rowBytes = std::size_t(src.width) * src.channels * sizeof(float);
+    for (int y = 0; y < src.height; ++y) std::memcpy(dst.row(y), src.row(y), rowBytes);
+}
+
+}  // namespace envmap

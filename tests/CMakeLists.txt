@@ -1,0 +1,33 @@
+# tests/unit/*.cpp  -> envmap_tests      (library properties; one file per module)
+# tests/cli/*.cpp   -> envmap_cli_tests  (runs the built `envmap` on small files)
+# Tests needing an optional back-end GTEST_SKIP() with a reason when it is not built.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB ENVMAP_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
+add_executable(envmap_tests ${ENVMAP_UNIT_TESTS})
+target_link_libraries(envmap_tests PRIVATE envmap envmap_warnings GTest::gtest GTest::gtest_main)
+target_include_directories(envmap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libenvmap/src)
+target_compile_definitions(envmap_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ENVMAP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+foreach(def OCIO GL EMBREE)
+  if(ENVMAP_HAS_${def})
+    target_compile_definitions(envmap_tests PRIVATE ENVMAP_HAS_${def}=1)
+  endif()
+endforeach()
+gtest_discover_tests(envmap_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+file(GLOB ENVMAP_CLI_TESTS CONFIGURE_DEPENDS cli/*.cpp)
+if(ENVMAP_CLI_TESTS)
+  add_executable(envmap_cli_tests ${ENVMAP_CLI_TESTS})
+  target_link_libraries(envmap_cli_tests PRIVATE envmap envmap_warnings GTest::gtest GTest::gtest_main)
+  target_include_directories(envmap_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(envmap_cli_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ENVMAP_CLI="$<TARGET_FILE:envmap_cli>")
+  add_dependencies(envmap_cli_tests envmap_cli)
+  gtest_discover_tests(envmap_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
+
+if(ENVMAP_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,92 @@
+// The CLI's shared layer: argument parsing, exit codes, progress, JSON output and the
+// subcommand table. All printing in the project happens in tools/.
+//
+// Exit codes (documented in README.md and `envmap --help`):
+//   0 success                     4 an output could not be written
+//   1 internal error (a bug)      5 unsupported here (back-end not built or not available)
+//   2 usage error                 6 numeric policy tripped (--nan error)
+//   3 input error (missing, corrupt or wrongly shaped file, malformed scene)
+#pragma once
+
+#include <envmap/error.h>
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace envmap::cli {
+
+enum Exit : int { kOk = 0, kInternal = 1, kUsage = 2, kInput = 3, kOutput = 4, kUnsupported = 5, kNumeric = 6 };
+int exitCodeFor(Error::Kind kind);
+
+// Options of one subcommand: `--name value`, `--name=value` or a bare `--flag`.
+struct OptionSpec {
+    std::string name;       // without the dashes
+    bool takesValue = true;
+    std::string help;
+    std::string metavar = "V";
+};
+
+class Args {
+public:
+    // Throws Error(Usage) for unknown options or a missing value.
+    Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& spec);
+
+    bool has(const std::string& name) const { return values_.count(name) > 0; }
+    std::string get(const std::string& name, const std::string& fallback = "") const;
+    int getInt(const std::string& name, int fallback) const;
+    double getDouble(const std::string& name, double fallback) const;
+    // Comma-separated doubles, exactly `count` of them.
+    std::vector<double> getDoubles(const std::string& name, std::size_t count) const;
+    const std::vector<std::string>& positional() const { return positional_; }
+
+private:
+    std::map<std::string, std::string> values_;
+    std::vector<std::string> positional_;
+};
+
+std::string usageText(const std::string& synopsis, const std::string& description,
+                      const std::vector<OptionSpec>& spec);
+
+// A progress bar on stderr when it is a terminal (and not under --json or --quiet); no-op otherwise.
+class Progress {
+public:
+    Progress(std::string label, bool enabled);
+    ~Progress();
+    // Returns true (continue); usable as ConvertOptions::progress.
+    bool operator()(double fraction);
+    std::function<bool(double)> callback();
+    void finish();
+
+private:
+    std::string label_;
+    bool enabled_;
+    int lastPercent_ = -1;
+    bool finished_ = false;
+};
+
+bool stderrIsTerminal();
+void printJson(const nlohmann::json& j);
+void warn(const std::string& message);  // "envmap: warning: ..." on stderr
+
+// Subcommands: name, one-line summary, entry point.
+struct Command {
+    const char* name;
+    const char* summary;
+    int (*run)(const std::vector<std::string>& args);
+};
+const std::vector<Command>& commands();
+
+// Entry points (one file each: cmd_<name>.cpp).
+int cmdConvert(const std::vector<std::string>& args);
+int cmdInfo(const std::vector<std::string>& args);
+int cmdAnalyze(const std::vector<std::string>& args);
+int cmdBake(const std::vector<std::string>& args);
+int cmdPreview(const std::vector<std::string>& args);
+int cmdBench(const std::vector<std::string>& args);
+
+}  // namespace envmap::cli

@@ -1,0 +1,128 @@
+// envmap convert IN OUT --to FORMAT [...]: resample a map into another format and layout.
+#include "cli.h"
+#include "options.h"
+
+#include <envmap/convert.h>
+#include <envmap/io.h>
+#include <envmap/parallel.h>
+
+#include <iostream>
+
+namespace envmap::cli {
+
+namespace {
+
+std::vector<OptionSpec> spec() {
+    std::vector<OptionSpec> s{
+        {"to", true, "output format: cube|latlong|sphere|paraboloid (required)", "F"},
+        {"layout", true, "output layout (default: exr for cubes in .exr, hcross otherwise; sidebyside)", "L"},
+        {"size", true, "cube face edge, lat-long width, sphere edge, paraboloid half edge (default: matched)", "N"},
+        {"filter", true, "nearest|bilinear (default bilinear)", "F"},
+        {"grid", true, "output texel grid: auto|cell|node (auto: node for OpenEXR envmaps)", "G"},
+        {"outside", true, "texels outside a disk: extend (default; continuation/rim) | zero", "P"},
+        {"nan", true, "NaN/Inf source texels: repair (default, counted and set to 0) | keep | error", "P"},
+        {"threads", true, "worker threads (default 0 = all cores); output is identical for any count", "N"},
+        {"half", false, "write EXR as 16-bit half (values beyond +-65504 are clamped and counted)"},
+        {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
+        {"json", false, "print the result as JSON on stdout"},
+        {"quiet", false, "no progress bar or warnings"},
+        {"help", false, "this text"},
+    };
+    for (auto& o : readOptionSpecs()) s.push_back(o);
+    for (auto& o : rotationOptionSpecs()) s.push_back(o);
+    return s;
+}
+
+}  // namespace
+
+int cmdConvert(const std::vector<std::string>& argv) {
+    const auto sp = spec();
+    Args a(argv, sp);
+    if (a.has("help")) {
+        std::cout << usageText("envmap convert IN OUT --to FORMAT [options]",
+                               "Resample IN into FORMAT and write OUT (layout from --layout or the extension).\n"
+                               "A '%' in IN or OUT names one file per face (+X..-Z, or front/back).",
+                               sp);
+        return kOk;
+    }
+    if (a.positional().size() != 2) throw Error(Error::Kind::Usage, "convert needs IN and OUT (see --help)");
+    if (!a.has("to")) throw Error(Error::Kind::Usage, "convert needs --to FORMAT (cube, latlong, sphere, paraboloid)");
+    const std::string& in = a.positional()[0];
+    const std::string& out = a.positional()[1];
+
+    ConvertOptions co;
+    co.to = parseFormatOrThrow(a.get("to"), "--to");
+    co.size = a.getInt("size", 0);
+    if (a.has("size") && co.size <= 0) throw Error(Error::Kind::Usage, "--size must be positive");
+    co.filter = parseFilterOrThrow(a.get("filter", "bilinear"));
+    co.rotation = rotationFrom(a);
+    co.threads = a.getInt("threads", 0);
+    if (co.threads < 0) throw Error(Error::Kind::Usage, "--threads must be 0 (all cores) or positive");
+    const std::string outside = a.get("outside", "extend");
+    if (outside == "extend") co.outside = Outside::Extend;
+    else if (outside == "zero") co.outside = Outside::Zero;
+    else throw Error(Error::Kind::Usage, "--outside: expected extend or zero, got '" + outside + "'");
+    if (auto n = parseNanPolicy(a.get("nan", "repair"))) co.nan = *n;
+    else throw Error(Error::Kind::Usage, "--nan: expected repair, keep or error, got '" + a.get("nan") + "'");
+
+    WriteOptions wo;
+    wo.half = a.has("half");
+    wo.colorspace = a.get("colorspace");
+    wo.layout = a.has("layout") ? parseLayoutOrThrow(a.get("layout"), "--layout") : Layout::Auto;
+    if (wo.layout == Layout::Auto) wo.layout = defaultLayout(co.to, extensionOf(out));
+    if (!layoutValidFor(co.to, wo.layout))
+        throw Error(Error::Kind::Usage, "--layout " + std::string(toString(wo.layout)) + " does not suit a " +
+                                            std::string(toString(co.to)) + " map");
+    const std::string grid = a.get("grid", "auto");
+    if (grid == "auto") {
+        const bool exr = extensionOf(out) == ".exr";
+        co.grid = (wo.layout == Layout::ExrCube || (exr && co.to == Format::LatLong)) ? Grid::Node : Grid::Cell;
+    } else if (auto g = parseGrid(grid)) {
+        co.grid = *g;
+        if (wo.layout == Layout::ExrCube && co.grid != Grid::Node)
+            throw Error(Error::Kind::Usage, "--layout exr is OpenEXR's cube, whose texel grid is node");
+    } else {
+        throw Error(Error::Kind::Usage, "--grid: expected auto, cell or node, got '" + grid + "'");
+    }
+
+    const bool json = a.has("json"), quiet = a.has("quiet");
+    FileInfo info;
+    const EnvMap src = readEnvMap(in, readOptionsFrom(a), &info);
+
+    Progress progress("converting", !json && !quiet);
+    co.progress = progress.callback();
+    ConvertStats stats;
+    const EnvMap dst = convert(src, co, &stats);
+    progress.finish();
+    if (stats.nonFiniteSource > 0 && !quiet)
+        warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in +
+             (co.nan == NanPolicy::Repair ? " were set to 0" : " were kept"));
+
+    const WriteReport wr = writeEnvMap(dst, out, wo);
+    if (wr.clampedHalf > 0 && !quiet)
+        warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)");
+    if (wr.clampedLdr > 0 && !quiet)
+        warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode");
+
+    if (json) {
+        nlohmann::json j;
+        j["input"] = {{"path", in}, {"format", toString(src.format())}, {"layout", toString(src.layout())},
+                      {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()}};
+        j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", toString(wo.layout)},
+                       {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()}};
+        j["filter"] = toString(co.filter);
+        j["device"] = "cpu";
+        j["threads"] = resolveThreads(co.threads);
+        j["seconds"] = stats.seconds;
+        j["mtexels_per_second"] = stats.seconds > 0 ? double(dst.texelCount()) / stats.seconds * 1e-6 : 0.0;
+        j["nonfinite_source"] = stats.nonFiniteSource;
+        j["clamped_half"] = wr.clampedHalf;
+        j["clipped_ldr"] = wr.clampedLdr;
+        printJson(j);
+    } else if (!quiet) {
+        for (const auto& f : wr.files) std::cout << f << "\n";
+    }
+    return kOk;
+}
+
+}  // namespace envmap::cli

@@ -1,0 +1,73 @@
+// envmap — the command-line tool. A table of subcommands, each in cmd_<name>.cpp.
+#include "cli.h"
+
+#include <envmap/features.h>
+
+#include <exception>
+#include <iostream>
+
+namespace envmap::cli {
+
+const std::vector<Command>& commands() {
+    static const std::vector<Command> table{
+        {"convert", "convert an environment map between formats and layouts", cmdConvert},
+        {"info", "describe a map file: format, layout, size, conventions, statistics", cmdInfo},
+        {"analyze", "per-texel solid angle and distortion of a format", cmdAnalyze},
+        {"bake", "bake a cube map from a scene (raster on the GPU or Embree rays)", cmdBake},
+        {"preview", "render a reflective object lit by a map", cmdPreview},
+        {"bench", "measure error against run time", cmdBench},
+    };
+    return table;
+}
+
+}  // namespace envmap::cli
+
+namespace {
+
+void printVersion() {
+    const auto f = envmap::buildFeatures();
+    std::cout << "envmap " << f.version << " (OpenImageIO " << f.oiioVersion << ")\n"
+              << "  OpenColorIO: " << (f.ocio ? "built in" : "not built (8-bit files use the sRGB curve)") << "\n"
+              << "  OpenGL/EGL:  " << (f.gl ? "built in (context made on first GPU use)" : "not built") << "\n"
+              << "  Embree:      " << (f.embree ? "built in" : "not built") << "\n";
+}
+
+void printHelp() {
+    std::cout << "usage: envmap <command> [options]    (envmap <command> --help for details)\n\ncommands:\n";
+    for (const auto& c : envmap::cli::commands())
+        std::cout << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
+    std::cout << "\nexit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 output failed,\n"
+                 "            5 unsupported here (back-end missing), 6 numeric policy (--nan error)\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace envmap::cli;
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+        printHelp();
+        return args.empty() ? kUsage : kOk;
+    }
+    if (args[0] == "--version" || args[0] == "version") {
+        printVersion();
+        return kOk;
+    }
+    for (const auto& c : commands()) {
+        if (args[0] != c.name) continue;
+        try {
+            return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
+        } catch (const envmap::Error& e) {
+            std::cerr << "envmap " << c.name << ": error: " << e.what() << std::endl;
+            return exitCodeFor(e.kind());
+        } catch (const std::bad_alloc&) {
+            std::cerr << "envmap " << c.name << ": error: out of memory" << std::endl;
+            return kInternal;
+        } catch (const std::exception& e) {
+            std::cerr << "envmap " << c.name << ": internal error: " << e.what() << std::endl;
+            return kInternal;
+        }
+    }
+    std::cerr << "envmap: unknown command '" << args[0] << "' (see envmap --help)" << std::endl;
+    return kUsage;
+}

@@ -1,0 +1,92 @@
+#include "options.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+namespace envmap::cli {
+
+std::vector<OptionSpec> readOptionSpecs() {
+    return {
+        {"from", true, "input format if it cannot be detected: cube|latlong|sphere|paraboloid", "F"},
+        {"in-layout", true, "input layout: auto|single|sidebyside|separate|hcross|vcross|hstrip|vstrip|exr", "L"},
+        {"in-grid", true, "input texel grid: cell (GL) | node (OpenEXR envmap)", "G"},
+        {"in-colorspace", true, "colour space of an 8/16-bit input (default: from the file, else sRGB)", "CS"},
+    };
+}
+
+Format parseFormatOrThrow(const std::string& s, const char* option) {
+    if (auto f = parseFormat(s)) return *f;
+    throw Error(Error::Kind::Usage, std::string(option) + ": unknown format '" + s +
+                                        "'; expected cube, latlong, sphere or paraboloid");
+}
+
+Layout parseLayoutOrThrow(const std::string& s, const char* option) {
+    if (auto l = parseLayout(s)) return *l;
+    throw Error(Error::Kind::Usage, std::string(option) + ": unknown layout '" + s +
+                                        "'; expected auto, single, sidebyside, separate, hcross, vcross, "
+                                        "hstrip, vstrip or exr");
+}
+
+Filter parseFilterOrThrow(const std::string& s) {
+    if (auto f = parseFilter(s)) return *f;
+    throw Error(Error::Kind::Usage, "--filter: unknown filter '" + s + "'; expected nearest, bilinear, bicubic or area");
+}
+
+ReadOptions readOptionsFrom(const Args& a) {
+    ReadOptions r;
+    if (a.has("from")) r.format = parseFormatOrThrow(a.get("from"), "--from");
+    if (a.has("in-layout")) r.layout = parseLayoutOrThrow(a.get("in-layout"), "--in-layout");
+    if (a.has("in-grid")) {
+        auto g = parseGrid(a.get("in-grid"));
+        if (!g) throw Error(Error::Kind::Usage, "--in-grid: expected cell or node, got '" + a.get("in-grid") + "'");
+        r.grid = *g;
+    }
+    r.colorspace = a.get("in-colorspace");
+    return r;
+}
+
+std::vector<OptionSpec> rotationOptionSpecs() {
+    return {
+        {"rotate", true, "rotate the environment: yaw,pitch,roll in degrees (about +Y, +X, +Z); "
+                         "for a sphere map this sets the viewer", "Y,P,R"},
+        {"matrix", true, "rotate by a 3x3 matrix, 9 numbers, row-major", "M"},
+    };
+}
+
+Mat3d rotationFrom(const Args& a) {
+    if (a.has("rotate") && a.has("matrix"))
+        throw Error(Error::Kind::Usage, "--rotate and --matrix cannot be combined");
+    if (a.has("rotate")) {
+        auto v = a.getDoubles("rotate", 3);
+        for (double x : v)
+            if (!std::isfinite(x)) throw Error(Error::Kind::Usage, "--rotate: angles must be finite");
+        return rotationFromYawPitchRoll(v[0], v[1], v[2]);
+    }
+    if (a.has("matrix")) {
+        auto v = a.getDoubles("matrix", 9);
+        Mat3d m;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) m[c][r] = v[r * 3 + c];
+        // Must be a rotation: orthonormal with determinant +1.
+        const Mat3d e = glm::transpose(m) * m - Mat3d(1.0);
+        double err = 0;
+        for (int c = 0; c < 3; ++c)
+            for (int r = 0; r < 3; ++r) err = std::max(err, std::abs(e[c][r]));
+        if (!(err < 1e-6) || !(glm::determinant(m) > 0))
+            throw Error(Error::Kind::Usage, "--matrix is not a rotation (orthonormal, determinant +1)");
+        return m;
+    }
+    return Mat3d(1.0);
+}
+
+std::string extensionOf(const std::string& path) {
+    auto slash = path.find_last_of('/');
+    auto dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string e = path.substr(dot);
+    for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+}
+
+}  // namespace envmap::cli

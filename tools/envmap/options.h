@@ -1,0 +1,24 @@
+// Option groups shared by several subcommands (reading maps, rotation, threads).
+#pragma once
+
+#include "cli.h"
+
+#include <envmap/convert.h>
+#include <envmap/io.h>
+
+namespace envmap::cli {
+
+// --from, --in-layout, --in-grid, --in-colorspace
+std::vector<OptionSpec> readOptionSpecs();
+ReadOptions readOptionsFrom(const Args& a);
+
+// --rotate yaw,pitch,roll (degrees) or --matrix m00,m01,...,m22 (row-major)
+std::vector<OptionSpec> rotationOptionSpecs();
+Mat3d rotationFrom(const Args& a);
+
+Format parseFormatOrThrow(const std::string& s, const char* option);
+Layout parseLayoutOrThrow(const std::string& s, const char* option);
+Filter parseFilterOrThrow(const std::string& s);
+std::string extensionOf(const std::string& path);
+
+}  // namespace envmap::cli
