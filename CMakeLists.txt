@@ -47,12 +47,30 @@ endif()
 
 find_package(Threads REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
+# Debian's imported targets list include directories that may not exist: OpenImageIO's
+# names /usr/include/opencv4 (only for OIIO's own OpenCV functions, unused here) and
+# OpenColorIO's config, found through /usr/share/cmake, computes its prefix as "/" and names
+# /include. Drop the missing paths instead of failing the configure step.
+function(envmap_prune_missing_includes target)
+  get_target_property(_inc ${target} INTERFACE_INCLUDE_DIRECTORIES)
+  if(_inc)
+    set(_keep)
+    foreach(_d IN LISTS _inc)
+      if(EXISTS "${_d}" OR _d MATCHES "^\\$<")
+        list(APPEND _keep "${_d}")
+      endif()
+    endforeach()
+    set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_keep}")
+  endif()
+endfunction()
+envmap_prune_missing_includes(OpenImageIO::OpenImageIO)
 find_package(glm CONFIG REQUIRED)
 
 set(ENVMAP_HAS_OCIO OFF)
 if(ENVMAP_WITH_OCIO)
   find_package(OpenColorIO CONFIG QUIET)
   if(OpenColorIO_FOUND)
+    envmap_prune_missing_includes(OpenColorIO::OpenColorIO)
     set(ENVMAP_HAS_OCIO ON)
   else()
     message(STATUS "OpenColorIO not found: 8-bit files use the built-in sRGB curve")

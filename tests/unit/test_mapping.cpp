@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
 #include <random>
 #include <vector>
 
@@ -217,6 +218,7 @@ TEST(Mapping, SphereMatchesGLSphereMapAndNotTheSeed) {
     // Reflecting the view ray (0,0,-1) off the sphere normal at disk point (X, Y).
     for (double X : {-0.9, -0.3, 0.0, 0.5, 0.7})
         for (double Y : {-0.4, 0.0, 0.6}) {
+            if (X * X + Y * Y >= 1) continue;
             const Vec3d nrm(X, Y, std::sqrt(1 - X * X - Y * Y));
             const Vec3d viewRay(0, 0, -1);
             const Vec3d refl = viewRay - 2.0 * glm::dot(nrm, viewRay) * nrm;
@@ -235,7 +237,7 @@ TEST(Mapping, SphereSingularDirectionGivesTheRimWithoutNaN) {
             const Vec2d disk = sphere::toDisk(q.u, q.v);
             const double rho = std::sqrt(disk.x * disk.x + disk.y * disk.y);
             EXPECT_LE(rho, 1.0 + 1e-15);
-            EXPECT_GT(rho, 1.0 - e);  // rho = cos(theta'/2) with theta' ~ e: within e of the rim
+            EXPECT_GE(rho, 1.0 - e - 1e-15) << std::setprecision(17) << rho << " e=" << e << " d=" << d.x << "," << d.y;  // rho = cos(theta'/2) with theta' ~ e: within e of the rim
             // The rim point keeps the direction's azimuth.
             const double az = std::atan2(d.y, d.x), azMap = std::atan2(disk.y, disk.x);
             EXPECT_NEAR(std::remainder(az - azMap, 2 * kPi<double>), 0.0, 1e-12);

@@ -16,7 +16,7 @@
 //
 //         front (+Z)               back (-Z)        stored side by side: front left,
 //        .-'''''-.                .-'''''-.         back right (2N x N), or as two files.
-//      /    +Y    \             /    +Y    \
+//      /    +Y    \             /    +Y    \   .
 //     | -X  +Z  +X |           | -X  -Z  +X |
 //      \    -Y    /             \    -Y    /
 //        '-.....-'                '-.....-'

@@ -48,10 +48,15 @@ template <class T> FaceUV<T> toFace(Vec3<T> d) {
     } else {
         // Near -Z, 1 + rz cancels. rho = sin(theta/2) = sqrt((1 - rz) / 2) has no
         // cancellation there, and the in-disk direction is (rx, ry) / hypot(rx, ry).
-        const T h = std::hypot(r.x, r.y);
+        // (rx, ry) are rescaled first: denormal components keep their ratio.
         const T rho = std::sqrt((T(1) - r.z) * T(0.5));
-        if (h == T(0)) { X = T(1); Y = T(0); }  // exactly -Z: one defined point of the rim
-        else { X = rho * (r.x / h); Y = rho * (r.y / h); }
+        const T s = std::max(std::abs(r.x), std::abs(r.y));
+        if (s == T(0)) { X = T(1); Y = T(0); }  // exactly -Z: one defined point of the rim
+        else {
+            const T a = r.x / s, b = r.y / s, h = std::hypot(a, b);
+            X = rho * (a / h);
+            Y = rho * (b / h);
+        }
     }
     return {0, (X + T(1)) * T(0.5), (T(1) - Y) * T(0.5)};
 }
