@@ -20,6 +20,32 @@ int nearestIndex(Grid g, double u, int n) {
 
 bool isDisk(Format f) { return f == Format::Sphere || f == Format::Paraboloid; }
 
+// Integer texel coordinates and weights of a bilinear footprint.
+struct Footprint {
+    int x0, y0, x1, y1;
+    float fx, fy;
+};
+
+Footprint footprint(Grid g, double u, double v, int w, int h) {
+    const double tx = gridToTexel(g, u, w), ty = gridToTexel(g, v, h);
+    int x0 = int(std::floor(tx)), y0 = int(std::floor(ty));
+    if (g == Grid::Node) {  // texel centres span [0, n-1]: stay inside
+        x0 = std::clamp(x0, 0, std::max(0, w - 2));
+        y0 = std::clamp(y0, 0, std::max(0, h - 2));
+    } else {  // cell grids: one border texel on each side
+        x0 = std::clamp(x0, -1, w - 1);
+        y0 = std::clamp(y0, -1, h - 1);
+    }
+    Footprint f;
+    f.x0 = x0;
+    f.y0 = y0;
+    f.x1 = std::min(x0 + 1, g == Grid::Node ? w - 1 : w);
+    f.y1 = std::min(y0 + 1, g == Grid::Node ? h - 1 : h);
+    f.fx = float(std::clamp(tx - x0, 0.0, 1.0));
+    f.fy = float(std::clamp(ty - y0, 0.0, 1.0));
+    return f;
+}
+
 }  // namespace
 
 EnvSampler::EnvSampler(const EnvMap& map, Filter filter) : map_(map), filter_(filter) {
@@ -30,23 +56,14 @@ EnvSampler::EnvSampler(const EnvMap& map, Filter filter) : map_(map), filter_(fi
     w_ = map.faceWidth();
     h_ = map.faceHeight();
     c_ = map.channels();
-    if (isDisk(map.format())) {
-        spanFirst_.assign(h_, 0);
-        spanLast_.assign(h_, -1);
-        for (int y = 0; y < h_; ++y) {
-            for (int x = 0; x < w_; ++x)
-                if (map.texelInDomain(0, x, y)) { spanFirst_[y] = x; break; }
-            for (int x = w_ - 1; x >= 0; --x)
-                if (map.texelInDomain(0, x, y)) { spanLast_[y] = x; break; }
-        }
-    }
-    if (map.format() == Format::Cube && map.grid() == Grid::Cell) buildBorders();
+    if (isDisk(map.format())) buildGuards();
+    if (map.format() == Format::Cube && map.grid() == Grid::Cell) buildCubeBorders();
 }
 
 // Cube faces (cell grid): the texel beyond an edge is the neighbouring face's texel that
 // contains the extrapolated texel centre (the face plane continued by half a texel and
 // projected onto the neighbour). Corners take the mean of the three texels that meet.
-void EnvSampler::buildBorders() {
+void EnvSampler::buildCubeBorders() {
     borderStride_ = 2 * (w_ + 2) + 2 * h_;
     borders_.assign(std::size_t(6) * borderStride_ * c_, 0.0f);
     auto slot = [&](int face, int x, int y) -> float* {
@@ -84,26 +101,126 @@ void EnvSampler::buildBorders() {
     }
 }
 
-const float* EnvSampler::guardTexel(int face, int x, int y) const {
-    const Grid g = map_.grid();
-    const double u = gridCentre<double>(g, x, w_), v = gridCentre<double>(g, y, h_);
-    if (map_.format() == Format::Paraboloid) {
-        // The continuation of the mapping lands strictly inside the other half's disk
-        // (radius 1/rho < 1), so one nearest lookup there is real data.
-        const FaceUV<double> p = paraboloid::toFace(paraboloid::toDirection(face, u, v));
-        int px = nearestIndex(g, p.u, w_), py = nearestIndex(g, p.v, h_);
-        if (spanLast_[py] >= spanFirst_[py]) px = std::clamp(px, spanFirst_[py], spanLast_[py]);
-        return map_.face(p.face).at(px, py);
+void EnvSampler::interiorBilinear(int face, double u, double v, float* out) const {
+    const Footprint fp = footprint(map_.grid(), u, v, w_, h_);
+    const int xs[2] = {fp.x0, fp.x1}, ys[2] = {fp.y0, fp.y1};
+    const float wx[2] = {1 - fp.fx, fp.fx}, wy[2] = {1 - fp.fy, fp.fy};
+    std::fill_n(out, c_, 0.0f);
+    float total = 0;
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) {
+            if (!inside(xs[i], ys[j])) continue;
+            const float wt = wx[i] * wy[j];
+            const float* t = map_.face(face).at(xs[i], ys[j]);
+            for (int k = 0; k < c_; ++k) out[k] += wt * t[k];
+            total += wt;
+        }
+    if (total > 1e-6f) {
+        for (int k = 0; k < c_; ++k) out[k] /= total;
+        return;
     }
-    // Sphere map: the nearest texel inside the disk along the same radius.
-    const Vec2d p = sphere::toDisk(u, v);
+    // No inside tap with weight: the nearest inside texel along the same radius.
+    const Vec2d p = sphere::toDisk(u, v);  // same disk coordinates for both disk formats
     const double rho = std::sqrt(p.x * p.x + p.y * p.y);
-    for (double r = 1.0 - 0.5 / w_; r > 0.0; r -= 0.5 / w_) {
+    const Grid g = map_.grid();
+    for (double r = std::min(rho, 1.0); r >= 0.0; r -= 0.25 / w_) {
         const Vec2d q = rho > 0 ? p * (r / rho) : Vec2d(0.0);
         const int px = nearestIndex(g, (q.x + 1.0) * 0.5, w_), py = nearestIndex(g, (1.0 - q.y) * 0.5, h_);
-        if (px >= spanFirst_[py] && px <= spanLast_[py]) return map_.face(face).at(px, py);
+        if (inside(px, py)) {
+            std::copy_n(map_.face(face).at(px, py), c_, out);
+            return;
+        }
     }
-    return map_.face(face).at(w_ / 2, h_ / 2);
+    std::copy_n(map_.face(face).at(w_ / 2, h_ / 2), c_, out);
+}
+
+// Guard texels of disk formats: every outside texel within two texels of the disk, on rows
+// -2 .. h+1 and columns -2 .. w+1 (the bilinear footprint of any point of the disk).
+void EnvSampler::buildGuards() {
+    spanFirst_.assign(h_, 0);
+    spanLast_.assign(h_, -1);
+    for (int y = 0; y < h_; ++y) {
+        for (int x = 0; x < w_; ++x)
+            if (map_.texelInDomain(0, x, y)) { spanFirst_[y] = x; break; }
+        for (int x = w_ - 1; x >= 0; --x)
+            if (map_.texelInDomain(0, x, y)) { spanLast_[y] = x; break; }
+    }
+    const int rows = h_ + 4;
+    guardRuns_.assign(std::size_t(rows) * 2, GuardRun{});
+    guardCount_ = 0;
+    for (int y = -2; y <= h_ + 1; ++y) {
+        int lo = w_ + 2, hi = -3;
+        for (int yy = y - 2; yy <= y + 2; ++yy)
+            if (yy >= 0 && yy < h_ && spanLast_[yy] >= spanFirst_[yy]) {
+                lo = std::min(lo, spanFirst_[yy] - 2);
+                hi = std::max(hi, spanLast_[yy] + 2);
+            }
+        lo = std::max(lo, -2);
+        hi = std::min(hi, w_ + 1);
+        if (hi < lo) continue;
+        GuardRun* run = &guardRuns_[std::size_t(y + 2) * 2];
+        if (y >= 0 && y < h_ && spanLast_[y] >= spanFirst_[y]) {
+            run[0] = {lo, spanFirst_[y] - 1, 0};
+            run[1] = {spanLast_[y] + 1, hi, 0};
+        } else {
+            run[0] = {lo, hi, 0};
+        }
+        for (int i = 0; i < 2; ++i) {
+            run[i].offset = guardCount_;
+            if (run[i].x1 >= run[i].x0) guardCount_ += std::size_t(run[i].x1 - run[i].x0 + 1);
+        }
+    }
+    const int faces = map_.faceCount();
+    const Grid g = map_.grid();
+    guardValues_.assign(std::size_t(faces) * guardCount_ * c_, 0.0f);
+    for (int f = 0; f < faces; ++f)
+        for (int y = -2; y <= h_ + 1; ++y)
+            for (int i = 0; i < 2; ++i) {
+                const GuardRun& run = guardRuns_[std::size_t(y + 2) * 2 + i];
+                for (int x = run.x0; x <= run.x1; ++x) {
+                    float* out = guardValues_.data() + (std::size_t(f) * guardCount_ + run.offset + (x - run.x0)) * c_;
+                    const double u = gridCentre<double>(g, x, w_), v = gridCentre<double>(g, y, h_);
+                    if (map_.format() == Format::Paraboloid) {
+                        // The continuation lands strictly inside the other half (radius 1/rho).
+                        const FaceUV<double> p = paraboloid::toFace(paraboloid::toDirection(f, u, v));
+                        interiorBilinear(p.face, p.u, p.v, out);
+                    } else {
+                        const Vec2d p = sphere::toDisk(u, v);
+                        const double rho = std::sqrt(p.x * p.x + p.y * p.y);
+                        const double r = std::max(0.0, 1.0 - 1.0 / w_);
+                        const Vec2d q = rho > 0 ? p * (r / rho) : Vec2d(0.0);
+                        interiorBilinear(f, (q.x + 1.0) * 0.5, (1.0 - q.y) * 0.5, out);
+                    }
+                }
+            }
+    if (map_.format() == Format::Sphere) {
+        rimMean_.assign(c_, 0.0f);
+        std::vector<double> sum(c_, 0.0);
+        long n = 0;
+        const double ring = 1.0 - 2.0 / w_;
+        for (int y = 0; y < h_; ++y)
+            for (int x = spanFirst_[y]; x <= spanLast_[y]; ++x) {
+                const Vec2d p = sphere::toDisk(gridCentre<double>(g, x, w_), gridCentre<double>(g, y, h_));
+                if (std::sqrt(p.x * p.x + p.y * p.y) < ring) continue;
+                const float* t = map_.face(0).at(x, y);
+                for (int k = 0; k < c_; ++k) sum[k] += t[k];
+                ++n;
+            }
+        for (int k = 0; k < c_; ++k) rimMean_[k] = n ? float(sum[k] / double(n)) : 0.0f;
+    }
+}
+
+const float* EnvSampler::guard(int face, int x, int y) const {
+    if (y >= -2 && y <= h_ + 1)
+        for (int i = 0; i < 2; ++i) {
+            const GuardRun& run = guardRuns_[std::size_t(y + 2) * 2 + i];
+            if (x >= run.x0 && x <= run.x1)
+                return guardValues_.data() + (std::size_t(face) * guardCount_ + run.offset + (x - run.x0)) * c_;
+        }
+    // Not reachable by a footprint of a point in the disk; nearest inside texel of the row.
+    y = std::clamp(y, 0, h_ - 1);
+    if (spanLast_[y] < spanFirst_[y]) return map_.face(face).at(w_ / 2, h_ / 2);
+    return map_.face(face).at(std::clamp(x, spanFirst_[y], spanLast_[y]), y);
 }
 
 const float* EnvSampler::border(int face, int x, int y) const {
@@ -124,50 +241,63 @@ const float* EnvSampler::border(int face, int x, int y) const {
         x = ((x % w_) + w_) % w_;
         return map_.face(0).at(x, y);
     }
-    // Node grids keep their boundary texels on the boundary: clamp. Disk formats: clamp,
-    // then the guard value if the clamped texel is outside the disk.
-    x = std::clamp(x, 0, w_ - 1);
-    y = std::clamp(y, 0, h_ - 1);
-    if (isDisk(f) && (x < spanFirst_[y] || x > spanLast_[y])) return guardTexel(face, x, y);
-    return map_.face(face).at(x, y);
+    // Node grids keep their boundary texels on the boundary: clamp.
+    return map_.face(face).at(std::clamp(x, 0, w_ - 1), std::clamp(y, 0, h_ - 1));
 }
 
 const float* EnvSampler::fetch(int face, int x, int y) const {
-    if (x >= 0 && x < w_ && y >= 0 && y < h_) {
-        if (!spanFirst_.empty() && (x < spanFirst_[y] || x > spanLast_[y])) return guardTexel(face, x, y);
-        return map_.face(face).at(x, y);
-    }
+    if (!spanFirst_.empty()) return inside(x, y) ? map_.face(face).at(x, y) : guard(face, x, y);
+    if (x >= 0 && x < w_ && y >= 0 && y < h_) return map_.face(face).at(x, y);
     return border(face, x, y);
 }
 
-void EnvSampler::sampleFace(int face, double u, double v, float* out) const {
-    const Grid g = map_.grid();
-    if (filter_ == Filter::Nearest) {
-        const float* t = fetch(face, nearestIndex(g, u, w_), nearestIndex(g, v, h_));
-        std::copy_n(t, c_, out);
-        return;
-    }
-    double tx = gridToTexel(g, u, w_), ty = gridToTexel(g, v, h_);
-    int x0 = int(std::floor(tx)), y0 = int(std::floor(ty));
-    if (g == Grid::Node) {  // texel centres span [0, n-1]: stay inside
-        x0 = std::clamp(x0, 0, std::max(0, w_ - 2));
-        y0 = std::clamp(y0, 0, std::max(0, h_ - 2));
-    } else {  // cell grids: one border texel on each side
-        x0 = std::clamp(x0, -1, w_ - 1);
-        y0 = std::clamp(y0, -1, h_ - 1);
-    }
-    const float fx = float(std::clamp(tx - x0, 0.0, 1.0)), fy = float(std::clamp(ty - y0, 0.0, 1.0));
-    const int x1 = std::min(x0 + 1, g == Grid::Node ? w_ - 1 : w_);
-    const int y1 = std::min(y0 + 1, g == Grid::Node ? h_ - 1 : h_);
-    const float* a = fetch(face, x0, y0);
-    const float* b = fetch(face, x1, y0);
-    const float* c = fetch(face, x0, y1);
-    const float* d = fetch(face, x1, y1);
+void EnvSampler::bilinear(int face, double u, double v, float* out) const {
+    const Footprint fp = footprint(map_.grid(), u, v, w_, h_);
+    const float* a = fetch(face, fp.x0, fp.y0);
+    const float* b = fetch(face, fp.x1, fp.y0);
+    const float* c = fetch(face, fp.x0, fp.y1);
+    const float* d = fetch(face, fp.x1, fp.y1);
+    const float fx = fp.fx, fy = fp.fy;
     const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
     for (int k = 0; k < c_; ++k) out[k] = w00 * a[k] + w10 * b[k] + w01 * c[k] + w11 * d[k];
 }
 
+void EnvSampler::sampleFace(int face, double u, double v, float* out) const {
+    if (filter_ == Filter::Nearest) {
+        const Grid g = map_.grid();
+        std::copy_n(fetch(face, nearestIndex(g, u, w_), nearestIndex(g, v, h_)), c_, out);
+        return;
+    }
+    bilinear(face, u, v, out);
+    if (map_.format() == Format::Sphere) {
+        const Vec2d p = sphere::toDisk(u, v);
+        const double rho = std::sqrt(p.x * p.x + p.y * p.y), rho0 = std::max(0.0, 1.0 - 1.0 / w_);
+        if (rho > rho0) {
+            const float t = float(std::min(1.0, (rho - rho0) / (1.0 - rho0)));
+            for (int k = 0; k < c_; ++k) out[k] += t * (rimMean_[k] - out[k]);
+        }
+    }
+}
+
+// One paraboloid half's bilinear value for unit direction n, also slightly beyond its rim.
+void EnvSampler::sampleHalf(int half, const Vec3d& n, float* out) const {
+    const double den = 1.0 + (half == paraboloid::Front ? n.z : -n.z);
+    bilinear(half, (n.x / den + 1.0) * 0.5, (1.0 - n.y / den) * 0.5, out);
+}
+
 void EnvSampler::sample(const Vec3d& d, float* out) const {
+    if (map_.format() == Format::Paraboloid && filter_ == Filter::Bilinear) {
+        const double band = 1.0 / w_;
+        const std::optional<Vec3d> n = safeNormalize(d);
+        if (n && std::abs(n->z) < band) {
+            float back[4];
+            sampleHalf(paraboloid::Front, *n, out);
+            sampleHalf(paraboloid::Back, *n, back);
+            const float t = float((n->z + band) / (2.0 * band));  // 1 = front, 0 = back
+            for (int k = 0; k < c_; ++k) out[k] = back[k] + t * (out[k] - back[k]);
+            return;
+        }
+    }
     const FaceUV<double> p = directionToFace(map_.format(), d);
     sampleFace(p.face, p.u, p.v, out);
 }

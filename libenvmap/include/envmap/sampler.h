@@ -2,12 +2,21 @@
 // conversion, the bakers' background and the CPU preview.
 //
 // Bilinear reconstruction is continuous over the whole sphere. Texels a bilinear footprint
-// needs beyond a face's edge come from a border table built once (O(perimeter), not
-// O(texels)): for cube faces the adjacent face's edge texel (as OpenGL's seamless cube
-// filtering reads it) with each corner the mean of the three texels meeting there; for
-// lat-long maps the wrapped column or, over a pole, the row turned by 180 degrees; for disk
-// formats the guard value — the paraboloid's continuation into the other half, or the
-// sphere map's nearest texel inside the disk along the same radius.
+// needs beyond a face's edge or a disk's rim come from tables built once (O(perimeter), not
+// O(texels)):
+//   cube       the adjacent face's texel (as OpenGL's seamless cube filtering reads it); each
+//              corner is the mean of the three texels that meet there.
+//   lat-long   the wrapped column across the seam; over a pole, the first (last) row half a
+//              turn around.
+//   paraboloid guard texels outside each disk hold the other half's reconstruction at the
+//              mapping's continuation (mapping/paraboloid.h), and lookups within one rim texel
+//              of the seam (|z| < 1/N) blend the two halves linearly in z, so the result is
+//              continuous across z = 0.
+//   sphere     guard texels hold the reconstruction at the same azimuth just inside the rim;
+//              within the outermost texel ring the result blends linearly (in radius) to the
+//              mean of that ring, the value at the singular direction -Z, so it is continuous
+//              there too. That ring covers a cone of about 4/sqrt(N) radians around -Z.
+// Nearest lookups use the same tables but no blends.
 #pragma once
 
 #include "envmap/convert.h"
@@ -35,19 +44,34 @@ public:
     Filter filter() const { return filter_; }
 
 private:
-    void buildBorders();
+    void buildCubeBorders();
+    void buildGuards();
     const float* border(int face, int x, int y) const;
-    const float* guardTexel(int face, int x, int y) const;
+    const float* guard(int face, int x, int y) const;
+    bool inside(int x, int y) const { return y >= 0 && y < h_ && x >= spanFirst_[y] && x <= spanLast_[y]; }
+    // Bilinear over texels inside the disk only (weights renormalised); used to fill guards.
+    void interiorBilinear(int face, double u, double v, float* out) const;
+    void bilinear(int face, double u, double v, float* out) const;
+    void sampleHalf(int half, const Vec3d& n, float* out) const;
 
     const EnvMap& map_;
     Filter filter_;
     int w_ = 0, h_ = 0, c_ = 0;
-    // Border texels of each face: index (face, slot) with slots 0..w+1 for the row above,
-    // w+2..2w+3 below, then the columns left and right (h each).
+    // Cube (cell grid) borders: per face, slots 0..w+1 for the row above, w+2..2w+3 below,
+    // then the columns left and right (h each).
     std::vector<float> borders_;
     int borderStride_ = 0;
     // Disk formats: [first, last] texel column inside the disk for each row (last < first if none).
     std::vector<int> spanFirst_, spanLast_;
+    // Guard texels: for rows y = -2 .. h+1, up to two runs of outside texels near the disk.
+    struct GuardRun {
+        int x0 = 0, x1 = -1;
+        std::size_t offset = 0;
+    };
+    std::vector<GuardRun> guardRuns_;  // 2 per row
+    std::vector<float> guardValues_;   // [face][guard texel][channel]
+    std::size_t guardCount_ = 0;
+    std::vector<float> rimMean_;       // sphere: mean of the outermost texel ring
 };
 
 }  // namespace envmap
