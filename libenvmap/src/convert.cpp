@@ -1,6 +1,7 @@
 #include "envmap/convert.h"
 
 #include "envmap/error.h"
+#include "jacobian.h"
 #include "envmap/parallel.h"
 #include "envmap/sampler.h"
 
@@ -45,14 +46,13 @@ std::int64_t countNonFinite(const Image& img) {
 
 bool isIdentity(const Mat3d& m) { return m == Mat3d(1.0); }
 
+constexpr int kMaxArea = 32;  // at most 32 x 32 sub-samples per output texel
+
 }  // namespace
 
 EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) {
     const auto t0 = std::chrono::steady_clock::now();
     if (src.empty()) throw Error(Error::Kind::Usage, "convert: the source map is empty");
-    if (o.filter == Filter::Area || o.filter == Filter::Bicubic)
-        throw Error(Error::Kind::Unsupported, "convert: filter '" + std::string(toString(o.filter)) +
-                                                  "' is not available in this build (use nearest or bilinear)");
     const int size = o.size > 0 ? o.size : defaultSize(src.format(), src.size(), o.to);
     EnvMap dst(o.to, size, src.channels(), o.grid);
 
@@ -68,7 +68,8 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
             if (!std::isfinite(v)) v = 0.0f;
     }
     const EnvMap& source = repaired ? *repaired : src;
-    const EnvSampler sampler(source, o.filter);
+    // The area filter integrates the bilinear reconstruction over each output footprint.
+    const EnvSampler sampler(source, o.filter == Filter::Area ? Filter::Bilinear : o.filter);
 
     const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
     const bool disk = o.to == Format::Sphere || o.to == Format::Paraboloid;
@@ -77,6 +78,57 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
     const std::int64_t rows = std::int64_t(fh) * dst.faceCount();
     std::atomic<std::int64_t> done{0};
     std::atomic<bool> cancelled{false};
+
+    // One output texel with the area filter: the solid-angle-weighted mean over a k x k
+    // midpoint subdivision of its footprint, k chosen so that sub-samples are at most half a
+    // source texel apart (texelDensity at the footprint's centre and corners), up to kMaxArea.
+    // Weights are dOmega/(du dv) at each sub-sample (exact within the midpoint rule's
+    // O(1/k^2)); normalising by their sum keeps a constant map constant to rounding.
+    const int sw = source.faceWidth(), sh = source.faceHeight();
+    auto areaTexel = [&](int face, int x, int y, float* out) {
+        const Vec2d bu = gridTexelBounds<double>(o.grid, x, fw), bv = gridTexelBounds<double>(o.grid, y, fh);
+        const double uc = gridCentre<double>(o.grid, x, fw), vc = gridCentre<double>(o.grid, y, fh);
+        double srcDensity = 0;
+        const double pu[5] = {uc, bu.x, bu.y, bu.x, bu.y}, pv[5] = {vc, bv.x, bv.x, bv.y, bv.y};
+        for (int i = 0; i < 5; ++i) {
+            Vec3d d = faceToDirection(o.to, face, pu[i], pv[i]);
+            if (rotate) d = inv * d;
+            const FaceUV<double> sp = directionToFace(source.format(), d);
+            srcDensity = std::max(srcDensity, detail::texelDensity(source.format(), sw, sh, sp.u, sp.v).maxPerRad);
+        }
+        const double outDensity = detail::texelDensity(o.to, fw, fh, uc, vc).minPerRad;
+        int k = int(std::ceil(2.0 * srcDensity / outDensity));
+        k = std::clamp(k, 1, kMaxArea);
+        if (disk) {  // a texel the rim cuts is integrated over its inside part only
+            const bool c0 = uvInDomain(o.to, bu.x, bv.x), c1 = uvInDomain(o.to, bu.y, bv.x),
+                       c2 = uvInDomain(o.to, bu.x, bv.y), c3 = uvInDomain(o.to, bu.y, bv.y);
+            if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || uvInDomain(o.to, uc, vc))) k = std::max(k, 8);
+        }
+        double acc[4] = {0, 0, 0, 0}, total = 0;
+        float val[4];
+        for (int j = 0; j < k; ++j) {
+            const double sv = bv.x + (j + 0.5) / k * (bv.y - bv.x);
+            for (int i = 0; i < k; ++i) {
+                const double su = bu.x + (i + 0.5) / k * (bu.y - bu.x);
+                const double wt = detail::solidAngleDensity(o.to, su, sv);
+                if (wt <= 0) continue;
+                Vec3d d = faceToDirection(o.to, face, su, sv);
+                if (rotate) d = inv * d;
+                sampler.sample(d, val);
+                for (int c = 0; c < channels; ++c) acc[c] += wt * val[c];
+                total += wt;
+            }
+        }
+        if (total > 0) {
+            for (int c = 0; c < channels; ++c) out[c] = float(acc[c] / total);
+            return;
+        }
+        // Wholly outside a disk: the outside policy (Extend: the continuation's value).
+        if (o.outside == Outside::Zero) { std::fill_n(out, channels, 0.0f); return; }
+        Vec3d d = faceToDirection(o.to, face, uc, vc);
+        if (rotate) d = inv * d;
+        sampler.sample(d, out);
+    };
 
     parallelFor(
         rows, o.threads,
@@ -87,6 +139,10 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
                 float* out = dst.face(face).row(y);
                 for (int x = 0; x < fw; ++x, out += channels) {
                     const double u = gridCentre<double>(o.grid, x, fw);
+                    if (o.filter == Filter::Area) {
+                        areaTexel(face, x, y, out);
+                        continue;
+                    }
                     if (disk && o.outside == Outside::Zero && !uvInDomain(o.to, u, v)) {
                         std::fill_n(out, channels, 0.0f);
                         continue;

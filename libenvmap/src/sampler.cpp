@@ -49,9 +49,8 @@ Footprint footprint(Grid g, double u, double v, int w, int h) {
 }  // namespace
 
 EnvSampler::EnvSampler(const EnvMap& map, Filter filter) : map_(map), filter_(filter) {
-    if (filter != Filter::Nearest && filter != Filter::Bilinear)
-        throw Error(Error::Kind::Usage, "EnvSampler: filter '" + std::string(toString(filter)) +
-                                            "' is not a point filter (use nearest or bilinear)");
+    if (filter == Filter::Area)
+        throw Error(Error::Kind::Usage, "EnvSampler: 'area' is not a point filter (use nearest, bilinear or bicubic)");
     if (map.empty()) throw Error(Error::Kind::Usage, "EnvSampler: the map is empty");
     w_ = map.faceWidth();
     h_ = map.faceHeight();
@@ -60,33 +59,39 @@ EnvSampler::EnvSampler(const EnvMap& map, Filter filter) : map_(map), filter_(fi
     if (map.format() == Format::Cube && map.grid() == Grid::Cell) buildCubeBorders();
 }
 
+std::size_t EnvSampler::borderSlot(int face, int x, int y) const {
+    const int row = w_ + 4;
+    int s;
+    if (y < 0) s = (y + 2) * row + (x + 2);
+    else if (y >= h_) s = 2 * row + (y - h_) * row + (x + 2);
+    else if (x < 0) s = 4 * row + (x + 2) * h_ + y;
+    else s = 4 * row + 2 * h_ + (x - w_) * h_ + y;
+    return (std::size_t(face) * borderStride_ + s) * c_;
+}
+
 // Cube faces (cell grid): the texel beyond an edge is the neighbouring face's texel that
-// contains the extrapolated texel centre (the face plane continued by half a texel and
-// projected onto the neighbour). Corners take the mean of the three texels that meet.
+// contains the extrapolated texel centre (the face plane continued and projected onto the
+// neighbour). The texel diagonally beyond a corner is the mean of the three texels that
+// meet there; the rest of each 2x2 corner block repeats it.
 void EnvSampler::buildCubeBorders() {
-    borderStride_ = 2 * (w_ + 2) + 2 * h_;
+    borderStride_ = 4 * (w_ + 4) + 4 * h_;
     borders_.assign(std::size_t(6) * borderStride_ * c_, 0.0f);
-    auto slot = [&](int face, int x, int y) -> float* {
-        int s;
-        if (y < 0) s = x + 1;
-        else if (y >= h_) s = (w_ + 2) + x + 1;
-        else if (x < 0) s = 2 * (w_ + 2) + y;
-        else s = 2 * (w_ + 2) + h_ + y;
-        return borders_.data() + (std::size_t(face) * borderStride_ + s) * c_;
-    };
+    auto slot = [&](int face, int x, int y) { return borders_.data() + borderSlot(face, x, y); };
     auto neighbour = [&](int face, int x, int y) -> const float* {
         const double u = (x + 0.5) / w_, v = (y + 0.5) / h_;
         const FaceUV<double> p = cube::toFace(cube::toCubePoint(face, u, v));
         return map_.face(p.face).at(nearestIndex(Grid::Cell, p.u, w_), nearestIndex(Grid::Cell, p.v, h_));
     };
     for (int f = 0; f < 6; ++f) {
-        for (int x = 0; x < w_; ++x) {
-            std::copy_n(neighbour(f, x, -1), c_, slot(f, x, -1));
-            std::copy_n(neighbour(f, x, h_), c_, slot(f, x, h_));
-        }
-        for (int y = 0; y < h_; ++y) {
-            std::copy_n(neighbour(f, -1, y), c_, slot(f, -1, y));
-            std::copy_n(neighbour(f, w_, y), c_, slot(f, w_, y));
+        for (int ring : {-2, -1}) {
+            for (int x = 0; x < w_; ++x) {
+                std::copy_n(neighbour(f, x, ring), c_, slot(f, x, ring));
+                std::copy_n(neighbour(f, x, h_ - 1 - ring), c_, slot(f, x, h_ - 1 - ring));
+            }
+            for (int y = 0; y < h_; ++y) {
+                std::copy_n(neighbour(f, ring, y), c_, slot(f, ring, y));
+                std::copy_n(neighbour(f, w_ - 1 - ring, y), c_, slot(f, w_ - 1 - ring, y));
+            }
         }
         const int cx[2] = {-1, w_}, cy[2] = {-1, h_};
         for (int i = 0; i < 2; ++i)
@@ -95,8 +100,11 @@ void EnvSampler::buildCubeBorders() {
                 const float* a = map_.face(f).at(ex, ey);
                 const float* b = slot(f, cx[i], ey);
                 const float* c = slot(f, ex, cy[j]);
-                float* out = slot(f, cx[i], cy[j]);
-                for (int k = 0; k < c_; ++k) out[k] = (a[k] + b[k] + c[k]) / 3.0f;
+                float corner[4];
+                for (int k = 0; k < c_; ++k) corner[k] = (a[k] + b[k] + c[k]) / 3.0f;
+                const int dx = i == 0 ? -1 : 1, dy = j == 0 ? -1 : 1;
+                for (int oy = 0; oy < 2; ++oy)
+                    for (int ox = 0; ox < 2; ++ox) std::copy_n(corner, c_, slot(f, cx[i] + dx * ox, cy[j] + dy * oy));
             }
     }
 }
@@ -134,8 +142,8 @@ void EnvSampler::interiorBilinear(int face, double u, double v, float* out) cons
     std::copy_n(map_.face(face).at(w_ / 2, h_ / 2), c_, out);
 }
 
-// Guard texels of disk formats: every outside texel within two texels of the disk, on rows
-// -2 .. h+1 and columns -2 .. w+1 (the bilinear footprint of any point of the disk).
+// Guard texels of disk formats: every outside texel within three texels of an inside one, on
+// rows -2 .. h+1 and columns -2 .. w+1 (covers the bicubic footprint of any point of the disk).
 void EnvSampler::buildGuards() {
     spanFirst_.assign(h_, 0);
     spanLast_.assign(h_, -1);
@@ -150,10 +158,10 @@ void EnvSampler::buildGuards() {
     guardCount_ = 0;
     for (int y = -2; y <= h_ + 1; ++y) {
         int lo = w_ + 2, hi = -3;
-        for (int yy = y - 2; yy <= y + 2; ++yy)
+        for (int yy = y - 3; yy <= y + 3; ++yy)
             if (yy >= 0 && yy < h_ && spanLast_[yy] >= spanFirst_[yy]) {
-                lo = std::min(lo, spanFirst_[yy] - 2);
-                hi = std::max(hi, spanLast_[yy] + 2);
+                lo = std::min(lo, spanFirst_[yy] - 3);
+                hi = std::max(hi, spanLast_[yy] + 3);
             }
         lo = std::max(lo, -2);
         hi = std::min(hi, w_ + 1);
@@ -226,18 +234,12 @@ const float* EnvSampler::guard(int face, int x, int y) const {
 const float* EnvSampler::border(int face, int x, int y) const {
     const Format f = map_.format();
     const Grid g = map_.grid();
-    if (f == Format::Cube && g == Grid::Cell) {
-        int s;
-        if (y < 0) s = x + 1;
-        else if (y >= h_) s = (w_ + 2) + x + 1;
-        else if (x < 0) s = 2 * (w_ + 2) + y;
-        else s = 2 * (w_ + 2) + h_ + y;
-        return borders_.data() + (std::size_t(face) * borderStride_ + s) * c_;
-    }
+    if (f == Format::Cube && g == Grid::Cell)
+        return borders_.data() + borderSlot(face, std::clamp(x, -2, w_ + 1), std::clamp(y, -2, h_ + 1));
     if (f == Format::LatLong && g == Grid::Cell) {
-        // Over a pole: the same row, half a turn around. Across the seam: wrap.
-        if (y < 0) { y = 0; x += w_ / 2; }
-        else if (y >= h_) { y = h_ - 1; x += w_ / 2; }
+        // Over a pole: the mirrored row, half a turn around. Across the seam: wrap.
+        if (y < 0) { y = std::min(-1 - y, h_ - 1); x += w_ / 2; }
+        else if (y >= h_) { y = std::max(2 * h_ - 1 - y, 0); x += w_ / 2; }
         x = ((x % w_) + w_) % w_;
         return map_.face(0).at(x, y);
     }
@@ -262,13 +264,60 @@ void EnvSampler::bilinear(int face, double u, double v, float* out) const {
     for (int k = 0; k < c_; ++k) out[k] = w00 * a[k] + w10 * b[k] + w01 * c[k] + w11 * d[k];
 }
 
+// Catmull-Rom weights for taps at -1, 0, 1, 2 around fraction t.
+static void catmullRom(float t, float w[4]) {
+    const float t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5f * (-t3 + 2 * t2 - t);
+    w[1] = 0.5f * (3 * t3 - 5 * t2 + 2);
+    w[2] = 0.5f * (-3 * t3 + 4 * t2 + t);
+    w[3] = 0.5f * (t3 - t2);
+}
+
+void EnvSampler::bicubic(int face, double u, double v, float* out) const {
+    const Footprint fp = footprint(map_.grid(), u, v, w_, h_);
+    float wx[4], wy[4];
+    catmullRom(fp.fx, wx);
+    catmullRom(fp.fy, wy);
+    float lo[4], hi[4];
+    for (int k = 0; k < c_; ++k) {
+        out[k] = 0;
+        lo[k] = INFINITY;
+        hi[k] = -INFINITY;
+    }
+    const bool node = map_.grid() == Grid::Node;
+    for (int j = 0; j < 4; ++j) {
+        int y = fp.y0 - 1 + j;
+        if (node) y = std::clamp(y, 0, h_ - 1);
+        for (int i = 0; i < 4; ++i) {
+            int x = fp.x0 - 1 + i;
+            if (node) x = std::clamp(x, 0, w_ - 1);
+            const float* t = fetch(face, x, y);
+            const float wt = wx[i] * wy[j];
+            const bool central = (i == 1 || i == 2) && (j == 1 || j == 2);
+            for (int k = 0; k < c_; ++k) {
+                out[k] += wt * t[k];
+                if (central) {
+                    lo[k] = std::min(lo[k], t[k]);
+                    hi[k] = std::max(hi[k], t[k]);
+                }
+            }
+        }
+    }
+    for (int k = 0; k < c_; ++k) out[k] = std::clamp(out[k], lo[k], hi[k]);
+}
+
+void EnvSampler::interpolate(int face, double u, double v, float* out) const {
+    if (filter_ == Filter::Bicubic) bicubic(face, u, v, out);
+    else bilinear(face, u, v, out);
+}
+
 void EnvSampler::sampleFace(int face, double u, double v, float* out) const {
     if (filter_ == Filter::Nearest) {
         const Grid g = map_.grid();
         std::copy_n(fetch(face, nearestIndex(g, u, w_), nearestIndex(g, v, h_)), c_, out);
         return;
     }
-    bilinear(face, u, v, out);
+    interpolate(face, u, v, out);
     if (map_.format() == Format::Sphere) {
         const Vec2d p = sphere::toDisk(u, v);
         const double rho = std::sqrt(p.x * p.x + p.y * p.y), rho0 = std::max(0.0, 1.0 - 1.0 / w_);
@@ -282,11 +331,11 @@ void EnvSampler::sampleFace(int face, double u, double v, float* out) const {
 // One paraboloid half's bilinear value for unit direction n, also slightly beyond its rim.
 void EnvSampler::sampleHalf(int half, const Vec3d& n, float* out) const {
     const double den = 1.0 + (half == paraboloid::Front ? n.z : -n.z);
-    bilinear(half, (n.x / den + 1.0) * 0.5, (1.0 - n.y / den) * 0.5, out);
+    interpolate(half, (n.x / den + 1.0) * 0.5, (1.0 - n.y / den) * 0.5, out);
 }
 
 void EnvSampler::sample(const Vec3d& d, float* out) const {
-    if (map_.format() == Format::Paraboloid && filter_ == Filter::Bilinear) {
+    if (map_.format() == Format::Paraboloid && filter_ != Filter::Nearest) {
         const double band = 1.0 / w_;
         const std::optional<Vec3d> n = safeNormalize(d);
         if (n && std::abs(n->z) < band) {

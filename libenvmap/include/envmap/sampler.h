@@ -16,7 +16,9 @@
 //              within the outermost texel ring the result blends linearly (in radius) to the
 //              mean of that ring, the value at the singular direction -Z, so it is continuous
 //              there too. That ring covers a cone of about 4/sqrt(N) radians around -Z.
-// Nearest lookups use the same tables but no blends.
+// Nearest lookups use the same tables but no blends. Bicubic is Catmull-Rom over 4x4 texels
+// (tables two texels deep), with its result clamped to the range of the central 2x2 texels
+// so that HDR edges (a sun) do not ring into negative or overshooting values.
 #pragma once
 
 #include "envmap/convert.h"
@@ -37,7 +39,7 @@ public:
     // Same, at a known (face, u, v) of the map.
     void sampleFace(int face, double u, double v, float* out) const;
 
-    // The texel value at integer texel coordinates, x in [-1, w], y in [-1, h].
+    // The texel value at integer texel coordinates, x in [-2, w+1], y in [-2, h+1].
     const float* fetch(int face, int x, int y) const;
 
     const EnvMap& map() const { return map_; }
@@ -47,18 +49,21 @@ private:
     void buildCubeBorders();
     void buildGuards();
     const float* border(int face, int x, int y) const;
+    std::size_t borderSlot(int face, int x, int y) const;
     const float* guard(int face, int x, int y) const;
     bool inside(int x, int y) const { return y >= 0 && y < h_ && x >= spanFirst_[y] && x <= spanLast_[y]; }
     // Bilinear over texels inside the disk only (weights renormalised); used to fill guards.
     void interiorBilinear(int face, double u, double v, float* out) const;
     void bilinear(int face, double u, double v, float* out) const;
+    void bicubic(int face, double u, double v, float* out) const;
+    void interpolate(int face, double u, double v, float* out) const;
     void sampleHalf(int half, const Vec3d& n, float* out) const;
 
     const EnvMap& map_;
     Filter filter_;
     int w_ = 0, h_ = 0, c_ = 0;
-    // Cube (cell grid) borders: per face, slots 0..w+1 for the row above, w+2..2w+3 below,
-    // then the columns left and right (h each).
+    // Cube (cell grid) borders, two texels deep: per face the rows y = -2, -1, h, h+1 (w+4
+    // texels each, x = -2 .. w+1), then the columns x = -2, -1, w, w+1 (h texels each).
     std::vector<float> borders_;
     int borderStride_ = 0;
     // Disk formats: [first, last] texel column inside the disk for each row (last < first if none).
