@@ -8,7 +8,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <optional>
 
 namespace envmap {
 
@@ -22,6 +21,12 @@ int defaultSize(Format from, int fromSize, Format to) {
         case Format::LatLong: return std::max(2, 2 * int(std::lround(2 * e)));
         default: return std::max(1, int(std::lround(2 * e)));
     }
+}
+
+std::int64_t countNonFinite(const Image& img) {
+    std::int64_t n = 0;
+    for (float v : img.pixels()) n += !std::isfinite(v);
+    return n;
 }
 
 Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg) {
@@ -38,11 +43,6 @@ Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg) {
 
 namespace {
 
-std::int64_t countNonFinite(const Image& img) {
-    std::int64_t n = 0;
-    for (float v : img.pixels()) n += !std::isfinite(v);
-    return n;
-}
 
 bool isIdentity(const Mat3d& m) { return m == Mat3d(1.0); }
 
@@ -56,20 +56,20 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
     const int size = o.size > 0 ? o.size : defaultSize(src.format(), src.size(), o.to);
     EnvMap dst(o.to, size, src.channels(), o.grid);
 
-    // NaN/Inf policy, applied before any filtering so that every filter sees the same data.
-    const std::int64_t bad = countNonFinite(src.storage());
-    std::optional<EnvMap> repaired;
-    if (bad > 0 && o.nan == NanPolicy::Error)
-        throw Error(Error::Kind::Numeric, "convert: the source has " + std::to_string(bad) +
-                                              " NaN/Inf values (use --nan repair or keep)");
-    if (bad > 0 && o.nan == NanPolicy::Repair) {
-        repaired = src;
-        for (float& v : repaired->storage().pixels())
-            if (!std::isfinite(v)) v = 0.0f;
+    // NaN/Inf policy, the same for every filter: Repair reads non-finite texels as 0 tap by
+    // tap (no pass over the source, so the cost stays independent of its size); Error needs
+    // the count first.
+    std::int64_t bad = -1;
+    if (o.nan == NanPolicy::Error) {
+        bad = countNonFinite(src.storage());
+        if (bad > 0)
+            throw Error(Error::Kind::Numeric, "convert: the source has " + std::to_string(bad) +
+                                                  " NaN/Inf values (use --nan repair or keep)");
     }
-    const EnvMap& source = repaired ? *repaired : src;
+    const EnvMap& source = src;
     // The area filter integrates the bilinear reconstruction over each output footprint.
-    const EnvSampler sampler(source, o.filter == Filter::Area ? Filter::Bilinear : o.filter);
+    const EnvSampler sampler(source, o.filter == Filter::Area ? Filter::Bilinear : o.filter,
+                             o.nan == NanPolicy::Repair);
 
     const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
     const bool disk = o.to == Format::Sphere || o.to == Format::Paraboloid;

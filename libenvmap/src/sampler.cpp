@@ -48,7 +48,8 @@ Footprint footprint(Grid g, double u, double v, int w, int h) {
 
 }  // namespace
 
-EnvSampler::EnvSampler(const EnvMap& map, Filter filter) : map_(map), filter_(filter) {
+EnvSampler::EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite)
+    : map_(map), filter_(filter), repair_(repairNonFinite) {
     if (filter == Filter::Area)
         throw Error(Error::Kind::Usage, "EnvSampler: 'area' is not a point filter (use nearest, bilinear or bicubic)");
     if (map.empty()) throw Error(Error::Kind::Usage, "EnvSampler: the map is empty");
@@ -101,7 +102,7 @@ void EnvSampler::buildCubeBorders() {
                 const float* b = slot(f, cx[i], ey);
                 const float* c = slot(f, ex, cy[j]);
                 float corner[4];
-                for (int k = 0; k < c_; ++k) corner[k] = (a[k] + b[k] + c[k]) / 3.0f;
+                for (int k = 0; k < c_; ++k) corner[k] = (tap(a, k) + tap(b, k) + tap(c, k)) / 3.0f;
                 const int dx = i == 0 ? -1 : 1, dy = j == 0 ? -1 : 1;
                 for (int oy = 0; oy < 2; ++oy)
                     for (int ox = 0; ox < 2; ++ox) std::copy_n(corner, c_, slot(f, cx[i] + dx * ox, cy[j] + dy * oy));
@@ -120,7 +121,7 @@ void EnvSampler::interiorBilinear(int face, double u, double v, float* out) cons
             if (!inside(xs[i], ys[j])) continue;
             const float wt = wx[i] * wy[j];
             const float* t = map_.face(face).at(xs[i], ys[j]);
-            for (int k = 0; k < c_; ++k) out[k] += wt * t[k];
+            for (int k = 0; k < c_; ++k) out[k] += wt * tap(t, k);
             total += wt;
         }
     if (total > 1e-6f) {
@@ -211,7 +212,7 @@ void EnvSampler::buildGuards() {
                 const Vec2d p = sphere::toDisk(gridCentre<double>(g, x, w_), gridCentre<double>(g, y, h_));
                 if (std::sqrt(p.x * p.x + p.y * p.y) < ring) continue;
                 const float* t = map_.face(0).at(x, y);
-                for (int k = 0; k < c_; ++k) sum[k] += t[k];
+                for (int k = 0; k < c_; ++k) sum[k] += tap(t, k);
                 ++n;
             }
         for (int k = 0; k < c_; ++k) rimMean_[k] = n ? float(sum[k] / double(n)) : 0.0f;
@@ -261,7 +262,10 @@ void EnvSampler::bilinear(int face, double u, double v, float* out) const {
     const float* d = fetch(face, fp.x1, fp.y1);
     const float fx = fp.fx, fy = fp.fy;
     const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
-    for (int k = 0; k < c_; ++k) out[k] = w00 * a[k] + w10 * b[k] + w01 * c[k] + w11 * d[k];
+    if (repair_)
+        for (int k = 0; k < c_; ++k) out[k] = w00 * tap(a, k) + w10 * tap(b, k) + w01 * tap(c, k) + w11 * tap(d, k);
+    else
+        for (int k = 0; k < c_; ++k) out[k] = w00 * a[k] + w10 * b[k] + w01 * c[k] + w11 * d[k];
 }
 
 // Catmull-Rom weights for taps at -1, 0, 1, 2 around fraction t.
@@ -295,10 +299,11 @@ void EnvSampler::bicubic(int face, double u, double v, float* out) const {
             const float wt = wx[i] * wy[j];
             const bool central = (i == 1 || i == 2) && (j == 1 || j == 2);
             for (int k = 0; k < c_; ++k) {
-                out[k] += wt * t[k];
+                const float tv = tap(t, k);
+                out[k] += wt * tv;
                 if (central) {
-                    lo[k] = std::min(lo[k], t[k]);
-                    hi[k] = std::max(hi[k], t[k]);
+                    lo[k] = std::min(lo[k], tv);
+                    hi[k] = std::max(hi[k], tv);
                 }
             }
         }
@@ -314,7 +319,8 @@ void EnvSampler::interpolate(int face, double u, double v, float* out) const {
 void EnvSampler::sampleFace(int face, double u, double v, float* out) const {
     if (filter_ == Filter::Nearest) {
         const Grid g = map_.grid();
-        std::copy_n(fetch(face, nearestIndex(g, u, w_), nearestIndex(g, v, h_)), c_, out);
+        const float* t = fetch(face, nearestIndex(g, u, w_), nearestIndex(g, v, h_));
+        for (int k = 0; k < c_; ++k) out[k] = tap(t, k);
         return;
     }
     interpolate(face, u, v, out);

@@ -251,7 +251,7 @@ TEST(Convert, NanPolicyIsAppliedAndCounted) {
     o.size = 128;
     ConvertStats stats;
     const EnvMap repaired = convert(src, o, &stats);
-    EXPECT_EQ(stats.nonFiniteSource, 2);
+    EXPECT_EQ(countNonFinite(src.storage()), 2);
     for (float v : repaired.storage().pixels()) ASSERT_TRUE(std::isfinite(v));
 
     o.nan = NanPolicy::Error;

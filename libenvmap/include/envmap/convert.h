@@ -31,7 +31,7 @@ enum class Outside : std::uint8_t {
 
 // How non-finite source texels are treated (the same by every filter and device).
 enum class NanPolicy : std::uint8_t {
-    Repair,  // replaced by 0 before filtering (the count is reported); the default
+    Repair,  // read as 0 by every filter tap; the default (the CLI reports the count)
     Keep,    // passed through: a NaN reaches every output texel whose filter touches it
     Error,   // conversion fails with Error(Numeric) naming the count
 };
@@ -50,13 +50,16 @@ struct ConvertOptions {
 };
 
 struct ConvertStats {
-    std::int64_t nonFiniteSource = 0;  // NaN/Inf texels found in the source
+    std::int64_t nonFiniteSource = -1;  // NaN/Inf values in the source; counted only under NanPolicy::Error (-1: not counted)
     double seconds = 0.0;
 };
 
 // The output --size that keeps the angular resolution at the centre of the source's faces:
 // cube N  ~  lat-long 4N  ~  sphere 2N  ~  paraboloid 2N.
 int defaultSize(Format from, int fromSize, Format to);
+
+// Counts NaN/Inf values of an image (used by the CLI's report and NanPolicy::Error).
+std::int64_t countNonFinite(const Image& image);
 
 // Throws Error(Usage) for invalid sizes, Error(Numeric) under NanPolicy::Error,
 // Error(Output) "cancelled" when progress returns false.

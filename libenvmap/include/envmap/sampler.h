@@ -24,6 +24,7 @@
 #include "envmap/convert.h"
 #include "envmap/envmap.h"
 
+#include <cmath>
 #include <vector>
 
 namespace envmap {
@@ -32,7 +33,9 @@ class EnvSampler {
 public:
     // `map` must outlive the sampler. Filter::Area and Bicubic are not point filters:
     // they are rejected here (Error(Usage)).
-    EnvSampler(const EnvMap& map, Filter filter);
+    // With `repairNonFinite`, NaN and Inf texels read as 0 (NanPolicy::Repair applied per tap,
+    // so no pass over the whole source is needed).
+    EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite = false);
 
     // Writes map.channels() floats for direction d (need not be normalised).
     void sample(const Vec3d& d, float* out) const;
@@ -59,8 +62,11 @@ private:
     void interpolate(int face, double u, double v, float* out) const;
     void sampleHalf(int half, const Vec3d& n, float* out) const;
 
+    float tap(const float* t, int k) const { return repair_ && !std::isfinite(t[k]) ? 0.0f : t[k]; }
+
     const EnvMap& map_;
     Filter filter_;
+    bool repair_ = false;
     int w_ = 0, h_ = 0, c_ = 0;
     // Cube (cell grid) borders, two texels deep: per face the rows y = -2, -1, h, h+1 (w+4
     // texels each, x = -2 .. w+1), then the columns x = -2, -1, w, w+1 (h texels each).

@@ -1,0 +1,79 @@
+// Throughput of the CPU conversion (output Mtexel/s) for each filter, beside the time to
+// memcpy the same bytes (input + output) in the same run: the distance to the memory limit.
+//   build/bin/envmap_bench --benchmark_filter=Convert
+#include "../tests/support/analytic_env.h"
+
+#include <envmap/convert.h>
+
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <vector>
+
+using namespace envmap;
+
+namespace {
+
+const EnvMap& source(Format f, int size) {
+    static std::vector<std::pair<std::pair<int, int>, EnvMap>> cache;
+    for (auto& [k, m] : cache)
+        if (k.first == int(f) && k.second == size) return m;
+    test::AnalyticEnv env;
+    env.lobePeak = 1000;
+    cache.push_back({{int(f), size}, test::makeAnalytic(f, size, env)});
+    return cache.back().second;
+}
+
+// args: from, to, source size, output size, filter, threads
+void BM_Convert(benchmark::State& state) {
+    const Format from = Format(state.range(0)), to = Format(state.range(1));
+    const EnvMap& src = source(from, int(state.range(2)));
+    ConvertOptions o;
+    o.to = to;
+    o.size = int(state.range(3));
+    o.filter = Filter(state.range(4));
+    o.threads = int(state.range(5));
+    std::size_t texels = 0;
+    for (auto _ : state) {
+        EnvMap out = convert(src, o);
+        texels = out.texelCount();
+        benchmark::DoNotOptimize(out.storage().data());
+    }
+    state.counters["Mtexel/s"] = benchmark::Counter(double(texels) * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["Mtexel/s/core"] =
+        benchmark::Counter(double(texels) * 1e-6 / resolveThreads(o.threads), benchmark::Counter::kIsIterationInvariantRate);
+    state.SetLabel(std::string(toString(from)) + "->" + std::string(toString(to)) + " " +
+                   std::string(toString(o.filter)));
+}
+
+// memcpy of input + output bytes of the same case.
+void BM_Memcpy(benchmark::State& state) {
+    const std::size_t bytes = std::size_t(state.range(0)) * 3 * sizeof(float);
+    std::vector<float> a(bytes / sizeof(float), 1.0f), b(a.size());
+    for (auto _ : state) {
+        std::memcpy(b.data(), a.data(), bytes);
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(bytes));
+}
+
+void convertArgs(benchmark::internal::Benchmark* b) {
+    const int L = int(Format::LatLong), C = int(Format::Cube), S = int(Format::Sphere), P = int(Format::Paraboloid);
+    for (int filter : {int(Filter::Nearest), int(Filter::Bilinear), int(Filter::Bicubic), int(Filter::Area)})
+        for (int threads : {1, 0}) {
+            b->Args({L, C, 2048, 256, filter, threads});   // reduce 2x
+            b->Args({C, L, 256, 1024, filter, threads});
+            b->Args({L, S, 2048, 512, filter, threads});
+            b->Args({L, P, 2048, 512, filter, threads});
+        }
+    // Bilinear cost must not grow with the source size: the same output from 4x larger sources.
+    for (int srcSize : {512, 2048, 8192}) b->Args({L, C, srcSize, 256, int(Filter::Bilinear), 1});
+}
+
+}  // namespace
+
+BENCHMARK(BM_Convert)->Apply(convertArgs)->Unit(benchmark::kMillisecond)->UseRealTime();
+// input 2048x1024 + output 6x256^2 texels
+BENCHMARK(BM_Memcpy)->Arg(2048 * 1024 + 6 * 256 * 256)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
