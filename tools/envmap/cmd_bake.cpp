@@ -1,10 +1,230 @@
-// envmap bake — placeholder until issue #6 lands; it refuses with exit code 5.
+// envmap bake SCENE OUT --at x,y,z: bake a cube map at a point of a glTF/OBJ scene, by
+// ray tracing (Embree) or rasterising six 90-degree cameras (GPU), then write it in any
+// cube layout or convert it to another format (docs/baking.md).
 #include "cli.h"
+#include "options.h"
+
+#include <envmap/bake.h>
+#include <envmap/convert.h>
+#include <envmap/io.h>
+#include <envmap/parallel.h>
+#include <envmap/scene.h>
+
+#include <iostream>
+#include <sstream>
 
 namespace envmap::cli {
 
-int cmdBake(const std::vector<std::string>&) {
-    throw Error(Error::Kind::Unsupported, "'envmap bake' is not implemented in this version");
+namespace {
+
+std::vector<OptionSpec> spec() {
+    return {
+        {"at", true, "probe position x,y,z (world units)", "X,Y,Z"},
+        {"probe", true, "probe at a named node: glTF node origin, OBJ object's bounding-box centre", "NAME"},
+        {"size", true, "cube face edge in texels (default 256)", "N"},
+        {"method", true, "embree (CPU ray tracing, default) | raster (GPU, six 90-degree cameras)", "M"},
+        {"spp", true, "samples per texel, a square: 1, 4, 9, 16, ... (default 1)", "N"},
+        {"jitter", false, "embree: jitter samples within their strata (deterministic, --seed)"},
+        {"seed", true, "jitter seed (default 0)", "S"},
+        {"shadows", false, "embree: trace shadow rays to the lights (not part of the common model)"},
+        {"near", true, "near plane distance (default 0.001)", "D"},
+        {"background", true, "environment map that rays hitting nothing see (overrides the scene's)", "FILE"},
+        {"no-scene-background", false, "ignore a background named inside the scene"},
+        {"light", true, "add lights: dir:X,Y,Z:R,G,B (X,Y,Z = direction the light travels, RGB in lux) or "
+                        "point:X,Y,Z:R,G,B (position, candela); several separated by ';'", "SPEC"},
+        {"no-textures", false, "ignore textures (factors only)"},
+        {"to", true, "convert the baked cube to this format: cube|latlong|sphere|paraboloid", "F"},
+        {"to-size", true, "size of the converted map (default: matched to the cube)", "N"},
+        {"layout", true, "output layout (default: exr for cubes in .exr, hcross otherwise)", "L"},
+        {"grid", true, "output texel grid: auto|cell|node (auto: node for OpenEXR envmaps)", "G"},
+        {"threads", true, "embree: worker threads (default 0 = all cores); output identical for any count", "N"},
+        {"half", false, "write EXR as 16-bit half"},
+        {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
+        {"json", false, "print the result as JSON on stdout"},
+        {"quiet", false, "no progress bar or warnings"},
+        {"help", false, "this text"},
+    };
+}
+
+std::vector<std::string> splitOn(const std::string& s, char sep) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, sep))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+Vec3f parseTriple(const std::string& s, const std::string& what) {
+    const auto parts = splitOn(s, ',');
+    if (parts.size() != 3) throw Error(Error::Kind::Usage, what + ": expected three numbers x,y,z, got '" + s + "'");
+    Vec3f v;
+    for (int i = 0; i < 3; ++i) {
+        try {
+            std::size_t pos = 0;
+            v[i] = std::stof(parts[std::size_t(i)], &pos);
+            if (pos != parts[std::size_t(i)].size() || !std::isfinite(v[i])) throw std::invalid_argument(s);
+        } catch (const std::exception&) {
+            throw Error(Error::Kind::Usage, what + ": '" + parts[std::size_t(i)] + "' is not a finite number");
+        }
+    }
+    return v;
+}
+
+std::vector<SceneLight> parseLights(const std::string& specs) {
+    std::vector<SceneLight> lights;
+    for (const auto& one : splitOn(specs, ';')) {
+        const auto f = splitOn(one, ':');
+        if (f.size() != 3 || (f[0] != "dir" && f[0] != "point"))
+            throw Error(Error::Kind::Usage, "--light: expected dir:X,Y,Z:R,G,B or point:X,Y,Z:R,G,B, got '" + one + "'");
+        SceneLight l;
+        l.name = "--light " + one;
+        l.color = parseTriple(f[2], "--light colour");
+        if (f[0] == "dir") {
+            l.type = LightType::Directional;
+            auto d = safeNormalize(parseTriple(f[1], "--light direction"));
+            if (!d) throw Error(Error::Kind::Usage, "--light: the direction must not be zero");
+            l.direction = *d;
+        } else {
+            l.type = LightType::Point;
+            l.position = parseTriple(f[1], "--light position");
+        }
+        lights.push_back(l);
+    }
+    return lights;
+}
+
+}  // namespace
+
+int cmdBake(const std::vector<std::string>& argv) {
+    const auto sp = spec();
+    Args a(argv, sp);
+    if (a.has("help")) {
+        std::cout << usageText("envmap bake SCENE OUT (--at X,Y,Z | --probe NAME) [options]",
+                               "Bake the cube map seen from a point of SCENE (.gltf, .glb, .obj) and write OUT.\n"
+                               "Shading (both methods): emissive + baseColour x (sum of lights E max(N.L,0)/pi + mean of the\n"
+                               "background), two-sided, no shadows unless --shadows (embree only). See docs/baking.md.",
+                               sp);
+        return kOk;
+    }
+    if (a.positional().size() != 2) throw Error(Error::Kind::Usage, "bake needs SCENE and OUT (see --help)");
+    if (a.has("at") == a.has("probe")) throw Error(Error::Kind::Usage, "bake needs exactly one of --at X,Y,Z or --probe NAME");
+    const std::string& scenePath = a.positional()[0];
+    const std::string& out = a.positional()[1];
+    const bool json = a.has("json"), quiet = a.has("quiet");
+
+    BakeOptions bo;
+    if (auto m = parseBakeMethod(a.get("method", "embree"))) bo.method = *m;
+    else throw Error(Error::Kind::Usage, "--method: expected raster or embree, got '" + a.get("method") + "'");
+    bo.size = a.getInt("size", 256);
+    bo.spp = a.getInt("spp", 1);
+    bo.jitter = a.has("jitter");
+    bo.seed = std::uint32_t(a.getInt("seed", 0));
+    bo.shadows = a.has("shadows");
+    bo.nearPlane = a.getDouble("near", 1e-3);
+    bo.threads = a.getInt("threads", 0);
+
+    const Format to = a.has("to") ? parseFormatOrThrow(a.get("to"), "--to") : Format::Cube;
+    WriteOptions wo;
+    wo.half = a.has("half");
+    wo.colorspace = a.get("colorspace");
+    wo.layout = a.has("layout") ? parseLayoutOrThrow(a.get("layout"), "--layout") : Layout::Auto;
+    if (wo.layout == Layout::Auto) wo.layout = defaultLayout(to, extensionOf(out));
+    if (!layoutValidFor(to, wo.layout))
+        throw Error(Error::Kind::Usage, "--layout " + std::string(toString(wo.layout)) + " does not suit a " +
+                                            std::string(toString(to)) + " map");
+    Grid outGrid = Grid::Cell;
+    const std::string grid = a.get("grid", "auto");
+    if (grid == "auto") {
+        outGrid = (wo.layout == Layout::ExrCube || (extensionOf(out) == ".exr" && to == Format::LatLong)) ? Grid::Node
+                                                                                                        : Grid::Cell;
+    } else if (auto g = parseGrid(grid)) {
+        outGrid = *g;
+        if (wo.layout == Layout::ExrCube && outGrid != Grid::Node)
+            throw Error(Error::Kind::Usage, "--layout exr is OpenEXR's cube, whose texel grid is node");
+    } else {
+        throw Error(Error::Kind::Usage, "--grid: expected auto, cell or node, got '" + grid + "'");
+    }
+    // A cube is baked directly on its output grid; other formats are converted from a cell-grid cube.
+    bo.grid = to == Format::Cube ? outGrid : Grid::Cell;
+
+    SceneOptions so;
+    so.background = a.get("background");
+    so.sceneBackground = !a.has("no-scene-background");
+    so.textures = !a.has("no-textures");
+    SceneReport sr;
+    Scene scene = loadScene(scenePath, so, &sr);
+    if (a.has("light"))
+        for (auto& l : parseLights(a.get("light"))) scene.lights.push_back(l);
+    if (a.has("at")) bo.position = Vec3d(parseTriple(a.get("at"), "--at"));
+    else bo.position = findNode(scene, a.get("probe"));
+    if (!quiet && !json)
+        for (const auto& w : sr.warnings) warn(w);
+
+    Progress progress("baking", !json && !quiet);
+    bo.progress = progress.callback();
+    BakeReport br;
+    EnvMap cube = bake(scene, bo, &br);
+    progress.finish();
+    if (!quiet && !json)
+        for (const auto& w : br.warnings) warn(w);
+
+    EnvMap result;
+    ConvertStats cs;
+    if (to != Format::Cube) {
+        ConvertOptions co;
+        co.to = to;
+        co.size = a.getInt("to-size", 0);
+        co.grid = outGrid;
+        co.threads = bo.threads;
+        result = convert(cube, co, &cs);
+    }
+    const EnvMap& written = to != Format::Cube ? result : cube;
+    const WriteReport wr = writeEnvMap(written, out, wo);
+    if (wr.clampedHalf > 0 && !quiet)
+        warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)");
+    if (wr.clampedLdr > 0 && !quiet)
+        warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode");
+
+    if (json) {
+        nlohmann::json j;
+        j["scene"] = {{"path", scenePath},
+                      {"meshes", scene.meshes.size()},
+                      {"triangles", scene.triangleCount()},
+                      {"materials", scene.materials.size()},
+                      {"textures_decoded", sr.texturesDecoded},
+                      {"textures_missing", sr.texturesMissing},
+                      {"lights", scene.lights.size()},
+                      {"background", scene.backgroundPath},
+                      {"dropped_nonfinite", sr.droppedNonFinite},
+                      {"dropped_degenerate", sr.droppedDegenerate},
+                      {"warnings", sr.warnings}};
+        j["probe"] = {bo.position.x, bo.position.y, bo.position.z};
+        j["bake"] = {{"method", br.method},
+                     {"device", br.device},
+                     {"size", bo.size},
+                     {"spp", br.spp},
+                     {"grid", toString(bo.grid)},
+                     {"shadows", bo.shadows},
+                     {"ambient", {br.ambient.x, br.ambient.y, br.ambient.z}},
+                     {"primary_rays", br.primaryRays},
+                     {"shadow_rays", br.shadowRays},
+                     {"samples", br.samples},
+                     {"miss_samples", br.missSamples},
+                     {"backface_samples", br.backfaceSamples},
+                     {"setup_seconds", br.setupSeconds},
+                     {"render_seconds", br.renderSeconds},
+                     {"mrays_per_second", br.mraysPerSecond},
+                     {"frames_per_second", br.framesPerSecond},
+                     {"warnings", br.warnings}};
+        j["output"] = {{"files", wr.files},       {"format", toString(written.format())},
+                       {"layout", toString(wo.layout)}, {"size", written.size()},
+                       {"grid", toString(written.grid())}, {"convert_seconds", cs.seconds}};
+        printJson(j);
+    } else if (!quiet) {
+        for (const auto& f : wr.files) std::cout << f << "\n";
+    }
+    return kOk;
 }
 
 }  // namespace envmap::cli

@@ -1,0 +1,253 @@
+// The Embree 3 baker: n x n rays per cube texel from the probe, the shared shading model at
+// the nearest hit, the background (bilinear EnvSampler) where a ray misses.
+//
+// Rows of the six faces are split over parallelFor workers; every texel depends only on its
+// own rays, so the output is identical for any thread count. The BVH is built here, only
+// when this baker runs. Ray i of a texel starts on the near plane of its face (t_near =
+// near * |cube point|, the distance along the ray to the plane at `near` along the face
+// axis), which is where the raster baker's near plane cuts it too.
+#include "bake/bakers.h"
+#include "bake/shading.h"
+
+#include "envmap/error.h"
+#include "envmap/parallel.h"
+
+#include <embree3/rtcore.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+namespace envmap::baking {
+
+namespace {
+
+struct DeviceErrors {
+    std::mutex mutex;
+    std::string first;
+};
+
+void onDeviceError(void* user, RTCError code, const char* message) {
+    auto* e = static_cast<DeviceErrors*>(user);
+    std::lock_guard<std::mutex> lock(e->mutex);
+    if (e->first.empty()) e->first = "Embree error " + std::to_string(int(code)) + ": " + (message ? message : "");
+}
+
+class Embree {
+public:
+    explicit Embree(int threads) {
+        const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
+        device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+        if (!device_)
+            throw Error(Error::Kind::Unsupported, "Embree could not start: error " + std::to_string(int(rtcGetDeviceError(nullptr))));
+        rtcSetDeviceErrorFunction(device_, onDeviceError, &errors_);
+    }
+    ~Embree() {
+        if (scene_) rtcReleaseScene(scene_);
+        rtcReleaseDevice(device_);
+    }
+    Embree(const Embree&) = delete;
+    Embree& operator=(const Embree&) = delete;
+
+    void build(const Scene& s) {
+        scene_ = rtcNewScene(device_);
+        rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);  // watertight along shared edges
+        rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+        for (std::size_t i = 0; i < s.meshes.size(); ++i) {
+            const SceneMesh& m = s.meshes[i];
+            RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                  3 * sizeof(float), m.positions.size()));
+            auto* ix = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                      3 * sizeof(unsigned), m.triangleCount()));
+            if (!v || !ix) {
+                rtcReleaseGeometry(g);
+                check("allocating geometry");
+            }
+            for (std::size_t k = 0; k < m.positions.size(); ++k) {
+                v[3 * k] = m.positions[k].x;
+                v[3 * k + 1] = m.positions[k].y;
+                v[3 * k + 2] = m.positions[k].z;
+            }
+            for (std::size_t k = 0; k < m.indices.size(); ++k) ix[k] = m.indices[k];
+            rtcCommitGeometry(g);
+            rtcAttachGeometryByID(scene_, g, unsigned(i));
+            rtcReleaseGeometry(g);
+        }
+        rtcCommitScene(scene_);
+        check("building the BVH");
+    }
+
+    void check(const char* what) {
+        std::lock_guard<std::mutex> lock(errors_.mutex);
+        if (!errors_.first.empty()) throw Error(Error::Kind::Internal, std::string("Embree failed ") + what + ": " + errors_.first);
+    }
+
+    RTCScene scene() const { return scene_; }
+
+private:
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+    DeviceErrors errors_;
+};
+
+// splitmix64 (Steele, Lea, Flood 2014): a stateless hash for deterministic jitter.
+std::uint64_t mix(std::uint64_t z) {
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+double unit(std::uint64_t h) { return double(h >> 11) * 0x1.0p-53; }
+
+struct WorkerCounts {
+    std::int64_t primary = 0, shadow = 0, backface = 0, miss = 0;
+    char pad[32];
+};
+
+}  // namespace
+
+bool embreeAvailable(std::string* why) {
+    RTCDevice d = rtcNewDevice("threads=1");
+    if (!d) {
+        if (why) *why = "Embree could not create a device";
+        return false;
+    }
+    rtcReleaseDevice(d);
+    return true;
+}
+
+EnvMap bakeEmbree(const BakeJob& job) {
+    const BakeOptions& o = job.options;
+    const Scene& scene = job.scene;
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    Embree rt(o.threads);
+    rt.build(scene);
+    const Background background(scene);
+    const auto t1 = clock::now();
+
+    const int size = o.size, n = job.samplesPerAxis;
+    const int threads = resolveThreads(o.threads);
+    EnvMap out(Format::Cube, size, 3, o.grid);
+    std::vector<WorkerCounts> counts(std::size_t(threads) + 1);
+    std::atomic<std::int64_t> rowsDone{0};
+    std::atomic<bool> cancelled{false};
+    const std::int64_t rows = std::int64_t(size) * 6;
+    const Vec3f origin(o.position);
+    const float scale = std::max(1.0f, std::max(std::abs(origin.x), std::max(std::abs(origin.y), std::abs(origin.z))));
+    const Vec3d bmin = scene.boundsMin(), bmax = scene.boundsMax();
+    const float extent = bmin.x <= bmax.x ? float(glm::length(bmax - bmin)) : 1.0f;
+    const float shadowEps = 1e-5f * std::max(scale, extent);
+
+    parallelFor(rows, o.threads, [&](std::int64_t begin, std::int64_t end, int worker) {
+        WorkerCounts& c = counts[std::size_t(worker)];
+        RTCIntersectContext ctx;
+        for (std::int64_t r = begin; r < end; ++r) {
+            const int face = int(r / size), y = int(r % size);
+            ImageView fv = out.face(face);
+            for (int x = 0; x < size; ++x) {
+                Vec3d sum(0.0);
+                for (int sy = 0; sy < n; ++sy)
+                    for (int sx = 0; sx < n; ++sx) {
+                        double jx = 0.5, jy = 0.5;
+                        if (o.jitter) {
+                            const std::uint64_t h = mix(mix(mix(o.seed) ^ std::uint64_t(r)) ^
+                                                        (std::uint64_t(x) << 24 | std::uint64_t(sy * n + sx)));
+                            jx = unit(h);
+                            jy = unit(mix(h));
+                        }
+                        const double u = sampleCoord(o.grid, x, size, sx, n, jx);
+                        const double v = sampleCoord(o.grid, y, size, sy, n, jy);
+                        const Vec3d cp = cube::toCubePoint(face, u, v);
+                        const double len = glm::length(cp);
+                        const Vec3d dir = cp / len;
+                        RTCRayHit rh;
+                        rh.ray.org_x = origin.x;
+                        rh.ray.org_y = origin.y;
+                        rh.ray.org_z = origin.z;
+                        rh.ray.dir_x = float(dir.x);
+                        rh.ray.dir_y = float(dir.y);
+                        rh.ray.dir_z = float(dir.z);
+                        rh.ray.tnear = float(o.nearPlane * len);
+                        rh.ray.tfar = std::numeric_limits<float>::infinity();
+                        rh.ray.time = 0.0f;
+                        rh.ray.mask = 0xFFFFFFFFu;
+                        rh.ray.id = 0;
+                        rh.ray.flags = 0;
+                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                        rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+                        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                        rtcInitIntersectContext(&ctx);
+                        rtcIntersect1(rt.scene(), &ctx, &rh);
+                        ++c.primary;
+                        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+                            ++c.miss;
+                            sum += Vec3d(background(dir));
+                            continue;
+                        }
+                        SurfacePoint sp = evalSurface(scene, int(rh.hit.geomID), int(rh.hit.primID), rh.hit.u, rh.hit.v);
+                        if (faceTowards(sp, Vec3f(dir))) ++c.backface;
+                        Vec3f lightSum(0.0f);
+                        for (const SceneLight& l : scene.lights) {
+                            const LightEval e = evalLight(l, sp.position);
+                            const Vec3f term = lightTerm(e, sp.normal);
+                            if (!(term.x > 0.0f || term.y > 0.0f || term.z > 0.0f)) continue;
+                            if (o.shadows) {
+                                // The shadow ray leaves from just above the surface, on the side seen.
+                                const Vec3f p = sp.position + sp.geometric * shadowEps;
+                                RTCRay sr;
+                                sr.org_x = p.x;
+                                sr.org_y = p.y;
+                                sr.org_z = p.z;
+                                sr.dir_x = e.toLight.x;
+                                sr.dir_y = e.toLight.y;
+                                sr.dir_z = e.toLight.z;
+                                sr.tnear = 0.0f;
+                                sr.tfar = std::isfinite(e.distance) ? e.distance * (1.0f - 1e-5f) - shadowEps
+                                                                    : std::numeric_limits<float>::infinity();
+                                sr.time = 0.0f;
+                                sr.mask = 0xFFFFFFFFu;
+                                sr.id = 0;
+                                sr.flags = 0;
+                                rtcInitIntersectContext(&ctx);
+                                if (sr.tfar > 0.0f) rtcOccluded1(rt.scene(), &ctx, &sr);
+                                ++c.shadow;
+                                if (sr.tfar < 0.0f && sr.tfar == -std::numeric_limits<float>::infinity()) continue;
+                            }
+                            lightSum += term;
+                        }
+                        sum += Vec3d(shade(sp.baseColor, sp.emissive, lightSum, job.ambient));
+                    }
+                float* px = fv.at(x, y);
+                const double inv = 1.0 / double(n * n);
+                px[0] = float(sum.x * inv);
+                px[1] = float(sum.y * inv);
+                px[2] = float(sum.z * inv);
+            }
+            const std::int64_t done = rowsDone.fetch_add(1) + 1;
+            if (worker == 0 && o.progress && !o.progress(double(done) / double(rows))) cancelled = true;
+        }
+    }, 1, [&] { return cancelled.load(); });
+    rt.check("tracing");
+    if (cancelled) throw Error(Error::Kind::Output, "bake cancelled");
+    if (o.progress) o.progress(1.0);
+    const auto t2 = clock::now();
+
+    BakeReport& rep = job.report;
+    for (const auto& c : counts) {
+        rep.primaryRays += c.primary;
+        rep.shadowRays += c.shadow;
+        rep.backfaceSamples += c.backface;
+        rep.missSamples += c.miss;
+    }
+    rep.setupSeconds = std::chrono::duration<double>(t1 - t0).count();
+    rep.renderSeconds = std::chrono::duration<double>(t2 - t1).count();
+    rep.mraysPerSecond = rep.renderSeconds > 0 ? double(rep.primaryRays + rep.shadowRays) / rep.renderSeconds * 1e-6 : 0.0;
+    rep.device = "cpu (Embree " RTC_VERSION_STRING ", " + std::to_string(threads) + " threads)";
+    return out;
+}
+
+}  // namespace envmap::baking
