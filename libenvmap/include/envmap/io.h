@@ -46,8 +46,9 @@ struct WriteOptions {
 
 struct WriteReport {
     std::vector<std::string> files;   // files written
-    std::int64_t clampedHalf = 0;     // texels clamped to the half range
+    std::int64_t clampedHalf = 0;     // texel channels beyond +-65504 clamped by a --half write
     std::int64_t clampedLdr = 0;      // texel channels outside [0,1] clipped by an 8-bit encode
+    bool alphaDropped = false;        // the file format holds no alpha (JPEG, HDR): it was left out
 };
 
 // Reads an image file as linear float. Throws Error(Input) naming the file and the problem.

@@ -1,0 +1,244 @@
+// Environment maps in files: layout resolution on read, tags and the OpenEXR envmap
+// attribute on write, one file or one file per face.
+//
+// Read order (io.h): options > envmap:* tags > OpenEXR's envmap attribute > aspect ratio.
+// Separate faces: '%' in a path becomes +X..-Z (cube) or front/back (paraboloid). The faces
+// are GL-oriented (what glTexImage2D takes per face) unless the layout is exr: then the
+// path names exrenvmap's split output, i.e. OpenEXR-oriented faces on the node grid.
+//
+// The OpenEXR `envmap` attribute is written exactly when the file follows ImfEnvmap's
+// conventions: a lat-long on the node grid (LatLongMap) or the exr cube layout (CubeMap). A
+// cell-grid lat-long EXR carries only our tags, so that OpenEXR tools do not read it half a
+// texel off.
+#include "io/io_internal.h"
+
+#include "envmap/error.h"
+#include "envmap/io.h"
+#include "envmap/layout.h"
+
+#include <filesystem>
+
+namespace envmap {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string quoted(const std::string& path) { return "'" + path + "'"; }
+
+std::string extension(const std::string& path) {
+    const std::string name = fs::path(path).filename().string();
+    const auto dot = name.find_last_of('.');
+    std::string e = dot == std::string::npos ? "" : name.substr(dot);
+    for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+}
+
+std::string substitute(const std::string& pattern, const std::string& face) {
+    std::string r;
+    for (char c : pattern) {
+        if (c == '%') r += face;
+        else r += c;
+    }
+    return r;
+}
+
+bool isCubeLayout(Layout l) {
+    return l == Layout::HCross || l == Layout::VCross || l == Layout::HStrip || l == Layout::VStrip ||
+           l == Layout::ExrCube;
+}
+
+// Formats a layout forces.
+std::optional<Format> formatOfLayout(Layout l) {
+    if (isCubeLayout(l)) return Format::Cube;
+    if (l == Layout::SideBySide) return Format::Paraboloid;
+    return std::nullopt;
+}
+
+EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, FileInfo* info) {
+    std::optional<Format> format = options.format;
+    if (format && *format != Format::Cube && *format != Format::Paraboloid)
+        throw Error(Error::Kind::Usage, quoted(pattern) + ": a '%' names one file per face, which only cube and "
+                                                          "paraboloid maps have");
+    const bool exrFaces = options.layout == Layout::ExrCube;
+    if (exrFaces) format = Format::Cube;
+    if (options.layout != Layout::Auto && options.layout != Layout::Separate && !exrFaces)
+        throw Error(Error::Kind::Usage, quoted(pattern) + ": a '%' path is read as separate faces (layout separate, "
+                                                          "or exr for exrenvmap's split faces), not " +
+                                            std::string(toString(options.layout)));
+    if (!format) {
+        std::error_code ec;
+        if (fs::exists(substitute(pattern, "+X"), ec)) format = Format::Cube;
+        else if (fs::exists(substitute(pattern, "front"), ec)) format = Format::Paraboloid;
+        else
+            throw Error(Error::Kind::Input, quoted(pattern) + ": no face files found (tried " +
+                                                quoted(substitute(pattern, "+X")) + " and " +
+                                                quoted(substitute(pattern, "front")) + ")");
+    }
+    const std::vector<std::string> names = separateFaceNames(*format);
+    std::vector<Image> faces;
+    FileInfo first;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        const std::string path = substitute(pattern, names[i]);
+        FileInfo fi;
+        faces.push_back(readImage(path, options.colorspace, &fi));
+        const Image& f = faces.back();
+        if (f.width() != f.height())
+            throw Error(Error::Kind::Input, quoted(path) + ": a face is " + std::to_string(f.width()) + "x" +
+                                                std::to_string(f.height()) + "; expected a square N x N face");
+        if (i == 0) first = fi;
+        else if (f.width() != faces[0].width() || f.channels() != faces[0].channels())
+            throw Error(Error::Kind::Input, quoted(path) + ": " + std::to_string(f.width()) + "x" +
+                                                std::to_string(f.height()) + " with " + std::to_string(f.channels()) +
+                                                " channels; expected " + std::to_string(faces[0].width()) + "x" +
+                                                std::to_string(faces[0].height()) + " with " +
+                                                std::to_string(faces[0].channels()) + " channels like " +
+                                                quoted(substitute(pattern, names[0])));
+    }
+    const int n = faces[0].width(), c = faces[0].channels();
+    bool exr = exrFaces || (options.layout == Layout::Auto && first.taggedLayout == Layout::ExrCube);
+    Grid grid = options.grid ? *options.grid : first.taggedGrid ? *first.taggedGrid : Grid::Cell;
+    if (exr) grid = Grid::Node;
+
+    EnvMap map;
+    if (exr) {
+        Image strip(n, 6 * n, c);
+        for (int i = 0; i < 6; ++i) copyPixels(faces[std::size_t(i)].view(), strip.view().sub(0, i * n, n, n));
+        map = unpackLayout(strip.view(), Format::Cube, Layout::ExrCube, Grid::Node);
+    } else {
+        map = EnvMap(*format, n, c, grid);
+        for (int i = 0; i < map.faceCount(); ++i) copyPixels(faces[std::size_t(i)].view(), map.face(i));
+    }
+    map.setLayout(exr ? Layout::ExrCube : Layout::Separate);
+    if (info) {
+        *info = first;
+        info->path = pattern;
+    }
+    return map;
+}
+
+}  // namespace
+
+EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo* info) {
+    if (path.find('%') != std::string::npos) return readSeparate(path, options, info);
+    if (options.layout == Layout::Separate)
+        throw Error(Error::Kind::Usage, quoted(path) + ": layout separate needs a '%' in the path (one file per face)");
+    if (options.format && options.layout != Layout::Auto && !layoutValidFor(*options.format, options.layout))
+        throw Error(Error::Kind::Usage, "layout " + std::string(toString(options.layout)) + " cannot hold a " +
+                                            std::string(toString(*options.format)) + " map");
+
+    FileInfo fi;
+    const Image img = readImage(path, options.colorspace, &fi);
+    const int w = img.width(), h = img.height();
+
+    std::optional<Format> format = options.format;
+    std::optional<Layout> layout;
+    if (options.layout != Layout::Auto) layout = options.layout;
+    if (layout && !format) format = formatOfLayout(*layout);
+
+    // Tags (ours, or OpenEXR's envmap attribute, merged by readImage) where options leave a gap.
+    const bool tagsAgree = !format || !fi.taggedFormat || *fi.taggedFormat == *format;
+    if (tagsAgree) {
+        if (!format) format = fi.taggedFormat;
+        if (!layout && fi.taggedLayout && format && layoutValidFor(*format, *fi.taggedLayout) &&
+            *fi.taggedLayout != Layout::Separate)
+            layout = fi.taggedLayout;
+    }
+    if (!layout) {
+        if (auto d = detectLayout(w, h, format)) {
+            format = d->format;
+            layout = d->layout;
+        } else {
+            throw Error(Error::Kind::Input, quoted(path) + ": a " + std::to_string(w) + "x" + std::to_string(h) +
+                                                " image is not " +
+                                                (format ? "a " + std::string(toString(*format)) + " map"
+                                                        : std::string("an environment map of any known shape")) +
+                                                "; " + expectedShapes(format));
+        }
+    }
+    if (!format) {  // a Single layout forced without a format: take it from the aspect ratio
+        if (auto d = detectLayout(w, h); d && d->layout == Layout::Single) format = d->format;
+        else
+            throw Error(Error::Kind::Input, quoted(path) + ": layout single needs a 2:1 (lat-long) or square "
+                                                           "(sphere) image, got " + std::to_string(w) + "x" +
+                                                std::to_string(h));
+    }
+
+    Grid grid = Grid::Cell;
+    if (options.grid) grid = *options.grid;
+    else if (tagsAgree && fi.taggedGrid) grid = *fi.taggedGrid;
+    if (*layout == Layout::ExrCube) {
+        if (options.grid && *options.grid != Grid::Node)
+            throw Error(Error::Kind::Usage, quoted(path) + ": layout exr is OpenEXR's cube, whose grid is node");
+        grid = Grid::Node;
+    }
+
+    EnvMap map;
+    try {
+        map = unpackLayout(img.view(), *format, *layout, grid);
+    } catch (const Error& e) {
+        if (e.kind() != Error::Kind::Input) throw;
+        throw Error(Error::Kind::Input, quoted(path) + ": " + e.what() + " (" + expectedShapes(*format) + ")");
+    }
+    if (info) *info = fi;
+    return map;
+}
+
+WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options) {
+    if (map.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": the map to write is empty");
+    const bool pattern = path.find('%') != std::string::npos;
+    const std::string ext = extension(path);
+    Layout layout = options.layout;
+    if (layout == Layout::Auto) layout = pattern ? Layout::Separate : defaultLayout(map.format(), ext);
+    if (!layoutValidFor(map.format(), layout))
+        throw Error(Error::Kind::Usage, "layout " + std::string(toString(layout)) + " cannot hold a " +
+                                            std::string(toString(map.format())) + " map");
+    if (layout == Layout::Separate && !pattern)
+        throw Error(Error::Kind::Usage, quoted(path) + ": layout separate writes one file per face and needs a '%' "
+                                                       "in the name (replaced by +X..-Z or front/back)");
+    if (pattern && layout != Layout::Separate && layout != Layout::ExrCube)
+        throw Error(Error::Kind::Usage, quoted(path) + ": a '%' in the name writes one file per face (layout "
+                                                       "separate, or exr for exrenvmap-style faces), not layout " +
+                                            std::string(toString(layout)));
+    if (layout == Layout::ExrCube && map.grid() != Grid::Node)
+        throw Error(Error::Kind::Usage, quoted(path) + ": layout exr is OpenEXR's cube, whose texel centres lie on "
+                                                       "the face edges (grid node); this map has grid cell");
+
+    io::Attributes attrs{{"envmap:format", std::string(toString(map.format()))},
+                         {"envmap:layout", std::string(toString(layout))},
+                         {"envmap:grid", std::string(toString(map.grid()))}};
+    WriteReport report;
+    std::vector<io::PendingFile> pending;
+    try {
+        if (!pattern) {
+            if (ext == ".exr") {
+                if (layout == Layout::ExrCube) attrs.emplace_back("textureformat", "CubeFace Environment");
+                else if (map.format() == Format::LatLong && map.grid() == Grid::Node)
+                    attrs.emplace_back("textureformat", "LatLong Environment");
+            }
+            const Image packed = packLayout(map, layout);
+            pending.push_back(io::writeTemp(packed, path, options, attrs, report));
+        } else {
+            const std::vector<std::string> names = separateFaceNames(map.format());
+            const int n = map.faceWidth(), c = map.channels();
+            Image exrStrip;
+            if (layout == Layout::ExrCube) exrStrip = packLayout(map, Layout::ExrCube);
+            for (int i = 0; i < map.faceCount(); ++i) {
+                Image face(n, map.faceHeight(), c);
+                if (layout == Layout::ExrCube) copyPixels(exrStrip.view().sub(0, i * n, n, n), face.view());
+                else copyPixels(map.face(i), face.view());
+                io::Attributes fa = attrs;
+                fa.emplace_back("envmap:face", names[std::size_t(i)]);
+                pending.push_back(io::writeTemp(face, substitute(path, names[std::size_t(i)]), options, fa, report));
+            }
+        }
+    } catch (...) {
+        io::discard(pending);
+        throw;
+    }
+    io::commit(pending);
+    for (const auto& p : pending) report.files.push_back(p.final);
+    return report;
+}
+
+}  // namespace envmap

@@ -1,0 +1,45 @@
+// Private pieces of the file layer shared by src/io/*.cpp (no OIIO/OCIO types here either).
+#pragma once
+
+#include "envmap/image.h"
+#include "envmap/io.h"
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace envmap::io {
+
+// The reference space of every in-memory map, and the default space of 8/16-bit files.
+inline constexpr const char* kLinear = "lin_rec709";
+inline constexpr const char* kSrgb = "srgb_texture";
+
+// Canonical name of a colour space (aliases and case are accepted). Throws Error(Usage)
+// listing the valid names when `name` is unknown; `what` says where the name came from.
+std::string canonicalColorspace(const std::string& name, const std::string& what);
+// Like canonicalColorspace, but returns "" for an unknown name instead of throwing.
+std::string tryCanonicalColorspace(const std::string& name);
+
+// Transforms pixels in place between colour spaces (canonical names). Colour is in the first
+// three channels (1-2 channels: grey in channel 0); alpha (channel 2 of 2, 4 of 4) is untouched.
+void transformColor(float* data, std::size_t pixels, int channels, const std::string& from, const std::string& to);
+
+using Attributes = std::vector<std::pair<std::string, std::string>>;
+
+// A file written under a temporary name next to its final path, waiting for rename(2).
+struct PendingFile {
+    std::string temp, final;
+};
+
+// Encodes and writes `image` to a temporary sibling of `path` (format from the extension).
+// Adds counts to `report`. On failure the temporary is removed and Error(Output) thrown.
+PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
+                      const Attributes& attributes, WriteReport& report);
+// Renames every pending file into place, in order. If a rename fails, the temporaries not
+// yet renamed are removed and Error(Output) is thrown.
+void commit(const std::vector<PendingFile>& files);
+// Removes the temporaries (no throw).
+void discard(const std::vector<PendingFile>& files) noexcept;
+
+}  // namespace envmap::io

@@ -1,0 +1,230 @@
+// Layouts: moving face texels between an EnvMap (GL-oriented faces stacked in one image)
+// and the arrangements used in files. See layout.h for the pictures.
+//
+// OpenEXR's cube (ExrCube). Source: OpenEXR src/lib/OpenEXR/ImfEnvmap.cpp, namespace CubeMap.
+// The file is a 1x6 strip +X,-X,+Y,-Y,+Z,-Z of N x N faces; a position (px, py) in face f maps
+// to  dir = f's axis with the other two components a = 2 px/(N-1) - 1, b = 2 py/(N-1) - 1:
+//     +X (1, a, b)  -X (-1, a, b)  +Y (a, 1, b)  -Y (a, -1, b)  +Z (a, b, 1)  -Z (a, b, -1)
+// and CubeMap::pixelPosition stores it at image column / row (relative to the face):
+//     +X (py, N-1-px)   -X (N-1-py, N-1-px)   +Y (px, N-1-py)   -Y (px, py)
+//     +Z (N-1-px, N-1-py)   -Z (px, N-1-py).
+// With s = column/(N-1), t = row/(N-1) that gives, for the stored face image,
+//     +X: (1, 1-2t, 2s-1)   -X: (-1, 1-2t, 1-2s)   +Y: (2s-1, 1, 1-2t)   -Y: (2s-1, -1, 2t-1)
+//     +Z: (1-2s, 1-2t, 1)   -Z: (2s-1, 1-2t, -1)
+// Against the GL table (mapping/cube.h): ±X and ±Z are the GL faces mirrored left-right,
+// ±Y the GL faces mirrored top-bottom, and the grid is Grid::Node (divides by N-1).
+#include "envmap/layout.h"
+
+#include "envmap/error.h"
+
+#include <array>
+#include <cstring>
+
+namespace envmap {
+
+namespace {
+
+// How a face sits in a packed image: the cell (in face units) and the transform applied to
+// the GL face when it is stored there.
+enum class Orient : std::uint8_t { Same, FlipX, FlipY, Rot180 };
+
+struct Cell {
+    int cx, cy;
+    Orient orient;
+};
+
+struct CubeLayoutDesc {
+    int cellsX, cellsY;
+    std::array<Cell, 6> cells;  // indexed by GL face +X, -X, +Y, -Y, +Z, -Z
+};
+
+const CubeLayoutDesc* cubeLayout(Layout l) {
+    using O = Orient;
+    //                                     +X           -X           +Y           -Y           +Z           -Z
+    static const CubeLayoutDesc hcross{4, 3, {{{2, 1, O::Same}, {0, 1, O::Same}, {1, 0, O::Same}, {1, 2, O::Same}, {1, 1, O::Same}, {3, 1, O::Same}}}};
+    static const CubeLayoutDesc vcross{3, 4, {{{2, 1, O::Same}, {0, 1, O::Same}, {1, 0, O::Same}, {1, 2, O::Same}, {1, 1, O::Same}, {1, 3, O::Rot180}}}};
+    static const CubeLayoutDesc hstrip{6, 1, {{{0, 0, O::Same}, {1, 0, O::Same}, {2, 0, O::Same}, {3, 0, O::Same}, {4, 0, O::Same}, {5, 0, O::Same}}}};
+    static const CubeLayoutDesc vstrip{1, 6, {{{0, 0, O::Same}, {0, 1, O::Same}, {0, 2, O::Same}, {0, 3, O::Same}, {0, 4, O::Same}, {0, 5, O::Same}}}};
+    static const CubeLayoutDesc exr{1, 6, {{{0, 0, O::FlipX}, {0, 1, O::FlipX}, {0, 2, O::FlipY}, {0, 3, O::FlipY}, {0, 4, O::FlipX}, {0, 5, O::FlipX}}}};
+    switch (l) {
+        case Layout::HCross: return &hcross;
+        case Layout::VCross: return &vcross;
+        case Layout::HStrip: return &hstrip;
+        case Layout::VStrip: return &vstrip;
+        case Layout::ExrCube: return &exr;
+        default: return nullptr;
+    }
+}
+
+// Stored texel (x, y) of a cell holds GL face texel source(x, y).
+inline void sourceTexel(Orient o, int n, int x, int y, int& sx, int& sy) {
+    switch (o) {
+        case Orient::Same: sx = x; sy = y; break;
+        case Orient::FlipX: sx = n - 1 - x; sy = y; break;
+        case Orient::FlipY: sx = x; sy = n - 1 - y; break;
+        case Orient::Rot180: sx = n - 1 - x; sy = n - 1 - y; break;
+    }
+}
+
+// Copies a face into a cell (pack) or a cell into a face (unpack). Every orientation here is
+// an involution, so the same index map serves both directions.
+void moveFace(ConstImageView from, ImageView to, Orient o) {
+    const int n = from.width, c = from.channels;
+    if (o == Orient::Same) {
+        copyPixels(from, to);
+        return;
+    }
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            int sx = x, sy = y;
+            sourceTexel(o, n, x, y, sx, sy);
+            std::memcpy(to.at(x, y), from.at(sx, sy), sizeof(float) * std::size_t(c));
+        }
+}
+
+std::string shapeString(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+std::string layoutMismatch(Format f, Layout l, int w, int h, const std::string& expected) {
+    return "a " + shapeString(w, h) + " image cannot hold a " + std::string(toString(f)) + " map in layout " +
+           std::string(toString(l)) + ": expected " + expected;
+}
+
+}  // namespace
+
+Image packLayout(const EnvMap& map, Layout layout) {
+    if (map.empty()) throw Error(Error::Kind::Usage, "packLayout: the map is empty");
+    const Format f = map.format();
+    if (layout == Layout::Auto || layout == Layout::Separate || !layoutValidFor(f, layout))
+        throw Error(Error::Kind::Usage, "layout " + std::string(toString(layout)) + " cannot hold a " +
+                                            std::string(toString(f)) + " map in one image");
+    const int w = map.faceWidth(), h = map.faceHeight(), c = map.channels();
+    if (layout == Layout::Single) {
+        Image out(w, h, c);
+        copyPixels(map.face(0), out.view());
+        return out;
+    }
+    if (layout == Layout::SideBySide) {
+        Image out(2 * w, h, c);
+        copyPixels(map.face(0), out.view().sub(0, 0, w, h));
+        copyPixels(map.face(1), out.view().sub(w, 0, w, h));
+        return out;
+    }
+    if (layout == Layout::ExrCube && map.grid() != Grid::Node)
+        throw Error(Error::Kind::Usage,
+                    "layout exr is OpenEXR's cube, whose texel centres lie on the face edges (grid node); "
+                    "this map has grid cell (convert it with grid node)");
+    const CubeLayoutDesc* d = cubeLayout(layout);
+    Image out(d->cellsX * w, d->cellsY * w, c);  // unused cells stay zero
+    for (int i = 0; i < 6; ++i) {
+        const Cell& cell = d->cells[std::size_t(i)];
+        moveFace(map.face(i), out.view().sub(cell.cx * w, cell.cy * w, w, w), cell.orient);
+    }
+    return out;
+}
+
+EnvMap unpackLayout(ConstImageView image, Format format, Layout layout, Grid grid) {
+    const int w = image.width, h = image.height;
+    if (layout == Layout::Auto || layout == Layout::Separate || !layoutValidFor(format, layout))
+        throw Error(Error::Kind::Usage, "layout " + std::string(toString(layout)) + " cannot hold a " +
+                                            std::string(toString(format)) + " map in one image");
+    if (w <= 0 || h <= 0 || image.channels < 1 || image.channels > 4)
+        throw Error(Error::Kind::Input, "unpackLayout: empty image or unsupported channel count");
+    if (layout == Layout::ExrCube) grid = Grid::Node;
+
+    EnvMap map;
+    switch (layout) {
+        case Layout::Single:
+            if (format == Format::LatLong && !(w >= 2 && w == 2 * h))
+                throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h, "2N x N (width twice the height)"));
+            if (format == Format::Sphere && w != h)
+                throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h, "N x N (square)"));
+            map = EnvMap(format, w, image.channels, grid);
+            copyPixels(image, map.face(0));
+            break;
+        case Layout::SideBySide:
+            if (w != 2 * h)
+                throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h, "2N x N (front | back)"));
+            map = EnvMap(format, h, image.channels, grid);
+            copyPixels(image.sub(0, 0, h, h), map.face(0));
+            copyPixels(image.sub(h, 0, h, h), map.face(1));
+            break;
+        default: {
+            const CubeLayoutDesc* d = cubeLayout(layout);
+            const int n = w / d->cellsX;
+            if (n <= 0 || n * d->cellsX != w || n * d->cellsY != h)
+                throw Error(Error::Kind::Input,
+                            layoutMismatch(format, layout, w, h,
+                                           std::to_string(d->cellsX) + "N x " + std::to_string(d->cellsY) + "N"));
+            map = EnvMap(format, n, image.channels, grid);
+            for (int i = 0; i < 6; ++i) {
+                const Cell& cell = d->cells[std::size_t(i)];
+                moveFace(image.sub(cell.cx * n, cell.cy * n, n, n), map.face(i), cell.orient);
+            }
+        }
+    }
+    map.setLayout(layout);
+    return map;
+}
+
+std::optional<DetectedLayout> detectLayout(int width, int height, std::optional<Format> format) {
+    if (width <= 0 || height <= 0) return std::nullopt;
+    const std::int64_t w = width, h = height;
+    const bool twoToOne = w == 2 * h, square = w == h;
+    const bool hcross = w % 4 == 0 && w / 4 * 3 == h, vcross = h % 4 == 0 && h / 4 * 3 == w;
+    const bool hstrip = w == 6 * h, vstrip = h == 6 * w;
+    auto cube = [&]() -> std::optional<DetectedLayout> {
+        if (hcross) return DetectedLayout{Format::Cube, Layout::HCross};
+        if (vcross) return DetectedLayout{Format::Cube, Layout::VCross};
+        if (hstrip) return DetectedLayout{Format::Cube, Layout::HStrip};
+        if (vstrip) return DetectedLayout{Format::Cube, Layout::VStrip};
+        return std::nullopt;
+    };
+    if (!format) {
+        if (twoToOne) return DetectedLayout{Format::LatLong, Layout::Single};
+        if (square) return DetectedLayout{Format::Sphere, Layout::Single};
+        return cube();
+    }
+    switch (*format) {
+        case Format::Cube: return cube();
+        case Format::LatLong:
+            if (twoToOne) return DetectedLayout{Format::LatLong, Layout::Single};
+            break;
+        case Format::Sphere:
+            if (square) return DetectedLayout{Format::Sphere, Layout::Single};
+            break;
+        case Format::Paraboloid:
+            if (twoToOne) return DetectedLayout{Format::Paraboloid, Layout::SideBySide};
+            break;
+    }
+    return std::nullopt;
+}
+
+std::string expectedShapes(std::optional<Format> format) {
+    static const char* cube =
+        "a cube map is 4N x 3N (hcross), 3N x 4N (vcross), 6N x N (hstrip), N x 6N (vstrip, or OpenEXR's cube "
+        "with its envmap attribute) or six N x N files named with '%'";
+    static const char* latlong = "a lat-long map is 2N x N";
+    static const char* sphere = "a sphere map is N x N";
+    static const char* paraboloid = "a dual-paraboloid map is 2N x N (front | back) or two N x N files named with '%'";
+    if (!format)
+        return std::string(latlong) + "; " + sphere + "; " + cube + "; " + paraboloid + " (needs --from paraboloid)";
+    switch (*format) {
+        case Format::Cube: return cube;
+        case Format::LatLong: return latlong;
+        case Format::Sphere: return sphere;
+        case Format::Paraboloid: return paraboloid;
+    }
+    return "";
+}
+
+std::vector<std::string> separateFaceNames(Format format) {
+    switch (format) {
+        case Format::Cube: return {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
+        case Format::Paraboloid: return {"front", "back"};
+        default:
+            throw Error(Error::Kind::Usage, "a " + std::string(toString(format)) +
+                                                " map is one image; only cube and paraboloid maps have separate faces");
+    }
+}
+
+}  // namespace envmap
