@@ -1,6 +1,10 @@
 #include "envmap/convert.h"
 
 #include "envmap/error.h"
+#include "envmap/mapping/cube.h"
+#include "envmap/mapping/latlong.h"
+#include "envmap/mapping/paraboloid.h"
+#include "envmap/mapping/sphere.h"
 #include "jacobian.h"
 #include "envmap/parallel.h"
 #include "envmap/sampler.h"
@@ -8,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <vector>
 
 namespace envmap {
 
@@ -130,26 +135,59 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
         sampler.sample(d, out);
     };
 
+    // Point filters: the directions of a whole output row at once (per-row and per-column
+    // terms computed once: no trigonometry per texel for lat-long outputs), then the lookups.
+    std::vector<double> colU(fw), colSin, colCos;
+    for (int x = 0; x < fw; ++x) colU[x] = gridCentre<double>(o.grid, x, fw);
+    if (o.to == Format::LatLong) {
+        colSin.resize(fw);
+        colCos.resize(fw);
+        for (int x = 0; x < fw; ++x) {
+            const double lon = 2 * kPi<double> * (0.5 - colU[x]);
+            colSin[x] = std::sin(lon);
+            colCos[x] = std::cos(lon);
+        }
+    }
+    auto rowDirections = [&](int face, double v, std::vector<Vec3d>& dirs) {
+        switch (o.to) {
+            case Format::LatLong: {
+                const double lat = kPi<double> * (0.5 - v), cl = std::cos(lat), sl = std::sin(lat);
+                for (int x = 0; x < fw; ++x) dirs[x] = {colSin[x] * cl, sl, colCos[x] * cl};
+                break;
+            }
+            case Format::Cube:
+                for (int x = 0; x < fw; ++x) dirs[x] = cube::toDirection(face, colU[x], v);
+                break;
+            case Format::Sphere:
+                for (int x = 0; x < fw; ++x) dirs[x] = sphere::toDirection(colU[x], v);
+                break;
+            case Format::Paraboloid:
+                for (int x = 0; x < fw; ++x) dirs[x] = paraboloid::toDirection(face, colU[x], v);
+                break;
+        }
+        if (rotate)
+            for (auto& d : dirs) d = inv * d;
+    };
+
     parallelFor(
         rows, o.threads,
         [&](std::int64_t begin, std::int64_t end, int worker) {
+            std::vector<Vec3d> dirs(o.filter == Filter::Area ? 0 : fw);
             for (std::int64_t r = begin; r < end; ++r) {
                 const int face = int(r / fh), y = int(r % fh);
-                const double v = gridCentre<double>(o.grid, y, fh);
                 float* out = dst.face(face).row(y);
+                if (o.filter == Filter::Area) {
+                    for (int x = 0; x < fw; ++x, out += channels) areaTexel(face, x, y, out);
+                    continue;
+                }
+                const double v = gridCentre<double>(o.grid, y, fh);
+                rowDirections(face, v, dirs);
                 for (int x = 0; x < fw; ++x, out += channels) {
-                    const double u = gridCentre<double>(o.grid, x, fw);
-                    if (o.filter == Filter::Area) {
-                        areaTexel(face, x, y, out);
-                        continue;
-                    }
-                    if (disk && o.outside == Outside::Zero && !uvInDomain(o.to, u, v)) {
+                    if (disk && o.outside == Outside::Zero && !uvInDomain(o.to, colU[x], v)) {
                         std::fill_n(out, channels, 0.0f);
                         continue;
                     }
-                    Vec3d d = faceToDirection(o.to, face, u, v);
-                    if (rotate) d = inv * d;
-                    sampler.sample(d, out);
+                    sampler.sample(dirs[x], out);
                 }
             }
             const std::int64_t n = done.fetch_add(end - begin) + (end - begin);

@@ -118,14 +118,6 @@ std::optional<NanPolicy> parseNanPolicy(std::string_view s) {
     return lookup(s, t);
 }
 
-int faceCount(Format f) {
-    switch (f) {
-        case Format::Cube: return 6;
-        case Format::Paraboloid: return 2;
-        default: return 1;
-    }
-}
-
 FaceDims faceDims(Format f, int size) {
     if (size <= 0)
         throw Error(Error::Kind::Usage, "size " + std::to_string(size) + " is not positive");

@@ -56,6 +56,8 @@ EnvSampler::EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite)
     w_ = map.faceWidth();
     h_ = map.faceHeight();
     c_ = map.channels();
+    for (int f = 0; f < map.faceCount(); ++f) base_[f] = map.face(f).data;
+    stride_ = map.face(0).rowStride;
     if (isDisk(map.format())) buildGuards();
     if (map.format() == Format::Cube && map.grid() == Grid::Cell) buildCubeBorders();
 }
@@ -81,7 +83,7 @@ void EnvSampler::buildCubeBorders() {
     auto neighbour = [&](int face, int x, int y) -> const float* {
         const double u = (x + 0.5) / w_, v = (y + 0.5) / h_;
         const FaceUV<double> p = cube::toFace(cube::toCubePoint(face, u, v));
-        return map_.face(p.face).at(nearestIndex(Grid::Cell, p.u, w_), nearestIndex(Grid::Cell, p.v, h_));
+        return texel(p.face, nearestIndex(Grid::Cell, p.u, w_), nearestIndex(Grid::Cell, p.v, h_));
     };
     for (int f = 0; f < 6; ++f) {
         for (int ring : {-2, -1}) {
@@ -98,7 +100,7 @@ void EnvSampler::buildCubeBorders() {
         for (int i = 0; i < 2; ++i)
             for (int j = 0; j < 2; ++j) {
                 const int ex = std::clamp(cx[i], 0, w_ - 1), ey = std::clamp(cy[j], 0, h_ - 1);
-                const float* a = map_.face(f).at(ex, ey);
+                const float* a = texel(f, ex, ey);
                 const float* b = slot(f, cx[i], ey);
                 const float* c = slot(f, ex, cy[j]);
                 float corner[4];
@@ -120,7 +122,7 @@ void EnvSampler::interiorBilinear(int face, double u, double v, float* out) cons
         for (int i = 0; i < 2; ++i) {
             if (!inside(xs[i], ys[j])) continue;
             const float wt = wx[i] * wy[j];
-            const float* t = map_.face(face).at(xs[i], ys[j]);
+            const float* t = texel(face, xs[i], ys[j]);
             for (int k = 0; k < c_; ++k) out[k] += wt * tap(t, k);
             total += wt;
         }
@@ -136,11 +138,11 @@ void EnvSampler::interiorBilinear(int face, double u, double v, float* out) cons
         const Vec2d q = rho > 0 ? p * (r / rho) : Vec2d(0.0);
         const int px = nearestIndex(g, (q.x + 1.0) * 0.5, w_), py = nearestIndex(g, (1.0 - q.y) * 0.5, h_);
         if (inside(px, py)) {
-            std::copy_n(map_.face(face).at(px, py), c_, out);
+            std::copy_n(texel(face, px, py), c_, out);
             return;
         }
     }
-    std::copy_n(map_.face(face).at(w_ / 2, h_ / 2), c_, out);
+    std::copy_n(texel(face, w_ / 2, h_ / 2), c_, out);
 }
 
 // Guard texels of disk formats: every outside texel within three texels of an inside one, on
@@ -211,7 +213,7 @@ void EnvSampler::buildGuards() {
             for (int x = spanFirst_[y]; x <= spanLast_[y]; ++x) {
                 const Vec2d p = sphere::toDisk(gridCentre<double>(g, x, w_), gridCentre<double>(g, y, h_));
                 if (std::sqrt(p.x * p.x + p.y * p.y) < ring) continue;
-                const float* t = map_.face(0).at(x, y);
+                const float* t = texel(0, x, y);
                 for (int k = 0; k < c_; ++k) sum[k] += tap(t, k);
                 ++n;
             }
@@ -228,8 +230,8 @@ const float* EnvSampler::guard(int face, int x, int y) const {
         }
     // Not reachable by a footprint of a point in the disk; nearest inside texel of the row.
     y = std::clamp(y, 0, h_ - 1);
-    if (spanLast_[y] < spanFirst_[y]) return map_.face(face).at(w_ / 2, h_ / 2);
-    return map_.face(face).at(std::clamp(x, spanFirst_[y], spanLast_[y]), y);
+    if (spanLast_[y] < spanFirst_[y]) return texel(face, w_ / 2, h_ / 2);
+    return texel(face, std::clamp(x, spanFirst_[y], spanLast_[y]), y);
 }
 
 const float* EnvSampler::border(int face, int x, int y) const {
@@ -242,15 +244,15 @@ const float* EnvSampler::border(int face, int x, int y) const {
         if (y < 0) { y = std::min(-1 - y, h_ - 1); x += w_ / 2; }
         else if (y >= h_) { y = std::max(2 * h_ - 1 - y, 0); x += w_ / 2; }
         x = ((x % w_) + w_) % w_;
-        return map_.face(0).at(x, y);
+        return texel(0, x, y);
     }
     // Node grids keep their boundary texels on the boundary: clamp.
-    return map_.face(face).at(std::clamp(x, 0, w_ - 1), std::clamp(y, 0, h_ - 1));
+    return texel(face, std::clamp(x, 0, w_ - 1), std::clamp(y, 0, h_ - 1));
 }
 
 const float* EnvSampler::fetch(int face, int x, int y) const {
-    if (!spanFirst_.empty()) return inside(x, y) ? map_.face(face).at(x, y) : guard(face, x, y);
-    if (x >= 0 && x < w_ && y >= 0 && y < h_) return map_.face(face).at(x, y);
+    if (!spanFirst_.empty()) return inside(x, y) ? texel(face, x, y) : guard(face, x, y);
+    if (x >= 0 && x < w_ && y >= 0 && y < h_) return texel(face, x, y);
     return border(face, x, y);
 }
 
@@ -353,7 +355,13 @@ void EnvSampler::sample(const Vec3d& d, float* out) const {
             return;
         }
     }
-    const FaceUV<double> p = directionToFace(map_.format(), d);
+    FaceUV<double> p;
+    switch (map_.format()) {  // the header templates, inlined here
+        case Format::Cube: p = cube::toFace(d); break;
+        case Format::LatLong: p = latlong::toFace(d); break;
+        case Format::Sphere: p = sphere::toFace(d); break;
+        case Format::Paraboloid: p = paraboloid::toFace(d); break;
+    }
     sampleFace(p.face, p.u, p.v, out);
 }
 

@@ -42,7 +42,7 @@ std::string_view toString(Layout l);
 std::optional<Format> parseFormat(std::string_view s);  // cube, latlong (equirect), sphere (mirrorball), paraboloid (dualparaboloid)
 std::optional<Layout> parseLayout(std::string_view s);  // auto, single, sidebyside, separate (faces), hcross, vcross, hstrip, vstrip, exr
 
-int faceCount(Format f);
+constexpr int faceCount(Format f) { return f == Format::Cube ? 6 : f == Format::Paraboloid ? 2 : 1; }
 struct FaceDims { int width, height; };
 // Face dimensions for a --size value; throws Error(Usage) if the size is invalid for the
 // format (non-positive, odd lat-long width, or too large).

@@ -62,12 +62,17 @@ private:
     void interpolate(int face, double u, double v, float* out) const;
     void sampleHalf(int half, const Vec3d& n, float* out) const;
 
+    const float* texel(int face, int x, int y) const {
+        return base_[face] + std::ptrdiff_t(y) * stride_ + std::ptrdiff_t(x) * c_;
+    }
     float tap(const float* t, int k) const { return repair_ && !std::isfinite(t[k]) ? 0.0f : t[k]; }
 
     const EnvMap& map_;
     Filter filter_;
     bool repair_ = false;
     int w_ = 0, h_ = 0, c_ = 0;
+    const float* base_[6] = {};
+    std::ptrdiff_t stride_ = 0;
     // Cube (cell grid) borders, two texels deep: per face the rows y = -2, -1, h, h+1 (w+4
     // texels each, x = -2 .. w+1), then the columns x = -2, -1, w, w+1 (h texels each).
     std::vector<float> borders_;
