@@ -135,6 +135,8 @@ EnvMap bakeEmbree(const BakeJob& job) {
     std::vector<WorkerCounts> counts(std::size_t(threads) + 1);
     std::atomic<std::int64_t> rowsDone{0};
     std::atomic<bool> cancelled{false};
+    std::mutex progressMutex;
+    std::int64_t lastReported = 0;  // guarded by progressMutex
     const std::int64_t rows = std::int64_t(size) * 6;
     const Vec3f origin(o.position);
     const float scale = std::max(1.0f, std::max(std::abs(origin.x), std::max(std::abs(origin.y), std::abs(origin.z))));
@@ -228,7 +230,14 @@ EnvMap bakeEmbree(const BakeJob& job) {
                 px[2] = float(sum.z * inv);
             }
             const std::int64_t done = rowsDone.fetch_add(1) + 1;
-            if (worker == 0 && o.progress && !o.progress(double(done) / double(rows))) cancelled = true;
+            // One caller at a time; a worker that finds the callback busy skips this report.
+            if (o.progress && progressMutex.try_lock()) {
+                if (done > lastReported) {
+                    lastReported = done;
+                    if (!o.progress(double(done) / double(rows))) cancelled = true;
+                }
+                progressMutex.unlock();
+            }
         }
     }, 1, [&] { return cancelled.load(); });
     rt.check("tracing");
