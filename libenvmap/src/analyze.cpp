@@ -1,0 +1,556 @@
+// Sampling analysis (envmap/analyze.h).
+#include "envmap/analyze.h"
+
+#include "envmap/error.h"
+#include "envmap/parallel.h"
+#include "solid_angle_reference.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace envmap {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPiD = kPi<double>;
+
+// Double-double accumulator: sums of up to 10^11 terms keep ~30 digits, and the result does
+// not depend on how the terms were grouped as long as the grouping is fixed.
+struct DD {
+    double hi = 0, lo = 0;
+    void add(double x) {
+        const double s = hi + x, bp = s - hi;
+        lo += (hi - (s - bp)) + (x - bp);
+        hi = s;
+    }
+    void addProduct(double m, double x) {
+        const double p = m * x;
+        add(p);
+        lo += std::fma(m, x, -p);
+    }
+    void merge(const DD& o) {
+        add(o.hi);
+        lo += o.lo;
+    }
+    double value() const { return hi + lo; }
+};
+
+// Texel centre on an axis as an exact fraction c / d of s = 2u - 1.
+struct Frac {
+    std::int64_t c, d;
+};
+Frac centreFrac(Grid g, int i, int n) {
+    if (g == Grid::Cell) return {2 * std::int64_t(i) + 1 - n, n};
+    if (n <= 1) return {0, 1};
+    return {2 * std::int64_t(i) - (n - 1), n - 1};
+}
+
+bool isDisk(Format f) { return f == Format::Sphere || f == Format::Paraboloid; }
+
+// Span of row y in the disk's Y = 1 - 2v (mirrored from 2v - 1).
+TexelSpan diskYSpan(Grid g, int y, int n) { return texelSpan(g, y, n).mirrored(); }
+
+// Largest angle between two of the directions.
+double maxAngle(const Vec3d* d, int n) {
+    double best = -1;
+    int bi = 0, bj = 0;
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            const Vec3d e = d[i] - d[j];
+            const double c2 = glm::dot(e, e);
+            if (c2 > best) {
+                best = c2;
+                bi = i;
+                bj = j;
+            }
+        }
+    if (best <= 0) return 0;
+    return std::atan2(glm::length(glm::cross(d[bi], d[bj])), glm::dot(d[bi], d[bj]));
+}
+
+// Boundary points of texel ∩ unit disk (disk coordinates), see analyze.h, and the point of the
+// texel nearest the centre.
+int diskBoundaryPoints(TexelSpan sx, TexelSpan sy, Vec2d* out) {
+    const std::int64_t ax[4] = {sx.a0, sx.a1, sx.a1, sx.a0}, ay[4] = {sy.a0, sy.a0, sy.a1, sy.a1};
+    const double R = double(sx.d);
+    Vec2d c[4];
+    bool in[4];
+    for (int k = 0; k < 4; ++k) {
+        c[k] = {double(ax[k]) / R, double(ay[k]) / R};
+        in[k] = ax[k] * ax[k] + ay[k] * ay[k] <= sx.d * sx.d;
+    }
+    struct Seg {
+        Vec2d s, e;
+    };
+    Seg segs[4];
+    int ns = 0, n = 0;
+    for (int k = 0; k < 4; ++k) {
+        const int m = (k + 1) % 4;
+        const Vec2d p = c[k], q = c[m], d = q - p;
+        if (in[k] && in[m]) {
+            segs[ns++] = {p, q};
+            continue;
+        }
+        const double A = glm::dot(d, d), B = glm::dot(p, d), C = glm::dot(p, p) - 1.0;
+        const double disc = B * B - A * C;
+        if (!(disc > 0)) continue;
+        const double sq = std::sqrt(disc);
+        const double tin = in[k] ? 0.0 : std::max(0.0, (-B - sq) / A);
+        const double tout = in[m] ? 1.0 : std::min(1.0, (-B + sq) / A);
+        if (!(tin < tout)) continue;
+        segs[ns++] = {in[k] ? p : p + tin * d, in[m] ? q : p + tout * d};
+    }
+    // The point nearest the disk centre: the rim of a sphere map is one direction, so the
+    // texel's extent is decided by how close to the centre it reaches.
+    out[n++] = {std::clamp(0.0, c[0].x, c[2].x), std::clamp(0.0, c[0].y, c[2].y)};
+    if (ns == 0) {
+        if (sx.a0 <= 0 && sx.a1 >= 0 && sy.a0 <= 0 && sy.a1 >= 0)
+            for (int k = 0; k < 8; ++k) out[n++] = {std::cos(k * kPiD / 4), std::sin(k * kPiD / 4)};
+        return n;
+    }
+    for (int i = 0; i < ns; ++i) {
+        out[n++] = segs[i].s;
+        out[n++] = 0.5 * (segs[i].s + segs[i].e);
+        const Vec2d a = segs[i].e, b = segs[(i + 1) % ns].s;
+        if (a == b) continue;
+        out[n++] = a;
+        const double ta = std::atan2(a.y, a.x);
+        double dth = std::atan2(a.x * b.y - a.y * b.x, glm::dot(a, b));
+        if (dth < 0) dth += 2 * kPiD;
+        for (int k = 1; k <= 3; ++k) out[n++] = {std::cos(ta + dth * k / 4), std::sin(ta + dth * k / 4)};
+    }
+    return n;
+}
+
+double faceExactTotal(Format f) {
+    switch (f) {
+        case Format::Cube: return 4 * kPiD / 6;
+        case Format::Paraboloid: return 2 * kPiD;
+        default: return 4 * kPiD;
+    }
+}
+
+// Representatives of the symmetry classes of one fundamental row, with multiplicities
+// (including the identical faces).
+struct ClassTexel {
+    int x, y;
+    std::int64_t mult;
+};
+
+struct Fundamental {
+    Format f;
+    int w, h, faces;
+    int rows() const { return (h + 1) / 2; }
+    static std::int64_t mirrorMult(int i, int n) { return 2 * i == n - 1 ? 1 : 2; }
+    template <class F> void forRow(int r, Grid g, F&& fn) const {
+        const std::int64_t my = mirrorMult(r, h) * faces;
+        if (f == Format::LatLong) {
+            if (g == Grid::Cell || w <= 2) {
+                fn(ClassTexel{0, r, my * (g == Grid::Cell ? w : 2)});
+            } else {
+                fn(ClassTexel{0, r, my * 2});
+                fn(ClassTexel{1, r, my * (w - 2)});
+            }
+            return;
+        }
+        for (int x = 0; x <= r; ++x) fn(ClassTexel{x, r, mirrorMult(x, w) * my * (x == r ? 1 : 2)});
+    }
+};
+
+struct RowAcc {
+    DD sumAll, sumInside;
+    std::int64_t inside = 0, partial = 0, outside = 0;
+    double minSa = kInf, maxSa = 0;
+    double anisoMax = 0, anisoWorstMax = 0, angMax = 0, angMaxInside = 0;
+    DD var;
+};
+
+std::uint32_t floatBits(double v) {
+    const float f = float(v);
+    std::uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return b;
+}
+
+int histBin(double x, const Histogram& h, int bins) {
+    double t;
+    if (h.logScale) t = (x > 0 ? std::log(x / h.lo) : -kInf) / std::log(h.hi / h.lo);
+    else t = (x - h.lo) / (h.hi - h.lo);
+    if (!(t >= 0)) return 0;  // also NaN
+    return std::min(bins - 1, int(t * bins));
+}
+
+}  // namespace
+
+void Histogram::normalise() {
+    double s = 0;
+    for (double c : counts) s += c;
+    if (s > 0)
+        for (double& c : counts) c /= s;
+}
+
+double texelSolidAngle(Format f, Grid g, int size, int, int x, int y) {
+    switch (f) {
+        case Format::Cube: return cube::texelSolidAngle(g, size, x, y);
+        case Format::LatLong: return latlong::texelSolidAngle(g, size, x, y);
+        case Format::Sphere: return sphere::texelSolidAngle(g, size, x, y);
+        case Format::Paraboloid: return paraboloid::texelSolidAngle(g, size, x, y);
+    }
+    return 0;
+}
+
+DiskCoverage texelCoverage(Format f, Grid g, int size, int x, int y) {
+    if (!isDisk(f)) return DiskCoverage::Inside;
+    return diskCoverage(texelSpan(g, x, size), diskYSpan(g, y, size));
+}
+
+TexelDistortion texelDistortion(Format f, Grid g, int size, int, int x, int y) {
+    TexelDistortion r;
+    const FaceDims dims = faceDims(f, size);
+    const int w = dims.width, h = dims.height;
+    // Evaluate on the canonical texel of the symmetry class (face 0, mirrored into the first
+    // quadrant, transposed; any column of a lat-long row) so that equal texels get equal bits.
+    const int face = 0;
+    y = std::min(y, h - 1 - y);
+    if (f == Format::LatLong) {
+        x = (g == Grid::Node && (x == 0 || x == w - 1)) || w <= 2 ? 0 : (g == Grid::Node ? 1 : 0);
+    } else {
+        x = std::min(x, w - 1 - x);
+        if (x > y) std::swap(x, y);
+    }
+    switch (f) {
+        case Format::Cube: {
+            const TexelSpan sx = texelSpan(g, x, w), sy = texelSpan(g, y, h);
+            const double s = 2 * gridCentre<double>(g, x, w) - 1, t = 2 * gridCentre<double>(g, y, h) - 1;
+            r.anisotropyCentre = cube::anisotropy(s, t);
+            r.anisotropyWorst = cube::anisotropy(std::max(std::abs(sx.lo()), std::abs(sx.hi())),
+                                                 std::max(std::abs(sy.lo()), std::abs(sy.hi())));
+            break;
+        }
+        case Format::LatLong: {
+            // cos(lat) = sin(colatitude), colatitude = (pi/2)(1 - |t|) from integers.
+            auto cosAt = [](std::int64_t a, std::int64_t d) {
+                return std::sin(0.5 * kPiD * double(d - std::abs(a)) / double(d));
+            };
+            const Frac c = centreFrac(g, y, h);
+            r.anisotropyCentre = latlong::anisotropy(g, w, cosAt(c.c, c.d));
+            const TexelSpan sv = texelSpan(g, y, h);
+            const std::int64_t minAbs = (sv.a0 <= 0 && sv.a1 >= 0) ? 0 : std::min(std::abs(sv.a0), std::abs(sv.a1));
+            const std::int64_t maxAbs = std::max(std::abs(sv.a0), std::abs(sv.a1));
+            r.anisotropyWorst = std::max(latlong::anisotropy(g, w, cosAt(minAbs, sv.d)),
+                                         latlong::anisotropy(g, w, cosAt(maxAbs, sv.d)));
+            break;
+        }
+        case Format::Sphere:
+        case Format::Paraboloid: {
+            const TexelSpan sx = texelSpan(g, x, w), sy = diskYSpan(g, y, h);
+            const DiskCoverage cov = diskCoverage(sx, sy);
+            if (cov == DiskCoverage::Outside) return {0, 0, 0};
+            const Frac cx = centreFrac(g, x, w), cy = centreFrac(g, y, h);
+            const std::int64_t cr = cx.d * cx.d - cx.c * cx.c - cy.c * cy.c;  // (1 - rho^2) d^2 at the centre
+            if (f == Format::Paraboloid) {
+                r.anisotropyCentre = cr >= 0 ? paraboloid::anisotropy() : 0;
+                r.anisotropyWorst = paraboloid::anisotropy();
+            } else {
+                r.anisotropyCentre =
+                    cr >= 0 ? sphere::anisotropyFromOneMinusRho2(double(cr) / double(cx.d * cx.d)) : 0;
+                const std::int64_t fx = std::max(std::abs(sx.a0), std::abs(sx.a1)),
+                                   fy = std::max(std::abs(sy.a0), std::abs(sy.a1));
+                const std::int64_t fr = sx.d * sx.d - fx * fx - fy * fy;
+                r.anisotropyWorst = cov == DiskCoverage::Partial
+                                        ? kInf
+                                        : sphere::anisotropyFromOneMinusRho2(double(fr) / double(sx.d * sx.d));
+            }
+            Vec2d pts[32];
+            const int n = diskBoundaryPoints(sx, sy, pts);
+            Vec3d dirs[32];
+            for (int i = 0; i < n; ++i) dirs[i] = faceToDirection(f, face, 0.5 * (pts[i].x + 1), 0.5 * (1 - pts[i].y));
+            r.angularSize = maxAngle(dirs, n);
+            return r;
+        }
+    }
+    const Vec2d bu = gridTexelBounds<double>(g, x, w), bv = gridTexelBounds<double>(g, y, h);
+    const double us[3] = {bu.x, 0.5 * (bu.x + bu.y), bu.y}, vs[3] = {bv.x, 0.5 * (bv.x + bv.y), bv.y};
+    Vec3d dirs[8];
+    int n = 0;
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i)
+            if (i != 1 || j != 1) dirs[n++] = faceToDirection(f, face, us[i], vs[j]);
+    r.angularSize = maxAngle(dirs, n);
+    return r;
+}
+
+EnvMap samplingMap(Format f, int size, Grid g, SamplingQuantity q, int threads) {
+    EnvMap m(f, size, 1, g);
+    const int w = m.faceWidth(), h = m.faceHeight(), faces = m.faceCount();
+    parallelFor(std::int64_t(faces) * h, threads, [&](std::int64_t b, std::int64_t e, int) {
+        for (std::int64_t row = b; row < e; ++row) {
+            const int face = int(row / h), y = int(row % h);
+            float* out = m.face(face).row(y);
+            for (int x = 0; x < w; ++x) {
+                double v = 0;
+                switch (q) {
+                    case SamplingQuantity::SolidAngle: v = texelSolidAngle(f, g, size, face, x, y); break;
+                    case SamplingQuantity::Anisotropy: v = texelDistortion(f, g, size, face, x, y).anisotropyCentre; break;
+                    case SamplingQuantity::AnisotropyWorst: v = texelDistortion(f, g, size, face, x, y).anisotropyWorst; break;
+                    case SamplingQuantity::AngularSize: v = texelDistortion(f, g, size, face, x, y).angularSize; break;
+                    case SamplingQuantity::Coverage: {
+                        const DiskCoverage c = texelCoverage(f, g, size, x, y);
+                        v = c == DiskCoverage::Inside ? 1.0 : c == DiskCoverage::Partial ? 0.5 : 0.0;
+                        break;
+                    }
+                }
+                out[x] = float(v);
+            }
+        }
+    }, 1);
+    return m;
+}
+
+std::int64_t texelCount(Format f, int size) {
+    const FaceDims d = faceDims(f, size);
+    return std::int64_t(d.width) * d.height * faceCount(f);
+}
+
+int sizeForBudget(Format f, std::int64_t texels) {
+    if (texels <= 0) return 0;
+    // per unit size^2: cube 6, lat-long 1/2, sphere 1, paraboloid 2
+    const double k = f == Format::Cube ? 6.0 : f == Format::LatLong ? 0.5 : f == Format::Paraboloid ? 2.0 : 1.0;
+    std::int64_t n = std::int64_t(std::sqrt(double(texels) / k)) + 2;
+    n = std::min<std::int64_t>(n, 1 << 22);
+    for (; n >= 1; --n) {
+        if (f == Format::LatLong && (n < 2 || n % 2)) continue;
+        const std::int64_t w = n, h = f == Format::LatLong ? n / 2 : n;
+        if (w * h * faceCount(f) <= texels) return int(n);
+    }
+    return 0;
+}
+
+SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& o) {
+    const FaceDims dims = faceDims(f, size);
+    SamplingStats st;
+    st.format = f;
+    st.grid = g;
+    st.size = size;
+    st.faceWidth = dims.width;
+    st.faceHeight = dims.height;
+    st.faces = faceCount(f);
+    st.texels = std::int64_t(dims.width) * dims.height * st.faces;
+    const Fundamental fund{f, dims.width, dims.height, st.faces};
+    const int rows = fund.rows();
+    const int workers = resolveThreads(o.threads);
+    const double uniform = 4 * kPiD / double(st.texels);
+
+    // Pass 1: sums, counts, extremes, and the high 16 bits of the anisotropy (for the median).
+    std::vector<RowAcc> acc(rows);
+    std::vector<std::vector<std::int64_t>> high(workers, std::vector<std::int64_t>(1 << 16, 0));
+    parallelFor(rows, o.threads, [&](std::int64_t b, std::int64_t e, int worker) {
+        for (std::int64_t r = b; r < e; ++r) {
+            RowAcc& a = acc[r];
+            fund.forRow(int(r), g, [&](const ClassTexel& t) {
+                const double sa = texelSolidAngle(f, g, size, 0, t.x, t.y);
+                a.sumAll.addProduct(double(t.mult), sa);
+                const DiskCoverage cov = texelCoverage(f, g, size, t.x, t.y);
+                if (cov == DiskCoverage::Outside) {
+                    a.outside += t.mult;
+                    return;
+                }
+                const TexelDistortion d = texelDistortion(f, g, size, 0, t.x, t.y);
+                a.anisoWorstMax = std::max(a.anisoWorstMax, d.anisotropyWorst);
+                a.angMax = std::max(a.angMax, d.angularSize);
+                if (cov == DiskCoverage::Partial) {
+                    a.partial += t.mult;
+                    return;
+                }
+                a.inside += t.mult;
+                a.sumInside.addProduct(double(t.mult), sa);
+                a.minSa = std::min(a.minSa, sa);
+                a.maxSa = std::max(a.maxSa, sa);
+                a.anisoMax = std::max(a.anisoMax, d.anisotropyCentre);
+                a.angMaxInside = std::max(a.angMaxInside, d.angularSize);
+                high[worker][floatBits(d.anisotropyCentre) >> 16] += t.mult;
+            });
+        }
+    }, 1);
+    RowAcc tot;
+    for (const RowAcc& a : acc) {
+        tot.sumAll.merge(a.sumAll);
+        tot.sumInside.merge(a.sumInside);
+        tot.inside += a.inside;
+        tot.partial += a.partial;
+        tot.outside += a.outside;
+        tot.minSa = std::min(tot.minSa, a.minSa);
+        tot.maxSa = std::max(tot.maxSa, a.maxSa);
+        tot.anisoMax = std::max(tot.anisoMax, a.anisoMax);
+        tot.anisoWorstMax = std::max(tot.anisoWorstMax, a.anisoWorstMax);
+        tot.angMax = std::max(tot.angMax, a.angMax);
+        tot.angMaxInside = std::max(tot.angMaxInside, a.angMaxInside);
+    }
+    st.insideTexels = tot.inside;
+    st.partialTexels = tot.partial;
+    st.usedTexels = tot.inside + tot.partial;
+    st.totalSolidAngle = tot.sumAll.value();
+    st.unusedFraction = double(tot.outside) / double(st.texels);
+    st.maxAngularSize = tot.angMax;
+    st.maxAngularSizeInside = tot.angMaxInside;
+    st.anisotropyMaxInTexel = tot.anisoWorstMax;
+    if (tot.inside == 0) return st;  // (a 1 x 1 disk map: its only texel is cut by the rim)
+    st.minSolidAngle = tot.minSa;
+    st.maxSolidAngle = tot.maxSa;
+    st.meanSolidAngle = tot.sumInside.value() / double(tot.inside);
+    st.ratioMaxMin = tot.maxSa / tot.minSa;
+    st.anisotropyMax = tot.anisoMax;
+
+    // The median's high bits: lower median, rank (inside - 1) / 2.
+    const std::int64_t rank = (tot.inside - 1) / 2;
+    std::uint32_t highBin = 0;
+    std::int64_t below = 0;
+    for (std::uint32_t bin = 0; bin < (1u << 16); ++bin) {
+        std::int64_t c = 0;
+        for (const auto& hw : high) c += hw[bin];
+        if (below + c > rank) {
+            highBin = bin;
+            break;
+        }
+        below += c;
+    }
+
+    // Pass 2: variance about the mean, histograms, the median's low bits.
+    const int bins = o.histogramBins;
+    st.solidAngleHistogram = {o.solidAngleLo, o.solidAngleHi, true, std::vector<double>(std::max(bins, 0), 0.0)};
+    st.anisotropyHistogram = {o.anisotropyLo, o.anisotropyHi, true, std::vector<double>(std::max(bins, 0), 0.0)};
+    std::vector<std::vector<std::int64_t>> low(workers, std::vector<std::int64_t>(1 << 16, 0));
+    std::vector<std::vector<std::int64_t>> hs(workers, std::vector<std::int64_t>(std::max(bins, 0), 0)),
+        ha(workers, std::vector<std::int64_t>(std::max(bins, 0), 0));
+    const double mean = st.meanSolidAngle;
+    parallelFor(rows, o.threads, [&](std::int64_t b, std::int64_t e, int worker) {
+        for (std::int64_t r = b; r < e; ++r) {
+            RowAcc& a = acc[r];
+            fund.forRow(int(r), g, [&](const ClassTexel& t) {
+                if (texelCoverage(f, g, size, t.x, t.y) != DiskCoverage::Inside) return;
+                const double sa = texelSolidAngle(f, g, size, 0, t.x, t.y);
+                a.var.addProduct(double(t.mult), (sa - mean) * (sa - mean));
+                const double an = texelDistortion(f, g, size, 0, t.x, t.y).anisotropyCentre;
+                const std::uint32_t bits = floatBits(an);
+                if ((bits >> 16) == highBin) low[worker][bits & 0xffffu] += t.mult;
+                if (bins > 0) {
+                    hs[worker][histBin(sa / uniform, st.solidAngleHistogram, bins)] += t.mult;
+                    ha[worker][histBin(an, st.anisotropyHistogram, bins)] += t.mult;
+                }
+            });
+        }
+    }, 1);
+    DD var;
+    for (const RowAcc& a : acc) var.merge(a.var);
+    st.cv = std::sqrt(std::max(0.0, var.value() / double(tot.inside))) / mean;
+    for (std::uint32_t bin = 0; bin < (1u << 16); ++bin) {
+        std::int64_t c = 0;
+        for (const auto& lw : low) c += lw[bin];
+        if (below + c > rank) {
+            const std::uint32_t bits = (highBin << 16) | bin;
+            float v;
+            std::memcpy(&v, &bits, sizeof v);
+            st.anisotropyMedian = v;
+            break;
+        }
+        below += c;
+    }
+    for (int k = 0; k < bins; ++k)
+        for (int w = 0; w < workers; ++w) {
+            st.solidAngleHistogram.counts[k] += double(hs[w][k]);
+            st.anisotropyHistogram.counts[k] += double(ha[w][k]);
+        }
+
+    st.idealAngularSize = std::sqrt(2.0 * uniform);
+    st.effectiveTexelsSolidAngle = 4 * kPiD / st.maxSolidAngle;
+    st.efficiencySolidAngle = st.effectiveTexelsSolidAngle / double(st.texels);
+    if (st.maxAngularSize > 0) {
+        st.effectiveTexelsAngular = 8 * kPiD / (st.maxAngularSize * st.maxAngularSize);
+        st.efficiencyAngular = st.effectiveTexelsAngular / double(st.texels);
+    }
+    return st;
+}
+
+SolidAngleAccuracy measureSolidAngleAccuracy(Format f, Grid g, int size, std::int64_t maxTexels, int threads) {
+    using reference::Quad;
+    const FaceDims dims = faceDims(f, size);
+    const int w = dims.width, h = dims.height;
+    SolidAngleAccuracy acc;
+    acc.format = f;
+    acc.grid = g;
+    acc.size = size;
+    std::vector<std::pair<int, int>> texels;
+    acc.allTexels = std::int64_t(w) * h <= std::max<std::int64_t>(maxTexels, 1);
+    if (acc.allTexels) {
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) texels.push_back({x, y});
+    } else {
+        const int k = std::max(2, int(std::sqrt(double(maxTexels))));
+        auto pick = [](int i, int k2, int n) { return int((std::int64_t(i) * (n - 1)) / (k2 - 1)); };
+        std::vector<int> xs, ys;
+        for (int i = 0; i < k; ++i) {
+            xs.push_back(pick(i, k, w));
+            ys.push_back(pick(i, std::min(k, h), h));
+        }
+        xs.push_back(w / 2);
+        ys.push_back(h / 2);
+        std::sort(xs.begin(), xs.end());
+        xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+        std::sort(ys.begin(), ys.end());
+        ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+        for (int y : ys) {
+            for (int x : xs) texels.push_back({x, y});
+            if (isDisk(f))  // the rim crossings of this row
+                for (int x = 0; x < w; ++x)
+                    if (texelCoverage(f, g, size, x, y) == DiskCoverage::Partial) texels.push_back({x, y});
+        }
+    }
+    // A full texel of this size: references below 1e-25 of it are the reference's own rounding
+    // around a texel that only touches the rim (exact value 0).
+    const double nominal = faceExactTotal(f) / (double(w) * h);
+    struct Result {
+        double lib, errLib, errDouble, errFloat;
+        bool partial;
+    };
+    std::vector<Result> res(texels.size());
+    parallelFor(std::int64_t(texels.size()), threads, [&](std::int64_t b, std::int64_t e, int) {
+        for (std::int64_t i = b; i < e; ++i) {
+            const auto [x, y] = texels[i];
+            const Quad ref = reference::texelSolidAngle<Quad>(f, g, size, x, y);
+            const bool zero = !(ref > Quad(1e-25 * nominal)) && !(ref < Quad(-1e-25 * nominal));
+            // relative error, in Quad so that it resolves fractions of an ulp
+            auto rel = [&](double v) {
+                if (zero) return v == 0 ? 0.0 : std::abs(v) / nominal;
+                const Quad d = (Quad(v) - ref) / ref;
+                return std::abs(double(d));
+            };
+            const double lib = texelSolidAngle(f, g, size, 0, x, y);
+            res[i] = {lib, rel(lib), rel(reference::texelSolidAngle<double>(f, g, size, x, y)),
+                      rel(double(reference::texelSolidAngle<float>(f, g, size, x, y))),
+                      texelCoverage(f, g, size, x, y) == DiskCoverage::Partial};
+        }
+    });
+    DD sum;
+    for (std::size_t i = 0; i < res.size(); ++i) {
+        const Result& r = res[i];
+        sum.add(r.lib);
+        if (r.errLib > acc.maxRelError) {
+            acc.maxRelError = r.errLib;
+            acc.worstX = texels[i].first;
+            acc.worstY = texels[i].second;
+        }
+        if (r.partial) acc.maxRelErrorPartial = std::max(acc.maxRelErrorPartial, r.errLib);
+        acc.maxRelErrorNaiveDouble = std::max(acc.maxRelErrorNaiveDouble, r.errDouble);
+        acc.maxRelErrorNaiveFloat = std::max(acc.maxRelErrorNaiveFloat, r.errFloat);
+        acc.partialChecked += r.partial ? 1 : 0;
+    }
+    acc.texelsChecked = std::int64_t(res.size());
+    if (acc.allTexels) acc.faceTotalRelError = std::abs(sum.value() - faceExactTotal(f)) / faceExactTotal(f);
+    return acc;
+}
+
+}  // namespace envmap
