@@ -3,6 +3,7 @@
 #include "options.h"
 
 #include <envmap/convert.h>
+#include <envmap/gpu.h>
 #include <envmap/io.h>
 #include <envmap/parallel.h>
 
@@ -21,6 +22,7 @@ std::vector<OptionSpec> spec() {
         {"grid", true, "output texel grid: auto|cell|node (auto: node for OpenEXR envmaps)", "G"},
         {"outside", true, "texels outside a disk: extend (default; continuation/rim) | zero", "P"},
         {"nan", true, "NaN/Inf source texels: repair (default, counted and set to 0) | keep | error", "P"},
+        {"device", true, "cpu (default) | gpu (headless OpenGL 4.5) | auto (gpu if a context can be made, else cpu)", "D"},
         {"threads", true, "worker threads (default 0 = all cores); output is identical for any count", "N"},
         {"half", false, "write EXR as 16-bit half (values beyond +-65504 are clamped and counted)"},
         {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
@@ -91,9 +93,31 @@ int cmdConvert(const std::vector<std::string>& argv) {
 
     Progress progress("converting", !json && !quiet);
     co.progress = progress.callback();
+    // --device: the GPU path replaces only the resampling step.
+    const std::string device = a.get("device", "cpu");
+    if (device != "cpu" && device != "gpu" && device != "auto")
+        throw Error(Error::Kind::Usage, "--device: expected cpu, gpu or auto, got '" + device + "'");
+    bool onGpu = device == "gpu";
+    if (device == "auto") {
+        const GpuInfo gi = gpuInfo();
+        onGpu = gi.available && co.filter != Filter::Area;
+        if (!onGpu && !quiet)
+            warn("--device auto: using the CPU (" +
+                 (gi.available ? std::string("the GPU path has no area filter") : gi.reason) + ")");
+    }
     ConvertStats stats;
-    const EnvMap dst = convert(src, co, &stats);
+    GpuTimings gt;
+    EnvMap dst;
+    if (onGpu) {
+        dst = convertGpu(src, co, &gt);
+        stats.nonFiniteSource = gt.nonFiniteSource;
+        stats.seconds = gt.total;
+    } else {
+        dst = convert(src, co, &stats);
+    }
     progress.finish();
+    // The CLI counts what the library's per-tap repair does not need to.
+    if (stats.nonFiniteSource < 0) stats.nonFiniteSource = countNonFinite(src.storage());
     if (stats.nonFiniteSource > 0 && !quiet)
         warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in +
              (co.nan == NanPolicy::Repair ? " were set to 0" : " were kept"));
@@ -103,6 +127,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
         warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)");
     if (wr.clampedLdr > 0 && !quiet)
         warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode");
+    if (wr.alphaDropped && !quiet) warn("the output format holds no alpha channel: alpha was left out");
 
     if (json) {
         nlohmann::json j;
@@ -111,7 +136,13 @@ int cmdConvert(const std::vector<std::string>& argv) {
         j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", toString(wo.layout)},
                        {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()}};
         j["filter"] = toString(co.filter);
-        j["device"] = "cpu";
+        j["device"] = onGpu ? "gpu" : "cpu";
+        if (onGpu) {
+            const GpuInfo& gi = GpuContext::shared().info();
+            j["gpu"] = {{"renderer", gi.glRenderer}, {"version", gi.glVersion}, {"platform", gi.platform}};
+            j["timings"] = {{"prepare", gt.prepare}, {"compile", gt.compile}, {"upload", gt.upload},
+                            {"draw", gt.draw}, {"readback", gt.readback}, {"total", gt.total}, {"passes", gt.passes}};
+        }
         j["threads"] = resolveThreads(co.threads);
         j["seconds"] = stats.seconds;
         j["mtexels_per_second"] = stats.seconds > 0 ? double(dst.texelCount()) / stats.seconds * 1e-6 : 0.0;

@@ -2,6 +2,7 @@
 #include "cli.h"
 #include "options.h"
 
+#include <envmap/gpu.h>
 #include <envmap/io.h>
 
 #include <cmath>
@@ -16,6 +17,7 @@ namespace {
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
         {"json", false, "print as JSON"},
+        {"gpu", false, "describe the GPU back-end instead of a file (EGL vendor, GL renderer and version)"},
         {"help", false, "this text"},
     };
     for (auto& o : readOptionSpecs()) s.push_back(o);
@@ -33,6 +35,23 @@ int cmdInfo(const std::vector<std::string>& argv) {
                                "colour space, and per-channel min/max/mean with the NaN/Inf count.",
                                sp);
         return kOk;
+    }
+    if (a.has("gpu")) {
+        const GpuInfo g = gpuInfo();
+        if (a.has("json")) {
+            printJson({{"built", g.built}, {"available", g.available}, {"reason", g.reason}, {"platform", g.platform},
+                       {"device", g.device}, {"egl_vendor", g.eglVendor}, {"egl_version", g.eglVersion},
+                       {"gl_vendor", g.glVendor}, {"gl_renderer", g.glRenderer}, {"gl_version", g.glVersion},
+                       {"glsl_version", g.glslVersion}, {"max_texture_size", g.maxTextureSize}});
+        } else if (g.available) {
+            std::cout << "GPU back-end: available\n  EGL:      " << g.eglVendor << " " << g.eglVersion << " (platform "
+                      << g.platform << (g.device.empty() ? "" : ", device " + g.device) << ")\n  GL:       "
+                      << g.glVendor << ", " << g.glRenderer << "\n  version:  " << g.glVersion << ", GLSL "
+                      << g.glslVersion << "\n  textures: up to " << g.maxTextureSize << " texels\n";
+        } else {
+            std::cout << "GPU back-end: " << (g.built ? "unavailable" : "not built") << "\n  " << g.reason << "\n";
+        }
+        return g.available ? kOk : kUnsupported;
     }
     if (a.positional().size() != 1) throw Error(Error::Kind::Usage, "info needs exactly one FILE");
     const std::string& path = a.positional()[0];

@@ -2,6 +2,7 @@
 #include "cli.h"
 
 #include <envmap/features.h>
+#include <envmap/gpu.h>
 
 #include <exception>
 #include <iostream>
@@ -28,8 +29,16 @@ void printVersion() {
     const auto f = envmap::buildFeatures();
     std::cout << "envmap " << f.version << " (OpenImageIO " << f.oiioVersion << ")\n"
               << "  OpenColorIO: " << (f.ocio ? "built in" : "not built (8-bit files use the sRGB curve)") << "\n"
-              << "  OpenGL/EGL:  " << (f.gl ? "built in (context made on first GPU use)" : "not built") << "\n"
+              << "  OpenGL/EGL:  " << (f.gl ? "built in" : "not built") << "\n"
               << "  Embree:      " << (f.embree ? "built in" : "not built") << "\n";
+    if (f.gl) {  // --version asks for the GPU explicitly: this makes the headless context
+        const auto g = envmap::gpuInfo();
+        if (g.available)
+            std::cout << "  GPU:         " << g.glRenderer << ", OpenGL " << g.glVersion << " (EGL " << g.eglVendor << " "
+                      << g.eglVersion << ", " << g.platform << ")\n";
+        else
+            std::cout << "  GPU:         unavailable: " << g.reason << "\n";
+    }
 }
 
 void printHelp() {

@@ -1,0 +1,83 @@
+// The GPU back-end: a headless OpenGL 4.5 core context through EGL, and GPU conversion.
+//
+// Nothing here loads EGL or GL until a GPU function is called: libEGL.so.1 is opened with
+// dlopen on first use, so CPU work never maps a GL driver. The context is made without a
+// window system: EGL_EXT_platform_device (one EGL device per GPU, the NVIDIA driver) is
+// tried first, then EGL_MESA_platform_surfaceless (Mesa, llvmpipe on machines without a
+// GPU). ENVMAP_EGL_PLATFORM=device|surfaceless restricts the choice.
+//
+// When the back-end is not built (features.h: gl = false) or no context can be made, every
+// call that needs one throws Error(Unsupported) saying what is missing; gpuInfo() never throws.
+// No EGL or GL type appears in this header.
+#pragma once
+
+#include "envmap/convert.h"
+#include "envmap/envmap.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace envmap {
+
+struct GpuInfo {
+    bool built = false;      // the GL back-end is compiled into this build
+    bool available = false;  // a context was made
+    std::string reason;      // why not, when !available
+    std::string platform;    // "device" (EGL_EXT_platform_device) or "surfaceless" (EGL_MESA_platform_surfaceless)
+    std::string device;      // the EGL device (DRM node or software), when known
+    std::string eglVendor, eglVersion;
+    std::string glVendor, glRenderer, glVersion, glslVersion;
+    int maxTextureSize = 0, maxArrayLayers = 0;
+};
+
+// Describes the shared context, making it on the first call. Never throws.
+GpuInfo gpuInfo();
+// gpuInfo().available.
+bool gpuAvailable();
+
+// Where the time of one GPU conversion went, in seconds.
+struct GpuTimings {
+    double prepare = 0;   // CPU side: NaN policy and the border-filled copy of the source
+    double compile = 0;   // shader variants compiled by this call (0 when they were cached)
+    double upload = 0;    // source texture upload, to completion
+    double draw = 0;      // the full-screen passes, to completion
+    double readback = 0;  // output texture to host memory
+    double total = 0;     // the whole call (includes making the context if this call made it)
+    int passes = 0;       // full-screen passes drawn (one per output face)
+    std::int64_t nonFiniteSource = 0;
+};
+
+// A headless OpenGL 4.5 core context with its shader-variant cache. Usable from any thread;
+// operations on one context are serialised. The bakers and the preview draw through it
+// (the private header src/gpu/context.h gives them GL access).
+class GpuContext {
+public:
+    // Throws Error(Unsupported) listing what each EGL platform attempt lacked.
+    GpuContext();
+    ~GpuContext();
+    GpuContext(const GpuContext&) = delete;
+    GpuContext& operator=(const GpuContext&) = delete;
+
+    const GpuInfo& info() const;
+
+    // The process-wide context, made on first use and kept until exit. A failure is
+    // remembered: later calls throw the same Error(Unsupported) without retrying.
+    static GpuContext& shared();
+
+    class Impl;
+    Impl& impl() { return *impl_; }
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+// The GPU counterpart of convert(): same options, same output within float rounding
+// (docs/gpu.md states the bounds). Nearest, bilinear and bicubic; area throws
+// Error(Unsupported). `threads` applies to the CPU-side preparation only.
+EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& options,
+                  GpuTimings* timings = nullptr);
+// Same, on GpuContext::shared().
+EnvMap convertGpu(const EnvMap& src, const ConvertOptions& options, GpuTimings* timings = nullptr);
+
+}  // namespace envmap

@@ -1,0 +1,59 @@
+// GpuContext's implementation, for the library's GPU code (conversion, raster baker,
+// preview): the EGL display and context, a scope that makes it current, and the
+// shader-variant cache. Include "gpu/gl_api.h" functions through gl().
+#pragma once
+
+#include "envmap/gpu.h"
+#include "gpu/gl_api.h"
+#include "gpu/resources.h"
+#include "gpu/shader.h"
+
+#include <map>
+#include <mutex>
+#include <string>
+
+namespace envmap {
+
+class GpuContext::Impl {
+public:
+    Impl();  // throws Error(Unsupported)
+    ~Impl();
+
+    // Locks the context and makes it current on this thread for the scope's lifetime;
+    // restores whatever was current before. Nested scopes on one thread are fine.
+    class Current {
+    public:
+        explicit Current(Impl& impl);
+        ~Current();
+        Current(const Current&) = delete;
+        Current& operator=(const Current&) = delete;
+
+    private:
+        Impl& impl_;
+        std::unique_lock<std::recursive_mutex> lock_;
+        bool outer_ = false;
+        EGLDisplay prevDisplay_ = EGL_NO_DISPLAY;
+        EGLContext prevContext_ = EGL_NO_CONTEXT;
+        EGLSurface prevDraw_ = EGL_NO_SURFACE, prevRead_ = EGL_NO_SURFACE;
+    };
+
+    // The program for a variant, compiled on first request (inside a Current scope).
+    // `compileSeconds`, if given, is increased by the time spent compiling.
+    GLuint program(const gpu::ProgramDesc& desc, double* compileSeconds = nullptr);
+
+    // A vertex array with no attributes, for full-screen triangles drawn from gl_VertexID.
+    GLuint emptyVertexArray();
+
+    const GpuInfo& info() const { return info_; }
+
+private:
+    GpuInfo info_;
+    EGLDisplay display_ = EGL_NO_DISPLAY;
+    EGLContext context_ = EGL_NO_CONTEXT;
+    std::recursive_mutex mutex_;
+    int depth_ = 0;
+    std::map<std::string, gpu::Program> programs_;
+    gpu::VertexArray emptyVao_;
+};
+
+}  // namespace envmap

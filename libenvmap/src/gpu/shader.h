@@ -1,0 +1,45 @@
+// GLSL loading: shader files from the source tree (ENVMAP_SHADER_DIR overrides), our own
+// `#include "file"` (include-once, resolved against the shader folder), variants selected by
+// #defines, compile and link errors turned into envmap::Error with the file names and the
+// driver's log.
+//
+// Shader files carry no #version line: the loader writes "#version 450 core", then the
+// variant's #defines, then the files with #line directives. Source-string number k in a
+// driver message is the k-th file of the legend appended to the error.
+#pragma once
+
+#include "gpu/resources.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace envmap::gpu {
+
+struct ShaderStage {
+    GLenum type;       // GL_VERTEX_SHADER, GL_FRAGMENT_SHADER, GL_COMPUTE_SHADER, ...
+    std::string file;  // relative to shaderDir(), e.g. "convert.frag"
+};
+
+struct ProgramDesc {
+    std::vector<ShaderStage> stages;
+    std::vector<std::pair<std::string, std::string>> defines;  // name, value
+    std::string key() const;  // identifies the variant (files and defines)
+};
+
+// ENVMAP_SHADER_DIR if set, else the source tree's shaders/ folder.
+std::string shaderDir();
+
+// The preprocessed source of one stage (after the #version line and defines), and the files
+// it was assembled from, in source-string order. Throws Error(Input) for a missing file or
+// an include cycle.
+struct ShaderText {
+    std::string text;
+    std::vector<std::string> files;
+};
+ShaderText loadShaderText(const std::string& file, const std::vector<std::pair<std::string, std::string>>& defines);
+
+// Compiles and links. Throws Error(Internal) with the file legend and the driver's log.
+Program buildProgram(const ProgramDesc& desc);
+
+}  // namespace envmap::gpu

@@ -1,0 +1,551 @@
+// GPU back-end: the headless context, the GLSL mappings against the C++ ones, GPU against
+// CPU conversion, shader error reporting, and that CPU work never loads a GL driver.
+// Tests that need a context GTEST_SKIP with the reason when none can be made (on Mesa
+// machines llvmpipe through EGL_MESA_platform_surfaceless must work).
+#include "envmap/convert.h"
+#include "envmap/error.h"
+#include "envmap/features.h"
+#include "envmap/gpu.h"
+#include "envmap/mapping/cube.h"
+#include "envmap/mapping/latlong.h"
+#include "envmap/mapping/paraboloid.h"
+#include "envmap/mapping/sphere.h"
+#include "envmap/sampler.h"
+
+#ifdef ENVMAP_HAS_GL
+#include "gpu/context.h"
+#endif
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace envmap {
+namespace {
+
+#define REQUIRE_GPU()                                                                  \
+    do {                                                                               \
+        if (!gpuAvailable()) { GTEST_SKIP() << "no GPU context: " << gpuInfo().reason; } \
+    } while (0)
+
+const Format kFormats[] = {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid};
+
+// Shared objects of any GL driver stack. libGLX and libGLdispatch are not listed: Debian's
+// OpenImageIO links them (through OpenCV), so every process using the library maps them.
+const char* const kDriverLibs[] = {"libEGL", "libGL.so", "libGLESv", "libOpenGL", "_dri.so",
+                                   "libglapi", "libgallium", "libnvidia-", "libcuda"};
+
+std::string mappedDriverLib() {
+    std::ifstream maps("/proc/self/maps");
+    std::string line;
+    while (std::getline(maps, line))
+        for (const char* lib : kDriverLibs)
+            if (line.find(lib) != std::string::npos) return line.substr(line.find('/') == std::string::npos ? 0 : line.find('/'));
+    return "";
+}
+
+// A source with per-texel noise on a smooth field: every texel differs from its neighbours,
+// so a lookup that picks a different texel or weight shows up.
+EnvMap noisyMap(Format f, int size, int channels, Grid grid = Grid::Cell) {
+    EnvMap m(f, size, channels, grid);
+    std::uint32_t h = 2166136261u;
+    for (int face = 0; face < m.faceCount(); ++face)
+        for (int y = 0; y < m.faceHeight(); ++y)
+            for (int x = 0; x < m.faceWidth(); ++x) {
+                const Vec3d d = faceToDirection(f, face, gridCentre<double>(grid, x, m.faceWidth()),
+                                                gridCentre<double>(grid, y, m.faceHeight()));
+                float* p = m.face(face).at(x, y);
+                for (int k = 0; k < channels; ++k) {
+                    h = (h ^ std::uint32_t(x * 73856093 ^ y * 19349663 ^ face * 83492791 ^ k)) * 16777619u;
+                    p[k] = float(1.0 + 0.4 * d.x + 0.2 * d.y * d.z + 0.1 * k) + float(h % 1000) * 5e-4f;
+                }
+            }
+    return m;
+}
+
+// --- No driver for CPU work (run in a fresh process: this one may already have a context).
+
+TEST(GpuLoadingChild, CpuWorkMapsNoGlDriver) {
+    if (!std::getenv("ENVMAP_TEST_CHILD")) GTEST_SKIP() << "run as a child process by GpuLoading.CpuConversionLoadsNoGlDriver";
+    ASSERT_EQ(mappedDriverLib(), "") << "a GL driver was mapped before any work";
+    ConvertOptions o;
+    o.to = Format::LatLong;
+    o.size = 64;
+    const EnvMap dst = convert(noisyMap(Format::Cube, 16, 3), o);
+    ASSERT_FALSE(dst.empty());
+    EXPECT_EQ(mappedDriverLib(), "") << "a CPU conversion loaded a GL driver";
+    // Positive control: the check does see a driver once the GPU path is asked for.
+    if (buildFeatures().gl && gpuAvailable()) {
+        EXPECT_NE(mappedDriverLib(), "") << "libEGL not seen after making a context";
+    }
+}
+
+TEST(GpuLoading, CpuConversionLoadsNoGlDriver) {
+    char exe[4096];
+    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    ASSERT_GT(n, 0);
+    exe[n] = '\0';
+    const std::string cmd = std::string("ENVMAP_TEST_CHILD=1 '") + exe +
+                            "' --gtest_filter=GpuLoadingChild.CpuWorkMapsNoGlDriver 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::string out;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    const int status = pclose(p);
+    EXPECT_EQ(status, 0) << out;
+    EXPECT_NE(out.find("[  PASSED  ] 1 test"), std::string::npos) << out;
+}
+
+// --- Context.
+
+TEST(Gpu, InfoNamesPlatformRendererAndVersion) {
+    const GpuInfo i = gpuInfo();
+    EXPECT_EQ(i.built, buildFeatures().gl);
+    if (!i.available) {
+        EXPECT_FALSE(i.reason.empty());
+        GTEST_SKIP() << "no GPU context: " << i.reason;
+    }
+    EXPECT_TRUE(i.platform == "device" || i.platform == "surfaceless") << i.platform;
+    EXPECT_FALSE(i.eglVendor.empty());
+    EXPECT_FALSE(i.glRenderer.empty());
+    int major = 0, minor = 0;
+    ASSERT_EQ(std::sscanf(i.glVersion.c_str(), "%d.%d", &major, &minor), 2) << i.glVersion;
+    EXPECT_TRUE(major > 4 || (major == 4 && minor >= 5)) << i.glVersion;
+    EXPECT_GE(i.maxTextureSize, 1024);
+    std::cout << "[ gpu ] EGL " << i.eglVendor << " " << i.eglVersion << " (" << i.platform
+              << (i.device.empty() ? "" : ", " + i.device) << "); GL " << i.glRenderer << ", " << i.glVersion << "\n";
+}
+
+#ifdef ENVMAP_HAS_GL
+
+// Runs test/mapping_probe.frag over a texture of RGBA inputs (count = w * h).
+std::vector<float> runProbe(Format f, int mode, const std::vector<float>& input, int w, int h) {
+    GpuContext::Impl& ctx = GpuContext::shared().impl();
+    GpuContext::Impl::Current current(ctx);
+    const gpu::GlApi& g = gpu::gl();
+    gpu::ProgramDesc desc;
+    desc.stages = {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "test/mapping_probe.frag"}};
+    desc.defines = {{"FORMAT", std::to_string(int(f))}, {"MODE", std::to_string(mode)}};
+    const GLuint prog = ctx.program(desc);
+    gpu::Texture in = gpu::makeTexture(GL_TEXTURE_2D), out = gpu::makeTexture(GL_TEXTURE_2D);
+    g.TextureStorage2D(in.id(), 1, GL_RGBA32F, w, h);
+    g.TextureSubImage2D(in.id(), 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, input.data());
+    g.TextureStorage2D(out.id(), 1, GL_RGBA32F, w, h);
+    gpu::Framebuffer fbo = gpu::makeFramebuffer();
+    g.NamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, out.id(), 0);
+    gpu::checkFramebuffer(fbo.id(), "the mapping probe");
+    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo.id());
+    g.Viewport(0, 0, w, h);
+    g.UseProgram(prog);
+    g.BindVertexArray(ctx.emptyVertexArray());
+    g.BindTextureUnit(0, in.id());
+    g.DrawArrays(GL_TRIANGLES, 0, 3);
+    std::vector<float> r(std::size_t(w) * h * 4);
+    g.GetTextureImage(out.id(), 0, GL_RGBA, GL_FLOAT, GLsizei(r.size() * sizeof(float)), r.data());
+    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    g.UseProgram(0);
+    gpu::checkGl("the mapping probe");
+    return r;
+}
+
+// ~1e5 directions: random ones at random scales, and the hard cases — axes, exact and
+// near ties between cube faces, poles, the lat-long seam with both signs of zero, the
+// sphere map's singular -Z and its neighbourhood, the paraboloid equator, huge vectors, zero.
+// (Denormal and non-finite inputs are left out: GLSL may flush denormals and need not
+// honour NaN, so those are the C++ side's business, tested in test_mapping.cpp.)
+std::vector<Vec3f> probeDirections() {
+    std::vector<Vec3f> d;
+    std::mt19937 rng(12345);
+    std::normal_distribution<float> n(0.f, 1.f);
+    std::uniform_real_distribution<float> e(-10.f, 10.f);
+    for (int i = 0; i < 90000; ++i) {
+        Vec3f v(n(rng), n(rng), n(rng));
+        d.push_back(i % 3 == 0 ? v * std::pow(10.f, e(rng)) : v);
+    }
+    const float tiny[] = {0.f, -0.f, 1e-30f, -1e-30f, 1e-7f, -1e-7f, 1e-4f, -1e-3f};
+    const float one = 1.f, below = std::nextafter(1.f, 0.f), above = std::nextafter(1.f, 2.f);
+    for (float s : {-1.f, 1.f})
+        for (float a : tiny)
+            for (float b : tiny) {
+                d.push_back({s, a, b});
+                d.push_back({a, s, b});
+                d.push_back({a, b, s});
+            }
+    for (float sx : {-1.f, 1.f})
+        for (float sy : {-1.f, 1.f})
+            for (float sz : {-1.f, 1.f})
+                for (float a : {one, below, above})
+                    for (float b : {one, below, above}) {
+                        d.push_back({sx * a, sy * b, sz * 0.3f});
+                        d.push_back({sx * a, sy * 0.3f, sz * b});
+                        d.push_back({sx * 0.3f, sy * a, sz * b});
+                        d.push_back({sx * a, sy * b, sz});
+                    }
+    for (int i = 0; i < 2000; ++i) {  // near the seam and the poles, near -Z and the equator
+        const float t = std::pow(10.f, -float(i % 20)), u = float(i) * 0.0031f;
+        d.push_back({t * std::cos(u), -0.5f, -1.f});
+        d.push_back({t * std::cos(u), 1.f, t * std::sin(u)});
+        d.push_back({t * std::cos(u), t * std::sin(u), -1.f});
+        d.push_back({std::cos(u), std::sin(u), (i % 2 ? 1.f : -1.f) * t});
+    }
+    d.push_back({1e30f, 2e30f, -1e30f});
+    d.push_back({0.f, 0.f, 0.f});
+    return d;
+}
+
+double wrapDistU(Format f, double a, double b) {
+    const double x = std::abs(a - b);
+    return f == Format::LatLong ? std::min(x, 1.0 - x) : x;
+}
+
+class GpuMapping : public testing::TestWithParam<Format> {};
+
+// toFace: the face exactly as in C++, (u, v) within float rounding: 2e-6 plus what the double
+// reference itself moves when the input moves by 4 ulps (the mapping's own conditioning,
+// large only at the sphere map's rim direction).
+TEST_P(GpuMapping, ToFaceMatchesCpp) {
+    REQUIRE_GPU();
+    const Format f = GetParam();
+    const std::vector<Vec3f> dirs = probeDirections();
+    const int w = 512, h = int((dirs.size() + w - 1) / w);
+    std::vector<float> in(std::size_t(w) * h * 4, 1.f);
+    for (std::size_t i = 0; i < dirs.size(); ++i)
+        for (int k = 0; k < 3; ++k) in[i * 4 + k] = dirs[i][k];
+    const std::vector<float> out = runProbe(f, 0, in, w, h);
+    int faceMismatch = 0, uvMismatch = 0;
+    double maxErr = 0;
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+        const Vec3d dd(dirs[i]);
+        const FaceUV<double> ref = directionToFace(f, dd);
+        const int face = int(out[i * 4]);
+        const double u = out[i * 4 + 1], v = out[i * 4 + 2];
+        if (face != ref.face) {
+            if (++faceMismatch <= 5)
+                ADD_FAILURE() << "face " << face << " vs " << ref.face << " for (" << dd.x << ", " << dd.y << ", " << dd.z << ")";
+            continue;
+        }
+        double slack = 0;
+        for (int k = 0; k < 3; ++k)
+            for (double s : {-4.8e-7, 4.8e-7}) {
+                Vec3d p = dd;
+                p[k] += s * std::max({std::abs(dd.x), std::abs(dd.y), std::abs(dd.z)});
+                const FaceUV<double> q = directionToFace(f, p);
+                if (q.face == ref.face) slack = std::max({slack, wrapDistU(f, q.u, ref.u), std::abs(q.v - ref.v)});
+                else slack = 1;
+            }
+        const double err = std::max(wrapDistU(f, u, ref.u), std::abs(v - ref.v));
+        if (slack < 1e-3) maxErr = std::max(maxErr, err);
+        if (err > 2e-6 + 2 * slack && ++uvMismatch <= 5)
+            ADD_FAILURE() << "(u, v) = (" << u << ", " << v << ") vs (" << ref.u << ", " << ref.v << ") for ("
+                          << dd.x << ", " << dd.y << ", " << dd.z << "), slack " << slack;
+    }
+    EXPECT_EQ(faceMismatch, 0);
+    EXPECT_EQ(uvMismatch, 0);
+    std::cout << "[ gpu ] " << toString(f) << " toFace: " << dirs.size() << " directions, max |duv| " << maxErr
+              << " (well-conditioned inputs)\n";
+}
+
+// toDirection and the domain test on (face, u, v) inputs, including the edges and the rims.
+TEST_P(GpuMapping, ToDirectionMatchesCpp) {
+    REQUIRE_GPU();
+    const Format f = GetParam();
+    std::mt19937 rng(777);
+    std::uniform_real_distribution<float> uni(0.f, 1.f);
+    std::vector<Vec3f> pts;  // (face, u, v)
+    const int faces = faceCount(f);
+    for (int i = 0; i < 100000; ++i) pts.push_back({float(i % faces), uni(rng), uni(rng)});
+    const float edge[] = {0.f, 1e-7f, 0.25f, 0.5f, 0.75f, std::nextafter(1.f, 0.f), 1.f};
+    for (int face = 0; face < faces; ++face)
+        for (float a : edge)
+            for (float b : edge) pts.push_back({float(face), a, b});
+    for (int i = 0; i < 2000; ++i) {  // on and around the rim of the disk formats
+        const double t = i * 0.00314, r = 1.0 + (i % 7 - 3) * 1e-7;
+        pts.push_back({float(i % faces), float(0.5 + 0.5 * r * std::cos(t)), float(0.5 + 0.5 * r * std::sin(t))});
+    }
+    const int w = 512, h = int((pts.size() + w - 1) / w);
+    std::vector<float> in(std::size_t(w) * h * 4, 0.f);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        for (int k = 0; k < 3; ++k) in[i * 4 + k] = pts[i][k];
+    const std::vector<float> out = runProbe(f, 1, in, w, h);
+    int dirMismatch = 0, domainMismatch = 0;
+    double maxErr = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        const int face = int(pts[i].x);
+        const double u = pts[i].y, v = pts[i].z;
+        const Vec3d ref = faceToDirection(f, face, u, v);
+        double slack = 0;
+        for (double du : {-2.4e-7, 0.0, 2.4e-7})
+            for (double dv : {-2.4e-7, 0.0, 2.4e-7}) {
+                const Vec3d q = faceToDirection(f, face, u + du, v + dv);
+                slack = std::max(slack, glm::length(q - ref));
+            }
+        const Vec3d got(out[i * 4], out[i * 4 + 1], out[i * 4 + 2]);
+        const double err = glm::length(got - ref);
+        if (slack < 1e-4) maxErr = std::max(maxErr, err);
+        if (err > 2e-6 + 2 * slack && ++dirMismatch <= 5)
+            ADD_FAILURE() << "direction (" << got.x << ", " << got.y << ", " << got.z << ") vs (" << ref.x << ", "
+                          << ref.y << ", " << ref.z << ") at face " << face << " (" << u << ", " << v << ")";
+        const bool gpuIn = out[i * 4 + 3] > 0.5f, cpuIn = uvInDomain(f, u, v);
+        const Vec2d p(2 * u - 1, 1 - 2 * v);
+        if (gpuIn != cpuIn && std::abs(glm::dot(p, p) - 1.0) > 1e-6) ++domainMismatch;
+    }
+    EXPECT_EQ(dirMismatch, 0);
+    EXPECT_EQ(domainMismatch, 0);
+    std::cout << "[ gpu ] " << toString(f) << " toDirection: " << pts.size() << " points, max |dd| " << maxErr << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, GpuMapping, testing::ValuesIn(kFormats),
+                         [](const testing::TestParamInfo<Format>& i) { return std::string(toString(i.param)); });
+
+// --- Conversion against the CPU.
+
+struct Agreement {
+    std::int64_t texels = 0, mismatched = 0, unexplained = 0, sensitive = 0;
+    double maxRelUnflagged = 0;
+};
+
+// A texel is "sensitive" where the CPU result itself moves by more than half the tolerance
+// when its direction moves by 2e-6 (about ten float roundings of the GPU's direction): a
+// face or texel choice that float rounding can flip, or the sphere map's steep rim.
+// Elsewhere GPU and CPU must agree within 1e-4 relative.
+Agreement compare(const EnvMap& src, const EnvMap& gpu, const EnvMap& cpu, const ConvertOptions& o) {
+    constexpr double kRel = 1e-4, kEps = 2e-6;
+    Agreement a;
+    const EnvSampler sampler(src, o.filter);
+    const int c = cpu.channels();
+    const Mat3d inv = glm::transpose(o.rotation);
+    const bool rotate = o.rotation != Mat3d(1.0);
+    std::vector<float> s(c);
+    for (int face = 0; face < cpu.faceCount(); ++face)
+        for (int y = 0; y < cpu.faceHeight(); ++y)
+            for (int x = 0; x < cpu.faceWidth(); ++x) {
+                ++a.texels;
+                const float* g = gpu.face(face).at(x, y);
+                const float* r = cpu.face(face).at(x, y);
+                double rel = 0;
+                for (int k = 0; k < c; ++k)
+                    rel = std::max(rel, std::abs(double(g[k]) - r[k]) / std::max(1e-3, std::abs(double(r[k]))));
+                const double u = gridCentre<double>(o.grid, x, cpu.faceWidth());
+                const double v = gridCentre<double>(o.grid, y, cpu.faceHeight());
+                const bool disk = o.to == Format::Sphere || o.to == Format::Paraboloid;
+                bool sensitive = false;
+                if (disk && o.outside == Outside::Zero) {
+                    const Vec2d p(2 * u - 1, 1 - 2 * v);
+                    sensitive = std::abs(glm::dot(p, p) - 1.0) < 1e-5;
+                }
+                Vec3d d = faceToDirection(o.to, face, u, v);
+                if (rotate) d = inv * d;
+                for (int k = 0; k < 3 && !sensitive; ++k)
+                    for (double e : {-kEps, kEps}) {
+                        Vec3d p = d;
+                        p[k] += e;
+                        sampler.sample(p, s.data());
+                        for (int ch = 0; ch < c; ++ch)
+                            if (std::abs(double(s[ch]) - r[ch]) > 0.5 * kRel * std::max(1e-3, std::abs(double(r[ch]))))
+                                sensitive = true;
+                    }
+                a.sensitive += sensitive;
+                if (rel > kRel) {
+                    ++a.mismatched;
+                    a.unexplained += !sensitive;
+                }
+                if (!sensitive) a.maxRelUnflagged = std::max(a.maxRelUnflagged, rel);
+            }
+    return a;
+}
+
+int cubeEquivalent(Format f) {  // sizes with about 32 texels per cube face edge
+    return f == Format::Cube ? 32 : f == Format::LatLong ? 128 : 64;
+}
+
+TEST(GpuConvert, MatchesCpuForEveryFormatPairAndFilter) {
+    REQUIRE_GPU();
+    std::ostringstream table;
+    for (Filter filter : {Filter::Nearest, Filter::Bilinear, Filter::Bicubic})
+        for (Format from : kFormats)
+            for (Format to : kFormats) {
+                SCOPED_TRACE(std::string(toString(from)) + " -> " + std::string(toString(to)) + ", " +
+                             std::string(toString(filter)));
+                const EnvMap src = noisyMap(from, cubeEquivalent(from), 3);
+                ConvertOptions o;
+                o.to = to;
+                o.size = cubeEquivalent(to) + 6;  // not a multiple of the source: texel centres land everywhere
+                if (to == Format::LatLong) o.size = 140;
+                o.filter = filter;
+                GpuTimings t;
+                const EnvMap gpu = convertGpu(src, o, &t);
+                const EnvMap cpu = convert(src, o);
+                ASSERT_EQ(gpu.storage().pixels().size(), cpu.storage().pixels().size());
+                const Agreement a = compare(src, gpu, cpu, o);
+                EXPECT_EQ(a.unexplained, 0) << a.mismatched << " texels differ";
+                // Mostly exact ties: output texel centres on a source texel edge (the centre row
+                // of an odd-sized output), where float and double round either way.
+                EXPECT_LE(a.mismatched, a.texels * (filter == Filter::Nearest ? 3 : 1) / 100)
+                    << "more texels at a rounding-dependent choice than expected";
+                EXPECT_LE(a.maxRelUnflagged, 1e-4);
+                EXPECT_EQ(t.passes, faceCount(to));
+                table << "  " << toString(from) << " -> " << toString(to) << " " << toString(filter) << ": "
+                      << a.mismatched << "/" << a.texels << " texels differ, all among the " << a.sensitive
+                      << " sensitive ones; max rel. difference elsewhere " << a.maxRelUnflagged << "\n";
+            }
+    std::cout << "[ gpu ] GPU vs CPU conversion:\n" << table.str();
+}
+
+TEST(GpuConvert, NodeGridsRotationAndChannelsMatchCpu) {
+    REQUIRE_GPU();
+    struct Case { Format from; Grid gin; Format to; Grid gout; int channels; bool rotate; Filter filter; };
+    const Case cases[] = {
+        {Format::Cube, Grid::Node, Format::LatLong, Grid::Node, 1, false, Filter::Bilinear},
+        {Format::LatLong, Grid::Node, Format::Cube, Grid::Node, 4, true, Filter::Bilinear},
+        {Format::Sphere, Grid::Node, Format::Paraboloid, Grid::Cell, 2, true, Filter::Nearest},
+        {Format::Paraboloid, Grid::Cell, Format::Sphere, Grid::Node, 4, true, Filter::Bilinear},
+        {Format::Cube, Grid::Cell, Format::Cube, Grid::Cell, 3, true, Filter::Bilinear},
+        {Format::LatLong, Grid::Node, Format::Sphere, Grid::Cell, 3, true, Filter::Bicubic},
+        {Format::Paraboloid, Grid::Node, Format::LatLong, Grid::Cell, 1, false, Filter::Bicubic},
+    };
+    for (const Case& k : cases) {
+        SCOPED_TRACE(std::string(toString(k.from)) + "/" + std::string(toString(k.gin)) + " -> " +
+                     std::string(toString(k.to)) + "/" + std::string(toString(k.gout)));
+        const EnvMap src = noisyMap(k.from, cubeEquivalent(k.from), k.channels, k.gin);
+        ConvertOptions o;
+        o.to = k.to;
+        o.grid = k.gout;
+        o.filter = k.filter;
+        if (k.rotate) o.rotation = rotationFromYawPitchRoll(31, -17, 5);
+        const EnvMap gpu = convertGpu(src, o);
+        const EnvMap cpu = convert(src, o);
+        ASSERT_EQ(gpu.channels(), k.channels);
+        const Agreement a = compare(src, gpu, cpu, o);
+        EXPECT_EQ(a.unexplained, 0) << a.mismatched << " texels differ";
+        EXPECT_LE(a.mismatched, a.texels / 50);
+    }
+}
+
+TEST(GpuConvert, OutsideZeroMatchesCpu) {
+    REQUIRE_GPU();
+    for (Format to : {Format::Sphere, Format::Paraboloid}) {
+        const EnvMap src = noisyMap(Format::Cube, 32, 3);
+        ConvertOptions o;
+        o.to = to;
+        o.size = 70;
+        o.outside = Outside::Zero;
+        const EnvMap gpu = convertGpu(src, o), cpu = convert(src, o);
+        const Agreement a = compare(src, gpu, cpu, o);
+        EXPECT_EQ(a.unexplained, 0) << toString(to);
+        std::int64_t zeros = 0;
+        for (float v : gpu.storage().pixels()) zeros += v == 0.0f;
+        EXPECT_GT(zeros, 0) << "no texel outside the disk was zeroed";
+    }
+}
+
+TEST(GpuConvert, NanPoliciesMatchCpu) {
+    REQUIRE_GPU();
+    EnvMap src = noisyMap(Format::LatLong, 64, 3);
+    src.face(0).at(10, 7)[1] = std::numeric_limits<float>::quiet_NaN();
+    src.face(0).at(40, 20)[0] = std::numeric_limits<float>::infinity();
+    ConvertOptions o;
+    o.to = Format::Cube;
+    o.size = 24;
+    GpuTimings t;
+    o.nan = NanPolicy::Repair;
+    const EnvMap repaired = convertGpu(src, o, &t);
+    EXPECT_EQ(t.nonFiniteSource, 2);
+    for (float v : repaired.storage().pixels()) ASSERT_TRUE(std::isfinite(v));
+    o.nan = NanPolicy::Keep;
+    const EnvMap keptG = convertGpu(src, o), keptC = convert(src, o);
+    std::int64_t nanG = 0, same = 0;
+    for (std::size_t i = 0; i < keptC.storage().pixels().size(); ++i) {
+        const float g = keptG.storage().pixels()[i], c = keptC.storage().pixels()[i];
+        nanG += std::isnan(g);
+        same += std::isnan(g) == std::isnan(c);
+    }
+    EXPECT_GT(nanG, 0);
+    EXPECT_EQ(same, std::int64_t(keptC.storage().pixels().size())) << "NaN texels differ between GPU and CPU";
+    o.nan = NanPolicy::Error;
+    try {
+        (void)convertGpu(src, o);
+        FAIL() << "expected Error(Numeric)";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Numeric);
+    }
+}
+
+TEST(GpuConvert, RejectsFiltersItDoesNotHave) {
+    REQUIRE_GPU();
+    ConvertOptions o;
+    o.filter = Filter::Area;
+    try {
+        (void)convertGpu(noisyMap(Format::Cube, 8, 3), o);
+        FAIL() << "expected Error(Unsupported)";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Unsupported);
+        EXPECT_NE(std::string(e.what()).find("area"), std::string::npos) << e.what();
+    }
+}
+
+// A broken shader gives an Error naming the file and carrying the driver's log.
+TEST(GpuShader, CompileErrorNamesFileAndLog) {
+    REQUIRE_GPU();
+    const std::string dir = std::string(ENVMAP_BINARY_DIR) + "/test_gpu_shaders";
+    std::system(("mkdir -p '" + dir + "/mapping'").c_str());
+    std::ofstream(dir + "/broken.frag") << "#include \"mapping/inc.glsl\"\nout vec4 c;\nvoid main() { c = vec4(undeclared_name); }\n";
+    std::ofstream(dir + "/mapping/inc.glsl") << "float helper() { return 1.0; }\n";
+    const char* old = std::getenv("ENVMAP_SHADER_DIR");
+    const std::string saved = old ? old : "";
+    setenv("ENVMAP_SHADER_DIR", dir.c_str(), 1);
+    gpu::ProgramDesc desc;
+    desc.stages = {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "broken.frag"}};
+    std::string message;
+    Error::Kind kind = Error::Kind::Usage;
+    try {
+        // fullscreen.vert is missing from this folder: the first error is the missing file.
+        GpuContext::shared().impl().program(desc);
+    } catch (const Error& e) {
+        message = e.what();
+        kind = e.kind();
+    }
+    EXPECT_EQ(kind, Error::Kind::Input);
+    EXPECT_NE(message.find("fullscreen.vert"), std::string::npos) << message;
+    desc.stages = {{GL_FRAGMENT_SHADER, "broken.frag"}};
+    message.clear();
+    try {
+        GpuContext::shared().impl().program(desc);
+    } catch (const Error& e) {
+        message = e.what();
+        kind = e.kind();
+    }
+    if (old) setenv("ENVMAP_SHADER_DIR", saved.c_str(), 1);
+    else unsetenv("ENVMAP_SHADER_DIR");
+    EXPECT_EQ(kind, Error::Kind::Internal);
+    EXPECT_NE(message.find("broken.frag"), std::string::npos) << message;
+    EXPECT_NE(message.find("mapping/inc.glsl"), std::string::npos) << "the legend names the included file: " << message;
+    EXPECT_NE(message.find("undeclared_name"), std::string::npos) << "the driver's log is included: " << message;
+}
+
+#endif  // ENVMAP_HAS_GL
+
+TEST(GpuUnavailable, GivesUnsupportedWhenNoContext) {
+    if (gpuAvailable()) GTEST_SKIP() << "a GPU context exists here; covered by the stub build";
+    try {
+        (void)convertGpu(noisyMap(Format::Cube, 4, 3), ConvertOptions{});
+        FAIL() << "expected Error(Unsupported)";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Unsupported);
+    }
+}
+
+}  // namespace
+}  // namespace envmap
