@@ -416,5 +416,125 @@ TEST(BakeEmbree, CancelIsAnOutputError) {
     }
 }
 
+// ---------------------------------------------------------------- raster vs Embree
+
+bool haveRaster() { return bakeAvailable(BakeMethod::Raster); }
+
+// Per-texel agreement of two cube bakes. "Edge" texels are those near a break in the
+// reference's smooth variation (second differences beyond 2%): there a surface boundary
+// (silhouette, depth or material edge) passes through, and a sample direction grazing it may
+// land on either side in rasterisation and ray tracing. Totals weight texels by solid angle.
+struct Agreement {
+    std::int64_t texels = 0, edge = 0, overAll = 0, overInterior = 0;
+    double maxInteriorRel = 0.0;
+    double totalRel[3] = {0, 0, 0};
+};
+
+Agreement agree(const EnvMap& a, const EnvMap& ref, double rel, double abs) {
+    Agreement r;
+    const int n = ref.faceWidth();
+    double ta[3] = {0, 0, 0}, tr[3] = {0, 0, 0};
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const float* pr = ref.face(f).at(x, y);
+                const float* pa = a.face(f).at(x, y);
+                // An edge breaks the smooth variation: a large second difference centred on
+                // this texel or on a neighbour (face borders count as edges).
+                // (Stencils that would leave the face are skipped.)
+                bool edge = false;
+                auto in = [&](int v) { return v >= 0 && v < n; };
+                for (int c = -1; c <= 1 && !edge; ++c)
+                    for (int k = 0; k < 3 && !edge; ++k) {
+                        auto at = [&](int xx, int yy) { return double(ref.face(f).at(xx, yy)[k]); };
+                        const double tol = 0.02 * (std::abs(pr[k]) + 0.05);
+                        for (int d = -1; d <= 1; ++d) {
+                            if (in(x + c - 1) && in(x + c + 1) && in(y + d))
+                                edge |= std::abs(at(x + c - 1, y + d) + at(x + c + 1, y + d) - 2 * at(x + c, y + d)) > tol;
+                            if (in(y + c - 1) && in(y + c + 1) && in(x + d))
+                                edge |= std::abs(at(x + d, y + c - 1) + at(x + d, y + c + 1) - 2 * at(x + d, y + c)) > tol;
+                        }
+                    }
+                bool over = false;
+                for (int k = 0; k < 3; ++k) {
+                    const double d = std::abs(double(pa[k]) - double(pr[k]));
+                    over |= d > rel * std::abs(pr[k]) + abs;
+                    if (!edge) r.maxInteriorRel = std::max(r.maxInteriorRel, d / (std::abs(pr[k]) + abs));
+                }
+                ++r.texels;
+                r.edge += edge;
+                r.overAll += over;
+                r.overInterior += over && !edge;
+                const double w = baking::cubeTexelSolidAngle(ref.grid(), x, y, n);
+                for (int k = 0; k < 3; ++k) {
+                    ta[k] += w * pa[k];
+                    tr[k] += w * pr[k];
+                }
+            }
+    for (int k = 0; k < 3; ++k) r.totalRel[k] = std::abs(ta[k] - tr[k]) / tr[k];
+    return r;
+}
+
+TEST(BakeRaster, ClosedEmissiveBoxEveryTexelIsTheEmission) {
+    if (!haveRaster()) GTEST_SKIP() << "no GL context here";
+    Scene s;
+    const Vec3f e(2.0f, 3.0f, 0.5f);
+    addBox(s, {-1, -1, -3}, {2, 1, 1}, true, addMaterial(s, Vec3f(0.7f), e));
+    BakeOptions o = embreeOptions(16, 4);
+    o.method = BakeMethod::Raster;
+    o.position = {0.3, -0.2, 0.1};
+    BakeReport r;
+    const EnvMap m = bake(s, o, &r);
+    for (float v : m.storage().pixels()) ASSERT_TRUE(v == e.x || v == e.y || v == e.z);
+    for (int f = 0; f < 6; ++f)
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(m.face(f).at(5, 9)[k], e[k]);
+    EXPECT_EQ(r.missSamples, 0);
+    EXPECT_EQ(r.backfaceSamples, 0);
+    EXPECT_GT(r.framesPerSecond, 0.0);
+}
+
+TEST(BakeRaster, AgreesWithEmbreeOnTheBundledScenes) {
+    if (!haveRaster() || !haveEmbree()) GTEST_SKIP() << "needs both a GL context and Embree";
+    struct Case {
+        std::string file;
+        Vec3d at;
+        int size, spp;
+        Grid grid;
+    };
+    const std::string dir = std::string(ENVMAP_SOURCE_DIR) + "/data/scenes/";
+    for (const Case& c : {Case{"room/room.obj", {0.2, 1.4, -0.3}, 32, 4, Grid::Cell},
+                          Case{"room/room.obj", {-0.5, 0.8, 0.6}, 24, 1, Grid::Node},
+                          Case{"sphere/sphere.gltf", {0.4, 1.2, 2.6}, 48, 1, Grid::Cell}}) {
+        Scene s = loadScene(dir + c.file);
+        if (s.lights.empty()) {
+            SceneLight l;
+            l.type = LightType::Point;
+            l.position = {0.3f, 2.5f, 0.2f};
+            l.color = Vec3f(4.0f, 3.5f, 3.0f);
+            s.lights.push_back(l);
+        }
+        BakeOptions o = embreeOptions(c.size, c.spp);
+        o.position = c.at;
+        o.grid = c.grid;
+        BakeReport re, rr;
+        const EnvMap ref = bake(s, o, &re);
+        o.method = BakeMethod::Raster;
+        const EnvMap ras = bake(s, o, &rr);
+        ASSERT_EQ(ras.grid(), c.grid);
+        // Away from edges both bakers shade the same point of the same triangle in float:
+        // 1e-3 relative (llvmpipe's texture filtering included). Edge texels that differ are
+        // counted and must stay below 1% of all texels; the totals over the sphere agree to 1e-3.
+        const Agreement a = agree(ras, ref, 1e-3, 1e-4);
+        EXPECT_EQ(a.overInterior, 0) << c.file << ": max interior error " << a.maxInteriorRel;
+        EXPECT_LE(a.overAll, a.texels / 100) << c.file << " edge texels " << a.edge;
+        for (int k = 0; k < 3; ++k) EXPECT_LT(a.totalRel[k], 1e-3) << c.file << " channel " << k;
+        EXPECT_EQ(rr.missSamples, re.missSamples > 0 ? rr.missSamples : 0);
+        std::printf("[ agreement ] %s %s size %d spp %d: %lld of %lld texels differ beyond the bound (all on edges; "
+                    "%lld edge texels), max interior rel %.2e, totals %.1e %.1e %.1e\n",
+                    c.file.c_str(), std::string(toString(c.grid)).c_str(), c.size, c.spp, (long long)a.overAll,
+                    (long long)a.texels, (long long)a.edge, a.maxInteriorRel, a.totalRel[0], a.totalRel[1], a.totalRel[2]);
+    }
+}
+
 }  // namespace
 }  // namespace envmap
