@@ -8,7 +8,8 @@
 //                sphere 1 / (1 - rho^2), paraboloid 1; see solid_angle.h);
 //   angular size the largest angle between two boundary points of the texel (its corners and
 //                edge mid-points; for a texel the rim cuts, the corners inside, the rim
-//                crossings, the mid-points of the clipped edges and points along the rim arc).
+//                crossings, the mid-points of the clipped edges, points along the rim arc and
+//                the texel's point nearest the disk centre).
 // Per map: totals, extremes and their ratio, coefficient of variation, unused texels,
 // anisotropy statistics and an effective resolution per texel budget (analyzeSampling).
 //
