@@ -1,0 +1,275 @@
+// The built `envmap` tool (ENVMAP_CLI) on the bundled sample: conversions to every format and
+// layout and back with stated error bounds, layouts moved without loss, `info --json`, exit
+// codes, outputs left untouched by failing runs, and `--help` on every command.
+#include <envmap/io.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+using namespace envmap;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSample = ENVMAP_SOURCE_DIR "/data/forest.exr";
+
+class TempDir {
+public:
+    TempDir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path_ = fs::temp_directory_path() / ("envmap_cli_" + std::to_string(::getpid()) + "_" + info->name());
+        fs::remove_all(path_);
+        fs::create_directories(path_);
+    }
+    ~TempDir() { fs::remove_all(path_); }
+    std::string operator/(const std::string& n) const { return (path_ / n).string(); }
+
+private:
+    fs::path path_;
+};
+
+std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct Result {
+    int code = -1;
+    std::string out, err;
+};
+
+// Runs `envmap ARGS` (arguments already shell-quoted where needed).
+Result envmapRun(const std::string& args, const TempDir& dir) {
+    const std::string o = dir / "stdout.txt", e = dir / "stderr.txt";
+    const int status = std::system((std::string("'") + ENVMAP_CLI + "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readText(o);
+    r.err = readText(e);
+    return r;
+}
+
+std::string q(const std::string& s) { return "'" + s + "'"; }
+
+// How far a round-tripped lat-long (cell grid) is from the original: the median and 90th
+// percentile of |a - b| / (|b| + 0.01) over all texel channels (robust to the sun, whose
+// blur would dominate any mean), and the ratio of the solid-angle weighted means (energy).
+struct Diff {
+    double median, p90, energy;
+};
+Diff compare(const EnvMap& a, const EnvMap& b) {
+    EXPECT_EQ(a.storage().pixels().size(), b.storage().pixels().size());
+    EXPECT_EQ(a.format(), Format::LatLong);
+    std::vector<double> rel;
+    double ea = 0, eb = 0;
+    const int w = b.faceWidth(), h = b.faceHeight(), c = b.channels();
+    for (int y = 0; y < h; ++y) {
+        const double weight = std::cos(3.14159265358979 * ((y + 0.5) / h - 0.5));
+        for (int x = 0; x < w; ++x)
+            for (int k = 0; k < c; ++k) {
+                const double va = a.face(0).at(x, y)[k], vb = b.face(0).at(x, y)[k];
+                rel.push_back(std::abs(va - vb) / (std::abs(vb) + 0.01));
+                ea += weight * va;
+                eb += weight * vb;
+            }
+    }
+    std::sort(rel.begin(), rel.end());
+    return {rel[rel.size() / 2], rel[rel.size() * 9 / 10], ea / eb};
+}
+
+// The sample brought to lat-long 128 and back up to 256: a band-limited "original" (a plain
+// point-sampled 4:1 reduction of the photograph is mostly aliasing, which any resampling
+// would change by 10% per texel).
+void makeReference(const TempDir& dir) {
+    ASSERT_EQ(envmapRun("convert " + q(kSample) + " " + q(dir / "ref128.exr") + " --to latlong --size 128 --grid cell --quiet",
+                        dir).code, 0);
+    ASSERT_EQ(envmapRun("convert " + q(dir / "ref128.exr") + " " + q(dir / "ref.exr") +
+                            " --to latlong --size 256 --grid cell --quiet",
+                        dir).code, 0);
+}
+
+}  // namespace
+
+// The sample, first brought to a band-limited lat-long 256 (the "original" here), -> FORMAT/LAYOUT at about
+// twice its angular resolution -> lat-long 256 again, against that original: the loss of two
+// bilinear resamplings plus file precision. Bounds (relative mean absolute error) are about
+// twice the measured values, which are printed.
+TEST(Cli, SampleConvertsToEveryFormatAndLayoutAndBack) {
+    TempDir dir;
+    ASSERT_TRUE(fs::exists(kSample)) << kSample;
+    makeReference(dir);
+    const EnvMap ref = readEnvMap(dir / "ref.exr");
+    struct Case { const char* to; const char* layout; const char* file; const char* size; double median, p90; };
+    // Measured: median 0.023-0.028, p90 0.10-0.13, energy within 0.4%; a flipped or
+    // misplaced face would give errors of order 1.
+    const std::vector<Case> cases{
+        {"cube", "exr", "c.exr", "128", 0.05, 0.25},
+        {"cube", "hcross", "c_hcross.exr", "128", 0.05, 0.25},
+        {"cube", "vcross", "c_vcross.tif", "128", 0.05, 0.25},
+        {"cube", "hstrip", "c_hstrip.exr", "128", 0.05, 0.25},
+        {"cube", "vstrip", "c_vstrip.hdr", "128", 0.05, 0.25},
+        {"cube", "separate", "c_%.exr", "128", 0.05, 0.25},
+        {"latlong", "single", "l.hdr", "512", 0.05, 0.25},
+        {"sphere", "single", "s.exr", "384", 0.05, 0.25},
+        {"paraboloid", "sidebyside", "p.exr", "192", 0.05, 0.25},
+        {"paraboloid", "separate", "p_%.tif", "192", 0.05, 0.25},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(std::string(c.to) + "/" + c.layout + " " + c.file);
+        const std::string mid = dir / c.file, back = dir / "back.exr";
+        const Result r1 = envmapRun("convert " + q(dir / "ref.exr") + " " + q(mid) + " --to " + c.to + " --layout " + c.layout +
+                                        " --size " + c.size + " --quiet",
+                                    dir);
+        ASSERT_EQ(r1.code, 0) << r1.err;
+        // .hdr keeps no tags: the vertical strip is found by its 1:6 aspect ratio.
+        const Result r2 =
+            envmapRun("convert " + q(mid) + " " + q(back) + " --to latlong --size 256 --grid cell --quiet", dir);
+        ASSERT_EQ(r2.code, 0) << r2.err;
+        const EnvMap b = readEnvMap(back);
+        const Diff d = compare(b, ref);
+        std::printf("  %-10s %-10s %-14s relative error median %.4f p90 %.4f, energy ratio %.4f\n", c.to, c.layout,
+                    c.file, d.median, d.p90, d.energy);
+        EXPECT_LT(d.median, c.median);
+        EXPECT_LT(d.p90, c.p90);
+        EXPECT_NEAR(d.energy, 1.0, 0.01);
+    }
+}
+
+// 8-bit outputs clip HDR values: compared with the reference clipped to [0, 1].
+TEST(Cli, SampleThroughEightBitFilesMatchesTheClippedReference) {
+    TempDir dir;
+    makeReference(dir);
+    EnvMap ref = readEnvMap(dir / "ref.exr");
+    for (float& v : ref.storage().pixels()) v = std::clamp(v, 0.0f, 1.0f);
+    for (const char* file : {"c.png", "l.jpg"}) {
+        SCOPED_TRACE(file);
+        const bool cube = std::string(file) == "c.png";
+        const Result r1 = envmapRun("convert " + q(dir / "ref.exr") + " " + q(dir / file) + " --to " +
+                                        (cube ? "cube --size 128" : "latlong --size 512") + " --json",
+                                    dir);
+        ASSERT_EQ(r1.code, 0) << r1.err;
+        EXPECT_GT(nlohmann::json::parse(r1.out)["clipped_ldr"].get<long>(), 0);  // the sky exceeds 1
+        ASSERT_EQ(envmapRun("convert " + q(dir / file) + " " + q(dir / "back.exr") +
+                                " --to latlong --size 256 --grid cell --quiet",
+                            dir).code, 0);
+        const Diff d = compare(readEnvMap(dir / "back.exr"), ref);
+        std::printf("  %-6s against the clipped reference: relative error median %.4f p90 %.4f\n", file, d.median, d.p90);
+        EXPECT_LT(d.median, 0.05);  // measured 0.020 (png), 0.028 (jpg)
+        EXPECT_LT(d.p90, 0.25);     // measured 0.11
+    }
+}
+
+// Layouts only move texels: cube in one layout -> same size and grid in another, nearest
+// filter, gives the same faces exactly.
+TEST(Cli, LayoutChangesAreLossless) {
+    TempDir dir;
+    ASSERT_EQ(envmapRun("convert " + q(kSample) + " " + q(dir / "a.exr") + " --to cube --size 64 --layout hcross --quiet",
+                        dir).code, 0);
+    const EnvMap a = readEnvMap(dir / "a.exr");
+    for (const char* l : {"vcross", "hstrip", "vstrip", "separate"}) {
+        const std::string out = dir / (std::string("b_") + l + (std::string(l) == "separate" ? "%" : "") + ".exr");
+        const Result r = envmapRun("convert " + q(dir / "a.exr") + " " + q(out) + " --to cube --size 64 --filter nearest --layout " +
+                                       l + " --quiet",
+                                   dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        const EnvMap b = readEnvMap(out);
+        EXPECT_EQ(b.layout(), std::string(l) == "separate" ? Layout::Separate : *parseLayout(l));
+        EXPECT_EQ(b.storage().pixels(), a.storage().pixels()) << l;
+    }
+}
+
+TEST(Cli, InfoJsonReportsTheFileAndItsStatistics) {
+    TempDir dir;
+    const Result r = envmapRun("info --json " + q(kSample), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["format"], "latlong");
+    EXPECT_EQ(j["layout"], "single");
+    EXPECT_EQ(j["size"], 1024);
+    EXPECT_EQ(j["face_width"], 1024);
+    EXPECT_EQ(j["face_height"], 512);
+    EXPECT_EQ(j["faces"], 1);
+    EXPECT_EQ(j["channels"], 3);
+    EXPECT_EQ(j["grid"], "cell");
+    EXPECT_EQ(j["file_format"], "openexr");
+    EXPECT_EQ(j["exr_envmap"], "");
+    EXPECT_EQ(j["nan"], 0);
+    // Statistics against the pixels read here.
+    const Image img = readImage(kSample);
+    const char* names[] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) {
+        double mn = 1e30, mx = -1e30, sum = 0;
+        for (std::size_t i = 0; i < img.pixelCount(); ++i) {
+            const double v = img.data()[i * 3 + std::size_t(c)];
+            mn = std::min(mn, v);
+            mx = std::max(mx, v);
+            sum += v;
+        }
+        EXPECT_NEAR(j["stats"][names[c]]["min"].get<double>(), mn, 1e-6 * std::abs(mn) + 1e-9);
+        EXPECT_NEAR(j["stats"][names[c]]["max"].get<double>(), mx, 1e-6 * mx);
+        EXPECT_NEAR(j["stats"][names[c]]["mean"].get<double>(), sum / double(img.pixelCount()), 1e-9 * sum);
+    }
+    // An OpenEXR cube shows its envmap attribute and the node grid.
+    ASSERT_EQ(envmapRun("convert " + q(kSample) + " " + q(dir / "c.exr") + " --to cube --size 32 --quiet", dir).code, 0);
+    const auto c = nlohmann::json::parse(envmapRun("info --json " + q(dir / "c.exr"), dir).out);
+    EXPECT_EQ(c["format"], "cube");
+    EXPECT_EQ(c["layout"], "exr");
+    EXPECT_EQ(c["grid"], "node");
+    EXPECT_EQ(c["exr_envmap"], "cube");
+    EXPECT_EQ(c["faces"], 6);
+}
+
+TEST(Cli, ExitCodesAndUntouchedOutputs) {
+    TempDir dir;
+    const std::string out = dir / "keep.exr";
+    ASSERT_EQ(envmapRun("convert " + q(kSample) + " " + q(out) + " --to sphere --size 32 --quiet", dir).code, 0);
+    const std::string before = readText(out);
+    ASSERT_FALSE(before.empty());
+
+    struct Case { std::string args; int code; const char* mentions; };
+    std::ofstream(dir / "garbage.exr") << std::string(5000, 'x');
+    std::ofstream(dir / "half.exr", std::ios::binary) << before.substr(0, before.size() / 2);
+    const std::vector<Case> cases{
+        {"convert " + q(kSample) + " " + q(out), 2, "--to"},                                   // missing --to
+        {"convert " + q(kSample) + " " + q(out) + " --to cube --bogus", 2, "--bogus"},          // unknown option
+        {"convert " + q(kSample) + " " + q(out) + " --to cube --layout sidebyside", 2, "sidebyside"},
+        {"convert " + q(kSample) + " " + q(out) + " --to cube --layout exr --grid cell", 2, "node"},
+        {"convert " + q(kSample) + " " + q(out) + " --to cube --colorspace nonsense", 2, "nonsense"},
+        {"convert " + q(dir / "absent.exr") + " " + q(out) + " --to cube", 3, "absent.exr"},
+        {"convert " + q(dir / "garbage.exr") + " " + q(out) + " --to cube", 3, "garbage.exr"},
+        {"convert " + q(dir / "half.exr") + " " + q(out) + " --to cube", 3, "half.exr"},
+        {"convert " + q(kSample) + " " + q(out) + " --to cube --from cube", 3, "4N x 3N"},        // 2:1 is no cube
+        {"info " + q(dir / "absent.exr"), 3, "absent.exr"},
+        {"info", 2, "FILE"},
+        {"convert " + q(kSample) + " " + q(dir / "no/such/folder/x.exr") + " --to cube --size 8", 4, "folder"},
+    };
+    for (const Case& c : cases) {
+        const Result r = envmapRun(c.args, dir);
+        EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.mentions), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_EQ(readText(out), before) << "output changed by: " << c.args;
+    }
+    for (const auto& e : fs::directory_iterator(fs::path(out).parent_path()))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+// convert and info here; the other commands' own tests cover their --help.
+TEST(Cli, HelpOnConvertAndInfo) {
+    TempDir dir;
+    for (const char* cmd : {"convert", "info"}) {
+        const Result r = envmapRun(std::string(cmd) + " --help", dir);
+        EXPECT_EQ(r.code, 0) << cmd << ": " << r.err;
+        EXPECT_NE(r.out.find(std::string("envmap ") + cmd), std::string::npos) << r.out;
+    }
+    const Result top = envmapRun("--help", dir);
+    EXPECT_EQ(top.code, 0);
+    EXPECT_NE(top.out.find("exit codes"), std::string::npos);
+}
