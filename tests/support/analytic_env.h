@@ -1,54 +1,10 @@
-// Analytic HDR test environments with known values, shared by the conversion, GPU, bake and
-// benchmark tests: smooth low-order terms plus an optional small bright lobe (a "sun").
+// The analytic test environments live in the library (envmap/synthetic.h) so that the
+// benchmarks and `envmap bench` use the same truth; tests keep their short names here.
 #pragma once
 
-#include <envmap/envmap.h>
-#include <envmap/parallel.h>
-
-#include <cmath>
+#include <envmap/synthetic.h>
 
 namespace envmap::test {
-
-struct AnalyticEnv {
-    double lobePeak = 0.0;          // peak radiance of the lobe (0 = smooth only)
-    double lobeWidthDeg = 3.0;      // lobe angular radius (1/e point), degrees
-    Vec3d lobeDir = glm::normalize(Vec3d(0.3, 0.55, -0.78));
-
-    // Smooth part in [0.2, 2.2]: spherical-harmonic-like terms up to degree 2, different per channel.
-    static double smooth(const Vec3d& d, int channel) {
-        const double a = 1.2 + 0.5 * d.x + 0.3 * d.y * d.y - 0.2 * d.z + 0.15 * d.x * d.z;
-        return a * (1.0 + 0.1 * channel) + 0.05 * channel * d.y;
-    }
-    double lobe(const Vec3d& d) const {
-        if (lobePeak == 0.0) return 0.0;
-        const double w = lobeWidthDeg * kPi<double> / 180.0;
-        const double c = glm::dot(glm::normalize(d), lobeDir);
-        // exp(-(angle/w)^2) with angle^2 ~ 2 (1 - cos angle) near the centre
-        return lobePeak * std::exp(-2.0 * (1.0 - c) / (w * w));
-    }
-    double operator()(const Vec3d& d, int channel) const { return smooth(d, channel) + lobe(d); }
-
-    // Fills every texel of `m` with the value at its centre direction.
-    void fill(EnvMap& m, int threads = 0) const {
-        const int fw = m.faceWidth(), fh = m.faceHeight(), c = m.channels();
-        parallelFor(std::int64_t(fh) * m.faceCount(), threads, [&](std::int64_t b, std::int64_t e, int) {
-            for (std::int64_t r = b; r < e; ++r) {
-                const int face = int(r / fh), y = int(r % fh);
-                for (int x = 0; x < fw; ++x) {
-                    const Vec3d d = faceToDirection(m.format(), face, gridCentre<double>(m.grid(), x, fw),
-                                                    gridCentre<double>(m.grid(), y, fh));
-                    float* p = m.face(face).at(x, y);
-                    for (int k = 0; k < c; ++k) p[k] = float((*this)(d, k));
-                }
-            }
-        });
-    }
-};
-
-inline EnvMap makeAnalytic(Format f, int size, const AnalyticEnv& env, int channels = 3, Grid grid = Grid::Cell) {
-    EnvMap m(f, size, channels, grid);
-    env.fill(m);
-    return m;
-}
-
+using envmap::AnalyticEnv;
+using envmap::makeAnalytic;
 }  // namespace envmap::test

@@ -1,10 +1,360 @@
-// envmap bench — placeholder until issue #4 lands; it refuses with exit code 5.
+// envmap bench accuracy: error against run time for every conversion pair, filter, output
+// size, thread count and device, on an analytic HDR environment with known truth; peers
+// (exrenvmap, ffmpeg v360, cmgen) run on the same cases when installed (bench_peers.h).
+// Writes a TSV, a markdown table and a log-log plot under --out (bench/results by default).
+#include "bench_peers.h"
 #include "cli.h"
+#include "options.h"
+
+#include <envmap/analyze.h>
+#include <envmap/convert.h>
+#include <envmap/gpu.h>
+#include <envmap/parallel.h>
+#include <envmap/synthetic.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
 
 namespace envmap::cli {
 
-int cmdBench(const std::vector<std::string>&) {
-    throw Error(Error::Kind::Unsupported, "'envmap bench' is not implemented in this version");
+namespace {
+
+std::vector<OptionSpec> spec() {
+    return {
+        {"pairs", true, "conversion pairs, e.g. cube:latlong,latlong:sphere (default: the 10 pairs)", "LIST"},
+        {"filters", true, "filters to run (default nearest,bilinear,bicubic,area)", "LIST"},
+        {"sizes", true, "output sizes as cube-face equivalents (default 64,256,1024)", "LIST"},
+        {"source-size", true, "source size as a cube-face equivalent (default 1024)", "N"},
+        {"threads", true, "thread counts, 0 = all cores (default 1,0)", "LIST"},
+        {"devices", true, "cpu and/or gpu (default cpu, plus gpu when a context can be made)", "LIST"},
+        {"runs", true, "timed runs per case after one warm-up; the median is reported (default 5)", "N"},
+        {"no-peers", false, "do not run exrenvmap, ffmpeg or cmgen"},
+        {"quick", false, "small smoke run: sizes 16,32, source 64, 3 runs"},
+        {"out", true, "folder for accuracy.tsv, accuracy.md, accuracy.png (default bench/results)", "DIR"},
+        {"json", false, "print all rows as JSON on stdout"},
+        {"quiet", false, "no progress"},
+        {"help", false, "this text"},
+    };
+}
+
+std::vector<std::string> splitList(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+std::vector<int> intList(const std::string& s, const char* option) {
+    std::vector<int> out;
+    for (const auto& i : splitList(s)) {
+        try {
+            out.push_back(std::stoi(i));
+        } catch (const std::exception&) {
+            throw Error(Error::Kind::Usage, std::string(option) + ": '" + i + "' is not an integer");
+        }
+    }
+    return out;
+}
+
+// The test environment: smooth terms plus a 2-degree sun of peak 1000 (HDR).
+AnalyticEnv benchEnv() {
+    AnalyticEnv env;
+    env.lobePeak = 1000.0;
+    env.lobeWidthDeg = 2.0;
+    return env;
+}
+
+// Texel averages of the analytic environment: k x k midpoint rule weighted by each
+// sub-sample's solid angle (dOmega ~ density), k large enough to resolve the sun.
+EnvMap averagedTruth(Format f, int size, Grid g, const AnalyticEnv& env, int k) {
+    EnvMap m(f, size, 3, g);
+    const int fw = m.faceWidth(), fh = m.faceHeight();
+    parallelFor(std::int64_t(fh) * m.faceCount(), 0, [&](std::int64_t b, std::int64_t e, int) {
+        for (std::int64_t r = b; r < e; ++r) {
+            const int face = int(r / fh), y = int(r % fh);
+            const Vec2d bv = gridTexelBounds<double>(g, y, fh);
+            for (int x = 0; x < fw; ++x) {
+                const Vec2d bu = gridTexelBounds<double>(g, x, fw);
+                double acc[3] = {0, 0, 0}, wsum = 0;
+                for (int j = 0; j < k; ++j)
+                    for (int i = 0; i < k; ++i) {
+                        const double u = bu.x + (i + 0.5) / k * (bu.y - bu.x);
+                        const double v = bv.x + (j + 0.5) / k * (bv.y - bv.x);
+                        if (!uvInDomain(f, u, v)) continue;
+                        // Solid-angle weight of the sub-sample: the texel's measure is uniform
+                        // enough inside one texel that the direction's density suffices.
+                        const Vec3d d = faceToDirection(f, face, u, v);
+                        const double w = f == Format::LatLong ? std::cos(kPi<double> * (0.5 - v))
+                                         : f == Format::Cube
+                                             ? std::pow(1 + (2 * u - 1) * (2 * u - 1) + (2 * v - 1) * (2 * v - 1), -1.5)
+                                         : f == Format::Paraboloid
+                                             ? std::pow(1 + (2 * u - 1) * (2 * u - 1) + (1 - 2 * v) * (1 - 2 * v), -2.0)
+                                             : 1.0;
+                        for (int c = 0; c < 3; ++c) acc[c] += w * env(d, c);
+                        wsum += w;
+                    }
+                float* p = m.face(face).at(x, y);
+                for (int c = 0; c < 3; ++c) p[c] = wsum > 0 ? float(acc[c] / wsum) : 0.0f;
+            }
+        }
+    });
+    return m;
+}
+
+struct Errors {
+    double rmseAvg = 0, maxRelAvg = 0;      // against texel averages
+    double rmsePoint = 0, maxRelPoint = 0;  // against the value at the texel centre
+    double lobeEnergy = 0;                  // relative error of the energy near the sun
+    double energy = 0;                      // relative error of the energy over the sphere
+};
+
+Errors measure(const EnvMap& out, const EnvMap& avgTruth, const AnalyticEnv& env) {
+    const Format f = out.format();
+    const Grid g = out.grid();
+    const int fw = out.faceWidth(), fh = out.faceHeight();
+    const double cosCone = std::cos(5 * env.lobeWidthDeg * kPi<double> / 180.0);
+    double se = 0, st = 0, sp = 0, stp = 0, lobeOut = 0, lobeTrue = 0, eOut = 0, eTrue = 0;
+    Errors e;
+    for (int face = 0; face < out.faceCount(); ++face)
+        for (int y = 0; y < fh; ++y)
+            for (int x = 0; x < fw; ++x) {
+                const double omega = texelSolidAngle(f, g, out.size(), face, x, y);
+                if (omega <= 0) continue;
+                const Vec3d d = faceToDirection(f, face, gridCentre<double>(g, x, fw), gridCentre<double>(g, y, fh));
+                const bool nearSun = glm::dot(d, env.lobeDir) > cosCone;
+                for (int c = 0; c < 3; ++c) {
+                    const double o = out.face(face).at(x, y)[c], t = avgTruth.face(face).at(x, y)[c];
+                    const double tp = env(d, c);
+                    se += omega * (o - t) * (o - t);
+                    st += omega * t * t;
+                    sp += omega * (o - tp) * (o - tp);
+                    stp += omega * tp * tp;
+                    e.maxRelAvg = std::max(e.maxRelAvg, std::abs(o - t) / std::abs(t));
+                    e.maxRelPoint = std::max(e.maxRelPoint, std::abs(o - tp) / std::abs(tp));
+                    if (c == 0) {
+                        eOut += omega * o;
+                        eTrue += omega * t;
+                        if (nearSun) {
+                            lobeOut += omega * o;
+                            lobeTrue += omega * t;
+                        }
+                    }
+                }
+            }
+    e.rmseAvg = std::sqrt(se / st);
+    e.rmsePoint = std::sqrt(sp / stp);
+    e.lobeEnergy = lobeTrue > 0 ? lobeOut / lobeTrue - 1 : 0;
+    e.energy = eTrue > 0 ? eOut / eTrue - 1 : 0;
+    return e;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0 : v[v.size() / 2];
+}
+
+struct Row {
+    std::string from, to, filter, device;
+    int size = 0, threads = 0;
+    std::int64_t texels = 0;
+    double seconds = 0, upload = 0, draw = 0, readback = 0;
+    Errors err;
+    std::string note;
+};
+
+std::string fmt(double v, int prec = 3) {
+    std::ostringstream os;
+    os << std::setprecision(prec) << v;
+    return os.str();
+}
+
+void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double memcpyGBs) {
+    std::filesystem::create_directories(dir);
+    const int cores = int(std::thread::hardware_concurrency());
+    std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+    {
+        std::ofstream tsv(dir + "/accuracy.tsv.tmp");
+        tsv << "# envmap bench accuracy, " << date << ", " << cores << " cores, memcpy " << fmt(memcpyGBs) << " GB/s\n";
+        tsv << "from\tto\tfilter\tdevice\tsize\tthreads\ttexels\tseconds\tmtexel_per_s\tupload_s\tdraw_s\treadback_s"
+               "\trmse_avg\tmax_rel_avg\trmse_point\tmax_rel_point\tlobe_energy_err\tenergy_err\tnote\n";
+        for (const Row& r : rows)
+            tsv << r.from << '\t' << r.to << '\t' << r.filter << '\t' << r.device << '\t' << r.size << '\t'
+                << r.threads << '\t' << r.texels << '\t' << r.seconds << '\t' << r.texels / r.seconds * 1e-6 << '\t'
+                << r.upload << '\t' << r.draw << '\t' << r.readback << '\t' << r.err.rmseAvg << '\t' << r.err.maxRelAvg
+                << '\t' << r.err.rmsePoint << '\t' << r.err.maxRelPoint << '\t' << r.err.lobeEnergy << '\t'
+                << r.err.energy << '\t' << r.note << '\n';
+    }
+    std::filesystem::rename(dir + "/accuracy.tsv.tmp", dir + "/accuracy.tsv");
+    {
+        std::ofstream md(dir + "/accuracy.md.tmp");
+        md << "# Error against run time\n\nGenerated by `envmap bench accuracy` on " << date << ", " << cores
+           << " cores (memcpy " << fmt(memcpyGBs) << " GB/s). Environment: smooth terms plus a 2-degree sun of peak "
+              "1000; the source holds texel averages at the source size. Errors are solid-angle weighted and "
+              "relative: `rmse avg` against the true texel averages, `rmse point` against the value at texel "
+              "centres, `sun` the error of the energy within 10 degrees of the sun, `energy` over the sphere. "
+              "Time: median of the runs after a warm-up; Mtexel/s counts output texels.\n\n";
+        md << "| from | to | filter | device | size | threads | ms | Mtexel/s | rmse avg | max rel avg | rmse point | "
+              "sun | energy | note |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for (const Row& r : rows)
+            md << "| " << r.from << " | " << r.to << " | " << r.filter << " | " << r.device << " | " << r.size << " | "
+               << r.threads << " | " << fmt(r.seconds * 1e3) << " | " << fmt(r.texels / r.seconds * 1e-6) << " | "
+               << fmt(r.err.rmseAvg) << " | " << fmt(r.err.maxRelAvg) << " | " << fmt(r.err.rmsePoint) << " | "
+               << fmt(r.err.lobeEnergy) << " | " << fmt(r.err.energy) << " | " << r.note << " |\n";
+    }
+    std::filesystem::rename(dir + "/accuracy.md.tmp", dir + "/accuracy.md");
+}
+
+}  // namespace
+
+int cmdBench(const std::vector<std::string>& argv) {
+    const auto sp = spec();
+    Args a(argv, sp);
+    if (a.has("help") || a.positional().empty()) {
+        std::cout << usageText("envmap bench accuracy [options]",
+                               "Error against run time for conversion pairs x filters x sizes x threads x devices\n"
+                               "on an analytic HDR environment; peers run on the same cases when installed.",
+                               sp);
+        return a.has("help") ? kOk : kUsage;
+    }
+    if (a.positional()[0] != "accuracy")
+        throw Error(Error::Kind::Usage, "unknown benchmark '" + a.positional()[0] + "' (expected: accuracy)");
+    const bool quick = a.has("quick"), json = a.has("json"), quiet = a.has("quiet") || json;
+
+    std::vector<std::pair<Format, Format>> pairs;
+    if (a.has("pairs")) {
+        for (const auto& p : splitList(a.get("pairs"))) {
+            auto colon = p.find(':');
+            if (colon == std::string::npos) throw Error(Error::Kind::Usage, "--pairs: expected FROM:TO, got '" + p + "'");
+            pairs.push_back({parseFormatOrThrow(p.substr(0, colon), "--pairs"), parseFormatOrThrow(p.substr(colon + 1), "--pairs")});
+        }
+    } else {
+        const std::pair<Format, Format> base[] = {{Format::Cube, Format::LatLong}, {Format::Cube, Format::Sphere},
+                                                  {Format::Cube, Format::Paraboloid}, {Format::LatLong, Format::Sphere},
+                                                  {Format::LatLong, Format::Paraboloid}};
+        for (auto [x, y] : base) {
+            pairs.push_back({x, y});
+            pairs.push_back({y, x});
+        }
+    }
+    std::vector<Filter> filters;
+    for (const auto& f : splitList(a.get("filters", "nearest,bilinear,bicubic,area"))) filters.push_back(parseFilterOrThrow(f));
+    const std::vector<int> sizes = intList(a.get("sizes", quick ? "16,32" : "64,256,1024"), "--sizes");
+    const int sourceSize = a.getInt("source-size", quick ? 64 : 1024);
+    const std::vector<int> threadList = intList(a.get("threads", "1,0"), "--threads");
+    const int runs = a.getInt("runs", quick ? 3 : 5);
+    if (runs < 1 || sourceSize < 1) throw Error(Error::Kind::Usage, "--runs and --source-size must be positive");
+    for (int s : sizes)
+        if (s < 1) throw Error(Error::Kind::Usage, "--sizes must be positive");
+    std::vector<std::string> devices = splitList(a.get("devices", gpuAvailable() ? "cpu,gpu" : "cpu"));
+    for (const auto& d : devices)
+        if (d != "cpu" && d != "gpu") throw Error(Error::Kind::Usage, "--devices: expected cpu or gpu, got '" + d + "'");
+    const std::string outDir = a.get("out", std::string(ENVMAP_SOURCE_DIR) + "/bench/results");
+
+    const AnalyticEnv env = benchEnv();
+    // memcpy bandwidth in this run, for the distance to the memory limit.
+    double memcpyGBs = 0;
+    {
+        std::vector<float> x(std::size_t(1) << 24, 1.0f), y(x.size());
+        std::vector<double> t;
+        for (int i = 0; i < 5; ++i) {
+            const auto t0 = std::chrono::steady_clock::now();
+            std::copy(x.begin(), x.end(), y.begin());
+            t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+        memcpyGBs = double(x.size() * sizeof(float)) / median(t) * 1e-9;
+    }
+
+    std::vector<Row> rows;
+    std::size_t caseIndex = 0;
+    const std::size_t caseCount = pairs.size() * filters.size() * sizes.size() * (threadList.size() + 1);
+    Progress progress("bench", !quiet);
+    for (auto [from, to] : pairs) {
+        // Source: texel averages of the environment at the source size.
+        const EnvMap src = averagedTruth(from, defaultSize(Format::Cube, sourceSize, from), Grid::Cell, env, 4);
+        for (int size : sizes) {
+            const int outSize = defaultSize(Format::Cube, size, to);
+            const int k = std::clamp(int(std::ceil(512.0 / size)), 2, 8);
+            const EnvMap truth = averagedTruth(to, outSize, Grid::Cell, env, k);
+            for (Filter filter : filters) {
+                for (const auto& device : devices) {
+                    const std::vector<int> tl = device == "gpu" ? std::vector<int>{0} : threadList;
+                    for (int threads : tl) {
+                        progress(double(caseIndex++) / double(caseCount));
+                        ConvertOptions o;
+                        o.to = to;
+                        o.size = outSize;
+                        o.filter = filter;
+                        o.threads = threads;
+                        Row r{std::string(toString(from)), std::string(toString(to)), std::string(toString(filter)),
+                              device, size, device == "gpu" ? 0 : resolveThreads(threads)};
+                        std::vector<double> t, up, dr, rb;
+                        EnvMap out;
+                        try {
+                            for (int i = 0; i <= runs; ++i) {
+                                const auto t0 = std::chrono::steady_clock::now();
+                                GpuTimings gt;
+                                out = device == "gpu" ? convertGpu(src, o, &gt) : convert(src, o);
+                                const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                                if (i == 0) continue;  // warm-up (and shader compilation)
+                                t.push_back(dt);
+                                up.push_back(gt.upload);
+                                dr.push_back(gt.draw);
+                                rb.push_back(gt.readback);
+                            }
+                        } catch (const Error& e) {
+                            if (e.kind() != Error::Kind::Unsupported) throw;
+                            continue;  // e.g. a filter the GPU path does not offer
+                        }
+                        r.seconds = median(t);
+                        r.upload = median(up);
+                        r.draw = median(dr);
+                        r.readback = median(rb);
+                        r.texels = std::int64_t(out.texelCount());
+                        r.err = measure(out, truth, env);
+                        rows.push_back(r);
+                    }
+                }
+            }
+            // Peers on the same case (they take lat-long or cube sources).
+            if (!a.has("no-peers"))
+                for (const PeerRun& pr : runPeers(src, to, outSize, runs)) {
+                    Row r{std::string(toString(from)), std::string(toString(to)), pr.filter, pr.peer, size, pr.threads};
+                    r.seconds = pr.seconds;
+                    r.texels = std::int64_t(pr.output.texelCount());
+                    r.err = measure(pr.output, truth, env);
+                    r.note = pr.note;
+                    rows.push_back(r);
+                }
+        }
+    }
+    progress.finish();
+    writeOutputs(rows, outDir, memcpyGBs);
+    if (json) {
+        nlohmann::json j = nlohmann::json::array();
+        for (const Row& r : rows)
+            j.push_back({{"from", r.from}, {"to", r.to}, {"filter", r.filter}, {"device", r.device}, {"size", r.size},
+                         {"threads", r.threads}, {"texels", r.texels}, {"seconds", r.seconds},
+                         {"mtexel_per_s", r.texels / r.seconds * 1e-6}, {"upload_s", r.upload}, {"draw_s", r.draw},
+                         {"readback_s", r.readback}, {"rmse_avg", r.err.rmseAvg}, {"max_rel_avg", r.err.maxRelAvg},
+                         {"rmse_point", r.err.rmsePoint}, {"max_rel_point", r.err.maxRelPoint},
+                         {"lobe_energy_err", r.err.lobeEnergy}, {"energy_err", r.err.energy}, {"note", r.note}});
+        printJson(j);
+    } else if (!a.has("quiet")) {
+        std::cout << "wrote " << outDir << "/accuracy.tsv and accuracy.md (" << rows.size() << " rows)\n";
+    }
+    return kOk;
 }
 
 }  // namespace envmap::cli

@@ -1,0 +1,53 @@
+// Peers for `envmap bench accuracy`: OpenEXR's exrenvmap, ffmpeg's v360 filter and
+// Filament's cmgen, run on the same source as libenvmap when they are installed. Each
+// peer's conventions (face order and orientation, lat-long centre and texel grid) are learnt
+// from what it writes for a map whose texels hold their own direction, not assumed.
+// docs/peers.md holds what was measured.
+#pragma once
+
+#include <envmap/envmap.h>
+
+#include <string>
+#include <vector>
+
+namespace envmap::cli {
+
+struct PeerRun {
+    std::string peer;    // "exrenvmap", "ffmpeg-v360", "cmgen"
+    std::string filter;  // the peer's own filter name
+    int threads = 1;     // threads the peer used (1 where it is single-threaded)
+    double seconds = 0;  // median wall time of the runs, process start to output written
+    EnvMap output;       // resampled into libenvmap's conventions (format `to`, the same size)
+    std::string note;    // e.g. "clips HDR to half", "single-threaded"
+    // Added by bench_peers.cpp (cmd_bench.cpp does not need them):
+    EnvMap native;           // the peer's texels moved (never resampled) into our face order and
+                             // orientation, on the peer's own grid; `output` is this map when
+                             // that grid is Cell, else this map resampled onto Cell
+    double cpuSeconds = 0;   // median user+system CPU time of the process
+};
+
+// Every installed peer that can convert src into `to` at `size`; none when none is installed.
+// A peer that fails on a case is left out (a line on stderr says why).
+std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs);
+
+// What was learnt about one peer converting `from` into `to` (cached per process).
+struct PeerConvention {
+    std::string peer;
+    Format from = Format::LatLong, to = Format::Cube;
+    bool ok = false;
+    std::string error;             // why learning failed, when !ok
+    Grid grid = Grid::Cell;        // where the centres of the peer's output texels sit
+    std::vector<std::string> faces;  // per output slot: "slot k -> our face F, transform"
+    double meanResidual = 0;       // mean / max angle between the direction the peer wrote into a
+    double maxResidual = 0;        // texel and our texel's centre direction, in output texels
+    std::string encoding;          // how directions were fed ("raw" or "0.5+0.5d")
+    std::string hdr;               // what a constant (-0.5, 2, 1e5) map came back as
+    std::string describe() const;  // one paragraph for docs and test logs
+};
+
+// Peers found on PATH among "exrenvmap", "ffmpeg-v360", "cmgen".
+std::vector<std::string> installedPeers();
+// Learns (or returns the cached) conventions of `peer` for from -> to.
+PeerConvention learnPeer(const std::string& peer, Format from, Format to);
+
+}  // namespace envmap::cli
