@@ -34,6 +34,7 @@ template <class T> using Vec3 = glm::vec<3, T, glm::defaultp>;
 using Vec3d = Vec3<double>;
 using Vec3f = Vec3<float>;
 using Vec2d = Vec2<double>;
+using Vec2f = Vec2<float>;
 using Mat3d = glm::dmat3;
 
 template <class T> inline constexpr T kPi = T(3.141592653589793238462643383279502884L);
