@@ -1,10 +1,303 @@
-// envmap preview — placeholder until issue #8 lands; it refuses with exit code 5.
+// envmap preview ENV OUT: a reflective object lit by ENV in front of ENV as a skybox, on the
+// GPU or by the CPU reference renderer (docs/preview.md); frames, blends, ripples, masks,
+// displacement; --compare draws the four formats of ENV side by side.
 #include "cli.h"
+#include "options.h"
+
+#include <envmap/gpu.h>
+#include <envmap/io.h>
+#include <envmap/preview.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
 
 namespace envmap::cli {
 
-int cmdPreview(const std::vector<std::string>&) {
-    throw Error(Error::Kind::Unsupported, "'envmap preview' is not implemented in this version");
+namespace {
+
+std::vector<OptionSpec> spec() {
+    std::vector<OptionSpec> s = {
+        {"object", true, "sphere (default) | torus | teapot | a mesh file (.obj, .gltf, .glb)", "O"},
+        {"size", true, "image size WxH, or N for NxN (default 512x512)", "WxH"},
+        {"camera", true, "yaw,pitch,distance of the orbit camera, degrees and object radii (default 0,15,3)", "Y,P,D"},
+        {"fov", true, "vertical field of view in degrees (default 45)", "DEG"},
+        {"exposure", true, "exposure in stops, applied to every output (default 0)", "EV"},
+        {"tone", true, "tone curve of 8-bit outputs: aces (default) | reinhard | clamp (none)", "T"},
+        {"material", true, "mirror (default) | fresnel[:R,G,B] (Schlick, F0; default 0.04) | glossy[:ROUGHNESS] "
+                           "(default 0.3) | matcap (sphere map as view-space lighting)", "M"},
+        {"device", true, "gpu | cpu | auto (default: gpu if a context can be made, else cpu)", "D"},
+        {"frames", true, "render N frames (a turntable unless --no-turntable); OUT needs %04d or ####, "
+                         "else _%04d is added before the extension", "N"},
+        {"no-turntable", false, "keep the camera still over the frames"},
+        {"blend", true, "crossfade to a second environment over the frames", "ENV2"},
+        {"ripple", true, "ripple the reflection: amplitude (1/1000), frequency, speed", "A,F,S"},
+        {"mask", true, "alpha mask: the object is cut away where channel 0 < 0.5 (read raw, not sRGB)", "FILE"},
+        {"displace", true, "displacement map (channel 0, read raw) moving vertices along the normal", "FILE"},
+        {"amount", true, "displacement scale in object radii (default 0.1)", "A"},
+        {"no-skybox", false, "black behind the object"},
+        {"compare", false, "one sheet: cube, lat-long, sphere and paraboloid versions of ENV at one texel budget "
+                           "with their differences to a CPU render of ENV"},
+        {"budget", true, "--compare: texels per version (default 98304 = a 128 cube)", "N"},
+        {"diff-scale", true, "--compare: difference images show |diff| x S (default 8)", "S"},
+        {"threads", true, "CPU threads (default 0 = all cores)", "N"},
+        {"json", false, "print the result as JSON on stdout"},
+        {"quiet", false, "no progress bar or warnings"},
+        {"help", false, "this text"},
+    };
+    for (auto& o : readOptionSpecs()) s.push_back(o);
+    return s;
+}
+
+std::pair<int, int> parseSize(const std::string& s) {
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    const int n = std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra);
+    if (n == 1) return {w, w};
+    if (n == 3 && (x == 'x' || x == 'X')) return {w, h};
+    throw Error(Error::Kind::Usage, "--size: expected WxH or N, got '" + s + "'");
+}
+
+void parseMaterial(const std::string& s, PreviewOptions& o) {
+    const auto colon = s.find(':');
+    const std::string name = s.substr(0, colon), arg = colon == std::string::npos ? "" : s.substr(colon + 1);
+    auto m = parsePreviewMaterial(name);
+    if (!m) throw Error(Error::Kind::Usage, "--material: expected mirror, fresnel[:R,G,B], glossy[:ROUGHNESS] or matcap, got '" + s + "'");
+    o.material = *m;
+    if (arg.empty()) return;
+    std::vector<double> v;
+    std::stringstream ss(arg);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        try {
+            std::size_t pos = 0;
+            v.push_back(std::stod(item, &pos));
+            if (pos != item.size()) throw std::invalid_argument(item);
+        } catch (const std::exception&) {
+            throw Error(Error::Kind::Usage, "--material: '" + item + "' is not a number");
+        }
+    }
+    if (o.material == PreviewMaterial::Fresnel && (v.size() == 1 || v.size() == 3))
+        o.baseColor = v.size() == 1 ? Vec3d(v[0]) : Vec3d(v[0], v[1], v[2]);
+    else if (o.material == PreviewMaterial::Glossy && v.size() == 1)
+        o.roughness = v[0];
+    else
+        throw Error(Error::Kind::Usage, "--material " + s + ": fresnel takes R,G,B (or one grey value), glossy one roughness, "
+                                        "the others nothing");
+}
+
+// Frame file name: printf-style %d / %0Nd, or a run of '#' (zero-padded to its length).
+std::string framePath(const std::string& pattern, int index, int frames) {
+    const auto pct = pattern.find('%');
+    if (pct != std::string::npos) {
+        std::size_t end = pct + 1;
+        while (end < pattern.size() && (std::isdigit((unsigned char)pattern[end]) != 0)) ++end;
+        if (end < pattern.size() && pattern[end] == 'd') {
+            const std::string fmt = pattern.substr(pct, end - pct + 1);
+            char b[64];
+            std::snprintf(b, sizeof b, fmt.c_str(), index);
+            return pattern.substr(0, pct) + b + pattern.substr(end + 1);
+        }
+        throw Error(Error::Kind::Usage, "OUT: only %d or %0Nd may appear in a frame pattern, got '" + pattern + "'");
+    }
+    const auto hash = pattern.find('#');
+    if (hash != std::string::npos) {
+        std::size_t end = hash;
+        while (end < pattern.size() && pattern[end] == '#') ++end;
+        std::string num = std::to_string(index);
+        if (num.size() < end - hash) num.insert(0, end - hash - num.size(), '0');
+        return pattern.substr(0, hash) + num + pattern.substr(end);
+    }
+    if (frames == 1) return pattern;
+    const std::string ext = extensionOf(pattern);
+    const std::string stem = pattern.substr(0, pattern.size() - ext.size());
+    char b[32];
+    std::snprintf(b, sizeof b, "_%04d", index);
+    return stem + b + ext;
+}
+
+std::shared_ptr<const Image> readRaw(const std::string& path) {
+    return std::make_shared<const Image>(readImage(path, "raw"));
+}
+
+}  // namespace
+
+int cmdPreview(const std::vector<std::string>& argv) {
+    const auto sp = spec();
+    Args a(argv, sp);
+    if (a.has("help")) {
+        std::cout << usageText("envmap preview ENV OUT [options]   |   envmap preview --compare ENV OUT.png [options]",
+                               "Render a reflective object lit by ENV (any format), with ENV behind it as a skybox.\n"
+                               "OUT.exr is linear (exposure applied); other outputs are tone-mapped and sRGB-encoded.\n"
+                               "See docs/preview.md for the camera, the objects' uv, the materials and the bounds.",
+                               sp);
+        return kOk;
+    }
+    if (a.positional().size() != 2) throw Error(Error::Kind::Usage, "preview needs ENV and OUT (see --help)");
+    const std::string& envPath = a.positional()[0];
+    const std::string& out = a.positional()[1];
+    const bool json = a.has("json"), quiet = a.has("quiet");
+
+    PreviewOptions o;
+    if (a.has("size")) std::tie(o.width, o.height) = parseSize(a.get("size"));
+    else if (a.has("compare")) o.width = o.height = 384;
+    if (a.has("camera")) {
+        const auto c = a.getDoubles("camera", 3);
+        o.camera.yaw = c[0];
+        o.camera.pitch = c[1];
+        o.camera.distance = c[2];
+    } else if (a.has("compare")) {
+        o.camera.yaw = 150;  // the sphere map's rim direction (-Z) and the paraboloid seam both in view
+        o.camera.pitch = 20;
+    }
+    o.camera.fov = a.getDouble("fov", o.camera.fov);
+    const std::string object = a.get("object", "sphere");
+    if (auto ob = parsePreviewObject(object)) o.object = *ob;
+    else {
+        o.object = PreviewObject::Mesh;
+        o.meshPath = object;
+    }
+    if (a.has("material")) parseMaterial(a.get("material"), o);
+    if (a.has("ripple")) {
+        const auto r = a.getDoubles("ripple", 3);
+        o.ripple = {r[0], r[1], r[2]};
+    }
+    if (a.has("mask")) o.mask = readRaw(a.get("mask"));
+    if (a.has("displace")) o.displacement = readRaw(a.get("displace"));
+    else if (a.has("amount")) throw Error(Error::Kind::Usage, "--amount needs --displace FILE");
+    o.displaceAmount = a.getDouble("amount", 0.1);
+    o.skybox = !a.has("no-skybox");
+    o.threads = a.getInt("threads", 0);
+    const double exposure = a.getDouble("exposure", 0.0);
+    ToneCurve tone = ToneCurve::Aces;
+    if (a.has("tone")) {
+        auto t = parseToneCurve(a.get("tone"));
+        if (!t) throw Error(Error::Kind::Usage, "--tone: expected aces, reinhard or clamp, got '" + a.get("tone") + "'");
+        tone = *t;
+    }
+    const int frames = a.getInt("frames", 1);
+    if (frames < 1 || frames > 100000) throw Error(Error::Kind::Usage, "--frames must lie in 1..100000");
+
+    const std::string device = a.get("device", "auto");
+    PreviewDevice dev = PreviewDevice::Cpu;
+    if (device == "auto") {
+        const GpuInfo gi = gpuInfo();
+        dev = gi.available ? PreviewDevice::Gpu : PreviewDevice::Cpu;
+        if (!gi.available && !quiet && !json) warn("--device auto: rendering on the CPU (" + gi.reason + ")");
+    } else if (auto d = parsePreviewDevice(device)) {
+        dev = *d;
+    } else {
+        throw Error(Error::Kind::Usage, "--device: expected gpu, cpu or auto, got '" + device + "'");
+    }
+
+    const ReadOptions ro = readOptionsFrom(a);
+    FileInfo fi;
+    const EnvMap env = readEnvMap(envPath, ro, &fi);
+    const bool exr = extensionOf(out) == ".exr";
+
+    if (a.has("compare")) {
+        if (frames != 1 || a.has("blend")) throw Error(Error::Kind::Usage, "--compare renders one frame without --blend");
+        CompareOptions co;
+        co.preview = o;
+        co.device = dev;
+        co.exposure = exposure;
+        co.tone = tone;
+        co.diffScale = a.getDouble("diff-scale", 8.0);
+        if (a.has("budget")) {
+            const double b = a.getDouble("budget", 0);
+            if (!(b >= 64 && b < 1e10)) throw Error(Error::Kind::Usage, "--budget must lie in [64, 1e10) texels");
+            co.texelBudget = std::int64_t(b);
+        }
+        Progress progress("comparing", !json && !quiet);
+        progress(0.0);
+        const CompareResult r = previewCompare(env, co);
+        progress.finish();
+        if (r.font.empty() && !quiet) warn("no TrueType font found (install fonts-dejavu-core): the sheet has no labels");
+        const WriteReport wr = writeImage(r.sheet, out);
+        if (json) {
+            nlohmann::json j;
+            j["env"] = {{"path", envPath}, {"format", toString(env.format())}, {"size", env.size()}};
+            j["device"] = toString(dev);
+            j["font"] = r.font;
+            j["reference_seconds"] = r.referenceSeconds;
+            for (const auto& e : r.entries)
+                j["versions"].push_back({{"format", toString(e.format)}, {"size", e.size}, {"texels", e.texels},
+                                         {"rmse", e.rmse}, {"max_error", e.maxError}, {"render_seconds", e.renderSeconds}});
+            j["output"] = wr.files;
+            printJson(j);
+        } else if (!quiet) {
+            for (const auto& f : wr.files) std::cout << f << "\n";
+        }
+        return kOk;
+    }
+
+    std::unique_ptr<EnvMap> env2;
+    if (a.has("blend")) env2 = std::make_unique<EnvMap>(readEnvMap(a.get("blend"), ro));
+    PreviewRenderer renderer(env, o, dev, env2.get());
+    const PreviewInfo& info = renderer.info();
+    if (!quiet && !json)
+        for (const auto& n : info.notes) warn(n);
+
+    const bool turntable = frames > 1 && !a.has("no-turntable");
+    Progress progress("rendering", !json && !quiet);
+    nlohmann::json jf = nlohmann::json::array();
+    std::vector<std::string> files;
+    std::int64_t clipped = 0;
+    double total = 0;
+    for (int i = 0; i < frames; ++i) {
+        const PreviewFrame f = previewFrame(i, frames, turntable);
+        double seconds = 0;
+        Image img = renderer.render(f, &seconds);
+        total += seconds;
+        // EXR: the exposure only (Clamp's curve is the identity on positive values; the 8-bit
+        // encode is what clips), linear values above 1 are kept.
+        toneMap(img, exposure, exr ? ToneCurve::Clamp : tone);
+        const std::string path = framePath(out, i, frames);
+        const WriteReport wr = writeImage(img, path, {}, {{"envmap:preview", std::string(toString(o.material))}});
+        clipped += wr.clampedLdr;
+        files.insert(files.end(), wr.files.begin(), wr.files.end());
+        jf.push_back({{"file", path}, {"render_seconds", seconds}, {"yaw", o.camera.yaw + f.yawOffset},
+                      {"time", f.time}, {"blend", env2 ? f.blend : 0.0}});
+        progress(double(i + 1) / frames);
+    }
+    progress.finish();
+    if (clipped > 0 && !quiet && !json && tone == ToneCurve::Clamp && !exr)
+        warn(std::to_string(clipped) + " values outside [0,1] were clipped (--tone clamp)");
+
+    if (json) {
+        nlohmann::json j;
+        j["env"] = {{"path", envPath}, {"format", toString(env.format())}, {"size", env.size()}};
+        j["device"] = toString(info.device);
+        j["renderer"] = info.device == PreviewDevice::Gpu ? info.renderer : "cpu";
+        j["object"] = o.object == PreviewObject::Mesh ? o.meshPath : std::string(toString(o.object));
+        j["analytic"] = info.analytic;
+        j["triangles"] = info.triangles;
+        j["material"] = toString(o.material);
+        j["lookup_format"] = toString(info.format);
+        j["glossy_levels"] = info.glossyLevels;
+        j["size"] = {o.width, o.height};
+        j["camera"] = {{"yaw", o.camera.yaw}, {"pitch", o.camera.pitch}, {"distance", o.camera.distance},
+                       {"fov", o.camera.fov}};
+        j["exposure"] = exposure;
+        j["tone"] = exr ? "none (linear EXR)" : std::string(toString(tone));
+        nlohmann::json vars = nlohmann::json::array();
+        for (const auto& v : info.variants) {
+            nlohmann::json d = nlohmann::json::object();
+            for (const auto& [k, val] : v) d[k] = val;
+            vars.push_back(d);
+        }
+        j["shader_variants"] = vars;
+        j["notes"] = info.notes;
+        j["prepare_seconds"] = info.prepareSeconds;
+        j["compile_seconds"] = info.compileSeconds;
+        j["render_seconds_total"] = total;
+        j["frames"] = jf;
+        printJson(j);
+    } else if (!quiet) {
+        for (const auto& f : files) std::cout << f << "\n";
+    }
+    return kOk;
 }
 
 }  // namespace envmap::cli

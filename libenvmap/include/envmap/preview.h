@@ -1,0 +1,198 @@
+// Preview: a reflective object lit by an environment map of any format, drawn in front of
+// that environment as a skybox. Two renderers compute the same picture (docs/preview.md):
+//   Gpu  OpenGL 4.5 (src/gpu/preview_gl.cpp, shaders/preview/): the skybox first with depth
+//        writes off (as the lecture draws it), then the object; the lookup goes through the
+//        format's own mapping in the shader: samplerCube for cubes, the sphere map's
+//        GL_SPHERE_MAP formula, front/back selection for paraboloids, lat-long.
+//   Cpu  the reference (src/preview/): rays against the analytic sphere or torus (Embree for
+//        meshes when built with it), the same camera, material, EnvSampler lookup and tone curve.
+//
+// Conventions (world frame of mapping/common.h: right-handed, +Y up):
+//   camera   orbits the origin: position = distance (sin yaw cos pitch, sin pitch, cos yaw cos pitch),
+//            looking at the origin with +Y up; fov is vertical, in degrees. yaw = pitch = 0 is the
+//            sphere map's own viewer (on +Z looking down -Z): there the world frame is the eye frame.
+//   objects  centred at the origin, radius 1: sphere (radius 1), torus (axis +Y, major radius 0.7,
+//            tube radius 0.3), teapot (Newell's 32 Bezier patches, tessellated in code), a mesh
+//            file (.obj, .gltf, .glb) centred on its bounding box and scaled to a bounding sphere
+//            of radius 1. Shading is two-sided: the normal is turned towards the viewer.
+//   uv       sphere: the lat-long (u, v) of the object-space normal (mapping/latlong.h); torus:
+//            u = 1/2 - atan2(x, z) / 2 pi around the axis, v = tube angle / 2 pi from the outer
+//            equator, upwards first; teapot: each patch covers [0,1]^2; mesh: the file's uvs.
+//            Mask and displacement images repeat outside [0,1]^2 and are read bilinearly
+//            (texel centres at (i + 1/2) / n), channel 0.
+//
+// Lookup per material, for the view ray d and the unit normal n facing the viewer,
+// r = d - 2 (d.n) n:
+//   Mirror   L(r)
+//   Fresnel  F L(r), F = F0 + (1 - F0) (1 - n.v)^5 (Schlick 1994), F0 = baseColor, v = -d
+//   Glossy   L_lod(r) of a prefiltered chain: level k is convert(env, size >> k, Filter::Area),
+//            i.e. the solid-angle-weighted mean over each coarser texel; lod = log2(w / t0),
+//            w = roughness * pi/2 the lobe width and t0 the format's texel angle at its
+//            face centre; levels are blended linearly (manual trilinear on both devices).
+//   Matcap   the sphere map as view-space lighting: the GL_SPHERE_MAP lookup of r expressed
+//            in the camera's eye frame (so it turns with the camera). Other formats are first
+//            converted to a sphere map (bilinear, matched size).
+// Sphere maps in the other materials (and the skybox) are looked up in their own frame, the
+// world frame of their viewer on +Z: exactly GL_SPHERE_MAP at the default camera, and as the
+// camera moves away the map's singular rim direction (-Z) comes into view.
+// Ripple (the lecture's ripple shader, on the reflection instead of a uv):
+//   phase = frequency * |uv - (1/2, 1/2)| + speed * time,
+//   r' = normalize(r + (amplitude / 1000) (sin(phase) e1 + cos(phase) e2)), with (e1, e2) an
+//   orthonormal basis perpendicular to r (Duff et al., "Building an Orthonormal Basis,
+//   Revisited", JCGT 6(1), 2017). The skybox is not rippled.
+// Blend (the lecture's mix of two textures over time): L = mix(L1(r + ripple w), L2(r +
+// ripple (1 - w)), w) with w = PreviewFrame::blend; the second map is converted to the first
+// one's format and size (bilinear) before rendering.
+//
+// Output: linear RGB (float, 3 channels), before exposure. toneMap() applies exposure and the
+// tone curve for 8-bit outputs; EXR outputs get the exposure only.
+#pragma once
+
+#include "envmap/envmap.h"
+#include "envmap/image.h"
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace envmap {
+
+enum class PreviewObject : std::uint8_t { Sphere, Torus, Teapot, Mesh };
+enum class PreviewMaterial : std::uint8_t { Mirror, Fresnel, Glossy, Matcap };
+enum class PreviewDevice : std::uint8_t { Gpu, Cpu };
+// Tone curves for display outputs (after exposure, before the sRGB encode):
+//   Clamp     none: values are clipped to [0, 1] by the 8-bit encode
+//   Reinhard  x / (1 + x) per channel (Reinhard et al. 2002, eq. 3)
+//   Aces      Narkowicz's fit of the ACES RRT+ODT, (x (2.51 x + 0.03)) / (x (2.43 x + 0.59) + 0.14),
+//             clamped to [0, 1] (K. Narkowicz, "ACES Filmic Tone Mapping Curve", 2015)
+enum class ToneCurve : std::uint8_t { Clamp, Reinhard, Aces };
+
+std::string_view toString(PreviewObject o);
+std::string_view toString(PreviewMaterial m);
+std::string_view toString(PreviewDevice d);
+std::string_view toString(ToneCurve t);
+std::optional<PreviewObject> parsePreviewObject(std::string_view s);    // sphere, torus, teapot (not "mesh": give a path)
+std::optional<PreviewMaterial> parsePreviewMaterial(std::string_view s);  // mirror, fresnel, glossy, matcap
+std::optional<PreviewDevice> parsePreviewDevice(std::string_view s);      // gpu, cpu
+std::optional<ToneCurve> parseToneCurve(std::string_view s);              // clamp (none), reinhard, aces
+
+struct PreviewCamera {
+    double yaw = 0.0, pitch = 15.0;  // degrees
+    double distance = 3.0;           // from the origin; must exceed the object's radius 1
+    double fov = 45.0;               // vertical, degrees, in (0, 170)
+};
+
+struct PreviewRipple {
+    double amplitude = 0.0, frequency = 0.0, speed = 0.0;  // the lecture's units (amplitude / 1000)
+    bool enabled() const { return amplitude != 0.0; }
+};
+
+struct PreviewOptions {
+    int width = 512, height = 512;
+    PreviewCamera camera;
+    PreviewObject object = PreviewObject::Sphere;
+    std::string meshPath;                         // for PreviewObject::Mesh
+    PreviewMaterial material = PreviewMaterial::Mirror;
+    Vec3d baseColor{0.04};                        // Fresnel F0 (linear RGB)
+    double roughness = 0.3;                       // Glossy, in [0, 1]
+    std::shared_ptr<const Image> mask;            // discard where channel 0 < 0.5
+    std::shared_ptr<const Image> displacement;    // channel 0 x displaceAmount along the normal
+    double displaceAmount = 0.1;
+    PreviewRipple ripple;
+    bool skybox = true;                           // false: black behind the object
+    int threads = 0;                              // CPU renderer and preparation (0: all cores)
+};
+
+// What changes from frame to frame.
+struct PreviewFrame {
+    double yawOffset = 0.0;  // degrees added to the camera's yaw (turntable)
+    double time = 0.0;       // seconds (ripple phase)
+    double blend = 0.0;      // weight of the second environment, [0, 1]
+};
+
+// Frame `index` of `frames`: yawOffset = 360 index / frames when `turntable`, time = index / 24
+// (24 frames per second), blend = (1 - cos(pi index / (frames - 1))) / 2 (the lecture's sine mix
+// over half a period: the first map at the first frame, the second at the last; 1/2 for one frame).
+PreviewFrame previewFrame(int index, int frames, bool turntable);
+
+struct PreviewInfo {
+    PreviewDevice device = PreviewDevice::Cpu;
+    std::string renderer;           // "cpu (N threads)", or the GL renderer string
+    Format format = Format::Cube;   // format of the map as looked up (matcap: sphere)
+    int envSize = 0;
+    int glossyLevels = 1;           // levels of the prefiltered chain (1 unless glossy)
+    bool analytic = false;          // the object is intersected analytically (sphere/torus, no displacement)
+    std::size_t triangles = 0;      // triangles drawn or traced (the GPU's proxy for analytic objects)
+    std::vector<std::string> notes; // conversions made (blend map, matcap, node grid)
+    // GPU: the #defines of each program used (skybox, object), in that order.
+    std::vector<std::vector<std::pair<std::string, std::string>>> variants;
+    double prepareSeconds = 0.0;    // mip chain, geometry, uploads, shader compiles
+    double compileSeconds = 0.0;
+};
+
+// Prepares everything that does not change between frames (conversions, the prefiltered
+// chain, geometry, GPU textures and programs), then renders frames. Throws Error(Usage) for
+// invalid options, Error(Input) for unreadable meshes, Error(Unsupported) when the device or
+// (CPU meshes, displacement) Embree is not available.
+class PreviewRenderer {
+public:
+    PreviewRenderer(const EnvMap& env, const PreviewOptions& options, PreviewDevice device,
+                    const EnvMap* blend = nullptr);
+    ~PreviewRenderer();
+    PreviewRenderer(const PreviewRenderer&) = delete;
+    PreviewRenderer& operator=(const PreviewRenderer&) = delete;
+
+    // Linear RGB, width x height, row 0 at the top. `seconds` receives the frame's render time
+    // (GPU: draw and read-back, to completion).
+    Image render(const PreviewFrame& frame = {}, double* seconds = nullptr);
+    const PreviewInfo& info() const;
+
+    class Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+// One frame.
+Image renderPreview(const EnvMap& env, const PreviewOptions& options, PreviewDevice device,
+                    const EnvMap* blend = nullptr, const PreviewFrame& frame = {});
+
+// In place: multiply by 2^exposure, then the tone curve. Alpha (a 4th channel) is left alone.
+void toneMap(Image& image, double exposure, ToneCurve curve);
+float toneCurve(float x, ToneCurve curve);
+
+// --compare: the object lit through cube, lat-long, sphere and dual-paraboloid versions of one
+// environment at the same texel budget (convert(..., Filter::Area) to sizeForBudget), each
+// beside a reference and over its difference image.
+struct CompareOptions {
+    PreviewOptions preview;               // camera, object, material, size of each cell
+    PreviewDevice device = PreviewDevice::Cpu;  // renders of the four versions
+    std::int64_t texelBudget = 0;         // 0: texelCount(cube, 128)
+    double exposure = 0.0;
+    ToneCurve tone = ToneCurve::Aces;
+    double diffScale = 8.0;               // difference images show |render - reference| x diffScale (after exposure)
+};
+
+struct CompareEntry {
+    Format format = Format::Cube;
+    int size = 0;
+    std::int64_t texels = 0;
+    double rmse = 0.0, maxError = 0.0;  // linear, over all pixels and channels, before exposure
+    double renderSeconds = 0.0;
+};
+
+struct CompareResult {
+    Image sheet;                     // linear RGB, ready for an sRGB encode (tone curve applied)
+    std::vector<CompareEntry> entries;
+    std::string font;                // TTF used for the labels, "" if none (no labels)
+    double referenceSeconds = 0.0;
+};
+
+// The reference is a CPU render of `env` itself (at its full resolution, bilinear).
+CompareResult previewCompare(const EnvMap& env, const CompareOptions& options);
+
+}  // namespace envmap

@@ -1,0 +1,312 @@
+// Preview: option names, frames, the tone curves, the prefiltered chain and the preparation
+// both renderers share (docs/preview.md).
+#include "preview/preview_internal.h"
+
+#include "envmap/convert.h"
+#include "envmap/error.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace envmap {
+
+std::string_view toString(PreviewObject o) {
+    switch (o) {
+        case PreviewObject::Sphere: return "sphere";
+        case PreviewObject::Torus: return "torus";
+        case PreviewObject::Teapot: return "teapot";
+        case PreviewObject::Mesh: return "mesh";
+    }
+    return "?";
+}
+std::string_view toString(PreviewMaterial m) {
+    switch (m) {
+        case PreviewMaterial::Mirror: return "mirror";
+        case PreviewMaterial::Fresnel: return "fresnel";
+        case PreviewMaterial::Glossy: return "glossy";
+        case PreviewMaterial::Matcap: return "matcap";
+    }
+    return "?";
+}
+std::string_view toString(PreviewDevice d) { return d == PreviewDevice::Gpu ? "gpu" : "cpu"; }
+std::string_view toString(ToneCurve t) {
+    switch (t) {
+        case ToneCurve::Clamp: return "clamp";
+        case ToneCurve::Reinhard: return "reinhard";
+        case ToneCurve::Aces: return "aces";
+    }
+    return "?";
+}
+std::optional<PreviewObject> parsePreviewObject(std::string_view s) {
+    if (s == "sphere") return PreviewObject::Sphere;
+    if (s == "torus") return PreviewObject::Torus;
+    if (s == "teapot") return PreviewObject::Teapot;
+    return std::nullopt;
+}
+std::optional<PreviewMaterial> parsePreviewMaterial(std::string_view s) {
+    if (s == "mirror") return PreviewMaterial::Mirror;
+    if (s == "fresnel") return PreviewMaterial::Fresnel;
+    if (s == "glossy") return PreviewMaterial::Glossy;
+    if (s == "matcap") return PreviewMaterial::Matcap;
+    return std::nullopt;
+}
+std::optional<PreviewDevice> parsePreviewDevice(std::string_view s) {
+    if (s == "gpu") return PreviewDevice::Gpu;
+    if (s == "cpu") return PreviewDevice::Cpu;
+    return std::nullopt;
+}
+std::optional<ToneCurve> parseToneCurve(std::string_view s) {
+    if (s == "clamp" || s == "none") return ToneCurve::Clamp;
+    if (s == "reinhard") return ToneCurve::Reinhard;
+    if (s == "aces") return ToneCurve::Aces;
+    return std::nullopt;
+}
+
+PreviewFrame previewFrame(int index, int frames, bool turntable) {
+    PreviewFrame f;
+    if (frames < 1) frames = 1;
+    f.yawOffset = turntable ? 360.0 * index / frames : 0.0;
+    f.time = index / 24.0;
+    f.blend = frames == 1 ? 0.5 : 0.5 * (1.0 - std::cos(kPi<double> * index / (frames - 1)));
+    return f;
+}
+
+float toneCurve(float x, ToneCurve curve) {
+    if (!(x > 0.0f)) return 0.0f;  // negative and NaN
+    switch (curve) {
+        case ToneCurve::Clamp: return x;
+        case ToneCurve::Reinhard: return x / (1.0f + x);
+        case ToneCurve::Aces: {
+            const float y = (x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f);
+            return std::clamp(y, 0.0f, 1.0f);
+        }
+    }
+    return x;
+}
+
+void toneMap(Image& image, double exposure, ToneCurve curve) {
+    const float scale = float(std::exp2(exposure));
+    const int c = image.channels(), cc = std::min(c, 3);
+    float* p = image.data();
+    for (std::size_t i = 0; i < image.pixelCount(); ++i, p += c)
+        for (int k = 0; k < cc; ++k) p[k] = toneCurve(p[k] * scale, curve);
+}
+
+namespace preview {
+
+void validate(const PreviewOptions& o) {
+    auto usage = [](const std::string& m) { throw Error(Error::Kind::Usage, "preview: " + m); };
+    if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
+        usage("--size must be between 1x1 and 16384x16384, got " + std::to_string(o.width) + "x" + std::to_string(o.height));
+    const PreviewCamera& c = o.camera;
+    if (!std::isfinite(c.yaw) || !(c.pitch >= -89.0 && c.pitch <= 89.0))
+        usage("--camera: pitch must lie in [-89, 89] degrees (and yaw be finite)");
+    if (!(c.distance > 1.1 && c.distance < 1e4))
+        usage("--camera: the distance must exceed 1.1 (the object has radius 1), got " + std::to_string(c.distance));
+    if (!(c.fov > 0.0 && c.fov < 170.0)) usage("--fov must lie in (0, 170) degrees");
+    if (!(o.roughness >= 0.0 && o.roughness <= 1.0)) usage("the glossy roughness must lie in [0, 1]");
+    for (int k = 0; k < 3; ++k)
+        if (!(o.baseColor[k] >= 0.0 && o.baseColor[k] <= 1.0)) usage("the Fresnel base colour must lie in [0, 1]");
+    if (!std::isfinite(o.displaceAmount)) usage("--amount must be finite");
+    if (!std::isfinite(o.ripple.amplitude) || !std::isfinite(o.ripple.frequency) || !std::isfinite(o.ripple.speed))
+        usage("--ripple values must be finite");
+    if (o.object == PreviewObject::Mesh && o.meshPath.empty()) usage("a mesh object needs a file");
+    if (o.mask && o.mask->empty()) usage("the mask image is empty");
+    if (o.displacement && o.displacement->empty()) usage("the displacement image is empty");
+}
+
+Camera makeCamera(const PreviewOptions& o, const PreviewFrame& f) {
+    const double yaw = glm::radians(o.camera.yaw + f.yawOffset), pitch = glm::radians(o.camera.pitch);
+    Camera c;
+    c.eye = o.camera.distance * Vec3d(std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch));
+    c.forward = glm::normalize(-c.eye);
+    c.right = glm::normalize(glm::cross(c.forward, Vec3d(0, 1, 0)));
+    c.up = glm::cross(c.right, c.forward);
+    c.tanHalfFov = std::tan(glm::radians(o.camera.fov) * 0.5);
+    c.aspect = double(o.width) / double(o.height);
+    c.width = o.width;
+    c.height = o.height;
+    return c;
+}
+
+int chainLevels(Format f, int size) {
+    int levels = 1;
+    while (levels < 10) {
+        const int s = size >> levels;
+        if (s < 8 || (f == Format::LatLong && s % 2 != 0)) break;
+        ++levels;
+    }
+    return levels;
+}
+
+double nominalTexelAngle(Format f, int size) {
+    switch (f) {
+        case Format::Cube: return kPi<double> / (2.0 * size);  // 90 degrees over N texels
+        case Format::LatLong: return 2.0 * kPi<double> / size;
+        case Format::Sphere: return 4.0 / size;               // rho = sin(theta / 2), 2 / N per texel
+        case Format::Paraboloid: return 4.0 / size;           // X = tan(theta / 2), 2 / N per texel
+    }
+    return 0;
+}
+
+double lodForRoughness(double roughness, double texelAngle, int levels) {
+    if (!(roughness > 0.0) || levels <= 1) return 0.0;
+    const double lobe = roughness * kPi<double> / 2.0;
+    return std::clamp(std::log2(lobe / texelAngle), 0.0, double(levels - 1));
+}
+
+void buildChain(EnvChain& chain, const EnvMap& map, int levels, int threads) {
+    chain.levels.clear();
+    chain.samplers.clear();
+    chain.levels.reserve(std::size_t(levels));
+    if (map.grid() == Grid::Cell) {
+        chain.levels.push_back(map);
+    } else {
+        ConvertOptions co;
+        co.to = map.format();
+        co.size = map.size();
+        co.grid = Grid::Cell;
+        co.threads = threads;
+        chain.levels.push_back(convert(map, co));
+    }
+    for (int k = 1; k < levels; ++k) {
+        ConvertOptions co;
+        co.to = map.format();
+        co.size = map.size() >> k;
+        co.filter = Filter::Area;
+        co.threads = threads;
+        chain.levels.push_back(convert(chain.levels.front(), co));
+    }
+    for (const EnvMap& m : chain.levels) chain.samplers.push_back(std::make_unique<EnvSampler>(m, Filter::Bilinear, true));
+    chain.texelAngle = nominalTexelAngle(map.format(), map.size());
+}
+
+Vec3d EnvChain::lookup(const Vec3d& d, double lod) const {
+    const int c = channels();
+    float v[4];
+    auto one = [&](int k) {
+        samplers[std::size_t(k)]->sample(d, v);
+        return c >= 3 ? Vec3d(v[0], v[1], v[2]) : Vec3d(v[0]);
+    };
+    const int last = int(samplers.size()) - 1;
+    const int k0 = std::clamp(int(std::floor(lod)), 0, last);
+    const double f = std::clamp(lod - k0, 0.0, 1.0);
+    if (f == 0.0 || k0 == last) return one(k0);
+    return (1.0 - f) * one(k0) + f * one(k0 + 1);
+}
+
+namespace {
+
+EnvMap converted(const EnvMap& src, Format to, int size, int threads) {
+    ConvertOptions co;
+    co.to = to;
+    co.size = size;
+    co.threads = threads;
+    return convert(src, co);
+}
+
+void prepare(Scene& s, const EnvMap& env, const PreviewOptions& o, PreviewDevice device, const EnvMap* blend) {
+    validate(o);
+    if (env.empty()) throw Error(Error::Kind::Usage, "preview: the environment map is empty");
+    s.options = o;
+    s.info.device = device;
+    const bool matcap = o.material == PreviewMaterial::Matcap;
+    const EnvMap* base = &env;
+    EnvMap tmp;
+    if (matcap && env.format() != Format::Sphere) {
+        tmp = converted(env, Format::Sphere, defaultSize(env.format(), env.size(), Format::Sphere), o.threads);
+        base = &tmp;
+        s.info.notes.push_back("matcap: the " + std::string(toString(env.format())) + " map was converted to a " +
+                               std::to_string(tmp.size()) + " sphere map");
+    }
+    if (base->grid() == Grid::Node)
+        s.info.notes.push_back("the node-grid map was resampled to the cell grid (bilinear) for both renderers");
+    s.format = base->format();
+    const int levels = o.material == PreviewMaterial::Glossy ? chainLevels(s.format, base->size()) : 1;
+    buildChain(s.env, *base, levels, o.threads);
+    if (blend) {
+        if (blend->empty()) throw Error(Error::Kind::Usage, "preview: the --blend map is empty");
+        s.blend = true;
+        if (blend->format() != s.format || blend->size() != base->size()) {
+            EnvMap b2 = converted(*blend, s.format, base->size(), o.threads);
+            s.info.notes.push_back("--blend: the second map was converted to a " + std::to_string(b2.size()) + " " +
+                                   std::string(toString(s.format)) + " map (bilinear)");
+            buildChain(s.env2, b2, levels, o.threads);
+        } else {
+            buildChain(s.env2, *blend, levels, o.threads);
+        }
+    }
+    s.info.format = s.format;
+    s.info.envSize = base->size();
+    s.info.glossyLevels = levels;
+    s.lod = o.material == PreviewMaterial::Glossy ? lodForRoughness(o.roughness, s.env.texelAngle, levels) : 0.0;
+
+    // Geometry.
+    const bool displaced = o.displacement != nullptr;
+    if ((o.object == PreviewObject::Sphere || o.object == PreviewObject::Torus) && !displaced) {
+        s.analytic = o.object == PreviewObject::Sphere ? Analytic::Sphere : Analytic::Torus;
+        s.info.analytic = true;
+        // The GPU's proxy encloses the surface (its facets lie outside it): fragments then
+        // intersect the analytic surface along their view ray.
+        if (s.analytic == Analytic::Sphere) {
+            const int seg = 64, rings = 32;
+            const double r = 1.01 / (std::cos(kPi<double> / seg) * std::cos(kPi<double> / (2 * rings)));
+            s.gpuMesh = makeSphereMesh(seg, rings, r);
+        } else {
+            const int seg = 96, sides = 48;
+            const double r = (kTorusMinor + 0.02) / (std::cos(kPi<double> / seg) * std::cos(kPi<double> / sides));
+            s.gpuMesh = makeTorusMesh(seg, sides, kTorusMajor, r);
+        }
+    } else {
+        Mesh m;
+        switch (o.object) {
+            case PreviewObject::Sphere: m = makeSphereMesh(256, 128, 1.0); break;
+            case PreviewObject::Torus: m = makeTorusMesh(256, 96, kTorusMajor, kTorusMinor); break;
+            case PreviewObject::Teapot: m = makeTeapotMesh(14); break;
+            case PreviewObject::Mesh: m = loadMeshFile(o.meshPath); break;
+        }
+        if (o.mask && m.uvs.size() != m.positions.size())
+            throw Error(Error::Kind::Usage, "--mask: " + o.meshPath + " has no uv coordinates to read the mask with");
+        s.mesh = displaced ? displaceMesh(m, *o.displacement, o.displaceAmount) : m;
+        s.gpuMesh = std::move(m);
+    }
+    s.info.triangles = s.analytic == Analytic::None ? s.mesh.triangles() : s.gpuMesh.triangles();
+}
+
+}  // namespace
+}  // namespace preview
+
+class PreviewRenderer::Impl {
+public:
+    preview::Scene scene;
+    std::unique_ptr<preview::FrameRenderer> renderer;
+};
+
+PreviewRenderer::PreviewRenderer(const EnvMap& env, const PreviewOptions& options, PreviewDevice device,
+                                 const EnvMap* blend)
+    : impl_(std::make_unique<Impl>()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    preview::prepare(impl_->scene, env, options, device, blend);
+    impl_->renderer = device == PreviewDevice::Gpu ? preview::makeGpuRenderer(impl_->scene)
+                                                   : preview::makeCpuRenderer(impl_->scene);
+    impl_->scene.info.prepareSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+PreviewRenderer::~PreviewRenderer() = default;
+
+Image PreviewRenderer::render(const PreviewFrame& frame, double* seconds) {
+    if (!(frame.blend >= 0.0 && frame.blend <= 1.0) || !std::isfinite(frame.time) || !std::isfinite(frame.yawOffset))
+        throw Error(Error::Kind::Usage, "preview: a frame's blend weight must lie in [0, 1] and its time and yaw be finite");
+    return impl_->renderer->render(frame, seconds);
+}
+
+const PreviewInfo& PreviewRenderer::info() const { return impl_->scene.info; }
+
+Image renderPreview(const EnvMap& env, const PreviewOptions& options, PreviewDevice device, const EnvMap* blend,
+                    const PreviewFrame& frame) {
+    PreviewRenderer r(env, options, device, blend);
+    return r.render(frame);
+}
+
+}  // namespace envmap

@@ -1,0 +1,110 @@
+// Environment lookups of the preview, mirroring preview::EnvChain::lookup
+// (libenvmap/src/preview/preview.cpp) and EnvSampler (src/sampler.cpp) with the texture unit
+// doing the bilinear filtering, through the format's own mapping:
+//   cube        samplerCube (GL_TEXTURE_CUBE_MAP_SEAMLESS on the context)
+//   lat-long    sampler2DArray (1 layer), s repeats across the seam; over a pole the row half a
+//               turn around is blended in here (EnvSampler's rule; the texture unit would clamp)
+//   sphere      sampler2DArray (1 layer), the GL_SPHERE_MAP formula (mapping/sphere.glsl); the
+//               outermost texel ring blends to the rim value, as EnvSampler does
+//   paraboloid  sampler2DArray, layer = half: front/back chosen by the sign of z
+//               (mapping/paraboloid.glsl); within one rim texel of z = 0 the halves blend
+// Texels outside a disk hold EnvSampler's guard values, so bilinear taps across a rim read
+// what the CPU reads. Levels of the prefiltered chain are read at integer lod and blended
+// linearly here (the texture unit's own lod blend has fewer fractional bits).
+//
+// Variant defines: FORMAT (FORMAT_*), BLEND (0/1: a second map of the same format and size).
+#include "mapping/dispatch.glsl"
+
+#define MAX_LEVELS 10
+
+#if FORMAT == FORMAT_CUBE
+layout(binding = 0) uniform samplerCube uEnv;
+#if BLEND
+layout(binding = 1) uniform samplerCube uEnv2;
+#endif
+#else
+layout(binding = 0) uniform sampler2DArray uEnv;
+#if BLEND
+layout(binding = 1) uniform sampler2DArray uEnv2;
+#endif
+#endif
+
+uniform int uLevels;               // levels of the chain (1 unless glossy)
+uniform vec4 uRim[MAX_LEVELS];     // sphere: the value at -Z of each level
+uniform vec4 uRim2[MAX_LEVELS];
+
+#if FORMAT == FORMAT_CUBE
+vec3 levelLookup(samplerCube s, vec4 rim, vec3 d, int level) { return textureLod(s, d, float(level)).rgb; }
+#else
+vec4 faceLookup(sampler2DArray s, int face, float u, float v, int level) {
+    return textureLod(s, vec3(u, v, float(face)), float(level));
+}
+vec3 levelLookup(sampler2DArray s, vec4 rim, vec3 d, int level) {
+    int n = textureSize(s, level).x;
+#if FORMAT == FORMAT_PARABOLOID
+    float band = 1.0 / float(n);
+    vec3 nd;
+    if (safeNormalize(d, nd) && abs(nd.z) < band) {
+        float df = 1.0 + nd.z, db = 1.0 - nd.z;
+        vec4 front = faceLookup(s, PARABOLOID_FRONT, (nd.x / df + 1.0) * 0.5, (1.0 - nd.y / df) * 0.5, level);
+        vec4 back = faceLookup(s, PARABOLOID_BACK, (nd.x / db + 1.0) * 0.5, (1.0 - nd.y / db) * 0.5, level);
+        float t = (nd.z + band) / (2.0 * band);
+        return (back + t * (front - back)).rgb;
+    }
+#endif
+    FaceUV p = envToFace(FORMAT, d);
+#if FORMAT == FORMAT_LATLONG
+    // Within half a texel of a pole EnvSampler reads the first (last) row half a turn around
+    // as the row beyond it; the texture unit would clamp. Rows sampled at their centres.
+    int h = textureSize(s, level).y;
+    float tv = p.v * float(h) - 0.5;
+    if (tv < 0.0) {
+        float v0 = 0.5 / float(h), fy = tv + 1.0;
+        return ((1.0 - fy) * faceLookup(s, 0, p.u + 0.5, v0, level) + fy * faceLookup(s, 0, p.u, v0, level)).rgb;
+    }
+    if (tv > float(h - 1)) {
+        float v1 = (float(h) - 0.5) / float(h), fy = tv - float(h - 1);
+        return ((1.0 - fy) * faceLookup(s, 0, p.u, v1, level) + fy * faceLookup(s, 0, p.u + 0.5, v1, level)).rgb;
+    }
+#endif
+    vec4 o = faceLookup(s, p.face, p.u, p.v, level);
+#if FORMAT == FORMAT_SPHERE
+    vec2 q = sphereToDisk(p.u, p.v);
+    float rho = sqrt(q.x * q.x + q.y * q.y), rho0 = max(0.0, 1.0 - 1.0 / float(n));
+    if (rho > rho0) {
+        float t = min(1.0, (rho - rho0) / (1.0 - rho0));
+        o += t * (rim - o);
+    }
+#endif
+    return o.rgb;
+}
+#endif
+
+vec3 envLookup(vec3 d, float lod) {
+    int last = uLevels - 1;
+    int k0 = clamp(int(floor(lod)), 0, last);
+    float f = clamp(lod - float(k0), 0.0, 1.0);
+    vec3 a = levelLookup(uEnv, uRim[k0], d, k0);
+    if (f == 0.0 || k0 == last) return a;
+    return (1.0 - f) * a + f * levelLookup(uEnv, uRim[k0 + 1], d, k0 + 1);
+}
+
+#if BLEND
+vec3 env2Lookup(vec3 d, float lod) {
+    int last = uLevels - 1;
+    int k0 = clamp(int(floor(lod)), 0, last);
+    float f = clamp(lod - float(k0), 0.0, 1.0);
+    vec3 a = levelLookup(uEnv2, uRim2[k0], d, k0);
+    if (f == 0.0 || k0 == last) return a;
+    return (1.0 - f) * a + f * levelLookup(uEnv2, uRim2[k0 + 1], d, k0 + 1);
+}
+#endif
+
+// The lecture's mix: (1 - w) L1(r1) + w L2(r2).
+vec3 envBlend(vec3 r1, vec3 r2, float lod, float w) {
+#if BLEND
+    return (1.0 - w) * envLookup(r1, lod) + w * env2Lookup(r2, lod);
+#else
+    return envLookup(r1, lod);
+#endif
+}
