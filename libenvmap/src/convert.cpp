@@ -51,7 +51,8 @@ namespace {
 
 bool isIdentity(const Mat3d& m) { return m == Mat3d(1.0); }
 
-constexpr int kMaxArea = 32;  // at most 32 x 32 sub-samples per output texel
+constexpr int kMaxArea = 32;        // at most 32 x 32 sub-samples per output texel
+constexpr double kOversample = 2.0;  // area filter: sub-samples per source texel, per axis
 
 }  // namespace
 
@@ -85,10 +86,13 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
     std::atomic<bool> cancelled{false};
 
     // One output texel with the area filter: the solid-angle-weighted mean over a k x k
-    // midpoint subdivision of its footprint, k chosen so that sub-samples are at most half a
-    // source texel apart (texelDensity at the footprint's centre and corners), up to kMaxArea.
-    // Weights are dOmega/(du dv) at each sub-sample (exact within the midpoint rule's
-    // O(1/k^2)); normalising by their sum keeps a constant map constant to rounding.
+    // midpoint subdivision of its footprint. k follows how many source texels the footprint
+    // spans along its longest side: sub-samples are at most 1/kOversample of the source's
+    // smallest texel extent apart, k = ceil(kOversample * (source texels per radian along its
+    // densest direction) / (output texels per radian along its sparsest)), with the source
+    // density taken at the footprint's centre and corners, up to kMaxArea. Weights are
+    // dOmega/(du dv) at each sub-sample (the midpoint rule's error is O(1/k^2)); normalising by
+    // their sum keeps a constant map constant to rounding.
     const int sw = source.faceWidth(), sh = source.faceHeight();
     auto areaTexel = [&](int face, int x, int y, float* out) {
         const Vec2d bu = gridTexelBounds<double>(o.grid, x, fw), bv = gridTexelBounds<double>(o.grid, y, fh);
@@ -102,7 +106,7 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
             srcDensity = std::max(srcDensity, detail::texelDensity(source.format(), sw, sh, sp.u, sp.v).maxPerRad);
         }
         const double outDensity = detail::texelDensity(o.to, fw, fh, uc, vc).minPerRad;
-        int k = int(std::ceil(2.0 * srcDensity / outDensity));
+        int k = int(std::ceil(kOversample * srcDensity / outDensity));
         k = std::clamp(k, 1, kMaxArea);
         if (disk) {  // a texel the rim cuts is integrated over its inside part only
             const bool c0 = uvInDomain(o.to, bu.x, bv.x), c1 = uvInDomain(o.to, bu.y, bv.x),

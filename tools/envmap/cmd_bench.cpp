@@ -139,7 +139,7 @@ Errors measure(const EnvMap& out, const EnvMap& avgTruth, const AnalyticEnv& env
                     st += omega * t * t;
                     sp += omega * (o - tp) * (o - tp);
                     stp += omega * tp * tp;
-                    e.maxRelAvg = std::max(e.maxRelAvg, std::abs(o - t) / std::abs(t));
+                    if (t != 0) e.maxRelAvg = std::max(e.maxRelAvg, std::abs(o - t) / std::abs(t));
                     e.maxRelPoint = std::max(e.maxRelPoint, std::abs(o - tp) / std::abs(tp));
                     if (c == 0) {
                         eOut += omega * o;
