@@ -25,6 +25,9 @@ if(ENVMAP_CLI_TESTS)
   target_compile_definitions(envmap_cli_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ENVMAP_CLI="$<TARGET_FILE:envmap_cli>")
   add_dependencies(envmap_cli_tests envmap_cli)
+  # test_peers.cpp calls the benchmark's peer runners directly.
+  target_sources(envmap_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/envmap/bench_peers.cpp)
+  target_include_directories(envmap_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/envmap)
   gtest_discover_tests(envmap_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
 

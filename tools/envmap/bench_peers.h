@@ -27,8 +27,11 @@ struct PeerRun {
 };
 
 // Every installed peer that can convert src into `to` at `size`; none when none is installed.
-// A peer that fails on a case is left out (a line on stderr says why).
-std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs);
+// Each variant runs once as a warm-up, then `runs` timed times (runs = 0: one run, timed, for
+// tests). `only`, when not empty, names the peers to run. A peer that fails on a case is left
+// out (a line on stderr says why).
+std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs,
+                              const std::vector<std::string>& only = {});
 
 // What was learnt about one peer converting `from` into `to` (cached per process).
 struct PeerConvention {

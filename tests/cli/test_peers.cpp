@@ -1,0 +1,185 @@
+// Peers of `envmap bench accuracy` (tools/envmap/bench_peers.cpp): the conventions learnt
+// from each installed peer fit its output exactly, a direction map comes back through runPeers
+// as our own direction map, and a smooth analytic map agrees with libenvmap's conversion.
+// Each peer is skipped when it is not installed.
+#include "bench_peers.h"
+
+#include <envmap/convert.h>
+#include <envmap/mapping/sphere.h>
+#include <envmap/synthetic.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace envmap;
+using envmap::cli::PeerRun;
+
+bool installed(const std::string& peer) {
+    const auto v = cli::installedPeers();
+    return std::find(v.begin(), v.end(), peer) != v.end();
+}
+
+struct Pair {
+    Format from, to;
+};
+
+std::vector<Pair> pairsOf(const std::string& peer) {
+    if (peer == "exrenvmap") return {{Format::LatLong, Format::Cube}, {Format::Cube, Format::LatLong}};
+    if (peer == "cmgen") return {{Format::LatLong, Format::Cube}};
+    return {{Format::LatLong, Format::Cube}, {Format::Cube, Format::LatLong}, {Format::LatLong, Format::Sphere},
+            {Format::Sphere, Format::LatLong}, {Format::Cube, Format::Sphere}, {Format::Sphere, Format::Cube}};
+}
+
+// The direction map of a format: every texel its own centre direction.
+EnvMap directions(Format f, int size) {
+    EnvMap m(f, size, 3);
+    for (int face = 0; face < m.faceCount(); ++face)
+        for (int y = 0; y < m.faceHeight(); ++y)
+            for (int x = 0; x < m.faceWidth(); ++x) {
+                const Vec3d d = faceToDirection(f, face, gridCentre<double>(Grid::Cell, x, m.faceWidth()),
+                                                gridCentre<double>(Grid::Cell, y, m.faceHeight()));
+                for (int c = 0; c < 3; ++c) m.face(face).at(x, y)[c] = float(d[c]);
+            }
+    return m;
+}
+
+// Texels whose centre direction is well defined (sphere: away from the singular rim).
+bool usable(const EnvMap& m, int face, int x, int y) {
+    if (m.format() != Format::Sphere) return true;
+    const Vec2d q = sphere::toDisk(gridCentre<double>(m.grid(), x, m.faceWidth()),
+                                   gridCentre<double>(m.grid(), y, m.faceHeight()));
+    (void)face;
+    return q.x * q.x + q.y * q.y < 0.81;
+}
+
+double pitch(Format f, int w) { return f == Format::Cube ? 2.0 / w : f == Format::LatLong ? 2 * kPi<double> / w : 4.0 / w; }
+
+void checkConventions(const std::string& peer) {
+    if (!installed(peer)) GTEST_SKIP() << peer << " is not installed";
+    for (const Pair& p : pairsOf(peer)) {
+        const cli::PeerConvention c = cli::learnPeer(peer, p.from, p.to);
+        SCOPED_TRACE(c.describe());
+        ASSERT_TRUE(c.ok) << c.error;
+        // An exact index permutation: the direction written into each texel is within a small
+        // fraction of a texel of our texel centre (the other grid is half a texel off at edges).
+        EXPECT_LT(c.meanResidual, 0.1);
+        EXPECT_LT(c.maxResidual, 0.5);
+        std::cout << "[ learnt   ] " << c.describe() << "\n";
+    }
+}
+
+TEST(PeerConventions, ExrenvmapFitsExactly) { checkConventions("exrenvmap"); }
+TEST(PeerConventions, FfmpegV360FitsExactly) { checkConventions("ffmpeg-v360"); }
+TEST(PeerConventions, CmgenFitsExactly) { checkConventions("cmgen"); }
+
+// A direction map through runPeers (the same path as the benchmark, including a node-grid
+// output's resampling) is our own direction map of the target format: median angle below half
+// an output texel, 99th percentile below one texel (sphere sources: median only). The numbers
+// are printed; docs/peers.md quotes them (ffmpeg's bilinear reads across cube-strip seams).
+void checkDirectionsComeBack(const std::string& peer) {
+    if (!installed(peer)) GTEST_SKIP() << peer << " is not installed";
+    for (const Pair& p : pairsOf(peer)) {
+        const int outSize = p.to == Format::Cube ? 32 : 128;
+        const EnvMap src = directions(p.from, defaultSize(Format::Cube, 64, p.from));
+        const std::vector<PeerRun> runs = cli::runPeers(src, p.to, outSize, 0, {peer});
+        ASSERT_FALSE(runs.empty()) << peer << " gave nothing for " << toString(p.from) << " -> " << toString(p.to);
+        const EnvMap want = directions(p.to, outSize);
+        for (const PeerRun& r : runs) {
+            if (r.peer != peer) continue;
+            SCOPED_TRACE(peer + " " + r.filter + " " + std::string(toString(p.from)) + " -> " +
+                         std::string(toString(p.to)));
+            ASSERT_EQ(r.output.format(), p.to);
+            ASSERT_EQ(r.output.size(), outSize);
+            ASSERT_EQ(r.output.grid(), Grid::Cell);
+            std::vector<double> err;
+            for (int f = 0; f < want.faceCount(); ++f)
+                for (int y = 0; y < want.faceHeight(); ++y)
+                    for (int x = 0; x < want.faceWidth(); ++x) {
+                        if (!usable(want, f, x, y)) continue;
+                        const float* a = r.output.face(f).at(x, y);
+                        const float* b = want.face(f).at(x, y);
+                        const Vec3d da(a[0], a[1], a[2]), db(b[0], b[1], b[2]);
+                        const double ang = std::atan2(glm::length(glm::cross(da, db)), glm::dot(da, db));
+                        err.push_back(ang / pitch(p.to, want.faceWidth()));
+                    }
+            std::sort(err.begin(), err.end());
+            const double median = err[err.size() / 2], p99 = err[err.size() * 99 / 100], mx = err.back();
+            const double over = double(err.end() - std::upper_bound(err.begin(), err.end(), 1.0)) / double(err.size());
+            std::cout << "[ dirs     ] " << peer << " " << r.filter << " " << toString(p.from) << " -> " << toString(p.to)
+                      << ": angle to ours in texels: median " << median << ", 99% " << p99 << ", max " << mx
+                      << ", share over 1 texel " << over << "\n";
+            // The bulk lands on our texel centres (a wrong face, flip or shift is tens of
+            // texels off). From a lat-long or cube, 99 % of texels are within one texel; a
+            // sphere map's rim spreads directions near -Z, so there only the median counts.
+            EXPECT_LT(median, 0.5);
+            if (p.from != Format::Sphere) {
+                EXPECT_LT(p99, 1.0);
+            }
+        }
+    }
+}
+
+TEST(PeerDirections, ExrenvmapComesBackAsOurs) { checkDirectionsComeBack("exrenvmap"); }
+TEST(PeerDirections, FfmpegV360ComesBackAsOurs) { checkDirectionsComeBack("ffmpeg-v360"); }
+TEST(PeerDirections, CmgenComesBackAsOurs) { checkDirectionsComeBack("cmgen"); }
+
+// A smooth analytic map (values 0.2..2.2, no sun) converted by the peer agrees with the
+// analytic values at our texel centres and with libenvmap's bilinear conversion: solid-angle
+// weighted relative RMSE below 2 %, for every filter of every peer. (A peer misplacing its
+// output by half a texel, or any face turned, would give about 5 % and more.)
+double relRmse(const EnvMap& a, const EnvMap& b) {
+    double se = 0, st = 0;
+    for (int f = 0; f < a.faceCount(); ++f)
+        for (int y = 0; y < a.faceHeight(); ++y)
+            for (int x = 0; x < a.faceWidth(); ++x) {
+                if (!a.texelInDomain(f, x, y) || !usable(a, f, x, y)) continue;
+                const double v = gridCentre<double>(Grid::Cell, y, a.faceHeight());
+                const double w = a.format() == Format::LatLong ? std::cos(kPi<double> * (0.5 - v)) : 1.0;
+                for (int c = 0; c < 3; ++c) {
+                    const double d = a.face(f).at(x, y)[c] - b.face(f).at(x, y)[c];
+                    se += w * d * d;
+                    st += w * double(b.face(f).at(x, y)[c]) * b.face(f).at(x, y)[c];
+                }
+            }
+    return std::sqrt(se / st);
+}
+
+void checkAgreement(const std::string& peer) {
+    if (!installed(peer)) GTEST_SKIP() << peer << " is not installed";
+    const AnalyticEnv env;  // smooth only
+    for (const Pair& p : pairsOf(peer)) {
+        const int outSize = p.to == Format::Cube ? 32 : 128;
+        const EnvMap src = makeAnalytic(p.from, defaultSize(Format::Cube, 64, p.from), env);
+        const EnvMap truth = makeAnalytic(p.to, outSize, env);
+        ConvertOptions o;
+        o.to = p.to;
+        o.size = outSize;
+        const EnvMap ours = convert(src, o);
+        const double oursErr = relRmse(ours, truth);
+        const std::vector<PeerRun> runs = cli::runPeers(src, p.to, outSize, 0, {peer});
+        ASSERT_FALSE(runs.empty());
+        for (const PeerRun& r : runs) {
+            if (r.peer != peer) continue;
+            SCOPED_TRACE(peer + " " + r.filter + " " + std::string(toString(p.from)) + " -> " +
+                         std::string(toString(p.to)));
+            const double eTruth = relRmse(r.output, truth), eOurs = relRmse(r.output, ours);
+            std::cout << "[ agree    ] " << peer << " " << r.filter << " t" << r.threads << " " << toString(p.from)
+                      << " -> " << toString(p.to) << ": rmse vs truth " << eTruth << ", vs libenvmap " << eOurs
+                      << " (libenvmap vs truth " << oursErr << "); " << r.note << "\n";
+            EXPECT_LT(eTruth, 0.02);
+            EXPECT_LT(eOurs, 0.02);
+        }
+    }
+}
+
+TEST(PeerAgreement, ExrenvmapSmoothMap) { checkAgreement("exrenvmap"); }
+TEST(PeerAgreement, FfmpegV360SmoothMap) { checkAgreement("ffmpeg-v360"); }
+TEST(PeerAgreement, CmgenSmoothMap) { checkAgreement("cmgen"); }
+
+}  // namespace
