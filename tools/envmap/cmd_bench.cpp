@@ -9,7 +9,9 @@
 #include <envmap/analyze.h>
 #include <envmap/convert.h>
 #include <envmap/gpu.h>
+#include <envmap/io.h>
 #include <envmap/parallel.h>
+#include <envmap/plot.h>
 #include <envmap/synthetic.h>
 
 #include <algorithm>
@@ -214,6 +216,49 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double m
                << fmt(r.err.lobeEnergy) << " | " << fmt(r.err.energy) << " | " << r.note << " |\n";
     }
     std::filesystem::rename(dir + "/accuracy.md.tmp", dir + "/accuracy.md");
+
+    // Log-log plot: one panel per output size, one series per (filter, device/peer, threads),
+    // the pairs as points ordered by time; y is log10 of the rmse against texel averages.
+    std::vector<int> sizes;
+    for (const Row& r : rows)
+        if (std::find(sizes.begin(), sizes.end(), r.size) == sizes.end()) sizes.push_back(r.size);
+    std::vector<plot::Panel> panels;
+    for (int size : sizes) {
+        plot::Panel p;
+        p.title = "output " + std::to_string(size) + " (cube-face equivalent)";
+        p.xLabel = "time per conversion (s)";
+        p.yLabel = "log10 rmse vs texel averages";
+        p.logX = true;
+        std::vector<std::string> keys;
+        for (const Row& r : rows)
+            if (r.size == size) {
+                const std::string key = r.filter + " " + r.device + (r.device == "cpu" ? " t" + std::to_string(r.threads) : "");
+                auto it = std::find(keys.begin(), keys.end(), key);
+                if (it == keys.end()) {
+                    keys.push_back(key);
+                    p.series.push_back({key, {}, {}, plot::seriesColour(int(keys.size()) - 1)});
+                    it = keys.end() - 1;
+                }
+                plot::Series& s = p.series[std::size_t(it - keys.begin())];
+                s.x.push_back(r.seconds);
+                s.y.push_back(std::log10(std::max(r.err.rmseAvg, 1e-12)));
+            }
+        for (auto& s : p.series) {  // order points by time
+            std::vector<std::size_t> idx(s.x.size());
+            for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+            std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return s.x[a] < s.x[b]; });
+            std::vector<double> x, y;
+            for (std::size_t i : idx) {
+                x.push_back(s.x[i]);
+                y.push_back(s.y[i]);
+            }
+            s.x = x;
+            s.y = y;
+        }
+        panels.push_back(p);
+    }
+    if (!panels.empty())
+        writeImage(plot::linePlot(panels, 560, 420, "envmap bench accuracy, " + std::string(date)), dir + "/accuracy.png");
 }
 
 }  // namespace
@@ -333,7 +378,14 @@ int cmdBench(const std::vector<std::string>& argv) {
                     Row r{std::string(toString(from)), std::string(toString(to)), pr.filter, pr.peer, size, pr.threads};
                     r.seconds = pr.seconds;
                     r.texels = std::int64_t(pr.output.texelCount());
-                    r.err = measure(pr.output, truth, env);
+                    // A peer on another texel grid (exrenvmap: node) is measured on its own grid,
+                    // against truth on that grid, so no resampling of ours adds to its error.
+                    if (!pr.native.empty() && pr.native.grid() != Grid::Cell) {
+                        const EnvMap nodeTruth = averagedTruth(to, outSize, pr.native.grid(), env, k);
+                        r.err = measure(pr.native, nodeTruth, env);
+                    } else {
+                        r.err = measure(pr.output, truth, env);
+                    }
                     r.note = pr.note;
                     rows.push_back(r);
                 }
