@@ -243,13 +243,17 @@ Image linePlot(const std::vector<Panel>& panels, int panelWidth, int panelHeight
         box(buf, px0, py0, px1, py1, kInk, false);
         text(buf, (px0 + px1) / 2, py0 - 12, pan.title, 15, kInk, IBA::TextAlignX::Center);
         text(buf, (px0 + px1) / 2, py1 + 40, pan.xLabel, 13, kInk, IBA::TextAlignX::Center);
-        text(buf, int(p) * panelWidth + 8, py0 - 12, pan.yLabel, 12, kInk);
+        text(buf, int(p) * panelWidth + 8, py0 - 30, pan.yLabel, 12, kInk);
         int ly = py0 + 18;
         for (const Series& s : pan.series) {
             int lastX = -1, lastY = -1;
             for (std::size_t i = 0; i < s.x.size(); ++i) {
                 if (pan.logX && !(s.x[i] > 0)) continue;
                 const int x = X(s.x[i]), y = Y(s.y[i]);
+                if (s.markers) {  // a filled square per point, no connecting line
+                    box(buf, x - 3, y - 3, x + 3, y + 3, s.colour, true);
+                    continue;
+                }
                 if (lastX >= 0) {
                     line(buf, lastX, lastY, x, y, s.colour);
                     line(buf, lastX, lastY - 1, x, y - 1, s.colour);  // 2 px wide

@@ -217,8 +217,9 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double m
     }
     std::filesystem::rename(dir + "/accuracy.md.tmp", dir + "/accuracy.md");
 
-    // Log-log plot: one panel per output size, one series per (filter, device/peer, threads),
-    // the pairs as points ordered by time; y is log10 of the rmse against texel averages.
+    // Log-log scatter: one panel per output size, one colour per (filter, device/peer, threads),
+    // one point per conversion pair; y is -log10 of the rmse against texel averages
+    // (digits of accuracy: higher is better), x the time on a log scale.
     std::vector<int> sizes;
     for (const Row& r : rows)
         if (std::find(sizes.begin(), sizes.end(), r.size) == sizes.end()) sizes.push_back(r.size);
@@ -227,7 +228,7 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double m
         plot::Panel p;
         p.title = "output " + std::to_string(size) + " (cube-face equivalent)";
         p.xLabel = "time per conversion (s)";
-        p.yLabel = "log10 rmse vs texel averages";
+        p.yLabel = "digits: -log10 rmse vs texel averages";
         p.logX = true;
         std::vector<std::string> keys;
         for (const Row& r : rows)
@@ -236,12 +237,12 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double m
                 auto it = std::find(keys.begin(), keys.end(), key);
                 if (it == keys.end()) {
                     keys.push_back(key);
-                    p.series.push_back({key, {}, {}, plot::seriesColour(int(keys.size()) - 1)});
+                    p.series.push_back({key, {}, {}, plot::seriesColour(int(keys.size()) - 1), true});
                     it = keys.end() - 1;
                 }
                 plot::Series& s = p.series[std::size_t(it - keys.begin())];
                 s.x.push_back(r.seconds);
-                s.y.push_back(std::log10(std::max(r.err.rmseAvg, 1e-12)));
+                s.y.push_back(-std::log10(std::max(r.err.rmseAvg, 1e-12)));
             }
         for (auto& s : p.series) {  // order points by time
             std::vector<std::size_t> idx(s.x.size());

@@ -35,6 +35,7 @@ struct Series {
     std::string label;
     std::vector<double> x, y;
     Rgb colour{0, 0, 0};
+    bool markers = false;  // draw each point as a square instead of a polyline (scatter plots)
 };
 
 struct Panel {
