@@ -2,15 +2,15 @@
 // (libenvmap/src/preview/preview.cpp) and EnvSampler (src/sampler.cpp) with the texture unit
 // doing the bilinear filtering, through the format's own mapping:
 //   cube        samplerCube (GL_TEXTURE_CUBE_MAP_SEAMLESS on the context)
-//   lat-long    sampler2DArray (1 layer), s repeats across the seam; over a pole the row half a
-//               turn around is blended in here (EnvSampler's rule; the texture unit would clamp)
-//   sphere      sampler2DArray (1 layer), the GL_SPHERE_MAP formula (mapping/sphere.glsl); the
-//               outermost texel ring blends to the rim value, as EnvSampler does
-//   paraboloid  sampler2DArray, layer = half: front/back chosen by the sign of z
+//   lat-long    sampler2DArray, the lat-long formula (mapping/latlong.glsl)
+//   sphere      sampler2DArray, the GL_SPHERE_MAP formula (mapping/sphere.glsl); the outermost
+//               texel ring blends to the rim value, as EnvSampler does
+//   paraboloid  sampler2DArray, one layer per half: front/back chosen by the sign of z
 //               (mapping/paraboloid.glsl); within one rim texel of z = 0 the halves blend
-// Texels outside a disk hold EnvSampler's guard values, so bilinear taps across a rim read
-// what the CPU reads. Levels of the prefiltered chain are read at integer lod and blended
-// linearly here (the texture unit's own lod blend has fewer fractional bits).
+// The 2D formats carry a one-texel border per face and level (faceLookup), so bilinear taps
+// across the seam, over a pole, or across a rim read what the CPU reads. Levels of the
+// prefiltered chain are read at integer lod and blended linearly here (the texture unit's
+// own lod blend has fewer fractional bits); cube levels are the texture's mip levels.
 //
 // Variant defines: FORMAT (FORMAT_*), BLEND (0/1: a second map of the same format and size).
 #include "mapping/dispatch.glsl"
@@ -36,11 +36,24 @@ uniform vec4 uRim2[MAX_LEVELS];
 #if FORMAT == FORMAT_CUBE
 vec3 levelLookup(samplerCube s, vec4 rim, vec3 d, int level) { return textureLod(s, d, float(level)).rgb; }
 #else
+#if FORMAT == FORMAT_PARABOLOID
+#define FACES 2
+#else
+#define FACES 1
+#endif
+uniform ivec2 uLevelSize[MAX_LEVELS];  // face width and height of each level, without the border
+
+// Layer level * FACES + face holds that face of that level with a one-texel border of
+// EnvSampler::fetch values (neighbouring texels across the lat-long seam and over the poles,
+// guard values around the disks) in its top-left corner: every bilinear footprint the CPU
+// reads is inside it, so the texture unit reads the same four texels.
 vec4 faceLookup(sampler2DArray s, int face, float u, float v, int level) {
-    return textureLod(s, vec3(u, v, float(face)), float(level));
+    vec2 n = vec2(uLevelSize[level]), t = vec2(textureSize(s, 0).xy);
+    return textureLod(s, vec3((u * n.x + 1.0) / t.x, (v * n.y + 1.0) / t.y, float(level * FACES + face)), 0.0);
 }
+
 vec3 levelLookup(sampler2DArray s, vec4 rim, vec3 d, int level) {
-    int n = textureSize(s, level).x;
+    int n = uLevelSize[level].x;
 #if FORMAT == FORMAT_PARABOLOID
     float band = 1.0 / float(n);
     vec3 nd;
@@ -53,20 +66,6 @@ vec3 levelLookup(sampler2DArray s, vec4 rim, vec3 d, int level) {
     }
 #endif
     FaceUV p = envToFace(FORMAT, d);
-#if FORMAT == FORMAT_LATLONG
-    // Within half a texel of a pole EnvSampler reads the first (last) row half a turn around
-    // as the row beyond it; the texture unit would clamp. Rows sampled at their centres.
-    int h = textureSize(s, level).y;
-    float tv = p.v * float(h) - 0.5;
-    if (tv < 0.0) {
-        float v0 = 0.5 / float(h), fy = tv + 1.0;
-        return ((1.0 - fy) * faceLookup(s, 0, p.u + 0.5, v0, level) + fy * faceLookup(s, 0, p.u, v0, level)).rgb;
-    }
-    if (tv > float(h - 1)) {
-        float v1 = (float(h) - 0.5) / float(h), fy = tv - float(h - 1);
-        return ((1.0 - fy) * faceLookup(s, 0, p.u, v1, level) + fy * faceLookup(s, 0, p.u + 0.5, v1, level)).rgb;
-    }
-#endif
     vec4 o = faceLookup(s, p.face, p.u, p.v, level);
 #if FORMAT == FORMAT_SPHERE
     vec2 q = sphereToDisk(p.u, p.v);

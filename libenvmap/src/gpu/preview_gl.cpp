@@ -24,12 +24,13 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // The texels a level's texture holds: every face texel as EnvSampler::fetch reads it (guard
 // values outside a disk), non-finite values as 0 (the sampler's repair), RGBA (grey maps
 // replicated, as EnvChain::lookup reads them).
-std::vector<float> levelTexels(const EnvMap& m, const EnvSampler& s, int face) {
-    const int w = m.faceWidth(), h = m.faceHeight(), c = m.channels();
+// `border` texels on every side (x, y from -border).
+std::vector<float> levelTexels(const EnvMap& m, const EnvSampler& s, int face, int border) {
+    const int w = m.faceWidth() + 2 * border, h = m.faceHeight() + 2 * border, c = m.channels();
     std::vector<float> out(std::size_t(w) * h * 4);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const float* t = s.fetch(face, x, y);
+            const float* t = s.fetch(face, x - border, y - border);
             float* o = out.data() + (std::size_t(y) * w + x) * 4;
             for (int k = 0; k < 3; ++k) {
                 const float v = c >= 3 ? t[k] : t[0];
@@ -223,18 +224,32 @@ private:
     gpu::Texture upload(const EnvChain& chain, std::vector<Vec3d>& rim) {
         const gpu::GlApi& g = gpu::gl();
         const EnvMap& base = chain.levels.front();
-        const int levels = int(chain.levels.size());
+        const int levels = int(chain.levels.size()), faces = base.faceCount();
         const bool cube = base.format() == Format::Cube;
         gpu::Texture t = gpu::makeTexture(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D_ARRAY);
+        // Cube: the levels are mip levels. 2D formats: layer k * faces + f holds face f of
+        // level k with a one-texel border (lookup.glsl, faceLookup), no mip levels.
+        const int bw = base.faceWidth() + 2, bh = base.faceHeight() + 2;
         if (cube) g.TextureStorage2D(t.id(), levels, GL_RGBA32F, base.faceWidth(), base.faceHeight());
-        else g.TextureStorage3D(t.id(), levels, GL_RGBA32F, base.faceWidth(), base.faceHeight(), base.faceCount());
+        else {
+            g.TextureStorage3D(t.id(), 1, GL_RGBA32F, bw, bh, faces * levels);
+            const float zero[4] = {0, 0, 0, 0};
+            g.ClearTexImage(t.id(), 0, GL_RGBA, GL_FLOAT, zero);
+        }
         g.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        levelSize_.clear();
         for (int k = 0; k < levels; ++k) {
             const EnvMap& m = chain.levels[std::size_t(k)];
             const EnvSampler& sm = *chain.samplers[std::size_t(k)];
+            levelSize_.push_back({m.faceWidth(), m.faceHeight()});
             for (int f = 0; f < m.faceCount(); ++f) {
-                const std::vector<float> px = levelTexels(m, sm, f);
-                g.TextureSubImage3D(t.id(), k, 0, 0, f, m.faceWidth(), m.faceHeight(), 1, GL_RGBA, GL_FLOAT, px.data());
+                const int border = cube ? 0 : 1;
+                const std::vector<float> px = levelTexels(m, sm, f, border);
+                if (cube)
+                    g.TextureSubImage3D(t.id(), k, 0, 0, f, m.faceWidth(), m.faceHeight(), 1, GL_RGBA, GL_FLOAT, px.data());
+                else
+                    g.TextureSubImage3D(t.id(), 0, 0, 0, k * faces + f, m.faceWidth() + 2, m.faceHeight() + 2, 1, GL_RGBA,
+                                        GL_FLOAT, px.data());
             }
             float r[4] = {0, 0, 0, 0};
             if (m.format() == Format::Sphere) {
@@ -244,11 +259,10 @@ private:
             rim.push_back(Vec3d(r[0], r[1], r[2]));
         }
         g.TextureParameteri(t.id(), GL_TEXTURE_BASE_LEVEL, 0);
-        g.TextureParameteri(t.id(), GL_TEXTURE_MAX_LEVEL, levels - 1);
-        g.TextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+        g.TextureParameteri(t.id(), GL_TEXTURE_MAX_LEVEL, cube ? levels - 1 : 0);
+        g.TextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, cube ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR);
         g.TextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        const bool latlong = base.format() == Format::LatLong;
-        g.TextureParameteri(t.id(), GL_TEXTURE_WRAP_S, latlong ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+        g.TextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
         g.TextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
         g.TextureParameteri(t.id(), GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
         gpu::checkGl("the preview's environment upload");
@@ -275,6 +289,10 @@ private:
 
     void setEnvUniforms(const gpu::GlApi& g, GLuint p) {
         g.ProgramUniform1i(p, loc(p, "uLevels"), GLint(s_.env.levels.size()));
+        for (std::size_t k = 0; k < levelSize_.size(); ++k) {
+            const std::string a = "uLevelSize[" + std::to_string(k) + "]";
+            g.ProgramUniform2i(p, loc(p, a.c_str()), levelSize_[k].first, levelSize_[k].second);
+        }
         for (std::size_t k = 0; k < rim_.size(); ++k) {
             const std::string a = "uRim[" + std::to_string(k) + "]";
             g.ProgramUniform4f(p, loc(p, a.c_str()), float(rim_[k].x), float(rim_[k].y), float(rim_[k].z), 1.0f);
@@ -290,6 +308,7 @@ private:
     GLuint skyProg_ = 0, objProg_ = 0;
     gpu::Texture env_, env2_, mask_, displace_, color_;
     std::vector<Vec3d> rim_, rim2_;
+    std::vector<std::pair<int, int>> levelSize_;  // the same for both maps
     gpu::Renderbuffer depth_;
     gpu::Framebuffer fbo_;
     gpu::Buffer vbo_, ebo_;

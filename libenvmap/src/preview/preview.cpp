@@ -131,10 +131,12 @@ Camera makeCamera(const PreviewOptions& o, const PreviewFrame& f) {
 }
 
 int chainLevels(Format f, int size) {
+    // Down to a 2 x 2 cube face (45-degree texels) or a 4-texel disk / lat-long width.
+    const int smallest = f == Format::Cube ? 2 : 4;
     int levels = 1;
     while (levels < 10) {
         const int s = size >> levels;
-        if (s < 8 || (f == Format::LatLong && s % 2 != 0)) break;
+        if (s < smallest || (f == Format::LatLong && s % 2 != 0)) break;
         ++levels;
     }
     return levels;

@@ -75,7 +75,8 @@ struct EnvChain {
     Vec3d lookup(const Vec3d& d, double lod) const;
 };
 void buildChain(EnvChain& chain, const EnvMap& map, int levels, int threads);
-// Number of glossy levels for a format and size: halvings while the size stays >= 8 and valid.
+// Number of glossy levels for a format and size: halvings down to a 2-texel cube face or a
+// 4-texel width of the other formats (lat-long widths stay even), at most 10.
 int chainLevels(Format f, int size);
 double nominalTexelAngle(Format f, int size);
 double lodForRoughness(double roughness, double texelAngle, int levels);
