@@ -18,7 +18,7 @@ namespace envmap::cli {
 namespace {
 
 std::vector<OptionSpec> spec() {
-    return {
+    std::vector<OptionSpec> s{
         {"at", true, "probe position x,y,z (world units)", "X,Y,Z"},
         {"probe", true, "probe at a named node: glTF node origin, OBJ object's bounding-box centre", "NAME"},
         {"size", true, "cube face edge in texels (default 256)", "N"},
@@ -35,15 +35,13 @@ std::vector<OptionSpec> spec() {
         {"no-textures", false, "ignore textures (factors only)"},
         {"to", true, "convert the baked cube to this format: cube|latlong|sphere|paraboloid", "F"},
         {"to-size", true, "size of the converted map (default: matched to the cube)", "N"},
-        {"layout", true, "output layout (default: exr for cubes in .exr, hcross otherwise)", "L"},
-        {"grid", true, "output texel grid: auto|cell|node (auto: node for OpenEXR envmaps)", "G"},
         {"threads", true, "embree: worker threads (default 0 = all cores); output identical for any count", "N"},
-        {"half", false, "write EXR as 16-bit half"},
-        {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
         {"json", false, "print the result as JSON on stdout"},
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
     };
+    for (auto& o : outputOptionSpecs()) s.push_back(o);
+    return s;
 }
 
 std::vector<std::string> splitOn(const std::string& s, char sep) {
@@ -125,26 +123,9 @@ int cmdBake(const std::vector<std::string>& argv) {
     bo.threads = a.getInt("threads", 0);
 
     const Format to = a.has("to") ? parseFormatOrThrow(a.get("to"), "--to") : Format::Cube;
-    WriteOptions wo;
-    wo.half = a.has("half");
-    wo.colorspace = a.get("colorspace");
-    wo.layout = a.has("layout") ? parseLayoutOrThrow(a.get("layout"), "--layout") : Layout::Auto;
-    if (wo.layout == Layout::Auto) wo.layout = defaultLayout(to, extensionOf(out));
-    if (!layoutValidFor(to, wo.layout))
-        throw Error(Error::Kind::Usage, "--layout " + std::string(toString(wo.layout)) + " does not suit a " +
-                                            std::string(toString(to)) + " map");
-    Grid outGrid = Grid::Cell;
-    const std::string grid = a.get("grid", "auto");
-    if (grid == "auto") {
-        outGrid = (wo.layout == Layout::ExrCube || (extensionOf(out) == ".exr" && to == Format::LatLong)) ? Grid::Node
-                                                                                                        : Grid::Cell;
-    } else if (auto g = parseGrid(grid)) {
-        outGrid = *g;
-        if (wo.layout == Layout::ExrCube && outGrid != Grid::Node)
-            throw Error(Error::Kind::Usage, "--layout exr is OpenEXR's cube, whose texel grid is node");
-    } else {
-        throw Error(Error::Kind::Usage, "--grid: expected auto, cell or node, got '" + grid + "'");
-    }
+    const OutputTarget target = outputTargetFrom(a, to, out);
+    const WriteOptions& wo = target.write;
+    const Grid outGrid = target.grid;
     // A cube is baked directly on its output grid; other formats are converted from a cell-grid cube.
     bo.grid = to == Format::Cube ? outGrid : Grid::Cell;
 

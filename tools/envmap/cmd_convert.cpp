@@ -16,20 +16,17 @@ namespace {
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
         {"to", true, "output format: cube|latlong|sphere|paraboloid (required)", "F"},
-        {"layout", true, "output layout (default: exr for cubes in .exr, hcross otherwise; sidebyside)", "L"},
         {"size", true, "cube face edge, lat-long width, sphere edge, paraboloid half edge (default: matched)", "N"},
-        {"filter", true, "nearest|bilinear (default bilinear)", "F"},
-        {"grid", true, "output texel grid: auto|cell|node (auto: node for OpenEXR envmaps)", "G"},
+        {"filter", true, "nearest | bilinear (default) | bicubic (enlarging) | area (reducing: solid-angle-weighted footprint mean)", "F"},
         {"outside", true, "texels outside a disk: extend (default; continuation/rim) | zero", "P"},
         {"nan", true, "NaN/Inf source texels: repair (default, counted and set to 0) | keep | error", "P"},
         {"device", true, "cpu (default) | gpu (headless OpenGL 4.5) | auto (gpu if a context can be made, else cpu)", "D"},
         {"threads", true, "worker threads (default 0 = all cores); output is identical for any count", "N"},
-        {"half", false, "write EXR as 16-bit half (values beyond +-65504 are clamped and counted)"},
-        {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
         {"json", false, "print the result as JSON on stdout"},
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
     };
+    for (auto& o : outputOptionSpecs()) s.push_back(o);
     for (auto& o : readOptionSpecs()) s.push_back(o);
     for (auto& o : rotationOptionSpecs()) s.push_back(o);
     return s;
@@ -67,25 +64,9 @@ int cmdConvert(const std::vector<std::string>& argv) {
     if (auto n = parseNanPolicy(a.get("nan", "repair"))) co.nan = *n;
     else throw Error(Error::Kind::Usage, "--nan: expected repair, keep or error, got '" + a.get("nan") + "'");
 
-    WriteOptions wo;
-    wo.half = a.has("half");
-    wo.colorspace = a.get("colorspace");
-    wo.layout = a.has("layout") ? parseLayoutOrThrow(a.get("layout"), "--layout") : Layout::Auto;
-    if (wo.layout == Layout::Auto) wo.layout = defaultLayout(co.to, extensionOf(out));
-    if (!layoutValidFor(co.to, wo.layout))
-        throw Error(Error::Kind::Usage, "--layout " + std::string(toString(wo.layout)) + " does not suit a " +
-                                            std::string(toString(co.to)) + " map");
-    const std::string grid = a.get("grid", "auto");
-    if (grid == "auto") {
-        const bool exr = extensionOf(out) == ".exr";
-        co.grid = (wo.layout == Layout::ExrCube || (exr && co.to == Format::LatLong)) ? Grid::Node : Grid::Cell;
-    } else if (auto g = parseGrid(grid)) {
-        co.grid = *g;
-        if (wo.layout == Layout::ExrCube && co.grid != Grid::Node)
-            throw Error(Error::Kind::Usage, "--layout exr is OpenEXR's cube, whose texel grid is node");
-    } else {
-        throw Error(Error::Kind::Usage, "--grid: expected auto, cell or node, got '" + grid + "'");
-    }
+    const OutputTarget target = outputTargetFrom(a, co.to, out);
+    const WriteOptions& wo = target.write;
+    co.grid = target.grid;
 
     const bool json = a.has("json"), quiet = a.has("quiet");
     FileInfo info;

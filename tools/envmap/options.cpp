@@ -80,6 +80,39 @@ Mat3d rotationFrom(const Args& a) {
     return Mat3d(1.0);
 }
 
+std::vector<OptionSpec> outputOptionSpecs() {
+    return {
+        {"layout", true, "output layout (default: exr for cubes in .exr, hcross otherwise; sidebyside)", "L"},
+        {"grid", true, "output texel grid: auto|cell|node (auto: node for OpenEXR envmaps)", "G"},
+        {"half", false, "write EXR as 16-bit half (values beyond +-65504 are clamped and counted)"},
+        {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
+    };
+}
+
+OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path) {
+    OutputTarget t;
+    WriteOptions& wo = t.write;
+    wo.half = a.has("half");
+    wo.colorspace = a.get("colorspace");
+    wo.layout = a.has("layout") ? parseLayoutOrThrow(a.get("layout"), "--layout") : Layout::Auto;
+    if (wo.layout == Layout::Auto) wo.layout = defaultLayout(to, extensionOf(path));
+    if (!layoutValidFor(to, wo.layout))
+        throw Error(Error::Kind::Usage, "--layout " + std::string(toString(wo.layout)) + " does not suit a " +
+                                            std::string(toString(to)) + " map");
+    const std::string grid = a.get("grid", "auto");
+    if (grid == "auto") {
+        const bool exr = extensionOf(path) == ".exr";
+        t.grid = (wo.layout == Layout::ExrCube || (exr && to == Format::LatLong)) ? Grid::Node : Grid::Cell;
+    } else if (auto g = parseGrid(grid)) {
+        t.grid = *g;
+        if (wo.layout == Layout::ExrCube && t.grid != Grid::Node)
+            throw Error(Error::Kind::Usage, "--layout exr is OpenEXR's cube, whose texel grid is node");
+    } else {
+        throw Error(Error::Kind::Usage, "--grid: expected auto, cell or node, got '" + grid + "'");
+    }
+    return t;
+}
+
 std::string extensionOf(const std::string& path) {
     auto slash = path.find_last_of('/');
     auto dot = path.find_last_of('.');

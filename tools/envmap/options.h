@@ -16,6 +16,16 @@ ReadOptions readOptionsFrom(const Args& a);
 std::vector<OptionSpec> rotationOptionSpecs();
 Mat3d rotationFrom(const Args& a);
 
+// --layout, --grid, --half, --colorspace of an output map of format `to` written to `path`:
+// the layout defaults from the extension; the grid "auto" is node for OpenEXR envmaps (the
+// exr cube layout, or a lat-long written to .exr) and cell otherwise.
+struct OutputTarget {
+    WriteOptions write;
+    Grid grid = Grid::Cell;
+};
+std::vector<OptionSpec> outputOptionSpecs();
+OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path);
+
 Format parseFormatOrThrow(const std::string& s, const char* option);
 Layout parseLayoutOrThrow(const std::string& s, const char* option);
 Filter parseFilterOrThrow(const std::string& s);

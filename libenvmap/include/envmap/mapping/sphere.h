@@ -1,6 +1,6 @@
 // Sphere map (GL_SPHERE_MAP, "mirror ball"): the picture of a perfectly reflecting sphere
 // seen by an orthographic viewer looking down -Z. The map's local frame is the eye frame;
-// a rotation (EnvMap::rotation, `--rotate`) places the viewer anywhere.
+// a rotation (ConvertOptions::rotation, `--rotate`) places the viewer anywhere.
 //
 // Source: OpenGL 2.1 specification, section 2.11.4 "Generating Texture Coordinates"
 // (GL_SPHERE_MAP), and the GL 4.5 compatibility profile, section 12.1.3:
