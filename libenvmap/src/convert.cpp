@@ -106,8 +106,9 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
             srcDensity = std::max(srcDensity, detail::texelDensity(source.format(), sw, sh, sp.u, sp.v).maxPerRad);
         }
         const double outDensity = detail::texelDensity(o.to, fw, fh, uc, vc).minPerRad;
-        int k = int(std::ceil(kOversample * srcDensity / outDensity));
-        k = std::clamp(k, 1, kMaxArea);
+        // Clamped before the conversion to int: the ratio reaches ~1e13 at a lat-long pole or
+        // the sphere map's rim, where int(ratio) would be undefined behaviour.
+        int k = int(std::clamp(std::ceil(kOversample * srcDensity / outDensity), 1.0, double(kMaxArea)));
         if (disk) {  // a texel the rim cuts is integrated over its inside part only
             const bool c0 = uvInDomain(o.to, bu.x, bv.x), c1 = uvInDomain(o.to, bu.y, bv.x),
                        c2 = uvInDomain(o.to, bu.x, bv.y), c3 = uvInDomain(o.to, bu.y, bv.y);

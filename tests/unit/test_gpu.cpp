@@ -11,6 +11,7 @@
 #include "envmap/mapping/paraboloid.h"
 #include "envmap/mapping/sphere.h"
 #include "envmap/sampler.h"
+#include "jacobian.h"
 
 #ifdef ENVMAP_HAS_GL
 #include "gpu/context.h"
@@ -483,17 +484,132 @@ TEST(GpuConvert, NanPoliciesMatchCpu) {
     }
 }
 
-TEST(GpuConvert, RejectsFiltersItDoesNotHave) {
-    REQUIRE_GPU();
-    ConvertOptions o;
-    o.filter = Filter::Area;
-    try {
-        (void)convertGpu(noisyMap(Format::Cube, 8, 3), o);
-        FAIL() << "expected Error(Unsupported)";
-    } catch (const Error& e) {
-        EXPECT_EQ(e.kind(), Error::Kind::Unsupported);
-        EXPECT_NE(std::string(e.what()).find("area"), std::string::npos) << e.what();
+// The area filter's sub-sample count for one output texel as convert.cpp decides it, and
+// whether float rounding could decide it otherwise: the density ratio within 1e-4 of an
+// integer (ceil flips), or a disk rule corner within 1e-5 of the rim.
+struct AreaK {
+    int k = 1;
+    bool fragile = false;
+};
+AreaK areaK(const EnvMap& src, const ConvertOptions& o, int fw, int fh, int face, int x, int y) {
+    const Vec2d bu = gridTexelBounds<double>(o.grid, x, fw), bv = gridTexelBounds<double>(o.grid, y, fh);
+    const double uc = gridCentre<double>(o.grid, x, fw), vc = gridCentre<double>(o.grid, y, fh);
+    const Mat3d inv = glm::transpose(o.rotation);
+    const double pu[5] = {uc, bu.x, bu.y, bu.x, bu.y}, pv[5] = {vc, bv.x, bv.x, bv.y, bv.y};
+    double sd = 0;
+    for (int i = 0; i < 5; ++i) {
+        const FaceUV<double> sp = directionToFace(src.format(), inv * faceToDirection(o.to, face, pu[i], pv[i]));
+        sd = std::max(sd, detail::texelDensity(src.format(), src.faceWidth(), src.faceHeight(), sp.u, sp.v).maxPerRad);
     }
+    const double ratio = 2.0 * sd / detail::texelDensity(o.to, fw, fh, uc, vc).minPerRad;
+    AreaK r;
+    r.k = int(std::clamp(std::ceil(ratio), 1.0, 32.0));
+    r.fragile = ratio < 33 && std::abs(ratio - std::round(ratio)) < 1e-4 * ratio;
+    if (o.to == Format::Sphere || o.to == Format::Paraboloid) {
+        bool cut = false, any = false, all = true;
+        for (int i = 1; i < 5; ++i) {
+            const double X = 2 * pu[i] - 1, Y = 1 - 2 * pv[i], q = X * X + Y * Y;
+            cut |= std::abs(q - 1) < 1e-5;
+            any |= q <= 1;
+            all &= q <= 1;
+        }
+        if (!all && any) r.k = std::max(r.k, 8);
+        r.fragile |= cut;
+    }
+    return r;
+}
+
+struct AreaAgreement {
+    std::int64_t texels = 0, fragile = 0, overBound = 0, overBoundFragile = 0, subSamples = 0;
+    double maxRel = 0, maxRelFragile = 0;
+};
+
+AreaAgreement compareArea(const EnvMap& src, const EnvMap& gpu, const EnvMap& cpu, const ConvertOptions& o, double bound) {
+    AreaAgreement a;
+    for (int face = 0; face < cpu.faceCount(); ++face)
+        for (int y = 0; y < cpu.faceHeight(); ++y)
+            for (int x = 0; x < cpu.faceWidth(); ++x) {
+                ++a.texels;
+                const AreaK k = areaK(src, o, cpu.faceWidth(), cpu.faceHeight(), face, x, y);
+                a.subSamples += std::int64_t(k.k) * k.k;
+                const float* g = gpu.face(face).at(x, y);
+                const float* r = cpu.face(face).at(x, y);
+                double rel = 0;
+                for (int c = 0; c < cpu.channels(); ++c)
+                    rel = std::max(rel, std::abs(double(g[c]) - r[c]) / std::max(1e-3, std::abs(double(r[c]))));
+                a.fragile += k.fragile;
+                if (k.fragile) {
+                    a.maxRelFragile = std::max(a.maxRelFragile, rel);
+                    a.overBoundFragile += rel > bound;
+                } else {
+                    a.maxRel = std::max(a.maxRel, rel);
+                    a.overBound += rel > bound;
+                }
+            }
+    return a;
+}
+
+// Area filter on the GPU against convert.cpp's for every format pair, reducing (about 2:1)
+// from noisy sources. Float sums over up to 1024 sub-samples against double, and bilinear
+// lookups that agree to ~1e-6 except where a sub-sample's face or texel choice flips.
+TEST(GpuConvert, AreaMatchesCpuForEveryFormatPair) {
+    REQUIRE_GPU();
+    constexpr double kBound = 1e-4;
+    std::ostringstream table;
+    std::int64_t texels = 0, over = 0;
+    for (Format from : kFormats)
+        for (Format to : kFormats)
+            for (bool variant : {false, true}) {
+                SCOPED_TRACE(std::string(toString(from)) + " -> " + std::string(toString(to)) + (variant ? " rotated, node grid, outside zero" : ""));
+                const EnvMap src = noisyMap(from, cubeEquivalent(from), 3);
+                ConvertOptions o;
+                o.to = to;
+                o.filter = Filter::Area;
+                o.size = to == Format::Cube ? 15 : to == Format::LatLong ? 62 : 30;
+                if (variant) {
+                    o.rotation = rotationFromYawPitchRoll(31, -17, 5);
+                    o.grid = Grid::Node;
+                    o.outside = Outside::Zero;
+                }
+                const EnvMap gpu = convertGpu(src, o), cpu = convert(src, o);
+                ASSERT_EQ(gpu.storage().pixels().size(), cpu.storage().pixels().size());
+                const AreaAgreement a = compareArea(src, gpu, cpu, o, kBound);
+                texels += a.texels;
+                over += a.overBound;
+                // A sub-sample whose lookup flips face or texel under float rounding moves its
+                // texel by (jump) / k^2: allowed for at most 1% of the texels.
+                EXPECT_LE(a.overBound, a.texels / 100) << "max rel. " << a.maxRel;
+                EXPECT_LE(a.overBoundFragile, a.fragile / 2 + 1);
+                table << "  " << toString(from) << " -> " << toString(to) << (variant ? " (rot/node/zero)" : "") << ": "
+                      << a.texels << " texels, " << double(a.subSamples) / a.texels << " sub-samples/texel; max rel. "
+                      << a.maxRel << ", " << a.overBound << " over " << kBound << "; " << a.fragile
+                      << " at a k boundary (max rel. " << a.maxRelFragile << ", " << a.overBoundFragile << " over)\n";
+            }
+    EXPECT_LE(over, texels / 500);
+    std::cout << "[ gpu ] GPU vs CPU area filter:\n" << table.str();
+}
+
+// White furnace: a constant map stays constant through the GPU area filter, to float rounding
+// of the weighted mean (and bilinear weights that sum to 1 in float).
+TEST(GpuConvert, AreaKeepsConstantMapsConstant) {
+    REQUIRE_GPU();
+    double worst = 0;
+    for (Format from : kFormats)
+        for (Format to : kFormats) {
+            SCOPED_TRACE(std::string(toString(from)) + " -> " + std::string(toString(to)));
+            EnvMap src(from, cubeEquivalent(from) / 2, 3);
+            for (float& v : src.storage().pixels()) v = 0.75f;
+            ConvertOptions o;
+            o.to = to;
+            o.filter = Filter::Area;
+            o.size = to == Format::Cube ? 11 : to == Format::LatLong ? 46 : 22;
+            const EnvMap gpu = convertGpu(src, o);
+            double dev = 0;
+            for (float v : gpu.storage().pixels()) dev = std::max(dev, std::abs(double(v) - 0.75) / 0.75);
+            EXPECT_LE(dev, 1e-5);  // measured 3.5e-6 on llvmpipe (lat-long outputs)
+            worst = std::max(worst, dev);
+        }
+    std::cout << "[ gpu ] area white furnace: max rel. deviation " << worst << "\n";
 }
 
 // A broken shader gives an Error naming the file and carrying the driver's log.

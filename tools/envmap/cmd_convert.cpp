@@ -81,10 +81,8 @@ int cmdConvert(const std::vector<std::string>& argv) {
     bool onGpu = device == "gpu";
     if (device == "auto") {
         const GpuInfo gi = gpuInfo();
-        onGpu = gi.available && co.filter != Filter::Area;
-        if (!onGpu && !quiet)
-            warn("--device auto: using the CPU (" +
-                 (gi.available ? std::string("the GPU path has no area filter") : gi.reason) + ")");
+        onGpu = gi.available;
+        if (!onGpu && !quiet) warn("--device auto: using the CPU (" + gi.reason + ")");
     }
     ConvertStats stats;
     GpuTimings gt;

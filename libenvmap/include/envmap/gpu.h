@@ -73,8 +73,8 @@ private:
 };
 
 // The GPU counterpart of convert(): same options, same output within float rounding
-// (docs/gpu.md states the bounds). Nearest, bilinear and bicubic; area throws
-// Error(Unsupported). `threads` applies to the CPU-side preparation only.
+// (docs/gpu.md states the bounds). Every filter: nearest, bilinear, bicubic and
+// area. `threads` applies to the CPU-side preparation only.
 EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& options,
                   GpuTimings* timings = nullptr);
 // Same, on GpuContext::shared().

@@ -40,9 +40,6 @@ EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& 
     const auto t0 = Clock::now();
     GpuTimings t;
     if (src.empty()) throw Error(Error::Kind::Usage, "convert (gpu): the source map is empty");
-    if (o.filter == Filter::Area)
-        throw Error(Error::Kind::Unsupported, "convert (gpu): filter 'area' is not available on the GPU yet "
-                                              "(use nearest, bilinear or bicubic, or --device cpu)");
     const int size = o.size > 0 ? o.size : defaultSize(src.format(), src.size(), o.to);
     EnvMap dst(o.to, size, src.channels(), o.grid);
     auto progress = [&](double f) {
@@ -65,7 +62,10 @@ EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& 
             if (!std::isfinite(v)) v = 0.0f;
     }
     const EnvMap& source = repaired ? *repaired : src;
-    const EnvSampler sampler(source, o.filter);
+    // The area filter integrates the bilinear reconstruction (as convert.cpp does).
+    const bool area = o.filter == Filter::Area;
+    const Filter lookup = area ? Filter::Bilinear : o.filter;
+    const EnvSampler sampler(source, lookup);
     const int sw = source.faceWidth(), sh = source.faceHeight(), c = source.channels(), sf = source.faceCount();
     constexpr int kPad = 2;  // SOURCE_PAD in shaders/sampler.glsl: the bicubic footprint's reach
     const int pw = sw + 2 * kPad, ph = sh + 2 * kPad;
@@ -91,7 +91,7 @@ EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& 
     // The sphere map's rim value (EnvSampler blends to it in the outermost ring): the
     // sampler's own value at the rim point, where the blend weight is 1.
     float rimMean[4] = {0, 0, 0, 0};
-    if (source.format() == Format::Sphere && o.filter != Filter::Nearest) sampler.sampleFace(0, 1.0, 0.5, rimMean);
+    if (source.format() == Format::Sphere && lookup != Filter::Nearest) sampler.sampleFace(0, 1.0, 0.5, rimMean);
     t.prepare = since(tp);
 
     const int fw = dst.faceWidth(), fh = dst.faceHeight(), df = dst.faceCount();
@@ -115,8 +115,10 @@ EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& 
                     {"FORMAT_OUT", std::to_string(int(o.to))},
                     {"GRID_IN", std::to_string(int(source.grid()))},
                     {"GRID_OUT", std::to_string(int(o.grid))},
-                    {"FILTER", o.filter == Filter::Nearest ? "0" : o.filter == Filter::Bilinear ? "1" : "2"},
+                    {"FILTER", area ? "3" : o.filter == Filter::Nearest ? "0" : o.filter == Filter::Bilinear ? "1" : "2"},
                     {"OUTSIDE_ZERO", diskOut && o.outside == Outside::Zero ? "1" : "0"}};
+    if (area)  // kOversample and kMaxArea of convert.cpp
+        desc.defines.insert(desc.defines.end(), {{"AREA_OVERSAMPLE", "2.0"}, {"AREA_MAX", "32"}});
     const GLuint prog = ctx.program(desc, &t.compile);
 
     // --- Upload.
