@@ -95,7 +95,8 @@ vec4 bicubic(int face, float u, float v) {
             }
         }
     }
-    return clamp(sum, lo, hi);
+    // std::clamp on the CPU passes a NaN sum through; GLSL's clamp may not: keep NaN explicitly.
+    return mix(clamp(sum, lo, hi), sum, isnan(sum));
 }
 
 vec4 interpolate(int face, float u, float v) {

@@ -104,7 +104,9 @@ void EnvSampler::buildCubeBorders() {
                 const float* b = slot(f, cx[i], ey);
                 const float* c = slot(f, ex, cy[j]);
                 float corner[4];
-                for (int k = 0; k < c_; ++k) corner[k] = (tap(a, k) + tap(b, k) + tap(c, k)) / 3.0f;
+                // In double: no overflow near FLT_MAX, and three equal values give that value exactly.
+                for (int k = 0; k < c_; ++k)
+                    corner[k] = float((double(tap(a, k)) + double(tap(b, k)) + double(tap(c, k))) / 3.0);
                 const int dx = i == 0 ? -1 : 1, dy = j == 0 ? -1 : 1;
                 for (int oy = 0; oy < 2; ++oy)
                     for (int ox = 0; ox < 2; ++ox) std::copy_n(corner, c_, slot(f, cx[i] + dx * ox, cy[j] + dy * oy));
@@ -138,11 +140,11 @@ void EnvSampler::interiorBilinear(int face, double u, double v, float* out) cons
         const Vec2d q = rho > 0 ? p * (r / rho) : Vec2d(0.0);
         const int px = nearestIndex(g, (q.x + 1.0) * 0.5, w_), py = nearestIndex(g, (1.0 - q.y) * 0.5, h_);
         if (inside(px, py)) {
-            std::copy_n(texel(face, px, py), c_, out);
+            for (int k = 0; k < c_; ++k) out[k] = tap(texel(face, px, py), k);
             return;
         }
     }
-    std::copy_n(texel(face, w_ / 2, h_ / 2), c_, out);
+    for (int k = 0; k < c_; ++k) out[k] = tap(texel(face, w_ / 2, h_ / 2), k);
 }
 
 // Guard texels of disk formats: every outside texel within three texels of an inside one, on
@@ -217,7 +219,13 @@ void EnvSampler::buildGuards() {
                 for (int k = 0; k < c_; ++k) sum[k] += tap(t, k);
                 ++n;
             }
-        for (int k = 0; k < c_; ++k) rimMean_[k] = n ? float(sum[k] / double(n)) : 0.0f;
+        if (n == 0)  // no texel centre in the outer ring (tiny node-grid maps): every texel
+            for (int y = 0; y < h_; ++y)
+                for (int x = 0; x < w_; ++x, ++n) {
+                    const float* t = texel(0, x, y);
+                    for (int k = 0; k < c_; ++k) sum[k] += tap(t, k);
+                }
+        for (int k = 0; k < c_; ++k) rimMean_[k] = float(sum[k] / double(n));
     }
 }
 
@@ -262,12 +270,13 @@ void EnvSampler::bilinear(int face, double u, double v, float* out) const {
     const float* b = fetch(face, fp.x1, fp.y0);
     const float* c = fetch(face, fp.x0, fp.y1);
     const float* d = fetch(face, fp.x1, fp.y1);
-    const float fx = fp.fx, fy = fp.fy;
-    const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
-    if (repair_)
-        for (int k = 0; k < c_; ++k) out[k] = w00 * tap(a, k) + w10 * tap(b, k) + w01 * tap(c, k) + w11 * tap(d, k);
-    else
-        for (int k = 0; k < c_; ++k) out[k] = w00 * a[k] + w10 * b[k] + w01 * c[k] + w11 * d[k];
+    // The weighted sum in double: equal taps come back as their value (the weights' sum is 1
+    // to 1e-16, far below a float ulp), values near +-FLT_MAX cannot overflow, and an Inf tap
+    // stays Inf as in the GPU's float sum.
+    const double fx = fp.fx, fy = fp.fy;
+    const double w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
+    for (int k = 0; k < c_; ++k)
+        out[k] = float(w00 * tap(a, k) + w10 * tap(b, k) + w01 * tap(c, k) + w11 * tap(d, k));
 }
 
 // Catmull-Rom weights for taps at -1, 0, 1, 2 around fraction t.

@@ -34,6 +34,14 @@ namespace envmap::latlong {
 // the edge: +0 -> u = 0, -0 -> u = 1 (atan2's convention); both are the same direction.
 template <class T> FaceUV<T> toFace(Vec3<T> d) {
     if (!(std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z))) return {};
+    // Scale by the power of two nearest the largest component (exact): denormal components
+    // keep their bits through hypot, and huge ones cannot overflow.
+    const T m = std::max(std::abs(d.x), std::max(std::abs(d.y), std::abs(d.z)));
+    if (m > T(0)) {
+        int e;
+        std::frexp(m, &e);
+        d = Vec3<T>(std::ldexp(d.x, -e), std::ldexp(d.y, -e), std::ldexp(d.z, -e));
+    }
     const T r = std::hypot(d.x, d.z);
     if (r == T(0) && d.y == T(0)) return {};
     // atan2(y, r) instead of asin(y/|d|): full precision near the poles, no normalisation.
