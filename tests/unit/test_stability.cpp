@@ -6,8 +6,7 @@
 //
 // docs/stability.md is generated from here: StabilityReport.WritesTheTable writes it when
 // ENVMAP_STABILITY_REPORT names a file (scripts/stability-report) and is skipped otherwise;
-// the cases and bounds it reports are those the other tests here assert on every run. Known
-// defects (in files this test does not own) are DISABLED_ tests that fail until fixed.
+// the cases and bounds it reports are those the other tests here assert on every run.
 #include "support/analytic_env.h"
 
 #include <envmap/convert.h>
@@ -95,11 +94,11 @@ std::vector<StiffCase> stiffCases() {
         {"denormal (3, 1, -2)*1e-40f / 1e-310", [] { return Vec3<float>(3e-40f, 1e-40f, -2e-40f); },
          [] { return Vec3<double>(3e-310, 1e-310, -2e-310); }, "ratios of denormals are exact; safeNormalize rescales first"},
         {"denorm_min (d, -d, d)", BOTH((dmin<T>(), -dmin<T>(), dmin<T>())),
-         "a corner direction: cube compares, sphere/paraboloid rescale; lat-long's hypot(x, z) rounds to d (see the defect below)"},
+         "a corner direction: cube compares, sphere/paraboloid rescale, lat-long prescales by a power of two"},
         {"huge (3, 1, -2)*1e37f / 1e300", [] { return Vec3<float>(3e37f, 1e37f, -2e37f); },
          [] { return Vec3<double>(3e300, 1e300, -2e300); }, "no squares of the input: no overflow"},
         {"largest finite (max, max, max)", BOTH((tmax<T>(), tmax<T>(), tmax<T>())),
-         "cube, sphere, paraboloid rescale; lat-long's hypot(x, z) overflows (see the defect below)"},
+         "cube compares, sphere/paraboloid rescale, lat-long prescales by a power of two (hypot would overflow)"},
         {"zero (0, 0, 0)", BOTH((T(0), T(0), T(0))), centre, true},
         {"negative zero (-0, -0, -0)", BOTH((T(-0.0), T(-0.0), T(-0.0))), centre, true},
         {"NaN (NaN, 0, 1)", BOTH((std::numeric_limits<T>::quiet_NaN(), T(0), T(1))), centre, true},
@@ -246,10 +245,11 @@ std::vector<MappingRow> evaluateMappings(bool withGpu) {
     return rows;
 }
 
-// Cases whose failure is a known defect (reported, with a DISABLED_ test below).
-bool knownDefect(const MappingRow& r) {
-    return r.format == Format::LatLong &&
-           (r.caseName.rfind("largest finite", 0) == 0 || r.caseName.rfind("denorm_min", 0) == 0);
+// Open defect, for the owner of shaders/mapping/latlong.glsl: the C++ lat-long now prescales
+// by a power of two before hypot (f75e55b), the GLSL mirror does not, so on the GPU
+// (max, max, max) still overflows envHypot and loses its latitude (0.615 rad).
+bool gpuLatLongOverflow(const MappingRow& r) {
+    return r.format == Format::LatLong && r.caseName.rfind("largest finite", 0) == 0;
 }
 
 // GLSL may flush denormals to zero (mapping/common.glsl): there the centre is accepted.
@@ -274,7 +274,6 @@ TEST(StabilityMapping, EveryStiffDirectionGivesAnInRangeResultWithinItsErrorBoun
             EXPECT_EQ(r.resultD.v, 0.5);
             continue;
         }
-        if (knownDefect(r)) continue;
         EXPECT_LE(r.errF, r.boundF) << "float";
         EXPECT_LE(r.errD, r.boundD) << "double";
     }
@@ -377,13 +376,10 @@ TYPED_TEST(StabilityTyped, ToDirectionOnEveryBoundaryIsAFiniteUnitVector) {
         }
 }
 
-// Known defect, left for the owner of mapping/latlong.h: toFace takes hypot(x, z) of the raw
-// vector. For components near the largest finite value it overflows (atan2(y, inf) = 0: the
-// latitude of (max, max, max) comes out 0 instead of 35.26 degrees); for denormal components
-// it keeps too few bits (hypot(d, d) rounds to d for d = denorm_min: latitude 45 instead of
-// 35.26 degrees). Proposed fix: divide d by max(|x|, |y|, |z|) first, as safeNormalize does
-// (exact for powers of two: scale by the power of two nearest that maximum). Enable when fixed.
-TYPED_TEST(StabilityTyped, DISABLED_LatLongHugeAndDenormalComponentsKeepTheirLatitude) {
+// Found by these tests (fixed in f75e55b): hypot(x, z) of the raw vector overflowed for
+// components near the largest finite value (latitude of (max, max, max) 0 instead of 35.26
+// degrees) and kept too few bits for denormal ones (45 degrees for denorm_min).
+TYPED_TEST(StabilityTyped, LatLongHugeAndDenormalComponentsKeepTheirLatitude) {
     using T = TypeParam;
     const T m = std::numeric_limits<T>::max(), d = std::numeric_limits<T>::denorm_min();
     const FaceUV<T> unit = latlong::toFace(Vec3<T>(T(1), T(1), T(1)));
@@ -405,11 +401,19 @@ TEST(StabilityGpu, StiffDirectionsOnTheGpuGiveDefinedResultsLikeTheCpu) {
             continue;
         }
         if (denormalCase(r.caseName) && centre) continue;  // flushed to zero by the GPU: allowed
-        if (knownDefect(r)) continue;
+        if (gpuLatLongOverflow(r)) continue;                // DISABLED_GpuLatLongHugeComponentsKeepTheirLatitude
         // The GLSL mirrors the float C++; ties between faces are exact comparisons.
         EXPECT_EQ(r.resultGpu.face, r.resultF.face);
         EXPECT_LE(r.errGpu, std::max<LD>(4 * r.boundF, 1e-6L));
     }
+}
+
+// See gpuLatLongOverflow. Proposed fix: the same power-of-two prescale in latlongToFace.
+TEST(StabilityGpu, DISABLED_GpuLatLongHugeComponentsKeepTheirLatitude) {
+    if (!gpuAvailable()) GTEST_SKIP() << "no GPU context: " << gpuInfo().reason;
+    const float m = std::numeric_limits<float>::max();
+    const std::vector<float> g = gpuToFace(Format::LatLong, {Vec3f(m, m, m), Vec3f(1, 1, 1)});
+    EXPECT_NEAR(g[2], g[6], 1e-6f);
 }
 #endif
 
@@ -513,9 +517,6 @@ TEST(StabilitySizes, TinyMapsAnswerEveryStiffDirectionWithinTheSourceRange) {
                 const EnvMap m = makeAnalytic(f, n, env, 2, g);
                 float lo = INFINITY, hi = -INFINITY;
                 for (float v : m.storage().pixels()) lo = std::min(lo, v), hi = std::max(hi, v);
-                // A 2x2 node-grid sphere map has no texel centre inside its disk: see
-                // DISABLED_SphereMapWithNoTexelInsideItsDiskStaysInRange.
-                if (f == Format::Sphere && g == Grid::Node && n == 2) continue;
                 for (Filter filter : {Filter::Nearest, Filter::Bilinear, Filter::Bicubic}) {
                     const EnvSampler s(m, filter);
                     float out[2];
@@ -542,12 +543,10 @@ TEST(StabilitySizes, TinyMapsAnswerEveryStiffDirectionWithinTheSourceRange) {
             }
 }
 
-// Known defect, left for the owner of sampler.cpp: when no texel centre of a sphere map lies
-// inside its disk (node grid, size 2: the four centres are the square's corners), the rim mean
-// (the value at -Z) averages an empty ring and is 0, so lookups near the rim blend towards 0,
-// outside the range of the data (0.82 from texels in [1.0, 1.9] here). Proposed fix: fall back
-// to the mean of the texels nearest the rim (here: all four) when the ring is empty.
-TEST(StabilitySizes, DISABLED_SphereMapWithNoTexelInsideItsDiskStaysInRange) {
+// Found by these tests (fixed in f75e55b): when no texel centre of a sphere map lies inside its
+// disk (node grid, size 2), the rim mean averaged an empty ring and was 0, so lookups blended
+// towards 0, outside the range of the data.
+TEST(StabilitySizes, SphereMapWithNoTexelInsideItsDiskStaysInRange) {
     const EnvMap m = makeAnalytic(Format::Sphere, 2, AnalyticEnv(), 1, Grid::Node);
     float lo = INFINITY, hi = -INFINITY, out;
     for (float v : m.storage().pixels()) lo = std::min(lo, v), hi = std::max(hi, v);
@@ -650,11 +649,9 @@ TEST(StabilityValues, ConstantExtremeMapsStayConstantThroughEveryFilter) {
                 }
 }
 
-// Known defect, left for the owner of sampler.cpp: the cube border table's corner texel is
-// (a + b + c) / 3 in float, which overflows for values above FLT_MAX / 3: a constant 1.7e38
-// cube reads as +Inf within a texel of every corner (bilinear), and the area filter from such
-// a cube deviates by ~1%. Proposed fix: a / 3 + b / 3 + c / 3, or the sum in double.
-TEST(StabilityValues, DISABLED_NearOverflowConstantCubeStaysFiniteAtCorners) {
+// Found by these tests (fixed in f75e55b): the cube border's corner texel was (a + b + c) / 3
+// in float, which overflowed above FLT_MAX / 3 (+Inf within a texel of every corner).
+TEST(StabilityValues, NearOverflowConstantCubeStaysFiniteAtCorners) {
     const EnvMap m = constantMap(Format::Cube, 8, 1.7e38f);
     const EnvSampler s(m, Filter::Bilinear);
     float out;
@@ -751,7 +748,7 @@ TEST(StabilityGpu, ExtremeValuesAndNonFinitePolicyMatchTheCpu) {
                     EXPECT_TRUE(r.finite && r.signKept) << c << " " << toString(from) << " -> " << toString(to);
                     EXPECT_LE(r.maxRelDeviation, 1e-6) << c << " " << toString(from) << " -> " << toString(to);
                 }
-    // Bicubic: see DISABLED_GpuBicubicKeepsNonFiniteValuesLikeTheCpu.
+    // Bicubic: GpuBicubicKeepsNonFiniteValuesLikeTheCpu.
     for (float bad : {std::numeric_limits<float>::quiet_NaN(), INFINITY})
         for (bool corner : {false, true})
             for (Format to : kFormats)
@@ -771,13 +768,10 @@ TEST(StabilityGpu, ExtremeValuesAndNonFinitePolicyMatchTheCpu) {
                 }
 }
 
-// Known defect, left for the owner of shaders/sampler.glsl: under --nan keep the GPU bicubic
-// drops NaN (and turns Inf sums into finite values) where the CPU keeps them, because its
-// anti-ringing clamp(s, lo, hi) is min(max(s, lo), hi) and GLSL's min/max may return the
-// non-NaN operand, while std::clamp(NaN, lo, hi) returns NaN. Seen on llvmpipe: 0 NaN outputs
-// on the GPU against 11-49 on the CPU. Proposed fix: clamp only when s is not NaN
-// (s = isnan(s) ? s : clamp(s, lo, hi)) and take lo/hi with NaN-propagating comparisons.
-TEST(StabilityGpu, DISABLED_GpuBicubicKeepsNonFiniteValuesLikeTheCpu) {
+// Found by these tests (fixed in f75e55b): the GPU bicubic's anti-ringing clamp is
+// min(max(s, lo), hi) and GLSL's min/max may return the non-NaN operand, so under --nan keep
+// it dropped NaN (0 NaN outputs on llvmpipe against 11-49 on the CPU).
+TEST(StabilityGpu, GpuBicubicKeepsNonFiniteValuesLikeTheCpu) {
     if (!gpuAvailable()) GTEST_SKIP() << "no GPU context: " << gpuInfo().reason;
     for (float bad : {std::numeric_limits<float>::quiet_NaN(), INFINITY})
         for (bool corner : {false, true})
@@ -869,9 +863,9 @@ TEST(StabilityReport, WritesTheTable) {
     md << "# Numerical stability on stiff and extreme cases\n\n"
           "Generated by `scripts/stability-report` (the test `StabilityReport.WritesTheTable` in "
           "`tests/unit/test_stability.cpp`, run with `ENVMAP_STABILITY_REPORT=docs/stability.md`); do not edit by hand. "
-          "The same cases and bounds are asserted by the `Stability*` tests on every test run; known defects are "
-          "marked **defect** and have a `DISABLED_` test that fails until they are fixed "
-          "(`envmap_tests --gtest_also_run_disabled_tests --gtest_filter='Stability*DISABLED*'`).\n\n";
+          "The same cases and bounds are asserted by the `Stability*` tests on every test run; the defects "
+          "they found were fixed in f75e55b and are tested (lat-long latitude of huge/denormal components, cube corner "
+          "overflow near FLT_MAX, sphere rim mean of maps with no texel inside the disk, GPU bicubic NaN).\n\n";
     if (gpu) {
         const GpuInfo i = gpuInfo();
         md << "GPU column: GLSL mappings (`shaders/mapping/*.glsl`) through `shaders/test/mapping_probe.frag` on "
@@ -897,15 +891,15 @@ TEST(StabilityReport, WritesTheTable) {
                 const bool centre = r.resultGpu.face == 0 && r.resultGpu.u == 0.5f && r.resultGpu.v == 0.5f;
                 if (r.degenerate) gpuCell = centre ? "centre" : "NOT the centre";
                 else if (denormalCase(r.caseName) && centre) gpuCell = "flushed to 0: centre";
-                else gpuCell = sci(r.errGpu) + (r.resultGpu.face != r.resultF.face ? " (other face)" : "");
+                else gpuCell = sci(r.errGpu) + (r.resultGpu.face != r.resultF.face ? " (other face)" : "") +
+                               (gpuLatLongOverflow(r) ? " **defect**: GLSL lacks the prescale" : "");
             }
-            std::string what = r.what;
-            if (knownDefect(r)) what = "**defect**: " + what;
+            const std::string& what = r.what;
             md << "| " << escape(r.caseName) << " | " << uvText(r.resultD.face, r.resultD.u, r.resultD.v, f) << " | "
                << (r.degenerate ? "-" : sci(r.errF)) << " | " << (r.degenerate ? "-" : sci(r.errD)) << " | "
                << (r.degenerate ? "exact" : sci(r.boundF) + " / " + sci(r.boundD)) << " | " << gpuCell << " | "
                << escape(what) << " |\n";
-            if (!r.degenerate && !knownDefect(r)) {
+            if (!r.degenerate) {
                 EXPECT_LE(r.errF, r.boundF) << r.caseName << " " << toString(f);
                 EXPECT_LE(r.errD, r.boundD) << r.caseName << " " << toString(f);
             }
@@ -948,9 +942,9 @@ TEST(StabilityReport, WritesTheTable) {
     }
     md << "\nDenormal constants (1e-40) keep only a few significant bits through the weights' products on the CPU; "
           "the GPU flushes denormals to zero (GLSL allows it), so there a 1e-40 map becomes 0. Near the float "
-          "maximum (1.7e38) the cube sampler's corner border texel, (a + b + c) / 3 in float, overflows: bilinear "
-          "lookups within a texel of a cube corner return +Inf and the area filter from a cube deviates by ~1% "
-          "(**defect**, `DISABLED_NearOverflowConstantCubeStaysFiniteAtCorners`).\n\n";
+          "maximum (1.7e38) the cube sampler's corner border texel was (a + b + c) / 3 in float and overflowed "
+          "(+Inf within a texel of a cube corner); it is now summed in double "
+          "(fixed in f75e55b; `NearOverflowConstantCubeStaysFiniteAtCorners`).\n\n";
 
     md << "## Non-finite texels\n\n"
           "One NaN or +Inf texel in a 16x16-face cube (inside a face, or at a face corner where the sampler's "
@@ -959,8 +953,8 @@ TEST(StabilityReport, WritesTheTable) {
           "with a 0 there, and the CLI reports the count. `--nan keep` lets it reach the output texels whose "
           "footprint touches it: the table gives how many, and the largest angle from the bad texel to one "
           "of them (a spread beyond the footprint would be a bug). `--nan error` refuses with Error(Numeric) "
-          "naming the count. GPU bicubic under keep drops the NaN (its clamp uses GLSL min/max, which may return "
-          "the non-NaN operand): **defect**, `DISABLED_GpuBicubicKeepsNonFiniteValuesLikeTheCpu`.\n\n"
+          "naming the count. The GPU bicubic used to drop a kept NaN in its anti-ringing clamp (GLSL min/max may "
+          "return the non-NaN operand); fixed in f75e55b, `GpuBicubicKeepsNonFiniteValuesLikeTheCpu`.\n\n"
           "| bad texel | target | filter | keep: non-finite outputs CPU / GPU | keep: max angle (rad) | bound (rad) | repair: non-finite |\n"
           "|---|---|---|---|---|---|---|\n";
     for (float bad : {std::numeric_limits<float>::quiet_NaN(), INFINITY})
