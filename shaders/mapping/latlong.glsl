@@ -3,6 +3,13 @@
 
 FaceUV latlongToFace(vec3 d) {
     if (!allFinite(d)) return FaceUV(0, 0.5, 0.5);
+    // Scale by the power of two nearest the largest component (exact), as the C++ does.
+    float m = max(abs(d.x), max(abs(d.y), abs(d.z)));
+    if (m > 0.0) {
+        int e;
+        frexp(m, e);
+        d = ldexp(d, ivec3(-e));
+    }
     float r = envHypot(d.x, d.z);
     if (r == 0.0 && d.y == 0.0) return FaceUV(0, 0.5, 0.5);
     float lat = atan(d.y, r);

@@ -69,7 +69,7 @@ EnvMap noisyMap(Format f, int size, int channels, Grid grid = Grid::Cell) {
                                                 gridCentre<double>(grid, y, m.faceHeight()));
                 float* p = m.face(face).at(x, y);
                 for (int k = 0; k < channels; ++k) {
-                    h = (h ^ std::uint32_t(x * 73856093 ^ y * 19349663 ^ face * 83492791 ^ k)) * 16777619u;
+                    h = (h ^ (std::uint32_t(x) * 73856093u ^ std::uint32_t(y) * 19349663u ^ std::uint32_t(face) * 83492791u ^ std::uint32_t(k))) * 16777619u;
                     p[k] = float(1.0 + 0.4 * d.x + 0.2 * d.y * d.z + 0.1 * k) + float(h % 1000) * 5e-4f;
                 }
             }

@@ -245,13 +245,6 @@ std::vector<MappingRow> evaluateMappings(bool withGpu) {
     return rows;
 }
 
-// Open defect, for the owner of shaders/mapping/latlong.glsl: the C++ lat-long now prescales
-// by a power of two before hypot (f75e55b), the GLSL mirror does not, so on the GPU
-// (max, max, max) still overflows envHypot and loses its latitude (0.615 rad).
-bool gpuLatLongOverflow(const MappingRow& r) {
-    return r.format == Format::LatLong && r.caseName.rfind("largest finite", 0) == 0;
-}
-
 // GLSL may flush denormals to zero (mapping/common.glsl): there the centre is accepted.
 bool denormalCase(const std::string& name) { return name.find("denorm") != std::string::npos; }
 
@@ -401,15 +394,15 @@ TEST(StabilityGpu, StiffDirectionsOnTheGpuGiveDefinedResultsLikeTheCpu) {
             continue;
         }
         if (denormalCase(r.caseName) && centre) continue;  // flushed to zero by the GPU: allowed
-        if (gpuLatLongOverflow(r)) continue;                // DISABLED_GpuLatLongHugeComponentsKeepTheirLatitude
         // The GLSL mirrors the float C++; ties between faces are exact comparisons.
         EXPECT_EQ(r.resultGpu.face, r.resultF.face);
         EXPECT_LE(r.errGpu, std::max<LD>(4 * r.boundF, 1e-6L));
     }
 }
 
-// See gpuLatLongOverflow. Proposed fix: the same power-of-two prescale in latlongToFace.
-TEST(StabilityGpu, DISABLED_GpuLatLongHugeComponentsKeepTheirLatitude) {
+// The GLSL lat-long prescales by a power of two before hypot, as the C++ does: (max, max, max)
+// keeps its latitude (it overflowed envHypot before).
+TEST(StabilityGpu, GpuLatLongHugeComponentsKeepTheirLatitude) {
     if (!gpuAvailable()) GTEST_SKIP() << "no GPU context: " << gpuInfo().reason;
     const float m = std::numeric_limits<float>::max();
     const std::vector<float> g = gpuToFace(Format::LatLong, {Vec3f(m, m, m), Vec3f(1, 1, 1)});
@@ -865,7 +858,7 @@ TEST(StabilityReport, WritesTheTable) {
           "`tests/unit/test_stability.cpp`, run with `ENVMAP_STABILITY_REPORT=docs/stability.md`); do not edit by hand. "
           "The same cases and bounds are asserted by the `Stability*` tests on every test run; the defects "
           "they found were fixed in f75e55b and are tested (lat-long latitude of huge/denormal components, cube corner "
-          "overflow near FLT_MAX, sphere rim mean of maps with no texel inside the disk, GPU bicubic NaN).\n\n";
+          "overflow near FLT_MAX, sphere rim mean of maps with no texel inside the disk, GPU bicubic NaN; the GLSL lat-long got the same prescale afterwards).\n\n";
     if (gpu) {
         const GpuInfo i = gpuInfo();
         md << "GPU column: GLSL mappings (`shaders/mapping/*.glsl`) through `shaders/test/mapping_probe.frag` on "
@@ -891,8 +884,7 @@ TEST(StabilityReport, WritesTheTable) {
                 const bool centre = r.resultGpu.face == 0 && r.resultGpu.u == 0.5f && r.resultGpu.v == 0.5f;
                 if (r.degenerate) gpuCell = centre ? "centre" : "NOT the centre";
                 else if (denormalCase(r.caseName) && centre) gpuCell = "flushed to 0: centre";
-                else gpuCell = sci(r.errGpu) + (r.resultGpu.face != r.resultF.face ? " (other face)" : "") +
-                               (gpuLatLongOverflow(r) ? " **defect**: GLSL lacks the prescale" : "");
+                else gpuCell = sci(r.errGpu) + (r.resultGpu.face != r.resultF.face ? " (other face)" : "");
             }
             const std::string& what = r.what;
             md << "| " << escape(r.caseName) << " | " << uvText(r.resultD.face, r.resultD.u, r.resultD.v, f) << " | "
