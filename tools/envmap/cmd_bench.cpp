@@ -391,6 +391,8 @@ int cmdBench(const std::vector<std::string>& argv) {
                     rows.push_back(r);
                 }
         }
+        // Rewrite the outputs after every pair: a long run that is stopped keeps what it measured.
+        writeOutputs(rows, outDir, memcpyGBs);
     }
     progress.finish();
     writeOutputs(rows, outDir, memcpyGBs);
