@@ -1,6 +1,8 @@
 // The built `envmap` tool (ENVMAP_CLI) on the bundled sample: conversions to every format and
 // layout and back with stated error bounds, layouts moved without loss, `info --json`, exit
 // codes, outputs left untouched by failing runs, and `--help` on every command.
+#include "support/cli_run.h"
+
 #include <envmap/io.h>
 
 #include <gtest/gtest.h>
@@ -21,43 +23,11 @@ namespace {
 
 const std::string kSample = ENVMAP_SOURCE_DIR "/data/forest.exr";
 
-class TempDir {
-public:
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() / ("envmap_cli_" + std::to_string(::getpid()) + "_" + info->name());
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() { fs::remove_all(path_); }
-    std::string operator/(const std::string& n) const { return (path_ / n).string(); }
-
-private:
-    fs::path path_;
-};
-
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-struct Result {
-    int code = -1;
-    std::string out, err;
-};
-
-// Runs `envmap ARGS` (arguments already shell-quoted where needed).
-Result envmapRun(const std::string& args, const TempDir& dir) {
-    const std::string o = dir / "stdout.txt", e = dir / "stderr.txt";
-    const int status = std::system((std::string("'") + ENVMAP_CLI + "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readText(o);
-    r.err = readText(e);
-    return r;
-}
-
-std::string q(const std::string& s) { return "'" + s + "'"; }
+using test::q;
+using test::readText;
+using test::Result;
+using test::TempDir;
+constexpr auto envmapRun = test::runEnvmap;
 
 // How far a round-tripped lat-long (cell grid) is from the original: the median and 90th
 // percentile of |a - b| / (|b| + 0.01) over all texel channels (robust to the sun, whose

@@ -3,6 +3,8 @@
 // names the file, the problem and what was expected, with the documented exit code and
 // never a stack trace, an internal error or an uncaught exception; --half and --nan report
 // their counts.
+#include "support/cli_run.h"
+
 #include <envmap/io.h>
 
 #include <gtest/gtest.h>
@@ -30,43 +32,11 @@ namespace {
 
 const std::string kSample = ENVMAP_SOURCE_DIR "/data/forest.exr";
 
-class TempDir {
-public:
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() / ("envmap_robust_" + std::to_string(::getpid()) + "_" + info->name());
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() { fs::remove_all(path_); }
-    std::string operator/(const std::string& n) const { return (path_ / n).string(); }
-    const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
-};
-
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-struct Result {
-    int code = -1;
-    std::string out, err;
-};
-
-Result run(const std::string& args, const TempDir& dir) {
-    const std::string o = dir / "stdout.txt", e = dir / "stderr.txt";
-    const int status = std::system((std::string("'") + ENVMAP_CLI + "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readText(o);
-    r.err = readText(e);
-    return r;
-}
-
-std::string q(const std::string& s) { return "'" + s + "'"; }
+using test::q;
+using test::readText;
+using test::Result;
+using test::TempDir;
+constexpr auto run = test::runEnvmap;
 
 std::vector<std::string> tempsIn(const fs::path& dir) {
     std::vector<std::string> t;

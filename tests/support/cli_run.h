@@ -1,0 +1,58 @@
+// Running the built `envmap` (ENVMAP_CLI) from the CLI tests: a per-test temporary folder,
+// the command's exit code and captured output.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace envmap::test {
+
+// A fresh folder for the running test (suite, name and pid in its name), removed afterwards.
+class TempDir {
+public:
+    TempDir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path_ = std::filesystem::temp_directory_path() /
+                ("envmap_cli_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+        std::filesystem::remove_all(path_);
+        std::filesystem::create_directories(path_);
+    }
+    ~TempDir() { std::filesystem::remove_all(path_); }
+    std::string operator/(const std::string& n) const { return (path_ / n).string(); }
+    const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
+};
+
+inline std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct Result {
+    int code = -1;
+    std::string out, err;
+};
+
+// Runs `envmap ARGS` (arguments already shell-quoted where needed).
+inline Result runEnvmap(const std::string& args, const TempDir& dir) {
+    const std::string o = dir / "stdout.txt", e = dir / "stderr.txt";
+    const int status = std::system((std::string("'") + ENVMAP_CLI + "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readText(o);
+    r.err = readText(e);
+    return r;
+}
+
+inline std::string q(const std::string& s) { return "'" + s + "'"; }
+
+}  // namespace envmap::test
