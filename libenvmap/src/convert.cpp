@@ -116,18 +116,44 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
         }
         double acc[4] = {0, 0, 0, 0}, total = 0;
         float val[4];
-        for (int j = 0; j < k; ++j) {
-            const double sv = bv.x + (j + 0.5) / k * (bv.y - bv.x);
+        // The sub-sample grid is a product of k columns and k rows: for a lat-long output the
+        // trigonometry of each column and row is computed once (2k sincos, not 2k^2), and its
+        // weight dOmega/(du dv) = 2 pi^2 cos(lat) depends on the row alone (the constant
+        // factor cancels in the normalisation).
+        double su[kMaxArea], sv[kMaxArea];
+        for (int i = 0; i < k; ++i) {
+            su[i] = bu.x + (i + 0.5) / k * (bu.y - bu.x);
+            sv[i] = bv.x + (i + 0.5) / k * (bv.y - bv.x);
+        }
+        if (o.to == Format::LatLong) {
+            double sinLon[kMaxArea], cosLon[kMaxArea];
             for (int i = 0; i < k; ++i) {
-                const double su = bu.x + (i + 0.5) / k * (bu.y - bu.x);
-                const double wt = detail::solidAngleDensity(o.to, su, sv);
-                if (wt <= 0) continue;
-                Vec3d d = faceToDirection(o.to, face, su, sv);
-                if (rotate) d = inv * d;
-                sampler.sample(d, val);
-                for (int c = 0; c < channels; ++c) acc[c] += wt * val[c];
-                total += wt;
+                const double lon = 2 * kPi<double> * (0.5 - su[i]);
+                sinLon[i] = std::sin(lon);
+                cosLon[i] = std::cos(lon);
             }
+            for (int j = 0; j < k; ++j) {
+                const double lat = kPi<double> * (0.5 - sv[j]), cl = std::cos(lat), sl = std::sin(lat);
+                if (cl <= 0) continue;
+                for (int i = 0; i < k; ++i) {
+                    Vec3d d{sinLon[i] * cl, sl, cosLon[i] * cl};
+                    if (rotate) d = inv * d;
+                    sampler.sample(d, val);
+                    for (int c = 0; c < channels; ++c) acc[c] += cl * val[c];
+                    total += cl;
+                }
+            }
+        } else {
+            for (int j = 0; j < k; ++j)
+                for (int i = 0; i < k; ++i) {
+                    const double wt = detail::solidAngleDensity(o.to, su[i], sv[j]);
+                    if (wt <= 0) continue;
+                    Vec3d d = faceToDirection(o.to, face, su[i], sv[j]);
+                    if (rotate) d = inv * d;
+                    sampler.sample(d, val);
+                    for (int c = 0; c < channels; ++c) acc[c] += wt * val[c];
+                    total += wt;
+                }
         }
         if (total > 0) {
             for (int c = 0; c < channels; ++c) out[c] = float(acc[c] / total);

@@ -382,9 +382,11 @@ struct Outcome {
     std::vector<double> wall, cpu;
 };
 
-// Runs the peer 1 + runs times (the first is a warm-up) and reads what the last one wrote.
+// Runs the peer 1 + runs times (the first is a warm-up) and reads what the last one wrote;
+// stops early once the timed runs add up to budget seconds (at least one timed run), and
+// counts the warm-up as the one timed run when it alone took longer than the budget.
 Outcome execute(const std::string& peer, Format from, Format to, int size, const Variant& v,
-                const std::vector<Image>& input, int runs) {
+                const std::vector<Image>& input, int runs, double budget = 1e300) {
     const std::string exe = exeOf(peer);
     if (exe.empty()) throw Error(Error::Kind::Unsupported, peer + " is not installed");
     TempDir dir;
@@ -401,9 +403,12 @@ Outcome execute(const std::string& peer, Format from, Format to, int size, const
         if (r.code != 0) throw Error(Error::Kind::Output, peer + " failed (exit " + std::to_string(r.code) + "): " + tail(dir / "log.txt"));
         for (const auto& f : outs)
             if (!fs::exists(f)) throw Error(Error::Kind::Output, peer + " wrote no " + f + ": " + tail(dir / "log.txt"));
-        if (i == 0 && runs > 0) continue;
+        if (i == 0 && runs > 0 && r.wall <= budget) continue;
         o.wall.push_back(r.wall);
         o.cpu.push_back(r.cpu);
+        double spent = 0;
+        for (double w : o.wall) spent += w;
+        if (spent > budget) break;
     }
     const Packing p = packingOf(peer, to, size);
     for (std::size_t k = 0; k < outs.size(); ++k) {
@@ -679,7 +684,8 @@ PeerConvention learnPeer(const std::string& peer, Format from, Format to) {
     return learnCached(peer, from, to).info;
 }
 
-std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs, const std::vector<std::string>& only) {
+std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs, const std::vector<std::string>& only,
+                              double budget) {
     std::vector<PeerRun> out;
     const Format from = src.format();
     for (const std::string& peer : installedPeers()) {
@@ -707,12 +713,13 @@ std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs, 
             const Packing pin = packingOf(peer, from, src.size()), pout = packingOf(peer, to, size);
             const std::vector<Image> input = packInput(src, pin, inOrients, e);
             for (const Variant& v : variantsOf(peer)) {
-                Outcome o = execute(peer, from, to, size, v, input, std::max(0, runs));
+                Outcome o = execute(peer, from, to, size, v, input, std::max(0, runs), budget);
                 PeerRun r;
                 r.peer = peer;
                 r.filter = v.filter;
                 r.threads = v.threads;
                 r.seconds = median(o.wall);
+                r.runs = int(o.wall.size());
                 r.cpuSeconds = median(o.cpu);
                 r.native = unpackOutput(o.files, pout, L.orients, to, size, L.info.grid, e);
                 std::ostringstream note;

@@ -17,6 +17,7 @@ struct PeerRun {
     std::string filter;  // the peer's own filter name
     int threads = 1;     // threads the peer used (1 where it is single-threaded)
     double seconds = 0;  // median wall time of the runs, process start to output written
+    int runs = 0;        // timed runs behind the median
     EnvMap output;       // resampled into libenvmap's conventions (format `to`, the same size)
     std::string note;    // e.g. "clips HDR to half", "single-threaded"
     // Added by bench_peers.cpp (cmd_bench.cpp does not need them):
@@ -28,10 +29,11 @@ struct PeerRun {
 
 // Every installed peer that can convert src into `to` at `size`; none when none is installed.
 // Each variant runs once as a warm-up, then `runs` timed times (runs = 0: one run, timed, for
-// tests). `only`, when not empty, names the peers to run. A peer that fails on a case is left
-// out (a line on stderr says why).
+// tests), stopping early once the timed runs add up to `budget` seconds (a warm-up that alone
+// takes longer is the one timed run). `only`, when not empty, names the peers to run. A peer
+// that fails on a case is left out (a line on stderr says why).
 std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs,
-                              const std::vector<std::string>& only = {});
+                              const std::vector<std::string>& only = {}, double budget = 1e300);
 
 // What was learnt about one peer converting `from` into `to` (cached per process).
 struct PeerConvention {

@@ -38,6 +38,10 @@ std::vector<OptionSpec> spec() {
         {"threads", true, "thread counts, 0 = all cores (default 1,0)", "LIST"},
         {"devices", true, "cpu and/or gpu (default cpu, plus gpu when a context can be made)", "LIST"},
         {"runs", true, "timed runs per case after one warm-up; the median is reported (default 5)", "N"},
+        {"case-seconds", true,
+         "stop repeating a case once its timed runs add up to S seconds; a warm-up longer than S is "
+         "its one timed run (default 10)",
+         "S"},
         {"no-peers", false, "do not run exrenvmap, ffmpeg or cmgen"},
         {"quick", false, "small smoke run: sizes 16,32, source 64, 3 runs"},
         {"out", true, "folder for accuracy.tsv, accuracy.md, accuracy.png (default bench/results)", "DIR"},
@@ -167,7 +171,7 @@ double median(std::vector<double> v) {
 
 struct Row {
     std::string from, to, filter, device;
-    int size = 0, threads = 0;
+    int size = 0, threads = 0, runs = 0;
     std::int64_t texels = 0;
     double seconds = 0, upload = 0, draw = 0, readback = 0;
     Errors err;
@@ -189,11 +193,11 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double m
     {
         std::ofstream tsv(dir + "/accuracy.tsv.tmp");
         tsv << "# envmap bench accuracy, " << date << ", " << cores << " cores, memcpy " << fmt(memcpyGBs) << " GB/s\n";
-        tsv << "from\tto\tfilter\tdevice\tsize\tthreads\ttexels\tseconds\tmtexel_per_s\tupload_s\tdraw_s\treadback_s"
+        tsv << "from\tto\tfilter\tdevice\tsize\tthreads\ttexels\truns\tseconds\tmtexel_per_s\tupload_s\tdraw_s\treadback_s"
                "\trmse_avg\tmax_rel_avg\trmse_point\tmax_rel_point\tlobe_energy_err\tenergy_err\tnote\n";
         for (const Row& r : rows)
             tsv << r.from << '\t' << r.to << '\t' << r.filter << '\t' << r.device << '\t' << r.size << '\t'
-                << r.threads << '\t' << r.texels << '\t' << r.seconds << '\t' << r.texels / r.seconds * 1e-6 << '\t'
+                << r.threads << '\t' << r.texels << '\t' << r.runs << '\t' << r.seconds << '\t' << r.texels / r.seconds * 1e-6 << '\t'
                 << r.upload << '\t' << r.draw << '\t' << r.readback << '\t' << r.err.rmseAvg << '\t' << r.err.maxRelAvg
                 << '\t' << r.err.rmsePoint << '\t' << r.err.maxRelPoint << '\t' << r.err.lobeEnergy << '\t'
                 << r.err.energy << '\t' << r.note << '\n';
@@ -206,12 +210,13 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double m
               "1000; the source holds texel averages at the source size. Errors are solid-angle weighted and "
               "relative: `rmse avg` against the true texel averages, `rmse point` against the value at texel "
               "centres, `sun` the error of the energy within 10 degrees of the sun, `energy` over the sphere. "
-              "Time: median of the runs after a warm-up; Mtexel/s counts output texels.\n\n";
-        md << "| from | to | filter | device | size | threads | ms | Mtexel/s | rmse avg | max rel avg | rmse point | "
-              "sun | energy | note |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+              "Time: median of the runs after a warm-up (`runs`: how many; fewer than asked where a case's runs "
+              "passed the per-case budget); Mtexel/s counts output texels.\n\n";
+        md << "| from | to | filter | device | size | threads | runs | ms | Mtexel/s | rmse avg | max rel avg | rmse point | "
+              "sun | energy | note |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const Row& r : rows)
             md << "| " << r.from << " | " << r.to << " | " << r.filter << " | " << r.device << " | " << r.size << " | "
-               << r.threads << " | " << fmt(r.seconds * 1e3) << " | " << fmt(r.texels / r.seconds * 1e-6) << " | "
+               << r.threads << " | " << r.runs << " | " << fmt(r.seconds * 1e3) << " | " << fmt(r.texels / r.seconds * 1e-6) << " | "
                << fmt(r.err.rmseAvg) << " | " << fmt(r.err.maxRelAvg) << " | " << fmt(r.err.rmsePoint) << " | "
                << fmt(r.err.lobeEnergy) << " | " << fmt(r.err.energy) << " | " << r.note << " |\n";
     }
@@ -300,6 +305,8 @@ int cmdBench(const std::vector<std::string>& argv) {
     const int sourceSize = a.getInt("source-size", quick ? 64 : 1024);
     const std::vector<int> threadList = intList(a.get("threads", "1,0"), "--threads");
     const int runs = a.getInt("runs", quick ? 3 : 5);
+    const double caseSeconds = a.getDouble("case-seconds", 10.0);
+    if (!(caseSeconds > 0)) throw Error(Error::Kind::Usage, "--case-seconds must be positive");
     if (runs < 1 || sourceSize < 1) throw Error(Error::Kind::Usage, "--runs and --source-size must be positive");
     for (int s : sizes)
         if (s < 1) throw Error(Error::Kind::Usage, "--sizes must be positive");
@@ -348,22 +355,26 @@ int cmdBench(const std::vector<std::string>& argv) {
                         std::vector<double> t, up, dr, rb;
                         EnvMap out;
                         try {
-                            for (int i = 0; i <= runs; ++i) {
+                            double spent = 0;
+                            for (int i = 0; i <= runs && spent <= caseSeconds; ++i) {
                                 const auto t0 = std::chrono::steady_clock::now();
                                 GpuTimings gt;
                                 out = device == "gpu" ? convertGpu(src, o, &gt) : convert(src, o);
                                 const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                                if (i == 0) continue;  // warm-up (and shader compilation)
+                                // Warm-up (and shader compilation), unless it alone used the budget.
+                                if (i == 0 && dt <= caseSeconds) continue;
                                 t.push_back(dt);
                                 up.push_back(gt.upload);
                                 dr.push_back(gt.draw);
                                 rb.push_back(gt.readback);
+                                spent += dt;
                             }
                         } catch (const Error& e) {
                             if (e.kind() != Error::Kind::Unsupported) throw;
                             continue;  // e.g. a filter the GPU path does not offer
                         }
                         r.seconds = median(t);
+                        r.runs = int(t.size());
                         r.upload = median(up);
                         r.draw = median(dr);
                         r.readback = median(rb);
@@ -375,9 +386,10 @@ int cmdBench(const std::vector<std::string>& argv) {
             }
             // Peers on the same case (they take lat-long or cube sources).
             if (!a.has("no-peers"))
-                for (const PeerRun& pr : runPeers(src, to, outSize, runs)) {
+                for (const PeerRun& pr : runPeers(src, to, outSize, runs, {}, caseSeconds)) {
                     Row r{std::string(toString(from)), std::string(toString(to)), pr.filter, pr.peer, size, pr.threads};
                     r.seconds = pr.seconds;
+                    r.runs = pr.runs;
                     r.texels = std::int64_t(pr.output.texelCount());
                     // A peer on another texel grid (exrenvmap: node) is measured on its own grid,
                     // against truth on that grid, so no resampling of ours adds to its error.
@@ -400,7 +412,7 @@ int cmdBench(const std::vector<std::string>& argv) {
         nlohmann::json j = nlohmann::json::array();
         for (const Row& r : rows)
             j.push_back({{"from", r.from}, {"to", r.to}, {"filter", r.filter}, {"device", r.device}, {"size", r.size},
-                         {"threads", r.threads}, {"texels", r.texels}, {"seconds", r.seconds},
+                         {"threads", r.threads}, {"texels", r.texels}, {"runs", r.runs}, {"seconds", r.seconds},
                          {"mtexel_per_s", r.texels / r.seconds * 1e-6}, {"upload_s", r.upload}, {"draw_s", r.draw},
                          {"readback_s", r.readback}, {"rmse_avg", r.err.rmseAvg}, {"max_rel_avg", r.err.maxRelAvg},
                          {"rmse_point", r.err.rmsePoint}, {"max_rel_point", r.err.maxRelPoint},
