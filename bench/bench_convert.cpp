@@ -1,12 +1,16 @@
-// Throughput of the CPU conversion (output Mtexel/s) for each filter, beside the time to
-// memcpy the same bytes (input + output) in the same run: the distance to the memory limit.
+// Throughput of the CPU conversion (output Mtexel/s, and per core) for each filter, beside the
+// time to memcpy the same bytes (input + output) measured in the same case: `vs_memcpy` is
+// how many memcpys of the case's bytes one conversion costs (the distance to the memory limit).
 //   build/bin/envmap_bench --benchmark_filter=Convert
+//   scripts/throughput   (runs it and writes bench/results/throughput.{json,md})
 #include "../tests/support/analytic_env.h"
 
 #include <envmap/convert.h>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <vector>
 
@@ -33,11 +37,29 @@ void BM_Convert(benchmark::State& state) {
     o.size = int(state.range(3));
     o.filter = Filter(state.range(4));
     o.threads = int(state.range(5));
-    std::size_t texels = 0;
+    std::size_t texels = 0, outFloats = 0;
+    double seconds = 0;
     for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
         EnvMap out = convert(src, o);
+        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         texels = out.texelCount();
+        outFloats = out.storage().pixels().size();
         benchmark::DoNotOptimize(out.storage().data());
+    }
+    // memcpy of the input + output bytes, best of 5, in the same case.
+    {
+        const std::size_t floats = src.storage().pixels().size() + outFloats;
+        std::vector<float> a(floats, 1.0f), b(floats);
+        double best = 1e30;
+        for (int i = 0; i < 5; ++i) {
+            const auto t0 = std::chrono::steady_clock::now();
+            std::memcpy(b.data(), a.data(), floats * sizeof(float));
+            benchmark::ClobberMemory();
+            best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+        state.counters["memcpy_ms"] = best * 1e3;
+        state.counters["vs_memcpy"] = seconds / double(state.iterations()) / best;
     }
     state.counters["Mtexel/s"] = benchmark::Counter(double(texels) * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
     state.counters["Mtexel/s/core"] =
@@ -68,6 +90,9 @@ void convertArgs(benchmark::internal::Benchmark* b) {
         }
     // Bilinear cost must not grow with the source size: the same output from 4x larger sources.
     for (int srcSize : {512, 2048, 8192}) b->Args({L, C, srcSize, 256, int(Filter::Bilinear), 1});
+    // Cost grows linearly with the output texels: 16x the texels per step, same source.
+    for (int filter : {int(Filter::Bilinear), int(Filter::Area)})
+        for (int outSize : {64, 256, 1024}) b->Args({L, C, 4096, outSize, filter, 1});
 }
 
 }  // namespace

@@ -51,6 +51,7 @@ namespace {
 
 bool isIdentity(const Mat3d& m) { return m == Mat3d(1.0); }
 
+constexpr int kPrefetchAhead = 8;   // point filters: texels between a prefetch and its lookup
 constexpr int kMaxArea = 32;        // at most 32 x 32 sub-samples per output texel
 constexpr double kOversample = 2.0;  // area filter: sub-samples per source texel, per axis
 
@@ -204,6 +205,7 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
         rows, o.threads,
         [&](std::int64_t begin, std::int64_t end, int worker) {
             std::vector<Vec3d> dirs(o.filter == Filter::Area ? 0 : fw);
+            std::vector<FaceUV<double>> where(dirs.size());
             for (std::int64_t r = begin; r < end; ++r) {
                 const int face = int(r / fh), y = int(r % fh);
                 float* out = dst.face(face).row(y);
@@ -213,12 +215,15 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
                 }
                 const double v = gridCentre<double>(o.grid, y, fh);
                 rowDirections(face, v, dirs);
+                for (int x = 0; x < fw; ++x) where[x] = sampler.locate(dirs[x]);
+                for (int x = 0; x < std::min(fw, kPrefetchAhead); ++x) sampler.prefetch(where[x]);
                 for (int x = 0; x < fw; ++x, out += channels) {
+                    if (x + kPrefetchAhead < fw) sampler.prefetch(where[x + kPrefetchAhead]);
                     if (disk && o.outside == Outside::Zero && !uvInDomain(o.to, colU[x], v)) {
                         std::fill_n(out, channels, 0.0f);
                         continue;
                     }
-                    sampler.sample(dirs[x], out);
+                    sampler.sample(dirs[x], where[x], out);
                 }
             }
             const std::int64_t n = done.fetch_add(end - begin) + (end - begin);

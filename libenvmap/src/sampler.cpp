@@ -351,7 +351,28 @@ void EnvSampler::sampleHalf(int half, const Vec3d& n, float* out) const {
     interpolate(half, (n.x / den + 1.0) * 0.5, (1.0 - n.y / den) * 0.5, out);
 }
 
-void EnvSampler::sample(const Vec3d& d, float* out) const {
+FaceUV<double> EnvSampler::locate(const Vec3d& d) const {
+    switch (map_.format()) {  // the header templates, inlined here
+        case Format::Cube: return cube::toFace(d);
+        case Format::LatLong: return latlong::toFace(d);
+        case Format::Sphere: return sphere::toFace(d);
+        case Format::Paraboloid: return paraboloid::toFace(d);
+    }
+    return {};
+}
+
+void EnvSampler::prefetch(const FaceUV<double>& p) const {
+    const Grid g = map_.grid();
+    const double tx = gridToTexel(g, p.u, w_), ty = gridToTexel(g, p.v, h_);
+    if (!(tx == tx && ty == ty)) return;  // NaN direction: nothing to fetch
+    const int x = int(std::clamp(tx, 0.0, double(w_ - 1))), y = int(std::clamp(ty, 0.0, double(h_ - 1)));
+    __builtin_prefetch(texel(p.face, x, y));
+    __builtin_prefetch(texel(p.face, x, std::min(y + 1, h_ - 1)));
+}
+
+void EnvSampler::sample(const Vec3d& d, float* out) const { sample(d, locate(d), out); }
+
+void EnvSampler::sample(const Vec3d& d, const FaceUV<double>& p, float* out) const {
     if (map_.format() == Format::Paraboloid && filter_ != Filter::Nearest) {
         const double band = 1.0 / w_;
         const std::optional<Vec3d> n = safeNormalize(d);
@@ -363,13 +384,6 @@ void EnvSampler::sample(const Vec3d& d, float* out) const {
             for (int k = 0; k < c_; ++k) out[k] = back[k] + t * (out[k] - back[k]);
             return;
         }
-    }
-    FaceUV<double> p;
-    switch (map_.format()) {  // the header templates, inlined here
-        case Format::Cube: p = cube::toFace(d); break;
-        case Format::LatLong: p = latlong::toFace(d); break;
-        case Format::Sphere: p = sphere::toFace(d); break;
-        case Format::Paraboloid: p = paraboloid::toFace(d); break;
     }
     sampleFace(p.face, p.u, p.v, out);
 }

@@ -39,6 +39,14 @@ public:
 
     // Writes map.channels() floats for direction d (need not be normalised).
     void sample(const Vec3d& d, float* out) const;
+    // The two halves of sample(d), for callers that look ahead: where d falls in the map,
+    // and the lookup given that place (p = locate(d)). prefetch(p) is a hint with no result:
+    // it asks the cache for the rows the lookup at p will read. A conversion locates a whole
+    // row and prefetches a few texels ahead, so that lookups into a source larger than the
+    // cache wait for memory less (bench/results/throughput.md, scaling checks).
+    FaceUV<double> locate(const Vec3d& d) const;
+    void sample(const Vec3d& d, const FaceUV<double>& p, float* out) const;
+    void prefetch(const FaceUV<double>& p) const;
     // Same, at a known (face, u, v) of the map.
     void sampleFace(int face, double u, double v, float* out) const;
 
