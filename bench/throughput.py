@@ -14,11 +14,14 @@ path = sys.argv[1] if len(sys.argv) > 1 else "bench/results/throughput.json"
 with open(path) as f:
     data = json.load(f)
 ctx = data["context"]
-rows = []
+rows, seen = [], set()
 for b in data["benchmarks"]:
     if not b["name"].startswith("BM_Convert/") or b.get("run_type", "iteration") != "iteration":
         continue
     a = [int(x) for x in b["name"].split("/")[1:7]]
+    if tuple(a) in seen:  # a case listed by two sweeps runs twice; keep the first
+        continue
+    seen.add(tuple(a))
     rows.append(dict(src=f"{FORMATS[a[0]]} {a[2]}", dst=f"{FORMATS[a[1]]} {a[3]}", filt=FILTERS[a[4]],
                      threads=ctx["num_cpus"] if a[5] == 0 else a[5], ms=b["real_time"],
                      rate=b["Mtexel/s"], per_core=b["Mtexel/s/core"], memcpy=b["memcpy_ms"], vs=b["vs_memcpy"],
