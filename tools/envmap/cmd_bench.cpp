@@ -100,13 +100,13 @@ EnvMap averagedTruth(Format f, int size, Grid g, const AnalyticEnv& env, int k) 
                         // Solid-angle weight of the sub-sample: the texel's measure is uniform
                         // enough inside one texel that the direction's density suffices.
                         const Vec3d d = faceToDirection(f, face, u, v);
+                        const double su = 2 * u - 1, sv = 2 * v - 1, q = 1 + su * su + sv * sv;
                         const double w = f == Format::LatLong ? std::cos(kPi<double> * (0.5 - v))
-                                         : f == Format::Cube
-                                             ? std::pow(1 + (2 * u - 1) * (2 * u - 1) + (2 * v - 1) * (2 * v - 1), -1.5)
-                                         : f == Format::Paraboloid
-                                             ? std::pow(1 + (2 * u - 1) * (2 * u - 1) + (1 - 2 * v) * (1 - 2 * v), -2.0)
-                                             : 1.0;
-                        for (int c = 0; c < 3; ++c) acc[c] += w * env(d, c);
+                                         : f == Format::Cube       ? 1.0 / (q * std::sqrt(q))
+                                         : f == Format::Paraboloid ? 1.0 / (q * q)
+                                                                   : 1.0;
+                        const double lobe = env.lobe(d);  // shared by the channels
+                        for (int c = 0; c < 3; ++c) acc[c] += w * (AnalyticEnv::smooth(d, c) + lobe);
                         wsum += w;
                     }
                 float* p = m.face(face).at(x, y);
@@ -129,38 +129,64 @@ Errors measure(const EnvMap& out, const EnvMap& avgTruth, const AnalyticEnv& env
     const Grid g = out.grid();
     const int fw = out.faceWidth(), fh = out.faceHeight();
     const double cosCone = std::cos(5 * env.lobeWidthDeg * kPi<double> / 180.0);
-    double se = 0, st = 0, sp = 0, stp = 0, lobeOut = 0, lobeTrue = 0, eOut = 0, eTrue = 0;
-    Errors e;
-    for (int face = 0; face < out.faceCount(); ++face)
-        for (int y = 0; y < fh; ++y)
+    // Sums per output row, added in row order afterwards: the same result for any thread count.
+    struct Sums {
+        double se = 0, st = 0, sp = 0, stp = 0, lobeOut = 0, lobeTrue = 0, eOut = 0, eTrue = 0;
+        double maxRelAvg = 0, maxRelPoint = 0;
+    };
+    const std::int64_t rows = std::int64_t(fh) * out.faceCount();
+    std::vector<Sums> perRow(static_cast<std::size_t>(rows));
+    parallelFor(rows, 0, [&](std::int64_t b, std::int64_t e, int) {
+        for (std::int64_t r = b; r < e; ++r) {
+            const int face = int(r / fh), y = int(r % fh);
+            Sums& s = perRow[std::size_t(r)];
             for (int x = 0; x < fw; ++x) {
                 const double omega = texelSolidAngle(f, g, out.size(), face, x, y);
                 if (omega <= 0) continue;
                 const Vec3d d = faceToDirection(f, face, gridCentre<double>(g, x, fw), gridCentre<double>(g, y, fh));
                 const bool nearSun = glm::dot(d, env.lobeDir) > cosCone;
+                const double lobe = env.lobe(d);
                 for (int c = 0; c < 3; ++c) {
                     const double o = out.face(face).at(x, y)[c], t = avgTruth.face(face).at(x, y)[c];
-                    const double tp = env(d, c);
-                    se += omega * (o - t) * (o - t);
-                    st += omega * t * t;
-                    sp += omega * (o - tp) * (o - tp);
-                    stp += omega * tp * tp;
-                    if (t != 0) e.maxRelAvg = std::max(e.maxRelAvg, std::abs(o - t) / std::abs(t));
-                    e.maxRelPoint = std::max(e.maxRelPoint, std::abs(o - tp) / std::abs(tp));
+                    const double tp = AnalyticEnv::smooth(d, c) + lobe;
+                    s.se += omega * (o - t) * (o - t);
+                    s.st += omega * t * t;
+                    s.sp += omega * (o - tp) * (o - tp);
+                    s.stp += omega * tp * tp;
+                    if (t != 0) s.maxRelAvg = std::max(s.maxRelAvg, std::abs(o - t) / std::abs(t));
+                    s.maxRelPoint = std::max(s.maxRelPoint, std::abs(o - tp) / std::abs(tp));
                     if (c == 0) {
-                        eOut += omega * o;
-                        eTrue += omega * t;
+                        s.eOut += omega * o;
+                        s.eTrue += omega * t;
                         if (nearSun) {
-                            lobeOut += omega * o;
-                            lobeTrue += omega * t;
+                            s.lobeOut += omega * o;
+                            s.lobeTrue += omega * t;
                         }
                     }
                 }
             }
-    e.rmseAvg = std::sqrt(se / st);
-    e.rmsePoint = std::sqrt(sp / stp);
-    e.lobeEnergy = lobeTrue > 0 ? lobeOut / lobeTrue - 1 : 0;
-    e.energy = eTrue > 0 ? eOut / eTrue - 1 : 0;
+        }
+    });
+    Sums t;
+    for (const Sums& s : perRow) {
+        t.se += s.se;
+        t.st += s.st;
+        t.sp += s.sp;
+        t.stp += s.stp;
+        t.lobeOut += s.lobeOut;
+        t.lobeTrue += s.lobeTrue;
+        t.eOut += s.eOut;
+        t.eTrue += s.eTrue;
+        t.maxRelAvg = std::max(t.maxRelAvg, s.maxRelAvg);
+        t.maxRelPoint = std::max(t.maxRelPoint, s.maxRelPoint);
+    }
+    Errors e;
+    e.maxRelAvg = t.maxRelAvg;
+    e.maxRelPoint = t.maxRelPoint;
+    e.rmseAvg = std::sqrt(t.se / t.st);
+    e.rmsePoint = std::sqrt(t.sp / t.stp);
+    e.lobeEnergy = t.lobeTrue > 0 ? t.lobeOut / t.lobeTrue - 1 : 0;
+    e.energy = t.eTrue > 0 ? t.eOut / t.eTrue - 1 : 0;
     return e;
 }
 

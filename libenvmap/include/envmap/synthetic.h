@@ -24,8 +24,10 @@ struct AnalyticEnv {
         if (lobePeak == 0.0) return 0.0;
         const double w = lobeWidthDeg * kPi<double> / 180.0;
         const double c = glm::dot(glm::normalize(d), lobeDir);
-        // exp(-(angle/w)^2) with angle^2 ~ 2 (1 - cos angle) near the centre
-        return lobePeak * std::exp(-2.0 * (1.0 - c) / (w * w));
+        // exp(-(angle/w)^2) with angle^2 ~ 2 (1 - cos angle) near the centre. Below -746 exp
+        // is exactly 0 in double; returning it directly skips libm's slow underflow path.
+        const double x = -2.0 * (1.0 - c) / (w * w);
+        return x < -746.0 ? 0.0 : lobePeak * std::exp(x);
     }
     double operator()(const Vec3d& d, int channel) const { return smooth(d, channel) + lobe(d); }
 
