@@ -25,6 +25,19 @@ if(ENVMAP_HAS_GL)
   target_link_libraries(envmap PRIVATE ${CMAKE_DL_LIBS})
   target_include_directories(envmap PRIVATE ${OPENGL_INCLUDE_DIR} ${OPENGL_EGL_INCLUDE_DIRS})
   target_compile_definitions(envmap PRIVATE ENVMAP_HAS_GL=1)
+  # The GLSL sources are compiled into the library (cmake/EmbedShaders.cmake), regenerated
+  # whenever a file under shaders/ changes; ENVMAP_SHADER_DIR still overrides them at run time.
+  file(GLOB_RECURSE ENVMAP_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl
+       ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag ${PROJECT_SOURCE_DIR}/shaders/*.geom
+       ${PROJECT_SOURCE_DIR}/shaders/*.comp)
+  set(ENVMAP_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+  add_custom_command(OUTPUT ${ENVMAP_EMBEDDED_SHADERS}
+    COMMAND ${CMAKE_COMMAND} -DSHADER_ROOT=${PROJECT_SOURCE_DIR}/shaders -DOUTPUT=${ENVMAP_EMBEDDED_SHADERS}
+            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+    DEPENDS ${ENVMAP_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+    COMMENT "Embedding the GLSL shaders"
+    VERBATIM)
+  target_sources(envmap PRIVATE ${ENVMAP_EMBEDDED_SHADERS})
 endif()
 if(ENVMAP_HAS_EMBREE)
   target_sources(envmap PRIVATE ${ENVMAP_EMBREE_SOURCES})

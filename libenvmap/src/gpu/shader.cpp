@@ -17,18 +17,29 @@ std::string ProgramDesc::key() const {
 
 std::string shaderDir() {
     if (const char* e = std::getenv("ENVMAP_SHADER_DIR"); e && *e) return e;
-    return ENVMAP_SOURCE_DIR "/shaders";
+    return {};
+}
+
+std::string shaderOrigin() {
+    const std::string dir = shaderDir();
+    return dir.empty() ? std::string("embedded shaders/") : dir + "/";
 }
 
 namespace {
 
 std::string readFile(const std::string& dir, const std::string& name, const std::string& includedFrom) {
+    const std::string from = includedFrom.empty() ? "" : " (included from " + includedFrom + ")";
+    if (dir.empty()) {
+        for (std::size_t i = 0; i < kEmbeddedShaderCount; ++i)
+            if (name == kEmbeddedShaders[i].path) return kEmbeddedShaders[i].text;
+        throw Error(Error::Kind::Internal, "GPU: no shader " + name + " among the embedded shaders" + from);
+    }
     const std::string path = dir + "/" + name;
     std::ifstream in(path, std::ios::binary);
     if (!in)
-        throw Error(Error::Kind::Input, "GPU: cannot read shader " + path +
-                                            (includedFrom.empty() ? "" : " (included from " + includedFrom + ")") +
-                                            "; set ENVMAP_SHADER_DIR to the shaders/ folder of the source tree");
+        throw Error(Error::Kind::Input, "GPU: cannot read shader " + path + from +
+                                            "; ENVMAP_SHADER_DIR must name a folder laid out like shaders/ "
+                                            "(unset it to use the embedded shaders)");
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
@@ -115,8 +126,8 @@ Program buildProgram(const ProgramDesc& desc) {
             g.GetShaderInfoLog(sh.id(), len, nullptr, log.data());
             std::string defs;
             for (const auto& [n, v] : desc.defines) defs += " " + n + "=" + v;
-            throw Error(Error::Kind::Internal, "GPU: " + std::string(stageName(st.type)) + " shader " + shaderDir() +
-                                                   "/" + st.file + " failed to compile (variant:" + defs + "; " +
+            throw Error(Error::Kind::Internal, "GPU: " + std::string(stageName(st.type)) + " shader " + shaderOrigin() +
+                                                   st.file + " failed to compile (variant:" + defs + "; " +
                                                    legend(t.files) + "):\n" + log.c_str());
         }
         g.AttachShader(prog.id(), sh.id());

@@ -1,7 +1,8 @@
-// GLSL loading: shader files from the source tree (ENVMAP_SHADER_DIR overrides), our own
-// `#include "file"` (include-once, resolved against the shader folder), variants selected by
-// #defines, compile and link errors turned into envmap::Error with the file names and the
-// driver's log.
+// GLSL loading: the shaders/ files compiled into the library at build time
+// (cmake/EmbedShaders.cmake), or read from $ENVMAP_SHADER_DIR when it is set (shader work
+// without a rebuild, tests of broken shaders); our own `#include "file"` (include-once,
+// resolved against shaders/), variants selected by #defines, compile and link errors turned
+// into envmap::Error with the file names and the driver's log.
 //
 // Shader files carry no #version line: the loader writes "#version 450 core", then the
 // variant's #defines, then the files with #line directives. Source-string number k in a
@@ -10,6 +11,7 @@
 
 #include "gpu/resources.h"
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,7 +20,7 @@ namespace envmap::gpu {
 
 struct ShaderStage {
     GLenum type;       // GL_VERTEX_SHADER, GL_FRAGMENT_SHADER, GL_COMPUTE_SHADER, ...
-    std::string file;  // relative to shaderDir(), e.g. "convert.frag"
+    std::string file;  // relative to shaders/, e.g. "convert.frag"
 };
 
 struct ProgramDesc {
@@ -27,8 +29,18 @@ struct ProgramDesc {
     std::string key() const;  // identifies the variant (files and defines)
 };
 
-// ENVMAP_SHADER_DIR if set, else the source tree's shaders/ folder.
+// Where shaders come from: $ENVMAP_SHADER_DIR if set, else "" (the embedded copies).
 std::string shaderDir();
+// For messages: the folder, or "embedded shaders/".
+std::string shaderOrigin();
+
+// The embedded files (generated embedded_shaders.cpp), paths relative to shaders/.
+struct EmbeddedShader {
+    const char* path;
+    const char* text;
+};
+extern const EmbeddedShader kEmbeddedShaders[];
+extern const std::size_t kEmbeddedShaderCount;
 
 // The preprocessed source of one stage (after the #version line and defines), and the files
 // it was assembled from, in source-string order. Throws Error(Input) for a missing file or
