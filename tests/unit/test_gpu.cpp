@@ -15,6 +15,7 @@
 
 #ifdef ENVMAP_HAS_GL
 #include "gpu/context.h"
+#include "support/gpu_probe.h"
 #endif
 
 #include <gtest/gtest.h>
@@ -25,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -132,35 +134,7 @@ TEST(Gpu, InfoNamesPlatformRendererAndVersion) {
 
 #ifdef ENVMAP_HAS_GL
 
-// Runs test/mapping_probe.frag over a texture of RGBA inputs (count = w * h).
-std::vector<float> runProbe(Format f, int mode, const std::vector<float>& input, int w, int h) {
-    GpuContext::Impl& ctx = GpuContext::shared().impl();
-    GpuContext::Impl::Current current(ctx);
-    const gpu::GlApi& g = gpu::gl();
-    gpu::ProgramDesc desc;
-    desc.stages = {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "test/mapping_probe.frag"}};
-    desc.defines = {{"FORMAT", std::to_string(int(f))}, {"MODE", std::to_string(mode)}};
-    const GLuint prog = ctx.program(desc);
-    gpu::Texture in = gpu::makeTexture(GL_TEXTURE_2D), out = gpu::makeTexture(GL_TEXTURE_2D);
-    g.TextureStorage2D(in.id(), 1, GL_RGBA32F, w, h);
-    g.TextureSubImage2D(in.id(), 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, input.data());
-    g.TextureStorage2D(out.id(), 1, GL_RGBA32F, w, h);
-    gpu::Framebuffer fbo = gpu::makeFramebuffer();
-    g.NamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, out.id(), 0);
-    gpu::checkFramebuffer(fbo.id(), "the mapping probe");
-    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo.id());
-    g.Viewport(0, 0, w, h);
-    g.UseProgram(prog);
-    g.BindVertexArray(ctx.emptyVertexArray());
-    g.BindTextureUnit(0, in.id());
-    g.DrawArrays(GL_TRIANGLES, 0, 3);
-    std::vector<float> r(std::size_t(w) * h * 4);
-    g.GetTextureImage(out.id(), 0, GL_RGBA, GL_FLOAT, GLsizei(r.size() * sizeof(float)), r.data());
-    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    g.UseProgram(0);
-    gpu::checkGl("the mapping probe");
-    return r;
-}
+using test::runMappingProbe;
 
 // ~1e5 directions: random ones at random scales, and the hard cases — axes, exact and
 // near ties between cube faces, poles, the lat-long seam with both signs of zero, the
@@ -225,7 +199,7 @@ TEST_P(GpuMapping, ToFaceMatchesCpp) {
     std::vector<float> in(std::size_t(w) * h * 4, 1.f);
     for (std::size_t i = 0; i < dirs.size(); ++i)
         for (int k = 0; k < 3; ++k) in[i * 4 + k] = dirs[i][k];
-    const std::vector<float> out = runProbe(f, 0, in, w, h);
+    const std::vector<float> out = runMappingProbe(f, 0, in, w, h);
     int faceMismatch = 0, uvMismatch = 0;
     double maxErr = 0;
     for (std::size_t i = 0; i < dirs.size(); ++i) {
@@ -280,7 +254,7 @@ TEST_P(GpuMapping, ToDirectionMatchesCpp) {
     std::vector<float> in(std::size_t(w) * h * 4, 0.f);
     for (std::size_t i = 0; i < pts.size(); ++i)
         for (int k = 0; k < 3; ++k) in[i * 4 + k] = pts[i][k];
-    const std::vector<float> out = runProbe(f, 1, in, w, h);
+    const std::vector<float> out = runMappingProbe(f, 1, in, w, h);
     int dirMismatch = 0, domainMismatch = 0;
     double maxErr = 0;
     for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -610,6 +584,40 @@ TEST(GpuConvert, AreaKeepsConstantMapsConstant) {
             worst = std::max(worst, dev);
         }
     std::cout << "[ gpu ] area white furnace: max rel. deviation " << worst << "\n";
+}
+
+// The shaders compiled into the library are the files of shaders/, all of them and byte for
+// byte (cmake/EmbedShaders.cmake reruns whenever one changes). Needs no GL context.
+TEST(GpuShader, EmbeddedShadersAreTheSourceFiles) {
+    namespace fs = std::filesystem;
+    const fs::path root = fs::path(ENVMAP_SOURCE_DIR) / "shaders";
+    std::vector<std::string> onDisk;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+        const std::string ext = e.path().extension().string();
+        if (e.is_regular_file() && (ext == ".glsl" || ext == ".vert" || ext == ".frag" || ext == ".geom" || ext == ".comp"))
+            onDisk.push_back(fs::relative(e.path(), root).generic_string());
+    }
+    std::sort(onDisk.begin(), onDisk.end());
+    std::vector<std::string> embedded;
+    for (std::size_t i = 0; i < gpu::kEmbeddedShaderCount; ++i) {
+        const gpu::EmbeddedShader& s = gpu::kEmbeddedShaders[i];
+        embedded.push_back(s.path);
+        std::ifstream in(root / s.path, std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        EXPECT_EQ(text.str(), s.text) << s.path << " differs from its embedded copy";
+    }
+    EXPECT_EQ(embedded, onDisk);
+    EXPECT_GE(embedded.size(), 10u);
+    // Without ENVMAP_SHADER_DIR the loader reads the embedded copies, includes resolved.
+    const char* old = std::getenv("ENVMAP_SHADER_DIR");
+    const std::string saved = old ? old : "";
+    unsetenv("ENVMAP_SHADER_DIR");
+    const gpu::ShaderText t = gpu::loadShaderText("convert.frag", {{"FORMAT_IN", "0"}});
+    if (old) setenv("ENVMAP_SHADER_DIR", saved.c_str(), 1);
+    EXPECT_NE(std::find(t.files.begin(), t.files.end(), "sampler.glsl"), t.files.end());
+    EXPECT_NE(std::find(t.files.begin(), t.files.end(), "mapping/common.glsl"), t.files.end());
+    EXPECT_NE(t.text.find("vec4 areaTexel"), std::string::npos);
 }
 
 // A broken shader gives an Error naming the file and carrying the driver's log.

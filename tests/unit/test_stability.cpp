@@ -23,6 +23,7 @@
 
 #ifdef ENVMAP_HAS_GL
 #include "gpu/context.h"
+#include "support/gpu_probe.h"
 #endif
 
 #include <gtest/gtest.h>
@@ -173,38 +174,12 @@ bool inRange(Format f, int face, double u, double v) {
 }
 
 #ifdef ENVMAP_HAS_GL
-// tests/unit/test_gpu.cpp's probe: shaders/test/mapping_probe.frag, MODE 0 (toFace).
+// The mapping probe (tests/support/gpu_probe.h), MODE 0: toFace.
 std::vector<float> gpuToFace(Format f, const std::vector<Vec3f>& dirs) {
-    GpuContext::Impl& ctx = GpuContext::shared().impl();
-    GpuContext::Impl::Current current(ctx);
-    const gpu::GlApi& g = gpu::gl();
-    gpu::ProgramDesc desc;
-    desc.stages = {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "test/mapping_probe.frag"}};
-    desc.defines = {{"FORMAT", std::to_string(int(f))}, {"MODE", "0"}};
-    const GLuint prog = ctx.program(desc);
-    const int w = int(dirs.size()), h = 1;
-    std::vector<float> input(std::size_t(w) * 4, 1.0f);
+    std::vector<float> input(dirs.size() * 4, 1.0f);
     for (std::size_t i = 0; i < dirs.size(); ++i)
         for (int k = 0; k < 3; ++k) input[i * 4 + std::size_t(k)] = dirs[i][k];
-    gpu::Texture in = gpu::makeTexture(GL_TEXTURE_2D), out = gpu::makeTexture(GL_TEXTURE_2D);
-    g.TextureStorage2D(in.id(), 1, GL_RGBA32F, w, h);
-    g.TextureSubImage2D(in.id(), 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, input.data());
-    g.TextureStorage2D(out.id(), 1, GL_RGBA32F, w, h);
-    gpu::Framebuffer fbo = gpu::makeFramebuffer();
-    g.NamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, out.id(), 0);
-    gpu::checkFramebuffer(fbo.id(), "the stability probe");
-    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo.id());
-    g.Viewport(0, 0, w, h);
-    g.UseProgram(prog);
-    g.BindVertexArray(ctx.emptyVertexArray());
-    g.BindTextureUnit(0, in.id());
-    g.DrawArrays(GL_TRIANGLES, 0, 3);
-    std::vector<float> r(std::size_t(w) * 4);
-    g.GetTextureImage(out.id(), 0, GL_RGBA, GL_FLOAT, GLsizei(r.size() * sizeof(float)), r.data());
-    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    g.UseProgram(0);
-    gpu::checkGl("the stability probe");
-    return r;
+    return test::runMappingProbe(f, 0, input, int(dirs.size()), 1);
 }
 #endif
 
