@@ -50,7 +50,8 @@ std::vector<std::string> tempsIn(const fs::path& dir) {
 // The output is written to a hidden temporary in the same folder (".NAME.tmpPID-N.ext") and
 // renamed over NAME only when complete. A SIGKILL cannot be caught: the partial temporary
 // stays, under its hidden .tmp name that no reader takes for the output; NAME keeps its old
-// bytes. (A later run does not remove such leftovers; they are safe to delete.)
+// bytes. A later write of NAME removes the leftover once its process is gone and it is 10
+// minutes old (a live writer on a shared file system is never touched), and says so.
 TEST(Atomic, ConversionKilledMidWriteLeavesTheExistingOutputIntact) {
     TempDir dir;
     const std::string out = dir / "out.exr";
@@ -101,9 +102,27 @@ TEST(Atomic, ConversionKilledMidWriteLeavesTheExistingOutputIntact) {
     std::cout << "[ atomic ] killed mid-write; left behind: " << left[0] << " ("
               << fs::file_size(dir.path() / left[0]) << " bytes), " << fs::path(out).filename().string()
               << " unchanged\n";
-    // A later run to the same output still succeeds and replaces it.
+    // A later run to the same output still succeeds and replaces it. The leftover is fresh:
+    // it stays (its writer might be alive elsewhere).
     ASSERT_EQ(run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 64 --quiet", dir).code, 0);
     EXPECT_EQ(readEnvMap(out).format(), Format::LatLong);
+    ASSERT_EQ(tempsIn(dir.path()), left);
+    // Once 10 minutes old, the next write of out.exr removes it and warns; a leftover of
+    // another output and one whose process is alive (ours) stay.
+    const fs::path stale = dir.path() / left[0];
+    const fs::path otherOutput = dir.path() / (".other.exr.tmp" + std::to_string(pid) + "-0.exr");
+    const fs::path alive = dir.path() / (".out.exr.tmp" + std::to_string(getpid()) + "-0.exr");
+    std::ofstream(otherOutput.string()) << "x";
+    std::ofstream(alive.string()) << "x";
+    for (const fs::path& p : {stale, otherOutput, alive})
+        fs::last_write_time(p, fs::file_time_type::clock::now() - std::chrono::hours(1));
+    const Result r = run("convert " + q(kSample) + " " + q(out) + " --to cube --size 8", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_FALSE(fs::exists(stale));
+    EXPECT_TRUE(fs::exists(otherOutput));
+    EXPECT_TRUE(fs::exists(alive));
+    EXPECT_NE(r.err.find("removed " + stale.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("killed"), std::string::npos) << r.err;
 }
 
 namespace {

@@ -146,4 +146,13 @@ void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
 
 void warn(const std::string& message) { std::cerr << "envmap: warning: " << message << std::endl; }
 
+void warnWriteReport(const WriteReport& wr, bool quiet) {
+    if (quiet) return;
+    if (wr.clampedHalf > 0)
+        warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)");
+    if (wr.clampedLdr > 0) warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode");
+    if (wr.alphaDropped) warn("the output format holds no alpha channel: alpha was left out");
+    for (const auto& t : wr.staleTempsRemoved) warn("removed " + t + ", left behind by an earlier run that was killed");
+}
+
 }  // namespace envmap::cli

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <envmap/error.h>
+#include <envmap/io.h>
 
 #include <nlohmann/json.hpp>
 
@@ -72,6 +73,9 @@ private:
 bool stderrIsTerminal();
 void printJson(const nlohmann::json& j);
 void warn(const std::string& message);  // "envmap: warning: ..." on stderr
+// The warnings a write can raise: values clamped to half or clipped to 8 bits, alpha left out,
+// stale temporaries of killed runs removed. Nothing when `quiet`.
+void warnWriteReport(const WriteReport& report, bool quiet);
 
 // Subcommands: name, one-line summary, entry point.
 struct Command {

@@ -162,10 +162,7 @@ int cmdBake(const std::vector<std::string>& argv) {
     }
     const EnvMap& written = to != Format::Cube ? result : cube;
     const WriteReport wr = writeEnvMap(written, out, wo);
-    if (wr.clampedHalf > 0 && !quiet)
-        warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)");
-    if (wr.clampedLdr > 0 && !quiet)
-        warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode");
+    warnWriteReport(wr, quiet);
 
     if (json) {
         nlohmann::json j;

@@ -102,11 +102,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
              (co.nan == NanPolicy::Repair ? " were set to 0" : " were kept"));
 
     const WriteReport wr = writeEnvMap(dst, out, wo);
-    if (wr.clampedHalf > 0 && !quiet)
-        warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)");
-    if (wr.clampedLdr > 0 && !quiet)
-        warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode");
-    if (wr.alphaDropped && !quiet) warn("the output format holds no alpha channel: alpha was left out");
+    warnWriteReport(wr, quiet);
 
     if (json) {
         nlohmann::json j;

@@ -215,6 +215,8 @@ int cmdPreview(const std::vector<std::string>& argv) {
         progress.finish();
         if (r.font.empty() && !quiet) warn("no TrueType font found (install fonts-dejavu-core): the sheet has no labels");
         const WriteReport wr = writeImage(r.sheet, out);
+        for (const auto& t : wr.staleTempsRemoved)
+            if (!quiet) warn("removed " + t + ", left behind by an earlier run that was killed");
         if (json) {
             nlohmann::json j;
             j["env"] = {{"path", envPath}, {"format", toString(env.format())}, {"size", env.size()}};
@@ -256,6 +258,8 @@ int cmdPreview(const std::vector<std::string>& argv) {
         const std::string path = framePath(out, i, frames);
         const WriteReport wr = writeImage(img, path, {}, {{"envmap:preview", std::string(toString(o.material))}});
         clipped += wr.clampedLdr;
+        for (const auto& t : wr.staleTempsRemoved)
+            if (!quiet) warn("removed " + t + ", left behind by an earlier run that was killed");
         files.insert(files.end(), wr.files.begin(), wr.files.end());
         jf.push_back({{"file", path}, {"render_seconds", seconds}, {"yaw", o.camera.yaw + f.yawOffset},
                       {"time", f.time}, {"blend", env2 ? f.blend : 0.0}});

@@ -49,6 +49,10 @@ struct WriteReport {
     std::int64_t clampedHalf = 0;     // texel channels beyond +-65504 clamped by a --half write
     std::int64_t clampedLdr = 0;      // texel channels outside [0,1] clipped by an 8-bit encode
     bool alphaDropped = false;        // the file format holds no alpha (JPEG, HDR): it was left out
+    // Hidden temporaries of earlier writes of the same files that were killed mid-write
+    // (".NAME.tmpPID-N.ext" whose process is gone and that nothing touched for 10 minutes),
+    // removed after this write was published.
+    std::vector<std::string> staleTempsRemoved;
 };
 
 // Reads an image file as linear float. Throws Error(Input) naming the file and the problem.

@@ -236,7 +236,7 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
         io::discard(pending);
         throw;
     }
-    io::commit(pending);
+    io::commit(pending, &report);
     for (const auto& p : pending) report.files.push_back(p.final);
     return report;
 }

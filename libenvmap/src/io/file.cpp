@@ -23,6 +23,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -247,6 +250,38 @@ std::string tempPathFor(const std::string& path) {
     return (p.parent_path() / name).string();
 }
 
+// Leftovers of killed writes of `path`: ".NAME.tmpPID-N.ext" (tempPathFor) whose process
+// no longer exists (kill(PID, 0) fails with ESRCH) and whose last write is 10 minutes old, so
+// that a live writer elsewhere on a shared file system (whose PID means nothing here) is left
+// alone. Removed quietly; returns what went.
+std::vector<std::string> removeStaleTemps(const std::string& path) {
+    std::vector<std::string> removed;
+    const fs::path p(path);
+    const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+    const std::string prefix = "." + p.filename().string() + ".tmp", ext = extensionOf(path);
+    std::error_code ec;
+    fs::directory_iterator it(dir, ec), end;
+    for (; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.size() <= prefix.size() + ext.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+            name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
+            continue;
+        // PID-N between prefix and extension, digits only.
+        const std::string mid = name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+        const auto dash = mid.find('-');
+        if (dash == 0 || dash == std::string::npos || dash + 1 == mid.size() ||
+            mid.find_first_not_of("0123456789-") != std::string::npos || mid.find('-', dash + 1) != std::string::npos)
+            continue;
+        const long pid = std::strtol(mid.substr(0, dash).c_str(), nullptr, 10);
+        if (pid <= 0 || pid == long(::getpid()) || !(::kill(pid_t(pid), 0) != 0 && errno == ESRCH)) continue;
+        std::error_code e2;
+        const auto age = fs::file_time_type::clock::now() - fs::last_write_time(it->path(), e2);
+        if (e2 || age < std::chrono::minutes(10)) continue;
+        if (fs::remove(it->path(), e2) && !e2) removed.push_back(it->path().string());
+    }
+    return removed;
+}
+
 void removeQuietly(const std::string& path) noexcept {
     std::error_code ec;
     fs::remove(path, ec);
@@ -409,7 +444,7 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     return {temp, path};
 }
 
-void commit(const std::vector<PendingFile>& files) {
+void commit(const std::vector<PendingFile>& files, WriteReport* report) {
     for (std::size_t i = 0; i < files.size(); ++i) {
         if (std::rename(files[i].temp.c_str(), files[i].final.c_str()) != 0) {
             const int e = errno;
@@ -419,6 +454,9 @@ void commit(const std::vector<PendingFile>& files) {
                                                  errnoText(e) + ")");
         }
     }
+    for (const auto& f : files)
+        for (auto& stale : removeStaleTemps(f.final))
+            if (report) report->staleTempsRemoved.push_back(std::move(stale));
 }
 
 void discard(const std::vector<PendingFile>& files) noexcept {
@@ -431,7 +469,7 @@ WriteReport writeImage(const Image& image, const std::string& path, const WriteO
                        const std::vector<std::pair<std::string, std::string>>& attributes) {
     WriteReport report;
     const io::PendingFile p = io::writeTemp(image, path, options, attributes, report);
-    io::commit({p});
+    io::commit({p}, &report);
     report.files.push_back(path);
     return report;
 }

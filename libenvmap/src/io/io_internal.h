@@ -38,7 +38,9 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
                       const Attributes& attributes, WriteReport& report);
 // Renames every pending file into place, in order. If a rename fails, the temporaries not
 // yet renamed are removed and Error(Output) is thrown.
-void commit(const std::vector<PendingFile>& files);
+// Then removes the stale temporaries of earlier, killed writes of each file (see
+// WriteReport::staleTempsRemoved), listing them in `report`.
+void commit(const std::vector<PendingFile>& files, WriteReport* report = nullptr);
 // Removes the temporaries (no throw).
 void discard(const std::vector<PendingFile>& files) noexcept;
 
