@@ -3,6 +3,7 @@
 // Its face conventions are learnt by feeding it a map whose texels hold their own direction,
 // not assumed; then a smooth analytic environment is compared direction by direction.
 // Skipped when /usr/bin/exrenvmap is not installed.
+#include "support/directions.h"
 #include <envmap/convert.h>
 #include <envmap/error.h>
 #include <envmap/io.h>
@@ -19,6 +20,7 @@
 #include <unistd.h>
 
 using namespace envmap;
+using envmap::test::angleBetween;
 namespace fs = std::filesystem;
 
 namespace {
@@ -42,10 +44,6 @@ private:
 
 int exrenvmap(const std::string& args) {
     return std::system((std::string(kExrenvmap) + " " + args + " > /dev/null 2>&1").c_str());
-}
-
-double angleBetween(const Vec3d& a, const Vec3d& b) {
-    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
 }
 
 // Fills every texel of a map with fn(direction of the texel centre).
@@ -101,24 +99,7 @@ TEST(Exrenvmap, LearnsItsCubeFaceConventionsFromADirectionMap) {
     const Image raw = readImage(dir / "cube.exr");
     ASSERT_EQ(raw.width(), n);
     ASSERT_EQ(raw.height(), 6 * n);
-    double worstRaw = 0;
-    for (int f = 0; f < 6; ++f)
-        for (int py = 0; py < n; ++py)
-            for (int px = 0; px < n; ++px) {
-                const double a = 2.0 * px / (n - 1) - 1.0, b = 2.0 * py / (n - 1) - 1.0;
-                Vec3d d;
-                int col = 0, row = 0;
-                switch (f) {
-                    case 0: d = {1, a, b}; col = py; row = n - 1 - px; break;
-                    case 1: d = {-1, a, b}; col = n - 1 - py; row = n - 1 - px; break;
-                    case 2: d = {a, 1, b}; col = px; row = n - 1 - py; break;
-                    case 3: d = {a, -1, b}; col = px; row = py; break;
-                    case 4: d = {a, b, 1}; col = n - 1 - px; row = n - 1 - py; break;
-                    default: d = {a, b, -1}; col = px; row = n - 1 - py; break;
-                }
-                const float* t = raw.at(col, f * n + row);
-                worstRaw = std::max(worstRaw, angleBetween(Vec3d(t[0], t[1], t[2]), d));
-            }
+    const double worstRaw = test::worstImfCubeAngle(raw, n);
     // Its filter (radius 1 texel, 5x5 samples) and half output keep each texel's mean
     // direction within 2e-3 rad (measured 4e-4), against a texel spacing of 2/(N-1) = 0.065
     // rad; any flip or swap of a face would be off by tenths of a radian or more.

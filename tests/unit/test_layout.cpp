@@ -1,6 +1,7 @@
 // Layouts (envmap/layout.h): pack/unpack round trips for every format and layout, crosses
 // that join continuously, OpenEXR's cube orientation against ImfEnvmap's own formulas,
 // shape detection and the errors for impossible shapes.
+#include "support/directions.h"
 #include <envmap/error.h>
 #include <envmap/layout.h>
 #include <envmap/mapping/cube.h>
@@ -12,12 +13,9 @@
 #include <vector>
 
 using namespace envmap;
+using envmap::test::angleBetween;
 
 namespace {
-
-double angleBetween(const Vec3d& a, const Vec3d& b) {
-    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
-}
 
 EnvMap randomMap(Format f, int size, int channels, Grid grid, unsigned seed) {
     EnvMap m(f, size, channels, grid);
@@ -142,34 +140,11 @@ TEST(Layout, CrossesJoinContinuouslyAcrossEverySharedEdge) {
     }
 }
 
-// ImfEnvmap.cpp (OpenEXR), namespace CubeMap, restated: face f occupies rows f*N..f*N+N-1 of
-// the N x 6N strip; a position (px, py) in the face is the direction
-//   +X (1, a, b)  -X (-1, a, b)  +Y (a, 1, b)  -Y (a, -1, b)  +Z (a, b, 1)  -Z (a, b, -1),
-//   a = 2 px / (N-1) - 1, b = 2 py / (N-1) - 1,
-// and is stored at face column / row (pixelPosition):
-//   +X (py, N-1-px)  -X (N-1-py, N-1-px)  +Y (px, N-1-py)  -Y (px, py)  +Z (N-1-px, N-1-py)  -Z (px, N-1-py).
+// ImfEnvmap.cpp (OpenEXR), namespace CubeMap, restated in tests/support/directions.h.
 TEST(Layout, ExrCubeMatchesImfEnvmapCubeMapFormulas) {
     const int n = 9;
     const EnvMap m = directionCube(n, Grid::Node);
-    const Image strip = packLayout(m, Layout::ExrCube);
-    double worst = 0.0;
-    for (int f = 0; f < 6; ++f)
-        for (int py = 0; py < n; ++py)
-            for (int px = 0; px < n; ++px) {
-                const double a = 2.0 * px / (n - 1) - 1.0, b = 2.0 * py / (n - 1) - 1.0;
-                Vec3d d;
-                int col = 0, row = 0;
-                switch (f) {
-                    case 0: d = {1, a, b}; col = py; row = n - 1 - px; break;
-                    case 1: d = {-1, a, b}; col = n - 1 - py; row = n - 1 - px; break;
-                    case 2: d = {a, 1, b}; col = px; row = n - 1 - py; break;
-                    case 3: d = {a, -1, b}; col = px; row = py; break;
-                    case 4: d = {a, b, 1}; col = n - 1 - px; row = n - 1 - py; break;
-                    default: d = {a, b, -1}; col = px; row = n - 1 - py; break;
-                }
-                const float* t = strip.at(col, f * n + row);
-                worst = std::max(worst, angleBetween(Vec3d(t[0], t[1], t[2]), glm::normalize(d)));
-            }
+    const double worst = test::worstImfCubeAngle(packLayout(m, Layout::ExrCube), n);
     EXPECT_LT(worst, 1e-6);
     EXPECT_EQ(m.grid(), Grid::Node);
 }

@@ -1,5 +1,6 @@
 // Properties of the four mappings (envmap/mapping/*.h): round trips, the OpenGL cube table,
 // the OpenEXR lat-long formulas, the sphere map's singular rim and the paraboloid's seam.
+#include "support/directions.h"
 #include <envmap/envmap.h>
 #include <envmap/mapping/cube.h>
 #include <envmap/mapping/latlong.h>
@@ -14,13 +15,9 @@
 #include <vector>
 
 using namespace envmap;
+using envmap::test::angleBetween;
 
 namespace {
-
-double angleBetween(const Vec3d& a, const Vec3d& b) {
-    // atan2(|a x b|, a . b): accurate for tiny and near-pi angles alike.
-    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
-}
 
 // 10^6 uniformly distributed directions plus the hard ones.
 std::vector<Vec3d> testDirections(std::size_t random = 1000000) {

@@ -27,6 +27,20 @@ struct RawMesh {
 // and appends it to the scene. An empty result is not appended.
 void appendMesh(Scene& scene, RawMesh&& raw, SceneReport& report);
 
+// The non-empty lines of a loader's message text (tinygltf and tinyobjloader join their
+// warnings and errors with '\n'), for one report entry each.
+inline std::vector<std::string> messageLines(const std::string& s) {
+    std::vector<std::string> out;
+    std::size_t b = 0;
+    while (b < s.size()) {
+        std::size_t e = s.find('\n', b);
+        if (e == std::string::npos) e = s.size();
+        if (e > b) out.push_back(s.substr(b, e - b));
+        b = e + 1;
+    }
+    return out;
+}
+
 // Texture cache: one SceneTexture per (file, wrap) used; decoded at most once.
 class TextureTable {
 public:

@@ -141,7 +141,7 @@ public:
 
     void run() {
         load();
-        for (const auto& w : split(warn_)) report_.warnings.push_back(path_ + ": " + w);
+        for (const auto& w : messageLines(warn_)) report_.warnings.push_back(path_ + ": " + w);
         for (const auto& ext : model_.extensionsRequired)
             if (ext != "KHR_lights_punctual" && ext != "KHR_materials_emissive_strength")
                 report_.warnings.push_back(path_ + ": required extension " + ext + " is not supported; ignored");
@@ -175,18 +175,6 @@ public:
     }
 
 private:
-    static std::vector<std::string> split(const std::string& s) {
-        std::vector<std::string> out;
-        std::size_t b = 0;
-        while (b < s.size()) {
-            std::size_t e = s.find('\n', b);
-            if (e == std::string::npos) e = s.size();
-            if (e > b) out.push_back(s.substr(b, e - b));
-            b = e + 1;
-        }
-        return out;
-    }
-
     void load() {
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(keepImageBytes, nullptr);
@@ -201,7 +189,7 @@ private:
             fail(path_, std::string("malformed glTF: ") + e.what());
         }
         if (!ok) {
-            auto lines = split(err);
+            auto lines = messageLines(err);
             std::string msg = lines.empty() ? "unknown error" : lines.front();
             if (lines.size() > 1) msg += " (and " + std::to_string(lines.size() - 1) + " more)";
             fail(path_, "not a valid glTF 2.0 file: " + msg);

@@ -15,22 +15,6 @@
 
 namespace envmap::baking {
 
-namespace {
-
-std::vector<std::string> lines(const std::string& s) {
-    std::vector<std::string> out;
-    std::size_t b = 0;
-    while (b < s.size()) {
-        std::size_t e = s.find('\n', b);
-        if (e == std::string::npos) e = s.size();
-        if (e > b) out.push_back(s.substr(b, e - b));
-        b = e + 1;
-    }
-    return out;
-}
-
-}  // namespace
-
 void loadObj(Scene& scene, const std::string& path, const SceneOptions& options, SceneReport& report) {
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
@@ -40,16 +24,16 @@ void loadObj(Scene& scene, const std::string& path, const SceneOptions& options,
     if (!config.mtl_search_path.empty()) config.mtl_search_path += "/";
     tinyobj::ObjReader reader;
     if (!reader.ParseFromFile(path, config)) {
-        auto ls = lines(reader.Error());
+        auto ls = messageLines(reader.Error());
         throw Error(Error::Kind::Input, path + ": not a valid OBJ file: " + (ls.empty() ? "unknown error" : ls.front()));
     }
-    for (const auto& w : lines(reader.Warning())) {
+    for (const auto& w : messageLines(reader.Warning())) {
         // Out-of-range indices make tinyobjloader skip faces; the file is broken, not merely odd.
         if (w.find("out of bounds") != std::string::npos)
             throw Error(Error::Kind::Input, path + ": " + w + " (an index refers past the vertices defined)");
         report.warnings.push_back(path + ": " + w);
     }
-    for (const auto& e : lines(reader.Error())) report.warnings.push_back(path + ": " + e);
+    for (const auto& e : messageLines(reader.Error())) report.warnings.push_back(path + ": " + e);
 
     const tinyobj::attrib_t& a = reader.GetAttrib();
     const auto& mats = reader.GetMaterials();

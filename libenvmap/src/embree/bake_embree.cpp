@@ -8,6 +8,7 @@
 // axis), which is where the raster baker's near plane cuts it too.
 #include "bake/bakers.h"
 #include "bake/shading.h"
+#include "embree/triangles.h"
 
 #include "envmap/error.h"
 #include "envmap/parallel.h"
@@ -57,24 +58,8 @@ public:
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
         for (std::size_t i = 0; i < s.meshes.size(); ++i) {
             const SceneMesh& m = s.meshes[i];
-            RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                                  3 * sizeof(float), m.positions.size()));
-            auto* ix = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                      3 * sizeof(unsigned), m.triangleCount()));
-            if (!v || !ix) {
-                rtcReleaseGeometry(g);
-                check("allocating geometry");
-            }
-            for (std::size_t k = 0; k < m.positions.size(); ++k) {
-                v[3 * k] = m.positions[k].x;
-                v[3 * k + 1] = m.positions[k].y;
-                v[3 * k + 2] = m.positions[k].z;
-            }
-            for (std::size_t k = 0; k < m.indices.size(); ++k) ix[k] = m.indices[k];
-            rtcCommitGeometry(g);
-            rtcAttachGeometryByID(scene_, g, unsigned(i));
-            rtcReleaseGeometry(g);
+            if (!embree::attachTriangles(device_, scene_, m.positions, m.indices, long(i)))
+                throw Error(Error::Kind::Internal, "Embree could not allocate the geometry of mesh " + std::to_string(i));
         }
         rtcCommitScene(scene_);
         check("building the BVH");

@@ -1,4 +1,5 @@
 // The CPU preview's mesh queries through Embree 3 (built only with ENVMAP_HAS_EMBREE).
+#include "embree/triangles.h"
 #include "preview/preview_internal.h"
 
 #include "envmap/error.h"
@@ -21,25 +22,10 @@ public:
         scene_ = rtcNewScene(device_);
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-        RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                              3 * sizeof(float), m.positions.size()));
-        auto* ix = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                  3 * sizeof(unsigned), m.triangles()));
-        if (!v || !ix) {
-            rtcReleaseGeometry(g);
+        if (!embree::attachTriangles(device_, scene_, m.positions, m.indices)) {
             release();
             throw Error(Error::Kind::Unsupported, "Embree could not allocate the preview mesh");
         }
-        for (std::size_t k = 0; k < m.positions.size(); ++k) {
-            v[3 * k] = m.positions[k].x;
-            v[3 * k + 1] = m.positions[k].y;
-            v[3 * k + 2] = m.positions[k].z;
-        }
-        for (std::size_t k = 0; k < m.indices.size(); ++k) ix[k] = m.indices[k];
-        rtcCommitGeometry(g);
-        rtcAttachGeometry(scene_, g);
-        rtcReleaseGeometry(g);
         rtcCommitScene(scene_);
         if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) {
             release();
