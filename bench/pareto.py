@@ -1,40 +1,96 @@
 #!/usr/bin/env python3
-"""Summarise bench/results/accuracy.tsv: per output size, each method's median time and error
-over the conversion pairs, and which methods are on the error/time Pareto frontier.
+"""Summarise bench/results/accuracy.tsv (envmap bench accuracy) per output size:
+  1. every method's median time and error over the conversion pairs it ran, and on how many of
+     those pairs it is on the error/time Pareto frontier of that pair (like with like: a
+     frontier is computed among the methods that ran the same pair);
+  2. each peer against libenvmap on exactly the pairs the peer supports: median ratios of time
+     and of error to libenvmap's bilinear and area filters (all CPU threads).
     python3 bench/pareto.py [bench/results/accuracy.tsv] > summary.md"""
 import csv
 import statistics
 import sys
+from collections import defaultdict
 
 path = sys.argv[1] if len(sys.argv) > 1 else "bench/results/accuracy.tsv"
 with open(path) as f:
     header = f.readline().strip()
     rows = list(csv.DictReader(f, delimiter="\t"))
 
-print(f"Summary of `{path}` ({header.lstrip('# ')}): medians over the conversion pairs.\n")
+OURS = ("cpu", "gpu")
+
+
+def label(r):
+    if r["device"] == "gpu":
+        return f"{r['filter']} (gpu)"
+    t = r["threads"]
+    return f"{r['filter']} ({r['device']}, {t} thread{'s' if t != '1' else ''})"
+
+
+def dominated(a, b):
+    """b dominates a: no slower and no less accurate, errors within 1% counting as equal (the
+    GPU's float sums differ from the CPU's in the sixth digit, which is no accuracy gain)."""
+    same_e = abs(b["e"] - a["e"]) <= 0.01 * max(a["e"], b["e"])
+    return b["s"] <= a["s"] and (b["e"] <= a["e"] or same_e) and (b["s"] < a["s"] or (b["e"] < a["e"] and not same_e))
+
+
+med = statistics.median
+print(f"Summary of `{path}` ({header.lstrip('# ')}).\n")
+print("Times are medians of each case's runs; `rmse` is the solid-angle-weighted relative RMSE against the "
+      "true texel averages; `sun` and `energy` are relative errors of the energy within 10 degrees of the "
+      "sun and over the sphere. `frontier` counts the pairs on which the method is on the error/time "
+      "Pareto frontier among all methods that ran that pair (errors within 1% count as equal).\n")
+maxthreads = max(int(r["threads"]) for r in rows if r["device"] == "cpu")
 for size in sorted({int(r["size"]) for r in rows}):
-    methods = {}
-    for r in rows:
-        if int(r["size"]) != size:
-            continue
-        key = (r["filter"], r["device"], r["threads"])
-        methods.setdefault(key, []).append(r)
-    summary = []
-    for (flt, dev, thr), rs in methods.items():
-        summary.append(dict(
-            method=f"{flt} ({dev}, {thr} thread{'s' if thr != '1' else ''})", pairs=len(rs),
-            ms=statistics.median(float(r["seconds"]) * 1e3 for r in rs),
-            rate=statistics.median(float(r["mtexel_per_s"]) for r in rs),
-            rmse=statistics.median(float(r["rmse_avg"]) for r in rs),
-            sun=statistics.median(abs(float(r["lobe_energy_err"])) for r in rs),
-            energy=statistics.median(abs(float(r["energy_err"])) for r in rs)))
-    for m in summary:
-        m["pareto"] = not any(o["ms"] <= m["ms"] and o["rmse"] <= m["rmse"] and (o["ms"] < m["ms"] or o["rmse"] < m["rmse"])
-                              for o in summary)
+    at = [r for r in rows if int(r["size"]) == size]
+    by_pair = defaultdict(list)
+    for r in at:
+        by_pair[(r["from"], r["to"])].append(dict(m=label(r), s=float(r["seconds"]), e=float(r["rmse_avg"])))
+    frontier = defaultdict(int)
+    for cases in by_pair.values():
+        for c in cases:
+            if not any(dominated(c, o) for o in cases):
+                frontier[c["m"]] += 1
+    methods = defaultdict(list)
+    for r in at:
+        methods[label(r)].append(r)
     print(f"### Output size {size} (cube-face equivalent)\n")
-    print("| method | pairs | ms | Mtexel/s | rmse vs texel averages | |sun energy err| | |energy err| | Pareto |")
+    print("| method | pairs | ms | Mtexel/s | rmse | |sun| | |energy| | frontier |")
     print("|---|---|---|---|---|---|---|---|")
-    for m in sorted(summary, key=lambda m: m["ms"]):
-        print(f"| {m['method']} | {m['pairs']} | {m['ms']:.3g} | {m['rate']:.3g} | {m['rmse']:.3g} | {m['sun']:.3g} | "
-              f"{m['energy']:.3g} | {'yes' if m['pareto'] else ''} |")
+    summary = []
+    for m, rs in methods.items():
+        summary.append((med(float(r["seconds"]) for r in rs), m, rs))
+    for ms, m, rs in sorted(summary, key=lambda x: x[0]):
+        print(f"| {m} | {len(rs)} | {ms * 1e3:.3g} | {med(float(r['mtexel_per_s']) for r in rs):.3g} | "
+              f"{med(float(r['rmse_avg']) for r in rs):.3g} | {med(abs(float(r['lobe_energy_err'])) for r in rs):.2g} | "
+              f"{med(abs(float(r['energy_err'])) for r in rs):.2g} | {frontier[m]}/{len(rs)} |")
     print()
+    # Peers against ours on the same pairs.
+    ours = {}
+    for r in at:
+        if r["device"] == "cpu" and int(r["threads"]) == maxthreads and r["filter"] in ("bilinear", "area"):
+            ours[(r["from"], r["to"], r["filter"])] = r
+    peers = defaultdict(list)
+    for r in at:
+        if r["device"] not in OURS:
+            peers[label(r)].append(r)
+    if peers:
+        print(f"Peers against libenvmap on the pairs each peer ran (CPU, {maxthreads} threads; ratios > 1: "
+              "the peer is slower or less accurate). A peer's time includes its process start and EXR file "
+              "I/O, which dominate at small sizes; the `note` column of accuracy.tsv says more.\n")
+        print("| peer | pairs | time / bilinear | rmse / bilinear | time / area | rmse / area | note |")
+        print("|---|---|---|---|---|---|---|")
+        for m, rs in sorted(peers.items()):
+            tb, eb, ta, ea = [], [], [], []
+            for r in rs:
+                b = ours.get((r["from"], r["to"], "bilinear"))
+                a = ours.get((r["from"], r["to"], "area"))
+                if b:
+                    tb.append(float(r["seconds"]) / float(b["seconds"]))
+                    eb.append(float(r["rmse_avg"]) / float(b["rmse_avg"]))
+                if a:
+                    ta.append(float(r["seconds"]) / float(a["seconds"]))
+                    ea.append(float(r["rmse_avg"]) / float(a["rmse_avg"]))
+            note = rs[0]["note"].split(";")[0] if rs[0]["note"] else ""
+            fmt = lambda v: f"{med(v):.3g}" if v else "-"
+            print(f"| {m} | {len(rs)} | {fmt(tb)} | {fmt(eb)} | {fmt(ta)} | {fmt(ea)} | {note} |")
+        print()

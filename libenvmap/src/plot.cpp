@@ -134,9 +134,11 @@ std::string fontPath() {
 }
 
 Rgb seriesColour(int i) {
-    static const Rgb c[] = {{0.12f, 0.47f, 0.71f}, {1.0f, 0.5f, 0.05f}, {0.17f, 0.63f, 0.17f},
-                            {0.84f, 0.15f, 0.16f}, {0.58f, 0.4f, 0.74f}, {0.55f, 0.34f, 0.29f}};
-    return c[i % 6];
+    // Matplotlib's "tab10" palette.
+    static const Rgb c[] = {{0.12f, 0.47f, 0.71f}, {1.0f, 0.5f, 0.05f},  {0.17f, 0.63f, 0.17f}, {0.84f, 0.15f, 0.16f},
+                            {0.58f, 0.4f, 0.74f},  {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.5f, 0.5f, 0.5f},
+                            {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
+    return c[((i % 10) + 10) % 10];
 }
 
 Image falseColour(ConstImageView values, ConstImageView valid, const ColourBarOptions& o) {
@@ -211,7 +213,7 @@ Image linePlot(const std::vector<Panel>& panels, int panelWidth, int panelHeight
     if (!caption.empty()) text(buf, 14, 22, caption, 17, kInk);
     for (std::size_t p = 0; p < panels.size(); ++p) {
         const Panel& pan = panels[p];
-        const int px0 = int(p) * panelWidth + 70, px1 = int(p + 1) * panelWidth - 20;
+        const int px0 = int(p) * panelWidth + 70, px1 = int(p + 1) * panelWidth - 20 - pan.legendWidth;
         const int py0 = captionH + 40, py1 = captionH + panelHeight - 55;
         double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo, yhi = 0;
         for (const Series& s : pan.series)
@@ -250,8 +252,9 @@ Image linePlot(const std::vector<Panel>& panels, int panelWidth, int panelHeight
             for (std::size_t i = 0; i < s.x.size(); ++i) {
                 if (pan.logX && !(s.x[i] > 0)) continue;
                 const int x = X(s.x[i]), y = Y(s.y[i]);
-                if (s.markers) {  // a filled square per point, no connecting line
-                    box(buf, x - 3, y - 3, x + 3, y + 3, s.colour, true);
+                if (s.markers) {  // a square per point, no connecting line
+                    box(buf, x - 3, y - 3, x + 3, y + 3, s.colour, !s.hollow);
+                    if (s.hollow) box(buf, x - 2, y - 2, x + 2, y + 2, s.colour, false);
                     continue;
                 }
                 if (lastX >= 0) {
@@ -261,8 +264,9 @@ Image linePlot(const std::vector<Panel>& panels, int panelWidth, int panelHeight
                 lastX = x;
                 lastY = y;
             }
-            box(buf, px1 - 170, ly - 9, px1 - 150, ly - 1, s.colour, true);
-            text(buf, px1 - 144, ly, s.label, 13, kInk);
+            const int lx = pan.legendWidth > 0 ? px1 + 12 : px1 - 170;
+            box(buf, lx, ly - 9, lx + 20, ly - 1, s.colour, !(s.markers && s.hollow));
+            text(buf, lx + 26, ly, s.label, 13, kInk);
             ly += 18;
         }
     }

@@ -22,6 +22,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -45,6 +46,7 @@ std::vector<OptionSpec> spec() {
         {"no-peers", false, "do not run exrenvmap, ffmpeg or cmgen"},
         {"quick", false, "small smoke run: sizes 16,32, source 64, 3 runs"},
         {"out", true, "folder for accuracy.tsv, accuracy.md, accuracy.png (default bench/results)", "DIR"},
+        {"replot", true, "no runs: rewrite the table and plot under --out from this accuracy.tsv", "TSV"},
         {"json", false, "print all rows as JSON on stdout"},
         {"quiet", false, "no progress"},
         {"help", false, "this text"},
@@ -200,6 +202,7 @@ struct Row {
     int size = 0, threads = 0, runs = 0;
     std::int64_t texels = 0;
     double seconds = 0, upload = 0, draw = 0, readback = 0;
+    double mtexelPerS = 0;  // output texels / seconds / 1e6, kept as measured (a replot does not recompute it)
     Errors err;
     std::string note;
 };
@@ -210,12 +213,89 @@ std::string fmt(double v, int prec = 3) {
     return os.str();
 }
 
-void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double memcpyGBs) {
-    std::filesystem::create_directories(dir);
-    const int cores = int(std::thread::hardware_concurrency());
+struct RunInfo {
+    std::string date;  // YYYY-MM-DD (UTC)
+    int cores = 0;
+    double memcpyGBs = 0;
+};
+
+RunInfo thisRun(double memcpyGBs) {
     std::time_t now = std::time(nullptr);
     char date[32];
     std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+    return {date, int(std::thread::hardware_concurrency()), memcpyGBs};
+}
+
+// Rows of an accuracy.tsv written by writeOutputs, and the run it came from (its first line),
+// for --replot. Columns are found by their header names.
+std::vector<Row> readTsv(const std::string& path, RunInfo& info) {
+    std::ifstream in(path);
+    if (!in) throw Error(Error::Kind::Input, "--replot: cannot read " + path);
+    std::string first, header, line;
+    std::getline(in, first);
+    std::getline(in, header);
+    {
+        // "# envmap bench accuracy, DATE, N cores, memcpy X GB/s"
+        std::vector<std::string> parts = splitList(first);
+        if (parts.size() < 4 || first.rfind("# envmap bench accuracy", 0) != 0)
+            throw Error(Error::Kind::Input, "--replot: " + path + " is not an accuracy.tsv of envmap bench");
+        auto trim = [](std::string t) { return t.substr(t.find_first_not_of(' ')); };
+        info.date = trim(parts[1]);
+        info.cores = std::atoi(trim(parts[2]).c_str());
+        info.memcpyGBs = std::atof(trim(parts[3]).substr(7).c_str());
+    }
+    std::vector<std::string> names;
+    {
+        std::stringstream ss(header);
+        for (std::string n; std::getline(ss, n, '\t');) names.push_back(n);
+    }
+    std::vector<Row> rows;
+    int lineNo = 2;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        if (line.empty()) continue;
+        std::map<std::string, std::string> f;
+        std::stringstream ss(line);
+        std::size_t i = 0;
+        for (std::string v; std::getline(ss, v, '\t') && i < names.size(); ++i) f[names[i]] = v;
+        auto num = [&](const char* k) {
+            try {
+                return std::stod(f.at(k));
+            } catch (const std::exception&) {
+                throw Error(Error::Kind::Input, "--replot: " + path + " line " + std::to_string(lineNo) + ": no number in column " + k);
+            }
+        };
+        Row r;
+        r.from = f["from"];
+        r.to = f["to"];
+        r.filter = f["filter"];
+        r.device = f["device"];
+        r.size = int(num("size"));
+        r.threads = int(num("threads"));
+        r.runs = int(num("runs"));
+        r.texels = std::int64_t(num("texels"));
+        r.mtexelPerS = num("mtexel_per_s");
+        r.seconds = num("seconds");
+        r.upload = num("upload_s");
+        r.draw = num("draw_s");
+        r.readback = num("readback_s");
+        r.err.rmseAvg = num("rmse_avg");
+        r.err.maxRelAvg = num("max_rel_avg");
+        r.err.rmsePoint = num("rmse_point");
+        r.err.maxRelPoint = num("max_rel_point");
+        r.err.lobeEnergy = num("lobe_energy_err");
+        r.err.energy = num("energy_err");
+        r.note = f["note"];
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+void writeOutputs(const std::vector<Row>& rows, const std::string& dir, const RunInfo& run) {
+    std::filesystem::create_directories(dir);
+    const int cores = run.cores;
+    const double memcpyGBs = run.memcpyGBs;
+    const char* date = run.date.c_str();
     {
         std::ofstream tsv(dir + "/accuracy.tsv.tmp");
         tsv << "# envmap bench accuracy, " << date << ", " << cores << " cores, memcpy " << fmt(memcpyGBs) << " GB/s\n";
@@ -223,7 +303,7 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double m
                "\trmse_avg\tmax_rel_avg\trmse_point\tmax_rel_point\tlobe_energy_err\tenergy_err\tnote\n";
         for (const Row& r : rows)
             tsv << r.from << '\t' << r.to << '\t' << r.filter << '\t' << r.device << '\t' << r.size << '\t'
-                << r.threads << '\t' << r.texels << '\t' << r.runs << '\t' << r.seconds << '\t' << r.texels / r.seconds * 1e-6 << '\t'
+                << r.threads << '\t' << r.texels << '\t' << r.runs << '\t' << r.seconds << '\t' << r.mtexelPerS << '\t'
                 << r.upload << '\t' << r.draw << '\t' << r.readback << '\t' << r.err.rmseAvg << '\t' << r.err.maxRelAvg
                 << '\t' << r.err.rmsePoint << '\t' << r.err.maxRelPoint << '\t' << r.err.lobeEnergy << '\t'
                 << r.err.energy << '\t' << r.note << '\n';
@@ -242,18 +322,28 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double m
               "sun | energy | note |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const Row& r : rows)
             md << "| " << r.from << " | " << r.to << " | " << r.filter << " | " << r.device << " | " << r.size << " | "
-               << r.threads << " | " << r.runs << " | " << fmt(r.seconds * 1e3) << " | " << fmt(r.texels / r.seconds * 1e-6) << " | "
+               << r.threads << " | " << r.runs << " | " << fmt(r.seconds * 1e3) << " | " << fmt(r.mtexelPerS) << " | "
                << fmt(r.err.rmseAvg) << " | " << fmt(r.err.maxRelAvg) << " | " << fmt(r.err.rmsePoint) << " | "
                << fmt(r.err.lobeEnergy) << " | " << fmt(r.err.energy) << " | " << r.note << " |\n";
     }
     std::filesystem::rename(dir + "/accuracy.md.tmp", dir + "/accuracy.md");
 
-    // Log-log scatter: one panel per output size, one colour per (filter, device/peer, threads),
-    // one point per conversion pair; y is -log10 of the rmse against texel averages
-    // (digits of accuracy: higher is better), x the time on a log scale.
+    // Log-log scatter: one panel per output size, one point per conversion pair and method;
+    // y is -log10 of the rmse against texel averages (digits of accuracy: higher is better), x
+    // the time on a log scale. One colour per filter (ours and each peer's), filled squares for
+    // the CPU with all threads and the peers, outlined ones for the GPU; the one-thread CPU
+    // rows are in the table, not the plot.
     std::vector<int> sizes;
     for (const Row& r : rows)
         if (std::find(sizes.begin(), sizes.end(), r.size) == sizes.end()) sizes.push_back(r.size);
+    int maxThreads = 1;
+    for (const Row& r : rows)
+        if (r.device == "cpu") maxThreads = std::max(maxThreads, r.threads);
+    std::map<std::string, int> peerThreads;  // each peer's widest variant: the one plotted
+    for (const Row& r : rows)
+        if (r.device != "cpu" && r.device != "gpu")
+            peerThreads[r.device + " " + r.filter] = std::max(peerThreads[r.device + " " + r.filter], r.threads);
+    std::vector<std::string> colourKeys;  // filter + peer: a colour each, the same in every panel
     std::vector<plot::Panel> panels;
     for (int size : sizes) {
         plot::Panel p;
@@ -261,36 +351,36 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, double m
         p.xLabel = "time per conversion (s)";
         p.yLabel = "digits: -log10 rmse vs texel averages";
         p.logX = true;
+        p.legendWidth = 210;
         std::vector<std::string> keys;
-        for (const Row& r : rows)
-            if (r.size == size) {
-                const std::string key = r.filter + " " + r.device + (r.device == "cpu" ? " t" + std::to_string(r.threads) : "");
-                auto it = std::find(keys.begin(), keys.end(), key);
-                if (it == keys.end()) {
-                    keys.push_back(key);
-                    p.series.push_back({key, {}, {}, plot::seriesColour(int(keys.size()) - 1), true});
-                    it = keys.end() - 1;
-                }
-                plot::Series& s = p.series[std::size_t(it - keys.begin())];
-                s.x.push_back(r.seconds);
-                s.y.push_back(-std::log10(std::max(r.err.rmseAvg, 1e-12)));
+        for (const Row& r : rows) {
+            if (r.size != size || (r.device == "cpu" && r.threads != maxThreads)) continue;
+            const bool ours = r.device == "cpu" || r.device == "gpu";
+            const std::string family = r.filter + (ours ? "" : " " + r.device);
+            const std::string key = ours ? r.filter + " " + r.device : family + " t" + std::to_string(r.threads);
+            if (!ours && r.threads != peerThreads[r.device + " " + r.filter]) continue;
+            auto it = std::find(keys.begin(), keys.end(), key);
+            if (it == keys.end()) {
+                auto ck = std::find(colourKeys.begin(), colourKeys.end(), family);
+                if (ck == colourKeys.end()) ck = colourKeys.insert(colourKeys.end(), family);
+                plot::Series series{key, {}, {}, plot::seriesColour(int(ck - colourKeys.begin())), true};
+                series.hollow = r.device == "gpu";
+                keys.push_back(key);
+                p.series.push_back(series);
+                it = keys.end() - 1;
             }
-        for (auto& s : p.series) {  // order points by time
-            std::vector<std::size_t> idx(s.x.size());
-            for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-            std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return s.x[a] < s.x[b]; });
-            std::vector<double> x, y;
-            for (std::size_t i : idx) {
-                x.push_back(s.x[i]);
-                y.push_back(s.y[i]);
-            }
-            s.x = x;
-            s.y = y;
+            plot::Series& s = p.series[std::size_t(it - keys.begin())];
+            s.x.push_back(r.seconds);
+            s.y.push_back(-std::log10(std::max(r.err.rmseAvg, 1e-12)));
         }
         panels.push_back(p);
     }
     if (!panels.empty())
-        writeImage(plot::linePlot(panels, 560, 420, "envmap bench accuracy, " + std::string(date)), dir + "/accuracy.png");
+        writeImage(plot::linePlot(panels, 760, 460,
+                                  "envmap bench accuracy, " + std::string(date) + ", " + std::to_string(cores) +
+                                      " cores: each point one conversion pair; filled: CPU (" +
+                                      std::to_string(maxThreads) + " threads) and peers (their widest variant), outlined: GPU"),
+                   dir + "/accuracy.png");
 }
 
 }  // namespace
@@ -308,6 +398,13 @@ int cmdBench(const std::vector<std::string>& argv) {
     if (a.positional()[0] != "accuracy")
         throw Error(Error::Kind::Usage, "unknown benchmark '" + a.positional()[0] + "' (expected: accuracy)");
     const bool quick = a.has("quick"), json = a.has("json"), quiet = a.has("quiet") || json;
+    if (a.has("replot")) {
+        RunInfo info;
+        const std::vector<Row> old = readTsv(a.get("replot"), info);
+        writeOutputs(old, a.get("out", std::string(ENVMAP_SOURCE_DIR) + "/bench/results"), info);
+        if (!quiet) std::cout << "rewrote " << a.get("out", "bench/results") << "/accuracy.{tsv,md,png} from " << old.size() << " rows\n";
+        return kOk;
+    }
 
     std::vector<std::pair<Format, Format>> pairs;
     if (a.has("pairs")) {
@@ -405,6 +502,7 @@ int cmdBench(const std::vector<std::string>& argv) {
                         r.draw = median(dr);
                         r.readback = median(rb);
                         r.texels = std::int64_t(out.texelCount());
+                        r.mtexelPerS = double(r.texels) / r.seconds * 1e-6;
                         r.err = measure(out, truth, env);
                         rows.push_back(r);
                     }
@@ -417,6 +515,7 @@ int cmdBench(const std::vector<std::string>& argv) {
                     r.seconds = pr.seconds;
                     r.runs = pr.runs;
                     r.texels = std::int64_t(pr.output.texelCount());
+                    r.mtexelPerS = double(r.texels) / r.seconds * 1e-6;
                     // A peer on another texel grid (exrenvmap: node) is measured on its own grid,
                     // against truth on that grid, so no resampling of ours adds to its error.
                     if (!pr.native.empty() && pr.native.grid() != Grid::Cell) {
@@ -430,16 +529,16 @@ int cmdBench(const std::vector<std::string>& argv) {
                 }
         }
         // Rewrite the outputs after every pair: a long run that is stopped keeps what it measured.
-        writeOutputs(rows, outDir, memcpyGBs);
+        writeOutputs(rows, outDir, thisRun(memcpyGBs));
     }
     progress.finish();
-    writeOutputs(rows, outDir, memcpyGBs);
+    writeOutputs(rows, outDir, thisRun(memcpyGBs));
     if (json) {
         nlohmann::json j = nlohmann::json::array();
         for (const Row& r : rows)
             j.push_back({{"from", r.from}, {"to", r.to}, {"filter", r.filter}, {"device", r.device}, {"size", r.size},
                          {"threads", r.threads}, {"texels", r.texels}, {"runs", r.runs}, {"seconds", r.seconds},
-                         {"mtexel_per_s", r.texels / r.seconds * 1e-6}, {"upload_s", r.upload}, {"draw_s", r.draw},
+                         {"mtexel_per_s", r.mtexelPerS}, {"upload_s", r.upload}, {"draw_s", r.draw},
                          {"readback_s", r.readback}, {"rmse_avg", r.err.rmseAvg}, {"max_rel_avg", r.err.maxRelAvg},
                          {"rmse_point", r.err.rmsePoint}, {"max_rel_point", r.err.maxRelPoint},
                          {"lobe_energy_err", r.err.lobeEnergy}, {"energy_err", r.err.energy}, {"note", r.note}});

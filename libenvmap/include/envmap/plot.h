@@ -36,12 +36,14 @@ struct Series {
     std::vector<double> x, y;
     Rgb colour{0, 0, 0};
     bool markers = false;  // draw each point as a square instead of a polyline (scatter plots)
+    bool hollow = false;   // with markers: outlined squares (a second family in the same colour)
 };
 
 struct Panel {
     std::string title, xLabel, yLabel;
     bool logX = true;
     std::vector<Series> series;
+    int legendWidth = 0;  // > 0: the legend gets a column of this width right of the axes (else inside them)
 };
 
 // Panels side by side, each with axes, ticks, a legend and its series as polylines.

@@ -1,0 +1,99 @@
+// `envmap bench accuracy` end to end on a small matrix: the TSV's rows and columns, errors
+// that order the filters as they must on a 4:1 reduction, the markdown table and plot, and
+// --replot rewriting them from the TSV alone.
+#include "support/cli_run.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace envmap::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::map<std::string, std::string>> readRows(const std::string& tsv) {
+    std::istringstream in(readText(tsv));
+    std::string line, header;
+    std::getline(in, line);  // "# envmap bench accuracy, DATE, N cores, memcpy X GB/s"
+    EXPECT_EQ(line.rfind("# envmap bench accuracy, ", 0), 0u) << line;
+    std::getline(in, header);
+    std::vector<std::string> names;
+    std::istringstream h(header);
+    for (std::string n; std::getline(h, n, '\t');) names.push_back(n);
+    std::vector<std::map<std::string, std::string>> rows;
+    while (std::getline(in, line)) {
+        std::istringstream l(line);
+        std::map<std::string, std::string> r;
+        std::size_t i = 0;
+        for (std::string v; std::getline(l, v, '\t') && i < names.size(); ++i) r[names[i]] = v;
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+}  // namespace
+
+TEST(BenchAccuracy, SmallMatrixWritesOrderedErrorsAndReplots) {
+    TempDir dir;
+    const std::string out = dir / "results";
+    // Sources of 64 (cube-face equivalent) to outputs of 16 and 32: reductions of 4:1 and 2:1.
+    const Result r = runEnvmap("bench accuracy --quick --no-peers --devices cpu --pairs latlong:cube,cube:sphere "
+                               "--filters nearest,bilinear,area --threads 1,2 --quiet --out " + q(out),
+                               dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto rows = readRows(out + "/accuracy.tsv");
+    ASSERT_EQ(rows.size(), 2u * 2 * 3 * 2);  // pairs x sizes x filters x thread counts
+    std::map<std::string, double> rmse, energy;
+    for (const auto& row : rows) {
+        const int runs = std::stoi(row.at("runs"));
+        EXPECT_GE(runs, 1);
+        EXPECT_LE(runs, 3);
+        EXPECT_GT(std::stod(row.at("seconds")), 0.0);
+        EXPECT_GT(std::stod(row.at("mtexel_per_s")), 0.0);
+        const double e = std::stod(row.at("rmse_avg"));
+        EXPECT_TRUE(e > 0 && std::isfinite(e)) << e;
+        const std::string key = row.at("from") + ">" + row.at("to") + " " + row.at("size") + " " + row.at("filter");
+        if (row.at("threads") == "1") {
+            rmse[key] = e;
+            energy[key] = std::abs(std::stod(row.at("energy_err")));
+        } else {
+            EXPECT_EQ(rmse.at(key), e) << key << ": results differ between thread counts";
+        }
+    }
+    // On the 4:1 reduction the area filter is the most accurate and keeps the energy best. (At
+    // these tiny sizes the 2-degree sun spans about one texel, so the truth's own quadrature
+    // limits the energy to ~3e-4; the 1e-4 bound is the filter tests' business.)
+    for (const std::string pair : {"latlong>cube 16 ", "cube>sphere 16 "}) {
+        EXPECT_LT(rmse.at(pair + "area"), 0.5 * rmse.at(pair + "bilinear")) << pair;
+        EXPECT_LT(rmse.at(pair + "area"), 0.5 * rmse.at(pair + "nearest")) << pair;
+        EXPECT_LT(energy.at(pair + "area"), 0.1 * energy.at(pair + "bilinear")) << pair;
+        EXPECT_LT(energy.at(pair + "area"), 1e-3) << pair;
+    }
+    const std::string md = readText(out + "/accuracy.md");
+    EXPECT_NE(md.find("| latlong | cube | area | cpu | 16 | 1 |"), std::string::npos) << md.substr(0, 2000);
+    ASSERT_TRUE(fs::exists(out + "/accuracy.png"));
+
+    // --replot: the table and plot come back from the TSV alone; the TSV is unchanged.
+    const std::string tsv = readText(out + "/accuracy.tsv");
+    fs::remove(out + "/accuracy.md");
+    fs::remove(out + "/accuracy.png");
+    const Result rp = runEnvmap("bench accuracy --replot " + q(out + "/accuracy.tsv") + " --quiet --out " + q(out), dir);
+    ASSERT_EQ(rp.code, 0) << rp.err;
+    EXPECT_EQ(readText(out + "/accuracy.tsv"), tsv);
+    EXPECT_EQ(readText(out + "/accuracy.md"), md);
+    EXPECT_TRUE(fs::exists(out + "/accuracy.png"));
+
+    // A file that is not such a TSV is an input error (exit 3), and nothing is written.
+    std::ofstream(dir / "bad.tsv") << "hello\n";
+    const Result bad = runEnvmap("bench accuracy --replot " + q(dir / "bad.tsv") + " --out " + q(dir / "none"), dir);
+    EXPECT_EQ(bad.code, 3) << bad.err;
+    EXPECT_NE(bad.err.find("not an accuracy.tsv"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "none"));
+}
