@@ -364,7 +364,7 @@ FaceUV<double> EnvSampler::locate(const Vec3d& d) const {
 void EnvSampler::prefetch(const FaceUV<double>& p) const {
     const Grid g = map_.grid();
     const double tx = gridToTexel(g, p.u, w_), ty = gridToTexel(g, p.v, h_);
-    if (!(tx == tx && ty == ty)) return;  // NaN direction: nothing to fetch
+    if (!(tx == tx && ty == ty) || p.face < 0 || p.face >= map_.faceCount()) return;  // NaN or degenerate: nothing to fetch
     const int x = int(std::clamp(tx, 0.0, double(w_ - 1))), y = int(std::clamp(ty, 0.0, double(h_ - 1)));
     __builtin_prefetch(texel(p.face, x, y));
     __builtin_prefetch(texel(p.face, x, std::min(y + 1, h_ - 1)));
