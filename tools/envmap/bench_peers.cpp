@@ -382,9 +382,7 @@ struct Outcome {
     std::vector<double> wall, cpu;
 };
 
-// Runs the peer 1 + runs times (the first is a warm-up) and reads what the last one wrote;
-// stops early once the timed runs add up to budget seconds (at least one timed run), and
-// counts the warm-up as the one timed run when it alone took longer than the budget.
+// Runs the peer as budgetedRuns says (bench_peers.h) and reads what the last run wrote.
 Outcome execute(const std::string& peer, Format from, Format to, int size, const Variant& v,
                 const std::vector<Image>& input, int runs, double budget = 1e300) {
     const std::string exe = exeOf(peer);
@@ -394,22 +392,25 @@ Outcome execute(const std::string& peer, Format from, Format to, int size, const
     const std::vector<std::string> cmd = commandOf(peer, exe, from, to, size, v, in, dir);
     const std::vector<std::string> outs = outputsOf(peer, to, dir);
     Outcome o;
-    for (int i = 0; i <= runs; ++i) {
-        for (const auto& f : outs) {
-            std::error_code ec;
-            fs::remove(f, ec);
-        }
-        const ProcResult r = runProcess(cmd, dir / "log.txt", v.cores);
-        if (r.code != 0) throw Error(Error::Kind::Output, peer + " failed (exit " + std::to_string(r.code) + "): " + tail(dir / "log.txt"));
-        for (const auto& f : outs)
-            if (!fs::exists(f)) throw Error(Error::Kind::Output, peer + " wrote no " + f + ": " + tail(dir / "log.txt"));
-        if (i == 0 && runs > 0 && r.wall <= budget) continue;
-        o.wall.push_back(r.wall);
-        o.cpu.push_back(r.cpu);
-        double spent = 0;
-        for (double w : o.wall) spent += w;
-        if (spent > budget) break;
-    }
+    ProcResult r;
+    budgetedRuns(
+        runs, budget,
+        [&] {
+            for (const auto& f : outs) {
+                std::error_code ec;
+                fs::remove(f, ec);
+            }
+            r = runProcess(cmd, dir / "log.txt", v.cores);
+            if (r.code != 0)
+                throw Error(Error::Kind::Output, peer + " failed (exit " + std::to_string(r.code) + "): " + tail(dir / "log.txt"));
+            for (const auto& f : outs)
+                if (!fs::exists(f)) throw Error(Error::Kind::Output, peer + " wrote no " + f + ": " + tail(dir / "log.txt"));
+            return r.wall;
+        },
+        [&] {
+            o.wall.push_back(r.wall);
+            o.cpu.push_back(r.cpu);
+        });
     const Packing p = packingOf(peer, to, size);
     for (std::size_t k = 0; k < outs.size(); ++k) {
         Image img = readImage(outs[k]);

@@ -7,6 +7,7 @@
 
 #include <envmap/envmap.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,21 @@ struct PeerRun {
                              // that grid is Cell, else this map resampled onto Cell
     double cpuSeconds = 0;   // median user+system CPU time of the process
 };
+
+// The benchmark's repetition rule, for libenvmap's cases and the peers' alike: a warm-up, then
+// up to `runs` timed runs, stopping once the timed runs add up to `budget` seconds. The warm-up
+// is itself the one timed run when runs is 0 or when it alone took longer than the budget.
+// `run` performs one run and returns its wall seconds; `keep` is called after each timed run.
+inline void budgetedRuns(int runs, double budget, const std::function<double()>& run,
+                         const std::function<void()>& keep) {
+    double spent = 0;
+    for (int i = 0; i <= runs && spent <= budget; ++i) {
+        const double dt = run();
+        if (i == 0 && runs > 0 && dt <= budget) continue;
+        keep();
+        spent += dt;
+    }
+}
 
 // Every installed peer that can convert src into `to` at `size`; none when none is installed.
 // Each variant runs once as a warm-up, then `runs` timed times (runs = 0: one run, timed, for

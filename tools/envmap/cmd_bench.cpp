@@ -239,10 +239,12 @@ std::vector<Row> readTsv(const std::string& path, RunInfo& info) {
         std::vector<std::string> parts = splitList(first);
         if (parts.size() < 4 || first.rfind("# envmap bench accuracy", 0) != 0)
             throw Error(Error::Kind::Input, "--replot: " + path + " is not an accuracy.tsv of envmap bench");
-        auto trim = [](std::string t) { return t.substr(t.find_first_not_of(' ')); };
-        info.date = trim(parts[1]);
-        info.cores = std::atoi(trim(parts[2]).c_str());
-        info.memcpyGBs = std::atof(trim(parts[3]).substr(7).c_str());
+        // Fields: " DATE", " N cores", " memcpy X GB/s" (leading spaces; atoi/atof skip them).
+        const std::size_t d = parts[1].find_first_not_of(' ');
+        info.date = d == std::string::npos ? std::string() : parts[1].substr(d);
+        info.cores = std::atoi(parts[2].c_str());
+        const std::size_t m = parts[3].find("memcpy");
+        info.memcpyGBs = m == std::string::npos ? 0.0 : std::atof(parts[3].c_str() + m + 6);
     }
     std::vector<std::string> names;
     {
@@ -478,20 +480,24 @@ int cmdBench(const std::vector<std::string>& argv) {
                         std::vector<double> t, up, dr, rb;
                         EnvMap out;
                         try {
-                            double spent = 0;
-                            for (int i = 0; i <= runs && spent <= caseSeconds; ++i) {
-                                const auto t0 = std::chrono::steady_clock::now();
-                                GpuTimings gt;
-                                out = device == "gpu" ? convertGpu(src, o, &gt) : convert(src, o);
-                                const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                                // Warm-up (and shader compilation), unless it alone used the budget.
-                                if (i == 0 && dt <= caseSeconds) continue;
-                                t.push_back(dt);
-                                up.push_back(gt.upload);
-                                dr.push_back(gt.draw);
-                                rb.push_back(gt.readback);
-                                spent += dt;
-                            }
+                            // The warm-up also compiles the GPU's shaders.
+                            GpuTimings gt;
+                            double dt = 0;
+                            budgetedRuns(
+                                runs, caseSeconds,
+                                [&] {
+                                    const auto t0 = std::chrono::steady_clock::now();
+                                    gt = {};
+                                    out = device == "gpu" ? convertGpu(src, o, &gt) : convert(src, o);
+                                    dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                                    return dt;
+                                },
+                                [&] {
+                                    t.push_back(dt);
+                                    up.push_back(gt.upload);
+                                    dr.push_back(gt.draw);
+                                    rb.push_back(gt.readback);
+                                });
                         } catch (const Error& e) {
                             if (e.kind() != Error::Kind::Unsupported) throw;
                             continue;  // e.g. a filter the GPU path does not offer
