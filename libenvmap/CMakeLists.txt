@@ -4,7 +4,7 @@
 #   src/gpu/*.cpp     EGL + OpenGL 4.5 back-end                              (ENVMAP_HAS_GL)
 #   src/bake/*.cpp    scenes and the CPU (Embree) baker                      (scene loading always; Embree optional)
 #   src/preview/*.cpp preview renderers
-file(GLOB ENVMAP_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp src/io/*.cpp src/bake/*.cpp src/preview/*.cpp)
+file(GLOB ENVMAP_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp src/convert/*.cpp src/io/*.cpp src/bake/*.cpp src/preview/*.cpp)
 file(GLOB ENVMAP_GL_SOURCES CONFIGURE_DEPENDS src/gpu/*.cpp)
 file(GLOB ENVMAP_EMBREE_SOURCES CONFIGURE_DEPENDS src/embree/*.cpp)
 

@@ -49,8 +49,6 @@ Frac centreFrac(Grid g, int i, int n) {
     return {2 * std::int64_t(i) - (n - 1), n - 1};
 }
 
-bool isDisk(Format f) { return f == Format::Sphere || f == Format::Paraboloid; }
-
 // Span of row y in the disk's Y = 1 - 2v (mirrored from 2v - 1).
 TexelSpan diskYSpan(Grid g, int y, int n) { return texelSpan(g, y, n).mirrored(); }
 
@@ -126,13 +124,8 @@ int diskBoundaryPoints(TexelSpan sx, TexelSpan sy, Vec2d* out) {
     return n;
 }
 
-double faceExactTotal(Format f) {
-    switch (f) {
-        case Format::Cube: return 4 * kPiD / 6;
-        case Format::Paraboloid: return 2 * kPiD;
-        default: return 4 * kPiD;
-    }
-}
+// Every face of a format covers an equal share of the sphere.
+double faceExactTotal(Format f) { return 4 * kPiD / faceCount(f); }
 
 // Representatives of the symmetry classes of one fundamental row, with multiplicities
 // (including the identical faces).
@@ -142,13 +135,13 @@ struct ClassTexel {
 };
 
 struct Fundamental {
-    Format f;
+    bool rowsAlike;  // Mapping::rowsAlike: all texels of a row are alike, else square symmetry
     int w, h, faces;
     int rows() const { return (h + 1) / 2; }
     static std::int64_t mirrorMult(int i, int n) { return 2 * i == n - 1 ? 1 : 2; }
     template <class F> void forRow(int r, Grid g, F&& fn) const {
         const std::int64_t my = mirrorMult(r, h) * faces;
-        if (f == Format::LatLong) {
+        if (rowsAlike) {
             if (g == Grid::Cell || w <= 2) {
                 fn(ClassTexel{0, r, my * (g == Grid::Cell ? w : 2)});
             } else {
@@ -194,13 +187,7 @@ void Histogram::normalise() {
 }
 
 double texelSolidAngle(Format f, Grid g, int size, int, int x, int y) {
-    switch (f) {
-        case Format::Cube: return cube::texelSolidAngle(g, size, x, y);
-        case Format::LatLong: return latlong::texelSolidAngle(g, size, x, y);
-        case Format::Sphere: return sphere::texelSolidAngle(g, size, x, y);
-        case Format::Paraboloid: return paraboloid::texelSolidAngle(g, size, x, y);
-    }
-    return 0;
+    return visit(f, [&](auto m) { return decltype(m)::texelSolidAngle(g, size, x, y); });
 }
 
 DiskCoverage texelCoverage(Format f, Grid g, int size, int x, int y) {
@@ -208,80 +195,92 @@ DiskCoverage texelCoverage(Format f, Grid g, int size, int x, int y) {
     return diskCoverage(texelSpan(g, x, size), diskYSpan(g, y, size));
 }
 
-TexelDistortion texelDistortion(Format f, Grid g, int size, int, int x, int y) {
+namespace {
+
+// Anisotropy of texel (x, y) of a face: at its centre and its worst over the texel. One
+// overload per family of formats; the texel is already the canonical one of its class.
+void anisotropyOf(cube::Mapping, Grid g, int w, int h, int x, int y, TexelDistortion& r) {
+    const TexelSpan sx = texelSpan(g, x, w), sy = texelSpan(g, y, h);
+    const double s = 2 * gridCentre<double>(g, x, w) - 1, t = 2 * gridCentre<double>(g, y, h) - 1;
+    r.anisotropyCentre = cube::anisotropy(s, t);
+    r.anisotropyWorst = cube::anisotropy(std::max(std::abs(sx.lo()), std::abs(sx.hi())),
+                                         std::max(std::abs(sy.lo()), std::abs(sy.hi())));
+}
+
+void anisotropyOf(latlong::Mapping, Grid g, int w, int h, int, int y, TexelDistortion& r) {
+    // cos(lat) = sin(colatitude), colatitude = (pi/2)(1 - |t|) from integers.
+    auto cosAt = [](std::int64_t a, std::int64_t d) { return std::sin(0.5 * kPiD * double(d - std::abs(a)) / double(d)); };
+    const Frac c = centreFrac(g, y, h);
+    r.anisotropyCentre = latlong::anisotropy(g, w, cosAt(c.c, c.d));
+    const TexelSpan sv = texelSpan(g, y, h);
+    const std::int64_t minAbs = (sv.a0 <= 0 && sv.a1 >= 0) ? 0 : std::min(std::abs(sv.a0), std::abs(sv.a1));
+    const std::int64_t maxAbs = std::max(std::abs(sv.a0), std::abs(sv.a1));
+    r.anisotropyWorst =
+        std::max(latlong::anisotropy(g, w, cosAt(minAbs, sv.d)), latlong::anisotropy(g, w, cosAt(maxAbs, sv.d)));
+}
+
+// Disk formats: the anisotropy is a function of 1 - rho^2, evaluated from integers at the
+// centre and at the texel's corner farthest from the disk centre (infinite where the rim cuts
+// a sphere map's texel); the angular size spans the texel's part inside the disk.
+template <class M>
+    requires M::disk
+TexelDistortion diskDistortion(Grid g, int w, int h, int x, int y) {
     TexelDistortion r;
-    const FaceDims dims = faceDims(f, size);
-    const int w = dims.width, h = dims.height;
-    // Evaluate on the canonical texel of the symmetry class (face 0, mirrored into the first
-    // quadrant, transposed; any column of a lat-long row) so that equal texels get equal bits.
-    const int face = 0;
-    y = std::min(y, h - 1 - y);
-    if (f == Format::LatLong) {
-        x = (g == Grid::Node && (x == 0 || x == w - 1)) || w <= 2 ? 0 : (g == Grid::Node ? 1 : 0);
-    } else {
-        x = std::min(x, w - 1 - x);
-        if (x > y) std::swap(x, y);
-    }
-    switch (f) {
-        case Format::Cube: {
-            const TexelSpan sx = texelSpan(g, x, w), sy = texelSpan(g, y, h);
-            const double s = 2 * gridCentre<double>(g, x, w) - 1, t = 2 * gridCentre<double>(g, y, h) - 1;
-            r.anisotropyCentre = cube::anisotropy(s, t);
-            r.anisotropyWorst = cube::anisotropy(std::max(std::abs(sx.lo()), std::abs(sx.hi())),
-                                                 std::max(std::abs(sy.lo()), std::abs(sy.hi())));
-            break;
-        }
-        case Format::LatLong: {
-            // cos(lat) = sin(colatitude), colatitude = (pi/2)(1 - |t|) from integers.
-            auto cosAt = [](std::int64_t a, std::int64_t d) {
-                return std::sin(0.5 * kPiD * double(d - std::abs(a)) / double(d));
-            };
-            const Frac c = centreFrac(g, y, h);
-            r.anisotropyCentre = latlong::anisotropy(g, w, cosAt(c.c, c.d));
-            const TexelSpan sv = texelSpan(g, y, h);
-            const std::int64_t minAbs = (sv.a0 <= 0 && sv.a1 >= 0) ? 0 : std::min(std::abs(sv.a0), std::abs(sv.a1));
-            const std::int64_t maxAbs = std::max(std::abs(sv.a0), std::abs(sv.a1));
-            r.anisotropyWorst = std::max(latlong::anisotropy(g, w, cosAt(minAbs, sv.d)),
-                                         latlong::anisotropy(g, w, cosAt(maxAbs, sv.d)));
-            break;
-        }
-        case Format::Sphere:
-        case Format::Paraboloid: {
-            const TexelSpan sx = texelSpan(g, x, w), sy = diskYSpan(g, y, h);
-            const DiskCoverage cov = diskCoverage(sx, sy);
-            if (cov == DiskCoverage::Outside) return {0, 0, 0};
-            const Frac cx = centreFrac(g, x, w), cy = centreFrac(g, y, h);
-            const std::int64_t cr = cx.d * cx.d - cx.c * cx.c - cy.c * cy.c;  // (1 - rho^2) d^2 at the centre
-            if (f == Format::Paraboloid) {
-                r.anisotropyCentre = cr >= 0 ? paraboloid::anisotropy() : 0;
-                r.anisotropyWorst = paraboloid::anisotropy();
-            } else {
-                r.anisotropyCentre =
-                    cr >= 0 ? sphere::anisotropyFromOneMinusRho2(double(cr) / double(cx.d * cx.d)) : 0;
-                const std::int64_t fx = std::max(std::abs(sx.a0), std::abs(sx.a1)),
-                                   fy = std::max(std::abs(sy.a0), std::abs(sy.a1));
-                const std::int64_t fr = sx.d * sx.d - fx * fx - fy * fy;
-                r.anisotropyWorst = cov == DiskCoverage::Partial
-                                        ? kInf
-                                        : sphere::anisotropyFromOneMinusRho2(double(fr) / double(sx.d * sx.d));
-            }
-            Vec2d pts[32];
-            const int n = diskBoundaryPoints(sx, sy, pts);
-            Vec3d dirs[32];
-            for (int i = 0; i < n; ++i) dirs[i] = faceToDirection(f, face, 0.5 * (pts[i].x + 1), 0.5 * (1 - pts[i].y));
-            r.angularSize = maxAngle(dirs, n);
-            return r;
-        }
-    }
-    const Vec2d bu = gridTexelBounds<double>(g, x, w), bv = gridTexelBounds<double>(g, y, h);
-    const double us[3] = {bu.x, 0.5 * (bu.x + bu.y), bu.y}, vs[3] = {bv.x, 0.5 * (bv.x + bv.y), bv.y};
-    Vec3d dirs[8];
-    int n = 0;
-    for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 3; ++i)
-            if (i != 1 || j != 1) dirs[n++] = faceToDirection(f, face, us[i], vs[j]);
+    const TexelSpan sx = texelSpan(g, x, w), sy = diskYSpan(g, y, h);
+    const DiskCoverage cov = diskCoverage(sx, sy);
+    if (cov == DiskCoverage::Outside) return {0, 0, 0};
+    const Frac cx = centreFrac(g, x, w), cy = centreFrac(g, y, h);
+    const std::int64_t cr = cx.d * cx.d - cx.c * cx.c - cy.c * cy.c;  // (1 - rho^2) d^2 at the centre
+    r.anisotropyCentre = cr >= 0 ? M::anisotropyFromOneMinusRho2(double(cr) / double(cx.d * cx.d)) : 0;
+    const std::int64_t fx = std::max(std::abs(sx.a0), std::abs(sx.a1)), fy = std::max(std::abs(sy.a0), std::abs(sy.a1));
+    const std::int64_t fr = sx.d * sx.d - fx * fx - fy * fy;
+    r.anisotropyWorst = M::anisotropyFromOneMinusRho2(cov == DiskCoverage::Partial ? 0.0 : double(fr) / double(sx.d * sx.d));
+    Vec2d pts[32];
+    const int n = diskBoundaryPoints(sx, sy, pts);
+    Vec3d dirs[32];
+    for (int i = 0; i < n; ++i) dirs[i] = M::toDirection(0, 0.5 * (pts[i].x + 1), 0.5 * (1 - pts[i].y));
     r.angularSize = maxAngle(dirs, n);
     return r;
+}
+
+template <class M> TexelDistortion distortionOf(Grid g, int w, int h, int x, int y) {
+    if constexpr (M::disk) {
+        return diskDistortion<M>(g, w, h, x, y);
+    } else {
+        TexelDistortion r;
+        anisotropyOf(M{}, g, w, h, x, y, r);
+        // Angular size: the widest pair among the texel's corners and edge mid-points.
+        const Vec2d bu = gridTexelBounds<double>(g, x, w), bv = gridTexelBounds<double>(g, y, h);
+        const double us[3] = {bu.x, 0.5 * (bu.x + bu.y), bu.y}, vs[3] = {bv.x, 0.5 * (bv.x + bv.y), bv.y};
+        Vec3d dirs[8];
+        int n = 0;
+        for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i)
+                if (i != 1 || j != 1) dirs[n++] = M::toDirection(0, us[i], vs[j]);
+        r.angularSize = maxAngle(dirs, n);
+        return r;
+    }
+}
+
+}  // namespace
+
+TexelDistortion texelDistortion(Format f, Grid g, int size, int, int x, int y) {
+    const FaceDims dims = faceDims(f, size);
+    const int w = dims.width, h = dims.height;
+    return visit(f, [&](auto m) {
+        using M = decltype(m);
+        // Evaluate on the canonical texel of the symmetry class (face 0, mirrored into the
+        // first quadrant, transposed; any column of a lat-long row) so that equal texels get
+        // equal bits.
+        int cx = x, cy = std::min(y, h - 1 - y);
+        if constexpr (M::rowsAlike) {
+            cx = (g == Grid::Node && (x == 0 || x == w - 1)) || w <= 2 ? 0 : (g == Grid::Node ? 1 : 0);
+        } else {
+            cx = std::min(x, w - 1 - x);
+            if (cx > cy) std::swap(cx, cy);
+        }
+        return distortionOf<M>(g, w, h, cx, cy);
+    });
 }
 
 EnvMap samplingMap(Format f, int size, Grid g, SamplingQuantity q, int threads) {
@@ -318,16 +317,20 @@ std::int64_t texelCount(Format f, int size) {
 
 int sizeForBudget(Format f, std::int64_t texels) {
     if (texels <= 0) return 0;
-    // per unit size^2: cube 6, lat-long 1/2, sphere 1, paraboloid 2
-    const double k = f == Format::Cube ? 6.0 : f == Format::LatLong ? 0.5 : f == Format::Paraboloid ? 2.0 : 1.0;
-    std::int64_t n = std::int64_t(std::sqrt(double(texels) / k)) + 2;
-    n = std::min<std::int64_t>(n, 1 << 22);
-    for (; n >= 1; --n) {
-        if (f == Format::LatLong && (n < 2 || n % 2)) continue;
-        const std::int64_t w = n, h = f == Format::LatLong ? n / 2 : n;
-        if (w * h * faceCount(f) <= texels) return int(n);
-    }
-    return 0;
+    return visit(f, [&](auto m) -> int {
+        using M = decltype(m);
+        auto count = [](std::int64_t n) {
+            const FaceDims d = M::dims(int(n));
+            return std::int64_t(d.width) * d.height * M::faces;
+        };
+        // Texels per size^2 (cube 6, lat-long 1/2, sphere 1, paraboloid 2), for the first guess.
+        const double k = double(count(1024)) / (1024.0 * 1024.0);
+        std::int64_t n = std::int64_t(std::sqrt(double(texels) / k)) + 2;
+        n = std::min<std::int64_t>(n, 1 << 22);
+        for (; n >= 1; --n)
+            if (M::validSize(int(n)) && count(n) <= texels) return int(n);
+        return 0;
+    });
 }
 
 SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& o) {
@@ -340,7 +343,7 @@ SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& 
     st.faceHeight = dims.height;
     st.faces = faceCount(f);
     st.texels = std::int64_t(dims.width) * dims.height * st.faces;
-    const Fundamental fund{f, dims.width, dims.height, st.faces};
+    const Fundamental fund{visit(f, [](auto m) { return decltype(m)::rowsAlike; }), dims.width, dims.height, st.faces};
     const int rows = fund.rows();
     const int workers = resolveThreads(o.threads);
     const double uniform = 4 * kPiD / double(st.texels);

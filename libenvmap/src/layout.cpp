@@ -16,6 +16,7 @@
 #include "envmap/layout.h"
 
 #include "envmap/error.h"
+#include "envmap/formats.h"
 
 #include <array>
 #include <cstring>
@@ -89,6 +90,32 @@ std::string layoutMismatch(Format f, Layout l, int w, int h, const std::string& 
            std::string(toString(l)) + ": expected " + expected;
 }
 
+// The face size N at which an image of width x height holds a map of `format` in the
+// single-image layout `l`, if it does.
+std::optional<int> layoutFaceSize(Format format, Layout l, int width, int height) {
+    const std::int64_t w = width, h = height;
+    if (l == Layout::Single) {
+        const bool fits = visit(format, [&](auto m) {
+            using M = decltype(m);
+            return M::validSize(width) && M::dims(width).height == height;
+        });
+        return fits ? std::optional<int>(width) : std::nullopt;
+    }
+    if (l == Layout::SideBySide) return w == 2 * h ? std::optional<int>(height) : std::nullopt;
+    const CubeLayoutDesc* d = cubeLayout(l);
+    if (!d || w % d->cellsX != 0) return std::nullopt;
+    const std::int64_t n = w / d->cellsX;
+    return n > 0 && n * d->cellsY == h ? std::optional<int>(int(n)) : std::nullopt;
+}
+
+// The shape of a single-image map, for messages: "2N x N (width twice the height)".
+std::string singleShape(Format format) {
+    return visit(format, [](auto m) -> std::string {
+        if constexpr (requires { decltype(m)::singleShape; }) return decltype(m)::singleShape;
+        else return "N x N";
+    });
+}
+
 }  // namespace
 
 Image packLayout(const EnvMap& map, Layout layout) {
@@ -133,14 +160,19 @@ EnvMap unpackLayout(ConstImageView image, Format format, Layout layout, Grid gri
 
     EnvMap map;
     switch (layout) {
-        case Layout::Single:
-            if (format == Format::LatLong && !(w >= 2 && w == 2 * h))
-                throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h, "2N x N (width twice the height)"));
-            if (format == Format::Sphere && w != h)
-                throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h, "N x N (square)"));
+        case Layout::Single: {
+            // The face is the whole image: its size is the width, and the format's shape must fit.
+            const bool fits = visit(format, [&](auto m) {
+                using M = decltype(m);
+                if (!M::validSize(w)) return false;
+                const FaceDims d = M::dims(w);
+                return d.width == w && d.height == h;
+            });
+            if (!fits) throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h, singleShape(format)));
             map = EnvMap(format, w, image.channels, grid);
             copyPixels(image, map.face(0));
             break;
+        }
         case Layout::SideBySide:
             if (w != 2 * h)
                 throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h, "2N x N (front | back)"));
@@ -168,63 +200,40 @@ EnvMap unpackLayout(ConstImageView image, Format format, Layout layout, Grid gri
 
 std::optional<DetectedLayout> detectLayout(int width, int height, std::optional<Format> format) {
     if (width <= 0 || height <= 0) return std::nullopt;
-    const std::int64_t w = width, h = height;
-    const bool twoToOne = w == 2 * h, square = w == h;
-    const bool hcross = w % 4 == 0 && w / 4 * 3 == h, vcross = h % 4 == 0 && h / 4 * 3 == w;
-    const bool hstrip = w == 6 * h, vstrip = h == 6 * w;
-    auto cube = [&]() -> std::optional<DetectedLayout> {
-        if (hcross) return DetectedLayout{Format::Cube, Layout::HCross};
-        if (vcross) return DetectedLayout{Format::Cube, Layout::VCross};
-        if (hstrip) return DetectedLayout{Format::Cube, Layout::HStrip};
-        if (vstrip) return DetectedLayout{Format::Cube, Layout::VStrip};
-        return std::nullopt;
-    };
-    if (!format) {
-        if (twoToOne) return DetectedLayout{Format::LatLong, Layout::Single};
-        if (square) return DetectedLayout{Format::Sphere, Layout::Single};
-        return cube();
-    }
-    switch (*format) {
-        case Format::Cube: return cube();
-        case Format::LatLong:
-            if (twoToOne) return DetectedLayout{Format::LatLong, Layout::Single};
-            break;
-        case Format::Sphere:
-            if (square) return DetectedLayout{Format::Sphere, Layout::Single};
-            break;
-        case Format::Paraboloid:
-            if (twoToOne) return DetectedLayout{Format::Paraboloid, Layout::SideBySide};
-            break;
-    }
-    return std::nullopt;
+    // The first of the format's shape layouts whose shape this image has; without a format,
+    // the first format (in registry order) that the shape alone identifies.
+    std::optional<DetectedLayout> found;
+    forEachFormat([&](auto m) {
+        using M = decltype(m);
+        if (found || (format ? *format != M::format : !M::detectedByShape)) return;
+        for (Layout l : M::shapeLayouts)
+            if (layoutFaceSize(M::format, l, width, height)) {
+                found = DetectedLayout{M::format, l};
+                return;
+            }
+    });
+    return found;
 }
 
 std::string expectedShapes(std::optional<Format> format) {
-    static const char* cube =
-        "a cube map is 4N x 3N (hcross), 3N x 4N (vcross), 6N x N (hstrip), N x 6N (vstrip, or OpenEXR's cube "
-        "with its envmap attribute) or six N x N files named with '%'";
-    static const char* latlong = "a lat-long map is 2N x N";
-    static const char* sphere = "a sphere map is N x N";
-    static const char* paraboloid = "a dual-paraboloid map is 2N x N (front | back) or two N x N files named with '%'";
-    if (!format)
-        return std::string(latlong) + "; " + sphere + "; " + cube + "; " + paraboloid + " (needs --from paraboloid)";
-    switch (*format) {
-        case Format::Cube: return cube;
-        case Format::LatLong: return latlong;
-        case Format::Sphere: return sphere;
-        case Format::Paraboloid: return paraboloid;
-    }
-    return "";
+    if (format) return visit(*format, [](auto m) { return std::string(decltype(m)::shapes); });
+    std::string r, needsFrom;
+    forEachFormat([&](auto m) {
+        using M = decltype(m);
+        if (M::detectedByShape) r += (r.empty() ? "" : "; ") + std::string(M::shapes);
+        else needsFrom += "; " + std::string(M::shapes) + " (needs --from " + std::string(M::names[0]) + ")";
+    });
+    return r + needsFrom;
 }
 
 std::vector<std::string> separateFaceNames(Format format) {
-    switch (format) {
-        case Format::Cube: return {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
-        case Format::Paraboloid: return {"front", "back"};
-        default:
-            throw Error(Error::Kind::Usage, "a " + std::string(toString(format)) +
-                                                " map is one image; only cube and paraboloid maps have separate faces");
-    }
+    std::vector<std::string> names = visit(format, [](auto m) {
+        return std::vector<std::string>(decltype(m)::faceNames.begin(), decltype(m)::faceNames.end());
+    });
+    if (names.empty())
+        throw Error(Error::Kind::Usage, "a " + std::string(toString(format)) +
+                                            " map is one image; only cube and paraboloid maps have separate faces");
+    return names;
 }
 
 }  // namespace envmap

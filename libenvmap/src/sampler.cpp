@@ -18,8 +18,6 @@ int nearestIndex(Grid g, double u, int n) {
     return n > 1 ? std::clamp(int(std::lround(u * (n - 1))), 0, n - 1) : 0;
 }
 
-bool isDisk(Format f) { return f == Format::Sphere || f == Format::Paraboloid; }
-
 // Integer texel coordinates and weights of a bilinear footprint.
 struct Footprint {
     int x0, y0, x1, y1;
@@ -352,13 +350,7 @@ void EnvSampler::sampleHalf(int half, const Vec3d& n, float* out) const {
 }
 
 FaceUV<double> EnvSampler::locate(const Vec3d& d) const {
-    switch (map_.format()) {  // the header templates, inlined here
-        case Format::Cube: return cube::toFace(d);
-        case Format::LatLong: return latlong::toFace(d);
-        case Format::Sphere: return sphere::toFace(d);
-        case Format::Paraboloid: return paraboloid::toFace(d);
-    }
-    return {};
+    return visit(map_.format(), [&](auto m) { return decltype(m)::toFace(d); });
 }
 
 void EnvSampler::prefetch(const FaceUV<double>& p) const {

@@ -3,7 +3,7 @@
 // fine checker against bilinear, and enlargement without blur.
 #include "support/analytic_env.h"
 
-#include "jacobian.h"
+#include <envmap/formats.h>
 
 #include <envmap/convert.h>
 #include <envmap/mapping/cube.h>
@@ -31,7 +31,7 @@ double texelSolidAngle(const EnvMap& m, int x, int y) {
     double s = 0;
     for (int j = 0; j < k; ++j)
         for (int i = 0; i < k; ++i)
-            s += detail::solidAngleDensity(m.format(), bu.x + (i + 0.5) / k * (bu.y - bu.x),
+            s += solidAngleDensity(m.format(), bu.x + (i + 0.5) / k * (bu.y - bu.x),
                                            bv.x + (j + 0.5) / k * (bv.y - bv.x));
     return s * (bu.y - bu.x) * (bv.y - bv.x) / (k * k);
 }
@@ -120,7 +120,7 @@ TEST(AreaFilter, PreservesEnergyOverFacesAndHemispheres) {
         for (int y = 0; y < n; ++y)
             for (int x = 0; x < n; ++x) {
                 const double u = (x + 0.5) / n, v = (y + 0.5) / n;
-                s += detail::solidAngleDensity(Format::Cube, u, v) * env(cube::toDirection(face, u, v), 0);
+                s += solidAngleDensity(Format::Cube, u, v) * env(cube::toDirection(face, u, v), 0);
             }
         return s / (double(n) * n);
     };

@@ -11,7 +11,7 @@
 #include "envmap/mapping/paraboloid.h"
 #include "envmap/mapping/sphere.h"
 #include "envmap/sampler.h"
-#include "jacobian.h"
+#include <envmap/formats.h>
 
 #ifdef ENVMAP_HAS_GL
 #include "gpu/context.h"
@@ -473,9 +473,9 @@ AreaK areaK(const EnvMap& src, const ConvertOptions& o, int fw, int fh, int face
     double sd = 0;
     for (int i = 0; i < 5; ++i) {
         const FaceUV<double> sp = directionToFace(src.format(), inv * faceToDirection(o.to, face, pu[i], pv[i]));
-        sd = std::max(sd, detail::texelDensity(src.format(), src.faceWidth(), src.faceHeight(), sp.u, sp.v).maxPerRad);
+        sd = std::max(sd, texelDensity(src.format(), src.faceWidth(), src.faceHeight(), sp.u, sp.v).maxPerRad);
     }
-    const double ratio = 2.0 * sd / detail::texelDensity(o.to, fw, fh, uc, vc).minPerRad;
+    const double ratio = 2.0 * sd / texelDensity(o.to, fw, fh, uc, vc).minPerRad;
     AreaK r;
     r.k = int(std::clamp(std::ceil(ratio), 1.0, 32.0));
     r.fragile = ratio < 33 && std::abs(ratio - std::round(ratio)) < 1e-4 * ratio;

@@ -22,7 +22,6 @@ namespace envmap::cli {
 namespace {
 
 constexpr double kDeg = 180.0 / kPi<double>;
-const Format kAllFormats[] = {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid};
 
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
@@ -120,11 +119,7 @@ void printStats(const SamplingStats& s, Layout layout) {
 
 Layout mapsLayout(Format f, Layout requested) {
     if (requested != Layout::Auto && requested != Layout::Separate) return requested;
-    switch (f) {
-        case Format::Cube: return Layout::HCross;
-        case Format::Paraboloid: return Layout::SideBySide;
-        default: return Layout::Single;
-    }
+    return defaultLayout(f, ".png");  // one image a format, viewable as it is
 }
 
 void writeMaps(Format f, int size, Grid g, Layout requested, const std::string& prefix, int threads, bool quiet) {

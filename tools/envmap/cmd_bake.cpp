@@ -112,8 +112,7 @@ int cmdBake(const std::vector<std::string>& argv) {
     const bool json = a.has("json"), quiet = a.has("quiet");
 
     BakeOptions bo;
-    if (auto m = parseBakeMethod(a.get("method", "embree"))) bo.method = *m;
-    else throw Error(Error::Kind::Usage, "--method: expected raster or embree, got '" + a.get("method") + "'");
+    bo.method = parseModeOrThrow<BakeMethod>(a.get("method", "embree"), "--method");
     bo.size = a.getInt("size", 256);
     bo.spp = a.getInt("spp", 1);
     bo.jitter = a.has("jitter");

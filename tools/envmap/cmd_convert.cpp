@@ -2,6 +2,8 @@
 #include "cli.h"
 #include "options.h"
 
+#include <envmap/features.h>
+
 #include <envmap/convert.h>
 #include <envmap/gpu.h>
 #include <envmap/io.h>
@@ -57,12 +59,8 @@ int cmdConvert(const std::vector<std::string>& argv) {
     co.rotation = rotationFrom(a);
     co.threads = a.getInt("threads", 0);
     if (co.threads < 0) throw Error(Error::Kind::Usage, "--threads must be 0 (all cores) or positive");
-    const std::string outside = a.get("outside", "extend");
-    if (outside == "extend") co.outside = Outside::Extend;
-    else if (outside == "zero") co.outside = Outside::Zero;
-    else throw Error(Error::Kind::Usage, "--outside: expected extend or zero, got '" + outside + "'");
-    if (auto n = parseNanPolicy(a.get("nan", "repair"))) co.nan = *n;
-    else throw Error(Error::Kind::Usage, "--nan: expected repair, keep or error, got '" + a.get("nan") + "'");
+    co.outside = parseModeOrThrow<Outside>(a.get("outside", "extend"), "--outside");
+    co.nan = parseModeOrThrow<NanPolicy>(a.get("nan", "repair"), "--nan");
 
     const OutputTarget target = outputTargetFrom(a, co.to, out);
     const WriteOptions& wo = target.write;
@@ -75,11 +73,9 @@ int cmdConvert(const std::vector<std::string>& argv) {
     Progress progress("converting", !json && !quiet);
     co.progress = progress.callback();
     // --device: the GPU path replaces only the resampling step.
-    const std::string device = a.get("device", "cpu");
-    if (device != "cpu" && device != "gpu" && device != "auto")
-        throw Error(Error::Kind::Usage, "--device: expected cpu, gpu or auto, got '" + device + "'");
-    bool onGpu = device == "gpu";
-    if (device == "auto") {
+    const Device device = parseModeOrThrow<Device>(a.get("device", "cpu"), "--device");
+    bool onGpu = device == Device::Gpu;
+    if (device == Device::Auto) {
         const GpuInfo gi = gpuInfo();
         onGpu = gi.available;
         if (!onGpu && !quiet) warn("--device auto: using the CPU (" + gi.reason + ")");

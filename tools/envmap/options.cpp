@@ -15,33 +15,15 @@ std::vector<OptionSpec> readOptionSpecs() {
     };
 }
 
-Format parseFormatOrThrow(const std::string& s, const char* option) {
-    if (auto f = parseFormat(s)) return *f;
-    throw Error(Error::Kind::Usage, std::string(option) + ": unknown format '" + s +
-                                        "'; expected cube, latlong, sphere or paraboloid");
-}
-
-Layout parseLayoutOrThrow(const std::string& s, const char* option) {
-    if (auto l = parseLayout(s)) return *l;
-    throw Error(Error::Kind::Usage, std::string(option) + ": unknown layout '" + s +
-                                        "'; expected auto, single, sidebyside, separate, hcross, vcross, "
-                                        "hstrip, vstrip or exr");
-}
-
-Filter parseFilterOrThrow(const std::string& s) {
-    if (auto f = parseFilter(s)) return *f;
-    throw Error(Error::Kind::Usage, "--filter: unknown filter '" + s + "'; expected nearest, bilinear, bicubic or area");
-}
+Format parseFormatOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Format>(s, option); }
+Layout parseLayoutOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Layout>(s, option); }
+Filter parseFilterOrThrow(const std::string& s) { return parseModeOrThrow<Filter>(s, "--filter"); }
 
 ReadOptions readOptionsFrom(const Args& a) {
     ReadOptions r;
     if (a.has("from")) r.format = parseFormatOrThrow(a.get("from"), "--from");
     if (a.has("in-layout")) r.layout = parseLayoutOrThrow(a.get("in-layout"), "--in-layout");
-    if (a.has("in-grid")) {
-        auto g = parseGrid(a.get("in-grid"));
-        if (!g) throw Error(Error::Kind::Usage, "--in-grid: expected cell or node, got '" + a.get("in-grid") + "'");
-        r.grid = *g;
-    }
+    if (a.has("in-grid")) r.grid = parseModeOrThrow<Grid>(a.get("in-grid"), "--in-grid");
     r.colorspace = a.get("in-colorspace");
     return r;
 }
@@ -94,22 +76,13 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
     WriteOptions& wo = t.write;
     wo.half = a.has("half");
     wo.colorspace = a.get("colorspace");
-    wo.layout = a.has("layout") ? parseLayoutOrThrow(a.get("layout"), "--layout") : Layout::Auto;
-    if (wo.layout == Layout::Auto) wo.layout = defaultLayout(to, extensionOf(path));
-    if (!layoutValidFor(to, wo.layout))
-        throw Error(Error::Kind::Usage, "--layout " + std::string(toString(wo.layout)) + " does not suit a " +
-                                            std::string(toString(to)) + " map");
+    const Layout layout = a.has("layout") ? parseLayoutOrThrow(a.get("layout"), "--layout") : Layout::Auto;
     const std::string grid = a.get("grid", "auto");
-    if (grid == "auto") {
-        const bool exr = extensionOf(path) == ".exr";
-        t.grid = (wo.layout == Layout::ExrCube || (exr && to == Format::LatLong)) ? Grid::Node : Grid::Cell;
-    } else if (auto g = parseGrid(grid)) {
-        t.grid = *g;
-        if (wo.layout == Layout::ExrCube && t.grid != Grid::Node)
-            throw Error(Error::Kind::Usage, "--layout exr is OpenEXR's cube, whose texel grid is node");
-    } else {
-        throw Error(Error::Kind::Usage, "--grid: expected auto, cell or node, got '" + grid + "'");
-    }
+    std::optional<Grid> g;
+    if (grid != "auto") g = parseModeOrThrow<Grid>(grid, "--grid");
+    const envmap::OutputTarget r = outputTarget(to, path, layout, g);  // the library decides
+    wo.layout = r.layout;
+    t.grid = r.grid;
     return t;
 }
 

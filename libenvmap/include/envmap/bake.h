@@ -22,6 +22,7 @@
 // orientation with 3 channels (RGB).
 #pragma once
 
+#include "envmap/modes.h"
 #include "envmap/envmap.h"
 #include "envmap/scene.h"
 
@@ -35,8 +36,12 @@
 namespace envmap {
 
 enum class BakeMethod : std::uint8_t { Raster, Embree };
-std::string_view toString(BakeMethod m);
-std::optional<BakeMethod> parseBakeMethod(std::string_view s);  // raster, embree
+inline constexpr ModeName<BakeMethod> kBakeMethodNames[] = {
+    {"embree", BakeMethod::Embree}, {"raster", BakeMethod::Raster}, {"gpu", BakeMethod::Raster}, {"cpu", BakeMethod::Embree}};
+constexpr std::span<const ModeName<BakeMethod>> modeNames(BakeMethod) { return kBakeMethodNames; }
+constexpr std::string_view modeKind(BakeMethod) { return "bake method"; }
+inline std::string_view toString(BakeMethod m) { return modeName(m); }
+inline std::optional<BakeMethod> parseBakeMethod(std::string_view s) { return parseMode<BakeMethod>(s); }
 
 struct BakeOptions {
     BakeMethod method = BakeMethod::Embree;

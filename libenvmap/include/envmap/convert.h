@@ -7,35 +7,20 @@
 //             GL_TEXTURE_CUBE_MAP_SEAMLESS), across the lat-long seam and over the poles,
 //             and at paraboloid/sphere rims (guard texels). Its cost per output texel does
 //             not depend on the source size.
-//   Area      (convert_area.cpp) the solid-angle-weighted mean of the source over the
-//             output texel's footprint on the sphere.
-// Output texels outside a disk domain are filled per OutsidePolicy.
+//   Bicubic   Catmull-Rom, through the same borders, clamped to the central texels' range.
+//   Area      the solid-angle-weighted mean of the source over the output texel's
+//             footprint on the sphere (src/convert/area.cpp).
+// Output texels outside a disk domain are filled per ConvertOptions::outside.
 #pragma once
 
 #include "envmap/envmap.h"
+#include "envmap/filter.h"
 
 #include <functional>
 #include <optional>
 #include <string_view>
 
 namespace envmap {
-
-enum class Filter : std::uint8_t { Nearest, Bilinear, Bicubic, Area };
-std::string_view toString(Filter f);
-std::optional<Filter> parseFilter(std::string_view s);
-
-enum class Outside : std::uint8_t {
-    Extend,  // paraboloid: the continuation of the mapping; sphere: the rim's direction (-Z)
-    Zero,    // zero in every channel
-};
-
-// How non-finite source texels are treated (the same by every filter and device).
-enum class NanPolicy : std::uint8_t {
-    Repair,  // read as 0 by every filter tap; the default (the CLI reports the count)
-    Keep,    // passed through: a NaN reaches every output texel whose filter touches it
-    Error,   // conversion fails with Error(Numeric) naming the count
-};
-std::optional<NanPolicy> parseNanPolicy(std::string_view s);
 
 struct ConvertOptions {
     Format to = Format::Cube;

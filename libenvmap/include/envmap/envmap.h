@@ -12,8 +12,10 @@
 // separate files) is a Layout, packed and unpacked by layout.h — never resampled.
 #pragma once
 
+#include "envmap/formats.h"
 #include "envmap/image.h"
 #include "envmap/mapping/common.h"
+#include "envmap/modes.h"
 
 #include <optional>
 #include <string>
@@ -21,29 +23,24 @@
 
 namespace envmap {
 
-enum class Format : std::uint8_t { Cube, LatLong, Sphere, Paraboloid };
+inline constexpr ModeName<Grid> kGridNames[] = {
+    {"cell", Grid::Cell}, {"node", Grid::Node}, {"gl", Grid::Cell}, {"exr", Grid::Node}};
+constexpr std::span<const ModeName<Grid>> modeNames(Grid) { return kGridNames; }
+constexpr std::string_view modeKind(Grid) { return "texel grid"; }
 
-// How the faces of a map sit in one or more files.
-enum class Layout : std::uint8_t {
-    Auto,        // detect from the file (EXR envmap attribute, then aspect ratio)
-    Single,      // lat-long or sphere: one image
-    SideBySide,  // paraboloid: front | back in one 2:1 image (default for paraboloids)
-    Separate,    // one file per face: '%' in the name becomes +X..-Z or front/back
-    HCross,      // cube: 4x3 horizontal cross   (default for non-EXR cube files)
-    VCross,      // cube: 3x4 vertical cross (-Z below -Y, turned 180 degrees)
-    HStrip,      // cube: 6x1 strip, +X -X +Y -Y +Z -Z, GL orientation
-    VStrip,      // cube: 1x6 strip, GL orientation
-    ExrCube,     // cube: OpenEXR's 1x6 strip with ImfEnvmap CubeMap face orientation and
-                 // Grid::Node; written with envmap = cube (default for EXR cube files)
-};
+inline constexpr ModeName<Layout> kLayoutNames[] = {
+    {"auto", Layout::Auto},       {"single", Layout::Single}, {"sidebyside", Layout::SideBySide},
+    {"separate", Layout::Separate}, {"hcross", Layout::HCross}, {"vcross", Layout::VCross},
+    {"hstrip", Layout::HStrip},   {"vstrip", Layout::VStrip}, {"exr", Layout::ExrCube},
+    {"faces", Layout::Separate},  {"exrcube", Layout::ExrCube}};
+constexpr std::span<const ModeName<Layout>> modeNames(Layout) { return kLayoutNames; }
+constexpr std::string_view modeKind(Layout) { return "layout"; }
 
 std::string_view toString(Format f);
 std::string_view toString(Layout l);
 std::optional<Format> parseFormat(std::string_view s);  // cube, latlong (equirect), sphere (mirrorball), paraboloid (dualparaboloid)
 std::optional<Layout> parseLayout(std::string_view s);  // auto, single, sidebyside, separate (faces), hcross, vcross, hstrip, vstrip, exr
 
-constexpr int faceCount(Format f) { return f == Format::Cube ? 6 : f == Format::Paraboloid ? 2 : 1; }
-struct FaceDims { int width, height; };
 // Face dimensions for a --size value; throws Error(Usage) if the size is invalid for the
 // format (non-positive, odd lat-long width, or too large).
 FaceDims faceDims(Format f, int size);

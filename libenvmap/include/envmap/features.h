@@ -1,6 +1,9 @@
 // What this build carries, for `envmap --version` and for tests that skip missing back-ends.
 #pragma once
 
+#include "envmap/modes.h"
+
+#include <cstdint>
 #include <string>
 
 namespace envmap {
@@ -14,5 +17,11 @@ struct BuildFeatures {
 };
 
 BuildFeatures buildFeatures();
+
+// Where a conversion runs: the CPU, the GPU back-end, or the GPU when a context can be made.
+enum class Device : std::uint8_t { Cpu, Gpu, Auto };
+inline constexpr ModeName<Device> kDeviceNames[] = {{"cpu", Device::Cpu}, {"gpu", Device::Gpu}, {"auto", Device::Auto}};
+constexpr std::span<const ModeName<Device>> modeNames(Device) { return kDeviceNames; }
+constexpr std::string_view modeKind(Device) { return "device"; }
 
 }  // namespace envmap

@@ -65,7 +65,24 @@ FileInfo readFileInfo(const std::string& path);
 // ratio; an ambiguous or impossible shape is Error(Input) saying what was expected.
 EnvMap readEnvMap(const std::string& path, const ReadOptions& options = {}, FileInfo* info = nullptr);
 
-// Writes an environment map atomically. Layout::Separate needs a '%' in the path.
+// How a map of `format` is stored at `path`: the one rule the CLI and library callers share.
+//   layout  `layout`, or for Auto: separate files when the path has a '%', else the format's
+//           default for the extension (OpenEXR's cube for a cube in .exr, hcross for other
+//           cube files, side by side for paraboloids, one image otherwise); when a grid is
+//           given that the default layout cannot hold (a cell-grid cube in .exr), the
+//           format's default for other files.
+//   grid    `grid`, or unset: node for OpenEXR envmaps (the exr cube layout, or a lat-long
+//           in .exr, as ImfEnvmap samples them) and cell otherwise.
+// Throws Error(Usage) when the layout does not suit the format or the grid the layout.
+struct OutputTarget {
+    Layout layout = Layout::Auto;  // never Auto in a result
+    Grid grid = Grid::Cell;
+};
+OutputTarget outputTarget(Format format, const std::string& path, Layout layout = Layout::Auto,
+                          std::optional<Grid> grid = std::nullopt);
+
+// Writes an environment map atomically. Layout::Auto is outputTarget's layout for the map's
+// format and grid; Layout::Separate needs a '%' in the path.
 WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options = {});
 
 // Writes one image atomically, with optional string attributes (name, value).

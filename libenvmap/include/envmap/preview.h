@@ -48,6 +48,7 @@
 // tone curve for 8-bit outputs; EXR outputs get the exposure only.
 #pragma once
 
+#include "envmap/modes.h"
 #include "envmap/envmap.h"
 #include "envmap/image.h"
 
@@ -71,14 +72,36 @@ enum class PreviewDevice : std::uint8_t { Gpu, Cpu };
 //             clamped to [0, 1] (K. Narkowicz, "ACES Filmic Tone Mapping Curve", 2015)
 enum class ToneCurve : std::uint8_t { Clamp, Reinhard, Aces };
 
-std::string_view toString(PreviewObject o);
-std::string_view toString(PreviewMaterial m);
-std::string_view toString(PreviewDevice d);
-std::string_view toString(ToneCurve t);
-std::optional<PreviewObject> parsePreviewObject(std::string_view s);    // sphere, torus, teapot (not "mesh": give a path)
-std::optional<PreviewMaterial> parsePreviewMaterial(std::string_view s);  // mirror, fresnel, glossy, matcap
-std::optional<PreviewDevice> parsePreviewDevice(std::string_view s);      // gpu, cpu
-std::optional<ToneCurve> parseToneCurve(std::string_view s);              // clamp (none), reinhard, aces
+inline constexpr ModeName<PreviewObject> kPreviewObjectNames[] = {
+    {"sphere", PreviewObject::Sphere}, {"torus", PreviewObject::Torus}, {"teapot", PreviewObject::Teapot}, {"mesh", PreviewObject::Mesh}};
+constexpr std::span<const ModeName<PreviewObject>> modeNames(PreviewObject) { return kPreviewObjectNames; }
+constexpr std::string_view modeKind(PreviewObject) { return "object"; }
+inline constexpr ModeName<PreviewMaterial> kPreviewMaterialNames[] = {{"mirror", PreviewMaterial::Mirror},
+                                                                      {"fresnel", PreviewMaterial::Fresnel},
+                                                                      {"glossy", PreviewMaterial::Glossy},
+                                                                      {"matcap", PreviewMaterial::Matcap}};
+constexpr std::span<const ModeName<PreviewMaterial>> modeNames(PreviewMaterial) { return kPreviewMaterialNames; }
+constexpr std::string_view modeKind(PreviewMaterial) { return "material"; }
+inline constexpr ModeName<PreviewDevice> kPreviewDeviceNames[] = {{"gpu", PreviewDevice::Gpu}, {"cpu", PreviewDevice::Cpu}};
+constexpr std::span<const ModeName<PreviewDevice>> modeNames(PreviewDevice) { return kPreviewDeviceNames; }
+constexpr std::string_view modeKind(PreviewDevice) { return "device"; }
+inline constexpr ModeName<ToneCurve> kToneCurveNames[] = {
+    {"clamp", ToneCurve::Clamp}, {"reinhard", ToneCurve::Reinhard}, {"aces", ToneCurve::Aces}, {"none", ToneCurve::Clamp}};
+constexpr std::span<const ModeName<ToneCurve>> modeNames(ToneCurve) { return kToneCurveNames; }
+constexpr std::string_view modeKind(ToneCurve) { return "tone curve"; }
+
+inline std::string_view toString(PreviewObject o) { return modeName(o); }
+inline std::string_view toString(PreviewMaterial m) { return modeName(m); }
+inline std::string_view toString(PreviewDevice d) { return modeName(d); }
+inline std::string_view toString(ToneCurve t) { return modeName(t); }
+// "mesh" is not parsed: a mesh object is given by its file.
+inline std::optional<PreviewObject> parsePreviewObject(std::string_view s) {
+    const auto o = parseMode<PreviewObject>(s);
+    return o == PreviewObject::Mesh ? std::nullopt : o;
+}
+inline std::optional<PreviewMaterial> parsePreviewMaterial(std::string_view s) { return parseMode<PreviewMaterial>(s); }
+inline std::optional<PreviewDevice> parsePreviewDevice(std::string_view s) { return parseMode<PreviewDevice>(s); }
+inline std::optional<ToneCurve> parseToneCurve(std::string_view s) { return parseMode<ToneCurve>(s); }
 
 struct PreviewCamera {
     double yaw = 0.0, pitch = 15.0;  // degrees

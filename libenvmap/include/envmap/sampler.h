@@ -21,8 +21,8 @@
 // so that HDR edges (a sun) do not ring into negative or overshooting values.
 #pragma once
 
-#include "envmap/convert.h"
 #include "envmap/envmap.h"
+#include "envmap/filter.h"
 
 #include <cmath>
 #include <vector>

@@ -12,14 +12,6 @@
 
 namespace envmap {
 
-std::string_view toString(BakeMethod m) { return m == BakeMethod::Raster ? "raster" : "embree"; }
-
-std::optional<BakeMethod> parseBakeMethod(std::string_view s) {
-    if (s == "raster" || s == "gpu") return BakeMethod::Raster;
-    if (s == "embree" || s == "cpu") return BakeMethod::Embree;
-    return std::nullopt;
-}
-
 namespace baking {
 
 Background::Background(const Scene& scene) {

@@ -43,37 +43,44 @@ std::string substitute(const std::string& pattern, const std::string& face) {
     return r;
 }
 
-bool isCubeLayout(Layout l) {
-    return l == Layout::HCross || l == Layout::VCross || l == Layout::HStrip || l == Layout::VStrip ||
-           l == Layout::ExrCube;
+// The format a layout forces: the only one that can be stored in it (none for single or
+// separate, which several formats use).
+std::optional<Format> formatOfLayout(Layout l) {
+    std::optional<Format> only;
+    int n = 0;
+    for (Format f : kAllFormats)
+        if (layoutValidFor(f, l)) only = f, ++n;
+    return n == 1 ? only : std::nullopt;
 }
 
-// Formats a layout forces.
-std::optional<Format> formatOfLayout(Layout l) {
-    if (isCubeLayout(l)) return Format::Cube;
-    if (l == Layout::SideBySide) return Format::Paraboloid;
-    return std::nullopt;
-}
+// Formats stored as one file per face, and the file name of their first face.
+bool hasSeparateFaces(Format f) { return layoutValidFor(f, Layout::Separate); }
 
 EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, FileInfo* info) {
     std::optional<Format> format = options.format;
-    if (format && *format != Format::Cube && *format != Format::Paraboloid)
+    if (format && !hasSeparateFaces(*format))
         throw Error(Error::Kind::Usage, quoted(pattern) + ": a '%' names one file per face, which only cube and "
                                                           "paraboloid maps have");
     const bool exrFaces = options.layout == Layout::ExrCube;
-    if (exrFaces) format = Format::Cube;
+    if (exrFaces) format = formatOfLayout(Layout::ExrCube);
     if (options.layout != Layout::Auto && options.layout != Layout::Separate && !exrFaces)
         throw Error(Error::Kind::Usage, quoted(pattern) + ": a '%' path is read as separate faces (layout separate, "
                                                           "or exr for exrenvmap's split faces), not " +
                                             std::string(toString(options.layout)));
     if (!format) {
+        // The first format whose first face file exists.
         std::error_code ec;
-        if (fs::exists(substitute(pattern, "+X"), ec)) format = Format::Cube;
-        else if (fs::exists(substitute(pattern, "front"), ec)) format = Format::Paraboloid;
-        else
-            throw Error(Error::Kind::Input, quoted(pattern) + ": no face files found (tried " +
-                                                quoted(substitute(pattern, "+X")) + " and " +
-                                                quoted(substitute(pattern, "front")) + ")");
+        std::string tried;
+        for (Format f : kAllFormats) {
+            if (!hasSeparateFaces(f)) continue;
+            const std::string first = substitute(pattern, separateFaceNames(f)[0]);
+            if (fs::exists(first, ec)) {
+                format = f;
+                break;
+            }
+            tried += (tried.empty() ? "" : " and ") + quoted(first);
+        }
+        if (!format) throw Error(Error::Kind::Input, quoted(pattern) + ": no face files found (tried " + tried + ")");
     }
     const std::vector<std::string> names = separateFaceNames(*format);
     std::vector<Image> faces;
@@ -184,12 +191,35 @@ EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo*
     return map;
 }
 
+OutputTarget outputTarget(Format format, const std::string& path, Layout layout, std::optional<Grid> grid) {
+    const bool pattern = path.find('%') != std::string::npos;
+    const std::string ext = extension(path);
+    OutputTarget t;
+    t.layout = layout;
+    if (t.layout == Layout::Auto) {
+        t.layout = pattern ? Layout::Separate : defaultLayout(format, ext);
+        if (t.layout == Layout::ExrCube && grid && *grid != Grid::Node) t.layout = defaultLayout(format, "");
+    }
+    if (!layoutValidFor(format, t.layout))
+        throw Error(Error::Kind::Usage, "layout " + std::string(toString(t.layout)) + " does not suit a " +
+                                            std::string(toString(format)) + " map");
+    if (grid) {
+        t.grid = *grid;
+        if (t.layout == Layout::ExrCube && t.grid != Grid::Node)
+            throw Error(Error::Kind::Usage, "layout exr is OpenEXR's cube, whose texel grid is node");
+    } else {
+        const bool exrLatLong = ext == ".exr" && t.layout == Layout::Single && format == Format::LatLong;
+        t.grid = t.layout == Layout::ExrCube || exrLatLong ? Grid::Node : Grid::Cell;
+    }
+    return t;
+}
+
 WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options) {
     if (map.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": the map to write is empty");
     const bool pattern = path.find('%') != std::string::npos;
     const std::string ext = extension(path);
     Layout layout = options.layout;
-    if (layout == Layout::Auto) layout = pattern ? Layout::Separate : defaultLayout(map.format(), ext);
+    if (layout == Layout::Auto) layout = outputTarget(map.format(), path, Layout::Auto, map.grid()).layout;
     if (!layoutValidFor(map.format(), layout))
         throw Error(Error::Kind::Usage, "layout " + std::string(toString(layout)) + " cannot hold a " +
                                             std::string(toString(map.format())) + " map");

@@ -66,8 +66,6 @@ std::string count(std::int64_t n) {
     return b;
 }
 
-std::string formatName(Format f) { return f == Format::LatLong ? "lat-long" : std::string(toString(f)); }
-
 }  // namespace
 
 CompareResult previewCompare(const EnvMap& env, const CompareOptions& co) {
@@ -84,7 +82,7 @@ CompareResult previewCompare(const EnvMap& env, const CompareOptions& co) {
     res.referenceSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
 
     std::vector<Image> renders;
-    for (Format f : {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid}) {
+    for (Format f : kAllFormats) {
         CompareEntry e;
         e.format = f;
         e.size = sizeForBudget(f, budget);
@@ -143,7 +141,7 @@ CompareResult previewCompare(const EnvMap& env, const CompareOptions& co) {
     OIIO_NS::ImageBuf buf(spec, sheet.data());
     const int base1 = pad + strip * 3 / 4, base2 = row1 + H + pad + strip * 3 / 4;
     label(buf, cellX(0) + 4, base1,
-          "reference: " + formatName(env.format()) + " " + std::to_string(env.size()) + " (" + count(std::int64_t(env.texelCount())) +
+          "reference: " + formatLabel(env.format()) + " " + std::to_string(env.size()) + " (" + count(std::int64_t(env.texelCount())) +
               ")",
           font, res.font);
     char legend[96];
@@ -152,7 +150,7 @@ CompareResult previewCompare(const EnvMap& env, const CompareOptions& co) {
     for (std::size_t k = 0; k < res.entries.size(); ++k) {
         const CompareEntry& e = res.entries[k];
         label(buf, cellX(int(k) + 1) + 4, base1,
-              formatName(e.format) + " " + std::to_string(e.size) + " (" + count(e.texels) + " texels)", font, res.font);
+              formatLabel(e.format) + " " + std::to_string(e.size) + " (" + count(e.texels) + " texels)", font, res.font);
         char b[96];
         std::snprintf(b, sizeof b, "RMSE %.4f  max %.3f", e.rmse, e.maxError);
         label(buf, cellX(int(k) + 1) + 4, base2, b, font, res.font);

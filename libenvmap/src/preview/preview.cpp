@@ -11,58 +11,6 @@
 
 namespace envmap {
 
-std::string_view toString(PreviewObject o) {
-    switch (o) {
-        case PreviewObject::Sphere: return "sphere";
-        case PreviewObject::Torus: return "torus";
-        case PreviewObject::Teapot: return "teapot";
-        case PreviewObject::Mesh: return "mesh";
-    }
-    return "?";
-}
-std::string_view toString(PreviewMaterial m) {
-    switch (m) {
-        case PreviewMaterial::Mirror: return "mirror";
-        case PreviewMaterial::Fresnel: return "fresnel";
-        case PreviewMaterial::Glossy: return "glossy";
-        case PreviewMaterial::Matcap: return "matcap";
-    }
-    return "?";
-}
-std::string_view toString(PreviewDevice d) { return d == PreviewDevice::Gpu ? "gpu" : "cpu"; }
-std::string_view toString(ToneCurve t) {
-    switch (t) {
-        case ToneCurve::Clamp: return "clamp";
-        case ToneCurve::Reinhard: return "reinhard";
-        case ToneCurve::Aces: return "aces";
-    }
-    return "?";
-}
-std::optional<PreviewObject> parsePreviewObject(std::string_view s) {
-    if (s == "sphere") return PreviewObject::Sphere;
-    if (s == "torus") return PreviewObject::Torus;
-    if (s == "teapot") return PreviewObject::Teapot;
-    return std::nullopt;
-}
-std::optional<PreviewMaterial> parsePreviewMaterial(std::string_view s) {
-    if (s == "mirror") return PreviewMaterial::Mirror;
-    if (s == "fresnel") return PreviewMaterial::Fresnel;
-    if (s == "glossy") return PreviewMaterial::Glossy;
-    if (s == "matcap") return PreviewMaterial::Matcap;
-    return std::nullopt;
-}
-std::optional<PreviewDevice> parsePreviewDevice(std::string_view s) {
-    if (s == "gpu") return PreviewDevice::Gpu;
-    if (s == "cpu") return PreviewDevice::Cpu;
-    return std::nullopt;
-}
-std::optional<ToneCurve> parseToneCurve(std::string_view s) {
-    if (s == "clamp" || s == "none") return ToneCurve::Clamp;
-    if (s == "reinhard") return ToneCurve::Reinhard;
-    if (s == "aces") return ToneCurve::Aces;
-    return std::nullopt;
-}
-
 PreviewFrame previewFrame(int index, int frames, bool turntable) {
     PreviewFrame f;
     if (frames < 1) frames = 1;
@@ -131,25 +79,21 @@ Camera makeCamera(const PreviewOptions& o, const PreviewFrame& f) {
 }
 
 int chainLevels(Format f, int size) {
-    // Down to a 2 x 2 cube face (45-degree texels) or a 4-texel disk / lat-long width.
-    const int smallest = f == Format::Cube ? 2 : 4;
-    int levels = 1;
-    while (levels < 10) {
-        const int s = size >> levels;
-        if (s < smallest || (f == Format::LatLong && s % 2 != 0)) break;
-        ++levels;
-    }
-    return levels;
+    // Down to the format's smallest level; a size the format cannot have ends the chain.
+    return visit(f, [&](auto m) {
+        using M = decltype(m);
+        int levels = 1;
+        while (levels < 10) {
+            const int s = size >> levels;
+            if (s < M::smallestLevel || !M::validSize(s)) break;
+            ++levels;
+        }
+        return levels;
+    });
 }
 
 double nominalTexelAngle(Format f, int size) {
-    switch (f) {
-        case Format::Cube: return kPi<double> / (2.0 * size);  // 90 degrees over N texels
-        case Format::LatLong: return 2.0 * kPi<double> / size;
-        case Format::Sphere: return 4.0 / size;               // rho = sin(theta / 2), 2 / N per texel
-        case Format::Paraboloid: return 4.0 / size;           // X = tan(theta / 2), 2 / N per texel
-    }
-    return 0;
+    return visit(f, [&](auto m) { return decltype(m)::centreTexelAngle(size); });
 }
 
 double lodForRoughness(double roughness, double texelAngle, int levels) {

@@ -3,6 +3,7 @@
 // shaders/preview/ mirrors them), and the interfaces of the device back-ends.
 #pragma once
 
+#include <algorithm>
 #include "envmap/preview.h"
 #include "envmap/sampler.h"
 

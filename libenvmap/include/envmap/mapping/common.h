@@ -42,6 +42,36 @@ template <class T> inline constexpr T kPi = T(3.14159265358979323846264338327950
 // Where texel centres sit on a face (see the header comment).
 enum class Grid : std::uint8_t { Cell, Node };
 
+// The formats: each is one header of this folder whose `Mapping` struct holds every fact of
+// the format (envmap/formats.h lists them and turns a runtime Format into that type).
+enum class Format : std::uint8_t { Cube, LatLong, Sphere, Paraboloid };
+
+// How the faces of a map sit in one or more files (layout.h packs and unpacks them). Which
+// layouts suit a format is one of the format's facts (Mapping::layouts).
+enum class Layout : std::uint8_t {
+    Auto,        // detect from the file (EXR envmap attribute, then aspect ratio)
+    Single,      // lat-long or sphere: one image
+    SideBySide,  // paraboloid: front | back in one 2:1 image (default for paraboloids)
+    Separate,    // one file per face: '%' in the name becomes +X..-Z or front/back
+    HCross,      // cube: 4x3 horizontal cross   (default for non-EXR cube files)
+    VCross,      // cube: 3x4 vertical cross (-Z below -Y, turned 180 degrees)
+    HStrip,      // cube: 6x1 strip, +X -X +Y -Y +Z -Z, GL orientation
+    VStrip,      // cube: 1x6 strip, GL orientation
+    ExrCube,     // cube: OpenEXR's 1x6 strip with ImfEnvmap CubeMap face orientation and
+                 // Grid::Node; written with envmap = cube (default for EXR cube files)
+};
+
+// Width and height of one face.
+struct FaceDims {
+    int width, height;
+};
+
+// Texels per radian of a face along its densest and sparsest directions at a point: how
+// finely the area filter subdivides a footprint.
+struct TexelDensity {
+    double maxPerRad, minPerRad;
+};
+
 std::string_view toString(Grid g);
 std::optional<Grid> parseGrid(std::string_view s);
 

@@ -29,6 +29,9 @@
 #pragma once
 
 #include "envmap/mapping/common.h"
+#include "envmap/mapping/solid_angle.h"
+
+#include <array>
 
 namespace envmap::cube {
 
@@ -84,5 +87,57 @@ template <class T> Vec3<T> toDirection(int face, T u, T v) {
 template <class T> constexpr bool inDomain(T u, T v) {
     return u >= T(0) && u <= T(1) && v >= T(0) && v <= T(1);
 }
+
+// Every fact of the format in one place (envmap/formats.h lists the formats).
+struct Mapping {
+    static constexpr Format format = Format::Cube;
+    // Names for parsing and printing; the first is the canonical one.
+    static constexpr std::array<std::string_view, 2> names{"cube", "cubemap"};
+    static constexpr const char* label = "cube";  // for plots and tables
+    static constexpr int faces = kFaces;
+    static constexpr bool disk = false;  // every (u, v) of a face is in the domain
+    // Texel statistics are the same under the 8 symmetries of the square face.
+    static constexpr bool rowsAlike = false;
+
+    // --size N is the face edge: N x N faces.
+    static FaceDims dims(int size) { return {size, size}; }
+    static constexpr const char* sizeRule = "";
+    static bool validSize(int) { return true; }
+
+    // The smallest level of a mip chain (a 2 x 2 face: 45-degree texels).
+    static constexpr int smallestLevel = 2;
+
+    template <class T> static FaceUV<T> toFace(Vec3<T> d) { return cube::toFace(d); }
+    template <class T> static Vec3<T> toDirection(int face, T u, T v) { return cube::toDirection(face, u, v); }
+    template <class T> static bool inDomain(T u, T v) { return cube::inDomain(u, v); }
+
+    // dOmega / (du dv): gnomonic, a = 2u-1, b = 2v-1, dOmega = da db / (1+a^2+b^2)^(3/2).
+    static double solidAngleDensity(double u, double v) {
+        const double a = 2 * u - 1, b = 2 * v - 1, q = 1 + a * a + b * b;
+        return 4.0 / (q * std::sqrt(q));
+    }
+    // Radial stretch (1 + r^2), tangential sqrt(1 + r^2), over 2/w per texel at the centre.
+    static TexelDensity texelDensity(int w, int, double u, double v) {
+        const double a = 2 * u - 1, b = 2 * v - 1, q = 1 + a * a + b * b;
+        return {0.5 * w * q, 0.5 * w * std::sqrt(q)};
+    }
+    static double texelSolidAngle(Grid g, int size, int x, int y) { return cube::texelSolidAngle(g, size, x, y); }
+    // Angle between neighbouring texel centres at the centre of a face: 2/N of tan.
+    static double centreTexelAngle(int size) { return 2.0 / size; }
+
+    // Cube-face equivalent of a size (texels per unit of tan at a face centre), and back.
+    static double cubeEquivalent(int size) { return size; }
+    static int sizeForCubeEquivalent(double e) { return std::max(1, int(std::lround(e))); }
+
+    // File layouts, in the order the aspect ratio detects them; then the others it can use.
+    static constexpr std::array<Layout, 4> shapeLayouts{Layout::HCross, Layout::VCross, Layout::HStrip, Layout::VStrip};
+    static constexpr std::array<Layout, 2> otherLayouts{Layout::ExrCube, Layout::Separate};
+    static constexpr bool detectedByShape = true;
+    static Layout defaultLayout(bool exr) { return exr ? Layout::ExrCube : Layout::HCross; }
+    static constexpr std::array<std::string_view, 6> faceNames{"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
+    static constexpr const char* shapes =
+        "a cube map is 4N x 3N (hcross), 3N x 4N (vcross), 6N x N (hstrip), N x 6N (vstrip, or OpenEXR's cube "
+        "with its envmap attribute) or six N x N files named with '%'";
+};
 
 }  // namespace envmap::cube

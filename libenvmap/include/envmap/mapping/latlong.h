@@ -26,6 +26,10 @@
 #pragma once
 
 #include "envmap/mapping/common.h"
+#include "envmap/mapping/solid_angle.h"
+
+#include <array>
+#include <vector>
 
 namespace envmap::latlong {
 
@@ -60,5 +64,83 @@ template <class T> Vec3<T> toDirection(T u, T v) {
 template <class T> constexpr bool inDomain(T u, T v) {
     return u >= T(0) && u <= T(1) && v >= T(0) && v <= T(1);
 }
+
+// Every fact of the format in one place (envmap/formats.h lists the formats).
+struct Mapping {
+    static constexpr Format format = Format::LatLong;
+    static constexpr std::array<std::string_view, 3> names{"latlong", "equirect", "equirectangular"};
+    static constexpr const char* label = "lat-long";  // for plots and tables
+    static constexpr int faces = 1;
+    static constexpr bool disk = false;
+    // Every texel of a row has the same solid angle and distortion (and rows mirror about
+    // the equator).
+    static constexpr bool rowsAlike = true;
+
+    // --size N is the width: N x N/2.
+    static FaceDims dims(int size) { return {size, size / 2}; }
+    // Why a size is invalid, or "" when it is valid.
+    static constexpr const char* sizeRule = "must be even and at least 2 (the height is half the width)";
+    static bool validSize(int size) { return size >= 2 && size % 2 == 0; }
+
+    // The smallest level of a mip chain (4 texels across).
+    static constexpr int smallestLevel = 4;
+
+    template <class T> static FaceUV<T> toFace(Vec3<T> d) { return latlong::toFace(d); }
+    template <class T> static Vec3<T> toDirection(int, T u, T v) { return latlong::toDirection(u, v); }
+    template <class T> static bool inDomain(T u, T v) { return latlong::inDomain(u, v); }
+
+    // dOmega = cos(lat) dlat dlon = 2 pi^2 cos(lat) du dv.
+    static double solidAngleDensity(double, double v) {
+        return 2 * kPi<double> * kPi<double> * std::cos(kPi<double> * (0.5 - v));
+    }
+    // w / (2 pi cos(lat)) texels per radian along a parallel, h / pi along a meridian.
+    static TexelDensity texelDensity(int w, int h, double, double v) {
+        const double c = std::max(std::cos(kPi<double> * (0.5 - v)), 1e-12);
+        const double along = w / (2 * kPi<double> * c), across = h / kPi<double>;
+        return {std::max(along, across), std::min(along, across)};
+    }
+    static double texelSolidAngle(Grid g, int size, int x, int y) { return latlong::texelSolidAngle(g, size, x, y); }
+    // 2 pi / N along the equator.
+    static double centreTexelAngle(int size) { return 2.0 * kPi<double> / size; }
+
+    static double cubeEquivalent(int size) { return size / 4.0; }
+    static int sizeForCubeEquivalent(double e) { return std::max(2, 2 * int(std::lround(2 * e))); }
+
+    static constexpr std::array<Layout, 1> shapeLayouts{Layout::Single};
+    static constexpr std::array<Layout, 0> otherLayouts{};
+    static constexpr bool detectedByShape = true;
+    static Layout defaultLayout(bool) { return Layout::Single; }
+    static constexpr std::array<std::string_view, 0> faceNames{};
+    static constexpr const char* shapes = "a lat-long map is 2N x N";
+    static constexpr const char* singleShape = "2N x N (width twice the height)";
+
+    // Directions of whole rows of a grid whose columns are fixed: the longitude's sine and
+    // cosine once per column, the latitude's once per row (no trigonometry per texel).
+    class Rows {
+    public:
+        Rows() = default;
+        Rows(const double* u, int n) { assign(u, n); }
+        // Reuses the storage for new columns.
+        void assign(const double* u, int n) {
+            sinLon_.resize(std::size_t(n));
+            cosLon_.resize(std::size_t(n));
+            for (int i = 0; i < n; ++i) {
+                const double lon = 2 * kPi<double> * (0.5 - u[i]);
+                sinLon_[std::size_t(i)] = std::sin(lon);
+                cosLon_[std::size_t(i)] = std::cos(lon);
+            }
+        }
+        void directions(int, double v, Vec3d* out) const {
+            const double lat = kPi<double> * (0.5 - v), cl = std::cos(lat), sl = std::sin(lat);
+            for (std::size_t i = 0; i < sinLon_.size(); ++i) out[i] = {sinLon_[i] * cl, sl, cosLon_[i] * cl};
+        }
+        // dOmega / (du dv) of the row up to a constant factor (cos(lat)), and whether the row
+        // has any area (cos(lat) > 0).
+        static double rowWeight(double v) { return std::cos(kPi<double> * (0.5 - v)); }
+
+    private:
+        std::vector<double> sinLon_, cosLon_;
+    };
+};
 
 }  // namespace envmap::latlong

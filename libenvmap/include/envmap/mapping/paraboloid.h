@@ -28,6 +28,9 @@
 #pragma once
 
 #include "envmap/mapping/common.h"
+#include "envmap/mapping/solid_angle.h"
+
+#include <array>
 
 namespace envmap::paraboloid {
 
@@ -57,5 +60,54 @@ template <class T> Vec3<T> toDirection(int half, T u, T v) {
     const T z = (T(1) - rho2) * s;
     return {T(2) * p.x * s, T(2) * p.y * s, half == Front ? z : -z};
 }
+
+// Every fact of the format in one place (envmap/formats.h lists the formats).
+struct Mapping {
+    static constexpr Format format = Format::Paraboloid;
+    static constexpr std::array<std::string_view, 2> names{"paraboloid", "dualparaboloid"};
+    static constexpr const char* label = "paraboloid";  // for plots and tables
+    static constexpr int faces = 2;
+    static constexpr bool disk = true;
+    static constexpr bool rowsAlike = false;
+
+    static FaceDims dims(int size) { return {size, size}; }
+    static constexpr const char* sizeRule = "";
+    static bool validSize(int) { return true; }
+
+    // The smallest level of a mip chain (4 texels across).
+    static constexpr int smallestLevel = 4;
+
+    template <class T> static FaceUV<T> toFace(Vec3<T> d) { return paraboloid::toFace(d); }
+    template <class T> static Vec3<T> toDirection(int half, T u, T v) { return paraboloid::toDirection(half, u, v); }
+    template <class T> static bool inDomain(T u, T v) { return paraboloid::inDomain(u, v); }
+
+    // Stereographic: dOmega = 4 dX dY / (1 + rho^2)^2 = 16 du dv / (1 + rho^2)^2 in the disk.
+    static double solidAngleDensity(double u, double v) {
+        const Vec2d p = toDisk(u, v);
+        const double r2 = p.x * p.x + p.y * p.y;
+        return r2 <= 1.0 ? 16.0 / ((1 + r2) * (1 + r2)) : 0.0;
+    }
+    // Conformal: dX / dtheta = (1 + rho^2) / 2 in every direction.
+    static TexelDensity texelDensity(int w, int, double u, double v) {
+        const Vec2d p = toDisk(u, v);
+        const double d = 0.25 * w * (1 + p.x * p.x + p.y * p.y);
+        return {d, d};
+    }
+    static double texelSolidAngle(Grid g, int size, int x, int y) { return paraboloid::texelSolidAngle(g, size, x, y); }
+    // At the centre X = tan(theta/2) moves 2/N per texel, so theta moves 4/N.
+    static double centreTexelAngle(int size) { return 4.0 / size; }
+    static double anisotropyFromOneMinusRho2(double) { return paraboloid::anisotropy(); }
+
+    static double cubeEquivalent(int size) { return size / 2.0; }
+    static int sizeForCubeEquivalent(double e) { return std::max(1, int(std::lround(2 * e))); }
+
+    static constexpr std::array<Layout, 1> shapeLayouts{Layout::SideBySide};
+    static constexpr std::array<Layout, 1> otherLayouts{Layout::Separate};
+    // 2:1 is also a lat-long: a paraboloid is only read as one when --from says so.
+    static constexpr bool detectedByShape = false;
+    static Layout defaultLayout(bool) { return Layout::SideBySide; }
+    static constexpr std::array<std::string_view, 2> faceNames{"front", "back"};
+    static constexpr const char* shapes = "a dual-paraboloid map is 2N x N (front | back) or two N x N files named with '%'";
+};
 
 }  // namespace envmap::paraboloid

@@ -30,6 +30,9 @@
 #pragma once
 
 #include "envmap/mapping/common.h"
+#include "envmap/mapping/solid_angle.h"
+
+#include <array>
 
 namespace envmap::sphere {
 
@@ -78,5 +81,56 @@ template <class T> Vec3<T> toDirection(T u, T v) {
     Vec3<T> r{T(2) * p.x * nz, T(2) * p.y * nz, T(1) - T(2) * rho2};
     return glm::normalize(r);  // removes the last ulp of drift so that |r| = 1
 }
+
+// Every fact of the format in one place (envmap/formats.h lists the formats).
+struct Mapping {
+    static constexpr Format format = Format::Sphere;
+    static constexpr std::array<std::string_view, 2> names{"sphere", "mirrorball"};
+    static constexpr const char* label = "sphere";  // for plots and tables
+    static constexpr int faces = 1;
+    static constexpr bool disk = true;  // the domain is the unit disk of toDisk
+    static constexpr bool rowsAlike = false;
+
+    static FaceDims dims(int size) { return {size, size}; }
+    static constexpr const char* sizeRule = "";
+    static bool validSize(int) { return true; }
+
+    // The smallest level of a mip chain (4 texels across).
+    static constexpr int smallestLevel = 4;
+
+    template <class T> static FaceUV<T> toFace(Vec3<T> d) { return sphere::toFace(d); }
+    template <class T> static Vec3<T> toDirection(int, T u, T v) { return sphere::toDirection(u, v); }
+    template <class T> static bool inDomain(T u, T v) { return sphere::inDomain(u, v); }
+
+    // Lambert's equal-area projection scaled by 1/2: dOmega = 4 dX dY = 16 du dv in the disk.
+    static double solidAngleDensity(double u, double v) {
+        const Vec2d p = toDisk(u, v);
+        return p.x * p.x + p.y * p.y <= 1.0 ? 16.0 : 0.0;
+    }
+    // Radially dtheta = 2 drho / cos(theta/2), tangentially rho dphi = sin(theta) dphi / (2 cos(theta/2)).
+    static TexelDensity texelDensity(int w, int, double u, double v) {
+        const Vec2d p = toDisk(u, v);
+        const double c = std::sqrt(std::max(1e-24, 1.0 - std::min(1.0, p.x * p.x + p.y * p.y)));  // cos(theta/2)
+        return {0.25 * w / c, 0.25 * w * c};
+    }
+    static double texelSolidAngle(Grid g, int size, int x, int y) { return sphere::texelSolidAngle(g, size, x, y); }
+    // At the centre rho = sin(theta/2) moves 2/N per texel, so theta moves 4/N.
+    static double centreTexelAngle(int size) { return 4.0 / size; }
+    // Radial over tangential scale where 1 - rho^2 = oneMinusRho2 (solid_angle.h).
+    static double anisotropyFromOneMinusRho2(double oneMinusRho2) {
+        return sphere::anisotropyFromOneMinusRho2(oneMinusRho2);
+    }
+
+    static double cubeEquivalent(int size) { return size / 2.0; }
+    static int sizeForCubeEquivalent(double e) { return std::max(1, int(std::lround(2 * e))); }
+
+    static constexpr std::array<Layout, 1> shapeLayouts{Layout::Single};
+    static constexpr std::array<Layout, 0> otherLayouts{};
+    static constexpr bool detectedByShape = true;
+    static Layout defaultLayout(bool) { return Layout::Single; }
+    static constexpr std::array<std::string_view, 0> faceNames{};
+    static constexpr const char* shapes = "a sphere map is N x N";
+    static constexpr const char* singleShape = "N x N (square)";
+};
 
 }  // namespace envmap::sphere

@@ -1,0 +1,79 @@
+// CPU conversion (envmap/convert.h): options, the NaN policy, the sampler, then the kernel of
+// the chosen filter (kernels.h).
+#include "envmap/convert.h"
+
+#include "envmap/error.h"
+#include "envmap/formats.h"
+#include "kernels.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+namespace envmap {
+
+int defaultSize(Format from, int fromSize, Format to) {
+    // Cube-equivalent face size: texels per unit of tan at the centre of a face.
+    const double e = visit(from, [&](auto m) { return decltype(m)::cubeEquivalent(fromSize); });
+    return visit(to, [&](auto m) { return decltype(m)::sizeForCubeEquivalent(e); });
+}
+
+std::int64_t countNonFinite(const Image& img) {
+    std::int64_t n = 0;
+    for (float v : img.pixels()) n += !std::isfinite(v);
+    return n;
+}
+
+Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg) {
+    const double k = kPi<double> / 180.0;
+    const double cy = std::cos(yawDeg * k), sy = std::sin(yawDeg * k);
+    const double cp = std::cos(pitchDeg * k), sp = std::sin(pitchDeg * k);
+    const double cr = std::cos(rollDeg * k), sr = std::sin(rollDeg * k);
+    // glm matrices are column-major: Mat3d(col0, col1, col2).
+    const Mat3d ry(Vec3d(cy, 0, -sy), Vec3d(0, 1, 0), Vec3d(sy, 0, cy));
+    const Mat3d rx(Vec3d(1, 0, 0), Vec3d(0, cp, sp), Vec3d(0, -sp, cp));
+    const Mat3d rz(Vec3d(cr, sr, 0), Vec3d(-sr, cr, 0), Vec3d(0, 0, 1));
+    return ry * rx * rz;
+}
+
+EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (src.empty()) throw Error(Error::Kind::Usage, "convert: the source map is empty");
+    const int size = o.size > 0 ? o.size : defaultSize(src.format(), src.size(), o.to);
+    EnvMap dst(o.to, size, src.channels(), o.grid);
+
+    // NaN/Inf policy, the same for every filter: Repair reads non-finite texels as 0 tap by
+    // tap (no pass over the source, so the cost stays independent of its size); Error needs
+    // the count first.
+    std::int64_t bad = -1;
+    if (o.nan == NanPolicy::Error) {
+        bad = countNonFinite(src.storage());
+        if (bad > 0)
+            throw Error(Error::Kind::Numeric, "convert: the source has " + std::to_string(bad) +
+                                                  " NaN/Inf values (use --nan repair or keep)");
+    }
+    const EnvSampler sampler(src, o.filter == Filter::Area ? Filter::Bilinear : o.filter, o.nan == NanPolicy::Repair);
+    const detail::ConvertJob job{src, sampler, dst, o, glm::transpose(o.rotation), o.rotation != Mat3d(1.0)};
+
+    const std::int64_t rows = std::int64_t(dst.faceHeight()) * dst.faceCount();
+    std::atomic<std::int64_t> done{0};
+    std::atomic<bool> cancelled{false};
+    const detail::RowsDone rowsDone = [&](std::int64_t n, int worker) {
+        const std::int64_t total = done.fetch_add(n) + n;
+        if (worker == 0 && o.progress && !o.progress(double(total) / double(rows))) cancelled = true;
+        return !cancelled.load();
+    };
+    const auto isCancelled = [&] { return cancelled.load(); };
+    if (o.filter == Filter::Area) detail::convertArea(job, rowsDone, isCancelled);
+    else detail::convertPoint(job, rowsDone, isCancelled);
+    if (cancelled) throw Error(Error::Kind::Output, "convert: cancelled");
+    if (o.progress) o.progress(1.0);
+
+    if (stats) {
+        stats->nonFiniteSource = bad;
+        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return dst;
+}
+
+}  // namespace envmap
