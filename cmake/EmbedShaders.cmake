@@ -1,5 +1,5 @@
 # Writes OUTPUT, a C++ source holding every shader file under SHADER_ROOT as a raw string
-# literal (libenvmap/src/gpu/shader.h: kEmbeddedShaders), so that an installed envmap needs no
+# literal (libenvmap/src/gl/shader.h: kEmbeddedShaders), so that an installed envmap needs no
 # shader folder. Run by libenvmap/CMakeLists.txt at build time whenever a shader changes:
 #   cmake -DSHADER_ROOT=shaders -DOUTPUT=embedded_shaders.cpp -P cmake/EmbedShaders.cmake
 file(GLOB_RECURSE files RELATIVE "${SHADER_ROOT}" "${SHADER_ROOT}/*.glsl" "${SHADER_ROOT}/*.vert"
@@ -7,7 +7,7 @@ file(GLOB_RECURSE files RELATIVE "${SHADER_ROOT}" "${SHADER_ROOT}/*.glsl" "${SHA
 list(SORT files)
 set(delim "envmap_glsl")
 set(out "// Generated from shaders/ by cmake/EmbedShaders.cmake at build time: do not edit.\n")
-string(APPEND out "#include \"gpu/shader.h\"\n\nnamespace envmap::gpu {\n\n")
+string(APPEND out "#include \"gl/shader.h\"\n\nnamespace envmap::gpu {\n\n")
 string(APPEND out "const EmbeddedShader kEmbeddedShaders[] = {\n")
 foreach(f IN LISTS files)
   file(READ "${SHADER_ROOT}/${f}" text)

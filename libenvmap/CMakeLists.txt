@@ -1,12 +1,33 @@
-# The library: layers are folders (see docs/architecture.md).
-#   src/*.cpp         core: images, layouts, CPU conversion, analysis      (always)
-#   src/io/*.cpp      OpenImageIO / OpenEXR / OpenColorIO file access        (always; OCIO optional)
-#   src/gpu/*.cpp     EGL + OpenGL 4.5 back-end                              (ENVMAP_HAS_GL)
-#   src/bake/*.cpp    scenes and the CPU (Embree) baker                      (scene loading always; Embree optional)
-#   src/preview/*.cpp preview renderers
-file(GLOB ENVMAP_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp src/io/*.cpp src/bake/*.cpp src/preview/*.cpp)
-file(GLOB ENVMAP_GL_SOURCES CONFIGURE_DEPENDS src/gpu/*.cpp)
-file(GLOB ENVMAP_EMBREE_SOURCES CONFIGURE_DEPENDS src/embree/*.cpp)
+# The library. Folders are features or infrastructure (docs/architecture.md):
+#   src/*.cpp, src/io/       core: images, layouts, CPU conversion, analysis, file access (OCIO optional)
+#   src/convert/             conversion: CPU and GPU (convert/gl.cpp)
+#   src/bake/                baking: scenes, shading, bake(); the Embree baker (bake/embree.cpp),
+#                            the raster baker (bake/raster_gl.cpp)
+#   src/preview/             preview: CPU renderer, GPU renderer (preview/gl.cpp), Embree mesh
+#                            queries (preview/embree.cpp)
+#   src/gl/                  infrastructure: EGL context, GL loader, RAII resources, shaders,
+#                            the padded-source upload
+#   src/embree/              infrastructure: Embree triangle upload (header only)
+# A source's back-end follows from its name, not its folder:
+#   src/gl/*, gl.cpp, *_gl.cpp              need ENVMAP_HAS_GL
+#   src/embree/*, embree.cpp, *_embree.cpp  need ENVMAP_HAS_EMBREE
+#   everything else                         always; stubs (gl_stub.cpp, preview/stubs.cpp and
+#                                           the #if blocks of bake/bake.cpp) stand in for a
+#                                           missing back-end
+file(GLOB_RECURSE ENVMAP_ALL_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} src/*.cpp)
+set(ENVMAP_CORE_SOURCES)
+set(ENVMAP_GL_SOURCES)
+set(ENVMAP_EMBREE_SOURCES)
+foreach(_src IN LISTS ENVMAP_ALL_SOURCES)
+  get_filename_component(_name ${_src} NAME)
+  if(_src MATCHES "^src/gl/" OR _name MATCHES "^(.*_)?gl\\.cpp$")
+    list(APPEND ENVMAP_GL_SOURCES ${_src})
+  elseif(_src MATCHES "^src/embree/" OR _name MATCHES "^(.*_)?embree\\.cpp$")
+    list(APPEND ENVMAP_EMBREE_SOURCES ${_src})
+  else()
+    list(APPEND ENVMAP_CORE_SOURCES ${_src})
+  endif()
+endforeach()
 
 add_library(envmap STATIC ${ENVMAP_CORE_SOURCES})
 target_include_directories(envmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

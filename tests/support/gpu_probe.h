@@ -4,7 +4,7 @@
 #pragma once
 
 #include "envmap/envmap.h"
-#include "gpu/context.h"
+#include "gl/context.h"
 
 #include <string>
 #include <vector>

@@ -14,7 +14,7 @@
 #include "jacobian.h"
 
 #ifdef ENVMAP_HAS_GL
-#include "gpu/context.h"
+#include "gl/context.h"
 #include "support/gpu_probe.h"
 #endif
 

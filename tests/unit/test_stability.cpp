@@ -22,7 +22,7 @@
 #include <envmap/sampler.h>
 
 #ifdef ENVMAP_HAS_GL
-#include "gpu/context.h"
+#include "gl/context.h"
 #include "support/gpu_probe.h"
 #endif
 

@@ -50,7 +50,7 @@ struct GpuTimings {
 
 // A headless OpenGL 4.5 core context with its shader-variant cache. Usable from any thread;
 // operations on one context are serialised. The bakers and the preview draw through it
-// (the private header src/gpu/context.h gives them GL access).
+// (the private header src/gl/context.h gives them GL access).
 class GpuContext {
 public:
     // Throws Error(Unsupported) listing what each EGL platform attempt lacked.

@@ -1,6 +1,6 @@
 // Preview: a reflective object lit by an environment map of any format, drawn in front of
 // that environment as a skybox. Two renderers compute the same picture (docs/preview.md):
-//   Gpu  OpenGL 4.5 (src/gpu/preview_gl.cpp, shaders/preview/): the skybox first with depth
+//   Gpu  OpenGL 4.5 (src/preview/gl.cpp, shaders/preview/): the skybox first with depth
 //        writes off (as the lecture draws it), then the object; the lookup goes through the
 //        format's own mapping in the shader: samplerCube for cubes, the sphere map's
 //        GL_SPHERE_MAP formula, front/back selection for paraboloids, lat-long.

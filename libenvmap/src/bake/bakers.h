@@ -1,6 +1,6 @@
 // Internal interface between bake() (bake.cpp, always compiled) and the bakers, which are
-// compiled only with their back-end: src/embree/bake_embree.cpp (ENVMAP_HAS_EMBREE) and
-// src/gpu/bake_raster.cpp (ENVMAP_HAS_GL).
+// compiled only with their back-end: src/bake/embree.cpp (ENVMAP_HAS_EMBREE) and
+// src/bake/raster_gl.cpp (ENVMAP_HAS_GL).
 #pragma once
 
 #include "envmap/bake.h"

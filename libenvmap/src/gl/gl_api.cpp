@@ -1,4 +1,4 @@
-#include "gpu/gl_api.h"
+#include "gl/gl_api.h"
 
 #include "envmap/error.h"
 

@@ -9,7 +9,7 @@
 // driver message is the k-th file of the legend appended to the error.
 #pragma once
 
-#include "gpu/resources.h"
+#include "gl/resources.h"
 
 #include <cstddef>
 #include <string>

@@ -6,7 +6,7 @@
 #include "envmap/gpu.h"
 #include "envmap/parallel.h"
 #include "envmap/sampler.h"
-#include "gpu/context.h"
+#include "gl/context.h"
 
 #include <chrono>
 #include <cmath>

@@ -3,7 +3,7 @@
 //   2. EGL_MESA_platform_surfaceless: Mesa without any window system (llvmpipe here).
 // On each display: OpenGL API, a 4.5 core context, made current with no surface
 // (EGL_KHR_surfaceless_context); all rendering goes to framebuffer objects.
-#include "gpu/context.h"
+#include "gl/context.h"
 
 #include "envmap/error.h"
 

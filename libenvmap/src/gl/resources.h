@@ -4,7 +4,7 @@
 // declaring them inside that scope or as members of the context itself.
 #pragma once
 
-#include "gpu/gl_api.h"
+#include "gl/gl_api.h"
 
 #include <utility>
 

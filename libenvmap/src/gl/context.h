@@ -1,12 +1,12 @@
 // GpuContext's implementation, for the library's GPU code (conversion, raster baker,
 // preview): the EGL display and context, a scope that makes it current, and the
-// shader-variant cache. Include "gpu/gl_api.h" functions through gl().
+// shader-variant cache. Include "gl/gl_api.h" functions through gl().
 #pragma once
 
 #include "envmap/gpu.h"
-#include "gpu/gl_api.h"
-#include "gpu/resources.h"
-#include "gpu/shader.h"
+#include "gl/gl_api.h"
+#include "gl/resources.h"
+#include "gl/shader.h"
 
 #include <map>
 #include <mutex>

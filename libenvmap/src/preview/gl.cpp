@@ -6,7 +6,7 @@
 
 #include "envmap/error.h"
 #include "envmap/parallel.h"
-#include "gpu/context.h"
+#include "gl/context.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>

@@ -1,4 +1,4 @@
-#include "gpu/resources.h"
+#include "gl/resources.h"
 
 #include "envmap/error.h"
 

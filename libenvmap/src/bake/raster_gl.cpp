@@ -12,7 +12,7 @@
 
 #include "envmap/error.h"
 #include "envmap/gpu.h"
-#include "gpu/context.h"
+#include "gl/context.h"
 
 #include <chrono>
 #include <cmath>

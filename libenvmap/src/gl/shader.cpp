@@ -1,4 +1,4 @@
-#include "gpu/shader.h"
+#include "gl/shader.h"
 
 #include "envmap/error.h"
 
