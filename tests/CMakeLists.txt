@@ -34,3 +34,8 @@ endif()
 if(ENVMAP_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Layer rules on #include lines (cmake/CheckLayers.cmake): infrastructure (src/gl, src/embree)
+# includes no feature folder; the math headers (include/envmap/mapping) only mapping/, GLM, std.
+add_test(NAME layers.include_rules
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
