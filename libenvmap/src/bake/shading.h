@@ -13,6 +13,7 @@
 
 #include "envmap/image.h"
 #include "envmap/mapping/cube.h"
+#include "envmap/mapping/solid_angle.h"
 #include "envmap/scene.h"
 
 #include <algorithm>
@@ -158,18 +159,8 @@ inline double sampleCoord(Grid g, int i, int size, int k, int n, double jitter =
     return gridCentre<double>(g, i, size) + ((k + jitter) / n - 0.5) * width;
 }
 
-// Exact solid angle of the part [x0,x1] x [y0,y1] of a cube face at distance 1 (face
-// coordinates in [-1,1]): F(x1,y1) - F(x0,y1) - F(x1,y0) + F(x0,y0), F = atan2(xy, sqrt(1+x^2+y^2)),
-// the integral of the solid-angle density (1 + x^2 + y^2)^(-3/2).
-inline double cubeAreaSolidAngle(double x0, double y0, double x1, double y1) {
-    const auto f = [](double x, double y) { return std::atan2(x * y, std::sqrt(1.0 + x * x + y * y)); };
-    return f(x1, y1) - f(x0, y1) - f(x1, y0) + f(x0, y0);
-}
-
-// Solid angle of texel (x, y) of a size x size cube face on grid g.
-inline double cubeTexelSolidAngle(Grid g, int x, int y, int size) {
-    const Vec2<double> bu = gridTexelBounds<double>(g, x, size), bv = gridTexelBounds<double>(g, y, size);
-    return cubeAreaSolidAngle(2 * bu.x - 1, 2 * bv.x - 1, 2 * bu.y - 1, 2 * bv.y - 1);
-}
+// Solid angle of texel (x, y) of a size x size cube face on grid g: the exact closed form of
+// envmap/mapping/solid_angle.h (the four-corner atan2 sum cancels for small texels).
+inline double cubeTexelSolidAngle(Grid g, int x, int y, int size) { return cube::texelSolidAngle(g, size, x, y); }
 
 }  // namespace envmap::baking
