@@ -3,8 +3,8 @@
 //
 // Variant defines: FORMAT_IN, GRID_IN, FILTER (see sampler.glsl; FILTER_AREA: the area
 // filter over bilinear lookups), FORMAT_OUT, GRID_OUT, OUTSIDE_ZERO (1: output texels
-// outside a disk format's domain are zero), and for the area filter AREA_OVERSAMPLE and
-// AREA_MAX (kOversample and kMaxArea of convert.cpp).
+// outside a disk format's domain are zero). The area filter's AREA_OVERSAMPLE, AREA_MAX and
+// AREA_RIM_MIN come from libenvmap/src/shared_constants.h (generated/constants.glsl).
 #define FILTER_AREA 3
 #include "sampler.glsl"
 #include "mapping/jacobian.glsl"
@@ -48,7 +48,7 @@ vec4 areaTexel(int x, int y) {
 #if FORMAT_OUT == FORMAT_SPHERE || FORMAT_OUT == FORMAT_PARABOLOID
     bool c0 = envInDomain(FORMAT_OUT, bu.x, bv.x), c1 = envInDomain(FORMAT_OUT, bu.y, bv.x),
          c2 = envInDomain(FORMAT_OUT, bu.x, bv.y), c3 = envInDomain(FORMAT_OUT, bu.y, bv.y);
-    if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || envInDomain(FORMAT_OUT, uc, vc))) k = max(k, 8);
+    if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || envInDomain(FORMAT_OUT, uc, vc))) k = max(k, AREA_RIM_MIN);
 #endif
     vec4 acc = vec4(0.0);
     float total = 0.0;

@@ -10,7 +10,6 @@
 // unit, whose filter weights carry only a few fractional bits (8 on current NVIDIA GPUs).
 #include "mapping/dispatch.glsl"
 
-#define SOURCE_PAD 2
 
 layout(binding = 0) uniform sampler2DArray uSource;
 uniform ivec2 uSourceSize;  // face width and height, without the padding

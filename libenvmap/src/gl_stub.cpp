@@ -14,7 +14,9 @@ namespace {
 }
 }  // namespace
 
-class GpuContext::Impl {};
+namespace gpu {
+class Context {};
+}  // namespace gpu
 
 GpuInfo gpuInfo() {
     GpuInfo i;

@@ -1,13 +1,9 @@
 // Shared pieces of the mappings, mirroring libenvmap/include/envmap/mapping/common.h.
-// No #version here: the loader (libenvmap/src/gpu/shader.cpp) writes it and the defines.
+// No #version here: the loader (libenvmap/src/gl/shader.cpp) writes it and the defines.
 
-// envmap::Format and envmap::Grid values (checked by a static_assert in convert_gpu.cpp).
-#define FORMAT_CUBE 0
-#define FORMAT_LATLONG 1
-#define FORMAT_SPHERE 2
-#define FORMAT_PARABOLOID 3
-#define GRID_CELL 0
-#define GRID_NODE 1
+// FORMAT_* and GRID_* (envmap::Format and envmap::Grid values) and the other constants
+// shared with the C++: generated from libenvmap/src/shared_constants.h by the loader.
+#include "generated/constants.glsl"
 
 const float ENV_PI = 3.14159265358979323846;
 

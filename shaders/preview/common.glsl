@@ -1,7 +1,6 @@
 // Pieces of the preview shared by its vertex and fragment shaders, mirroring
 // libenvmap/src/preview/geometry.cpp and preview_internal.h.
-#define TORUS_MAJOR 0.7
-#define TORUS_MINOR 0.3
+#include "generated/constants.glsl"  // TORUS_MAJOR, TORUS_MINOR
 const float PREVIEW_PI = 3.14159265358979323846;
 
 // Bilinear lookup of channel 0 with repeat wrap, texel centres at (i + 1/2) / n

@@ -15,8 +15,6 @@
 // Variant defines: FORMAT (FORMAT_*), BLEND (0/1: a second map of the same format and size).
 #include "mapping/dispatch.glsl"
 
-#define MAX_LEVELS 10
-
 #if FORMAT == FORMAT_CUBE
 layout(binding = 0) uniform samplerCube uEnv;
 #if BLEND
@@ -30,8 +28,8 @@ layout(binding = 1) uniform sampler2DArray uEnv2;
 #endif
 
 uniform int uLevels;               // levels of the chain (1 unless glossy)
-uniform vec4 uRim[MAX_LEVELS];     // sphere: the value at -Z of each level
-uniform vec4 uRim2[MAX_LEVELS];
+uniform vec4 uRim[PREVIEW_MAX_LEVELS];     // sphere: the value at -Z of each level
+uniform vec4 uRim2[PREVIEW_MAX_LEVELS];
 
 #if FORMAT == FORMAT_CUBE
 vec3 levelLookup(samplerCube s, vec4 rim, vec3 d, int level) { return textureLod(s, d, float(level)).rgb; }
@@ -41,7 +39,7 @@ vec3 levelLookup(samplerCube s, vec4 rim, vec3 d, int level) { return textureLod
 #else
 #define FACES 1
 #endif
-uniform ivec2 uLevelSize[MAX_LEVELS];  // face width and height of each level, without the border
+uniform ivec2 uLevelSize[PREVIEW_MAX_LEVELS];  // face width and height of each level, without the border
 
 // Layer level * FACES + face holds that face of that level with a one-texel border of
 // EnvSampler::fetch values (neighbouring texels across the lat-long seam and over the poles,

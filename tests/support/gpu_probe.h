@@ -14,8 +14,8 @@ namespace envmap::test {
 // MODE 0: toFace of the input direction (face, u, v); other modes: see mapping_probe.frag.
 // `input` holds w * h RGBA texels; returns w * h RGBA results.
 inline std::vector<float> runMappingProbe(Format f, int mode, const std::vector<float>& input, int w, int h) {
-    GpuContext::Impl& ctx = GpuContext::shared().impl();
-    GpuContext::Impl::Current current(ctx);
+    gpu::Context& ctx = gpu::contextOf(GpuContext::shared());
+    gpu::Context::Current current(ctx);
     const gpu::GlApi& g = gpu::gl();
     gpu::ProgramDesc desc;
     desc.stages = {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "test/mapping_probe.frag"}};

@@ -15,6 +15,7 @@
 
 #ifdef ENVMAP_HAS_GL
 #include "gl/context.h"
+#include "shared_constants.h"
 #include "support/gpu_probe.h"
 #endif
 
@@ -30,6 +31,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -586,6 +588,65 @@ TEST(GpuConvert, AreaKeepsConstantMapsConstant) {
     std::cout << "[ gpu ] area white furnace: max rel. deviation " << worst << "\n";
 }
 
+// The constants shared by the C++ and the GLSL (libenvmap/src/shared_constants.h) reach the
+// shaders as generated/constants.glsl, from the embedded shaders and from $ENVMAP_SHADER_DIR
+// alike, with the C++ values; and no shader file defines one of them by hand. Needs no GL context.
+TEST(GpuShader, SharedConstantsReachTheShaders) {
+    namespace fs = std::filesystem;
+    const std::vector<std::pair<std::string, double>> cpp = {
+        {"FORMAT_CUBE", int(Format::Cube)},
+        {"FORMAT_LATLONG", int(Format::LatLong)},
+        {"FORMAT_SPHERE", int(Format::Sphere)},
+        {"FORMAT_PARABOLOID", int(Format::Paraboloid)},
+        {"GRID_CELL", int(Grid::Cell)},
+        {"GRID_NODE", int(Grid::Node)},
+        {"SOURCE_PAD", shared::SOURCE_PAD},
+        {"AREA_OVERSAMPLE", shared::AREA_OVERSAMPLE},
+        {"AREA_MAX", shared::AREA_MAX},
+        {"AREA_RIM_MIN", shared::AREA_RIM_MIN},
+        {"PREVIEW_MAX_LEVELS", shared::PREVIEW_MAX_LEVELS},
+        {"TORUS_MAJOR", shared::TORUS_MAJOR},
+        {"TORUS_MINOR", shared::TORUS_MINOR},
+    };
+    EXPECT_EQ(shared::SOURCE_PAD, 2);  // EnvSampler::fetch reaches two texels beyond a face
+    const char* old = std::getenv("ENVMAP_SHADER_DIR");
+    const std::string saved = old ? old : "";
+    for (bool fromDir : {false, true}) {
+        if (fromDir) setenv("ENVMAP_SHADER_DIR", (std::string(ENVMAP_SOURCE_DIR) + "/shaders").c_str(), 1);
+        else unsetenv("ENVMAP_SHADER_DIR");
+        for (const char* file : {"convert.frag", "preview/object.frag"}) {
+            const gpu::ShaderText t = gpu::loadShaderText(file, {{"FORMAT", "0"}, {"BLEND", "0"}});
+            EXPECT_NE(std::find(t.files.begin(), t.files.end(), gpu::kSharedConstantsFile), t.files.end()) << file;
+            std::map<std::string, double> glsl;
+            std::istringstream lines(t.text);
+            std::string line;
+            while (std::getline(lines, line)) {
+                std::istringstream w(line);
+                std::string directive, name, value;
+                if (!(w >> directive >> name >> value) || directive != "#define") continue;
+                const bool isShared = std::any_of(cpp.begin(), cpp.end(), [&](const auto& c) { return c.first == name; });
+                if (!isShared) continue;
+                EXPECT_EQ(glsl.count(name), 0u) << name << " defined twice in " << file;
+                glsl[name] = std::strtod(value.c_str(), nullptr);
+            }
+            for (const auto& [name, value] : cpp) {
+                ASSERT_EQ(glsl.count(name), 1u) << name << " missing from " << file << (fromDir ? " (shader dir)" : "");
+                EXPECT_EQ(glsl[name], value) << name;
+            }
+        }
+    }
+    if (old) setenv("ENVMAP_SHADER_DIR", saved.c_str(), 1);
+    else unsetenv("ENVMAP_SHADER_DIR");
+    for (const auto& e : fs::recursive_directory_iterator(fs::path(ENVMAP_SOURCE_DIR) / "shaders")) {
+        if (!e.is_regular_file()) continue;
+        std::ifstream in(e.path());
+        std::string line;
+        while (std::getline(in, line))
+            for (const auto& [name, value] : cpp)
+                EXPECT_EQ(line.find("#define " + name + " "), std::string::npos) << e.path() << ": " << line;
+    }
+}
+
 // The shaders compiled into the library are the files of shaders/, all of them and byte for
 // byte (cmake/EmbedShaders.cmake reruns whenever one changes). Needs no GL context.
 TEST(GpuShader, EmbeddedShadersAreTheSourceFiles) {
@@ -636,7 +697,7 @@ TEST(GpuShader, CompileErrorNamesFileAndLog) {
     Error::Kind kind = Error::Kind::Usage;
     try {
         // fullscreen.vert is missing from this folder: the first error is the missing file.
-        GpuContext::shared().impl().program(desc);
+        gpu::contextOf(GpuContext::shared()).program(desc);
     } catch (const Error& e) {
         message = e.what();
         kind = e.kind();
@@ -646,7 +707,7 @@ TEST(GpuShader, CompileErrorNamesFileAndLog) {
     desc.stages = {{GL_FRAGMENT_SHADER, "broken.frag"}};
     message.clear();
     try {
-        GpuContext::shared().impl().program(desc);
+        gpu::contextOf(GpuContext::shared()).program(desc);
     } catch (const Error& e) {
         message = e.what();
         kind = e.kind();

@@ -48,9 +48,17 @@ struct GpuTimings {
     std::int64_t nonFiniteSource = 0;
 };
 
+namespace gpu {
+class Context;  // the implementation, private to the library (src/gl/context.h)
+}  // namespace gpu
+class GpuContext;
+namespace gpu {
+Context& contextOf(GpuContext& context);  // defined with the implementation
+}  // namespace gpu
+
 // A headless OpenGL 4.5 core context with its shader-variant cache. Usable from any thread;
 // operations on one context are serialised. The bakers and the preview draw through it
-// (the private header src/gl/context.h gives them GL access).
+// (through the library-internal src/gl/context.h).
 class GpuContext {
 public:
     // Throws Error(Unsupported) listing what each EGL platform attempt lacked.
@@ -65,11 +73,9 @@ public:
     // remembered: later calls throw the same Error(Unsupported) without retrying.
     static GpuContext& shared();
 
-    class Impl;
-    Impl& impl() { return *impl_; }
-
 private:
-    std::unique_ptr<Impl> impl_;
+    friend gpu::Context& gpu::contextOf(GpuContext& context);
+    std::unique_ptr<gpu::Context> impl_;
 };
 
 // The GPU counterpart of convert(): same options, same output within float rounding

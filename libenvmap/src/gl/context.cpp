@@ -70,7 +70,7 @@ EGLContext tryDisplay(const Attempt& a, GpuInfo& info, std::string& why) {
 
 }  // namespace
 
-GpuContext::Impl::Impl() {
+gpu::Context::Context() {
     const gpu::EglApi& e = egl();
     info_.built = true;
     const char* client = e.QueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
@@ -169,7 +169,7 @@ GpuContext::Impl::Impl() {
     throw Error(Error::Kind::Unsupported, "GPU: no headless OpenGL 4.5 context could be made:" + why);
 }
 
-GpuContext::Impl::~Impl() {
+gpu::Context::~Context() {
     const gpu::EglApi& e = egl();
     {
         Current c(*this);
@@ -179,7 +179,7 @@ GpuContext::Impl::~Impl() {
     e.DestroyContext(display_, context_);
 }
 
-GpuContext::Impl::Current::Current(Impl& impl) : impl_(impl), lock_(impl.mutex_) {
+gpu::Context::Current::Current(Context& impl) : impl_(impl), lock_(impl.mutex_) {
     if (impl_.depth_++ > 0) return;
     outer_ = true;
     const gpu::EglApi& e = egl();
@@ -195,7 +195,7 @@ GpuContext::Impl::Current::Current(Impl& impl) : impl_(impl), lock_(impl.mutex_)
     }
 }
 
-GpuContext::Impl::Current::~Current() {
+gpu::Context::Current::~Current() {
     --impl_.depth_;
     if (!outer_ || prevContext_ == impl_.context_) return;
     const gpu::EglApi& e = egl();
@@ -203,7 +203,7 @@ GpuContext::Impl::Current::~Current() {
     else e.MakeCurrent(impl_.display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
 }
 
-GLuint GpuContext::Impl::program(const gpu::ProgramDesc& desc, double* compileSeconds) {
+GLuint gpu::Context::program(const gpu::ProgramDesc& desc, double* compileSeconds) {
     Current c(*this);
     const std::string key = desc.key();
     auto it = programs_.find(key);
@@ -216,11 +216,12 @@ GLuint GpuContext::Impl::program(const gpu::ProgramDesc& desc, double* compileSe
     return id;
 }
 
-GLuint GpuContext::Impl::emptyVertexArray() { return emptyVao_.id(); }
+GLuint gpu::Context::emptyVertexArray() { return emptyVao_.id(); }
 
 // --- public API ---
 
-GpuContext::GpuContext() : impl_(std::make_unique<Impl>()) {}
+GpuContext::GpuContext() : impl_(std::make_unique<gpu::Context>()) {}
+gpu::Context& gpu::contextOf(GpuContext& c) { return *c.impl_; }
 GpuContext::~GpuContext() = default;
 const GpuInfo& GpuContext::info() const { return impl_->info(); }
 

@@ -1,6 +1,7 @@
-// GpuContext's implementation, for the library's GPU code (conversion, raster baker,
-// preview): the EGL display and context, a scope that makes it current, and the
-// shader-variant cache. Include "gl/gl_api.h" functions through gl().
+// GpuContext's implementation (gpu::Context), for the library's GPU code (conversion, raster
+// baker, preview): the EGL display and context, a scope that makes it current, and the
+// shader-variant cache. GL functions through gl() of "gl/gl_api.h". The public header
+// envmap/gpu.h only forward-declares it; gpu::contextOf(GpuContext&) reaches it.
 #pragma once
 
 #include "envmap/gpu.h"
@@ -12,24 +13,24 @@
 #include <mutex>
 #include <string>
 
-namespace envmap {
+namespace envmap::gpu {
 
-class GpuContext::Impl {
+class Context {
 public:
-    Impl();  // throws Error(Unsupported)
-    ~Impl();
+    Context();  // throws Error(Unsupported)
+    ~Context();
 
     // Locks the context and makes it current on this thread for the scope's lifetime;
     // restores whatever was current before. Nested scopes on one thread are fine.
     class Current {
     public:
-        explicit Current(Impl& impl);
+        explicit Current(Context& impl);
         ~Current();
         Current(const Current&) = delete;
         Current& operator=(const Current&) = delete;
 
     private:
-        Impl& impl_;
+        Context& impl_;
         std::unique_lock<std::recursive_mutex> lock_;
         bool outer_ = false;
         EGLDisplay prevDisplay_ = EGL_NO_DISPLAY;
@@ -39,7 +40,7 @@ public:
 
     // The program for a variant, compiled on first request (inside a Current scope).
     // `compileSeconds`, if given, is increased by the time spent compiling.
-    GLuint program(const gpu::ProgramDesc& desc, double* compileSeconds = nullptr);
+    GLuint program(const ProgramDesc& desc, double* compileSeconds = nullptr);
 
     // A vertex array with no attributes, for full-screen triangles drawn from gl_VertexID.
     GLuint emptyVertexArray();
@@ -52,8 +53,8 @@ private:
     EGLContext context_ = EGL_NO_CONTEXT;
     std::recursive_mutex mutex_;
     int depth_ = 0;
-    std::map<std::string, gpu::Program> programs_;
-    gpu::VertexArray emptyVao_;
+    std::map<std::string, Program> programs_;
+    VertexArray emptyVao_;
 };
 
-}  // namespace envmap
+}  // namespace envmap::gpu

@@ -1,6 +1,6 @@
 // RAII handles for GL objects. Each owns one GL name and deletes it when it goes out of
 // scope; handles are move-only. They must be destroyed while their context is current
-// (inside a GpuContext::Impl::Current scope), which every user in this library ensures by
+// (inside a gpu::Context::Current scope), which every user in this library ensures by
 // declaring them inside that scope or as members of the context itself.
 #pragma once
 

@@ -1,6 +1,7 @@
 #include "gl/shader.h"
 
 #include "envmap/error.h"
+#include "shared_constants.h"
 
 #include <cstdlib>
 #include <fstream>
@@ -29,6 +30,8 @@ namespace {
 
 std::string readFile(const std::string& dir, const std::string& name, const std::string& includedFrom) {
     const std::string from = includedFrom.empty() ? "" : " (included from " + includedFrom + ")";
+    // Not a file of shaders/: made from the C++ constants of this build, wherever the rest comes from.
+    if (name == kSharedConstantsFile) return shared::sharedConstantsGlsl();
     if (dir.empty()) {
         for (std::size_t i = 0; i < kEmbeddedShaderCount; ++i)
             if (name == kEmbeddedShaders[i].path) return kEmbeddedShaders[i].text;

@@ -29,6 +29,10 @@ struct ProgramDesc {
     std::string key() const;  // identifies the variant (files and defines)
 };
 
+// "generated/constants.glsl": the #defines of libenvmap/src/shared_constants.h, served by the
+// loader itself (also when $ENVMAP_SHADER_DIR is set), never read from a folder.
+inline constexpr const char* kSharedConstantsFile = "generated/constants.glsl";
+
 // Where shaders come from: $ENVMAP_SHADER_DIR if set, else "" (the embedded copies).
 std::string shaderDir();
 // For messages: the folder, or "embedded shaders/".

@@ -1,5 +1,5 @@
-// The GPU preview (docs/preview.md): the skybox first with depth writes off, as the lecture
-// draws it, then the object, into an RGBA32F framebuffer that is read back bottom-up.
+// The GPU preview (docs/preview.md): the skybox first with depth writes off (drawn behind
+// everything, the usual skybox technique), then the object, into an RGBA32F framebuffer that is read back bottom-up.
 // Shaders: shaders/preview/{skybox,object}.{vert,frag}; the lookup is preview/lookup.glsl.
 // Programs are variants by #define for the features this preview uses only.
 #include "preview/preview_internal.h"
@@ -7,6 +7,7 @@
 #include "envmap/error.h"
 #include "envmap/parallel.h"
 #include "gl/context.h"
+#include "gl/padded.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -21,30 +22,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// The texels a level's texture holds: every face texel as EnvSampler::fetch reads it (guard
-// values outside a disk), non-finite values as 0 (the sampler's repair), RGBA (grey maps
-// replicated, as EnvChain::lookup reads them).
-// `border` texels on every side (x, y from -border).
-std::vector<float> levelTexels(const EnvMap& m, const EnvSampler& s, int face, int border) {
-    const int w = m.faceWidth() + 2 * border, h = m.faceHeight() + 2 * border, c = m.channels();
-    std::vector<float> out(std::size_t(w) * h * 4);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const float* t = s.fetch(face, x - border, y - border);
-            float* o = out.data() + (std::size_t(y) * w + x) * 4;
-            for (int k = 0; k < 3; ++k) {
-                const float v = c >= 3 ? t[k] : t[0];
-                o[k] = std::isfinite(v) ? v : 0.0f;
-            }
-            o[3] = 1.0f;
-        }
-    return out;
-}
-
 class GpuRenderer final : public FrameRenderer {
 public:
-    explicit GpuRenderer(Scene& s) : s_(s), ctx_(GpuContext::shared().impl()) {
-        GpuContext::Impl::Current current(ctx_);
+    explicit GpuRenderer(Scene& s) : s_(s), ctx_(gpu::contextOf(GpuContext::shared())) {
+        gpu::Context::Current current(ctx_);
         try {
             init(s);
         } catch (...) {
@@ -54,7 +35,7 @@ public:
     }
 
     ~GpuRenderer() override {
-        GpuContext::Impl::Current current(ctx_);
+        gpu::Context::Current current(ctx_);
         release();
     }
 
@@ -148,7 +129,7 @@ private:
 
 public:
     Image render(const PreviewFrame& frame, double* seconds) override {
-        GpuContext::Impl::Current current(ctx_);
+        gpu::Context::Current current(ctx_);
         const gpu::GlApi& g = gpu::gl();
         const auto t0 = Clock::now();
         const PreviewOptions& o = s_.options;
@@ -178,7 +159,7 @@ public:
             setEnvUniforms(g, skyProg_);
             g.ProgramUniformMatrix4fv(skyProg_, loc(skyProg_, "uViewProjRot"), 1, GL_FALSE, glm::value_ptr(viewProjRot));
             g.ProgramUniform1f(skyProg_, loc(skyProg_, "uBlend"), float(frame.blend));
-            g.DepthMask(GL_FALSE);  // the lecture's skybox: behind everything, writes no depth
+            g.DepthMask(GL_FALSE);  // the skybox: behind everything, writes no depth
             g.UseProgram(skyProg_);
             g.BindVertexArray(ctx_.emptyVertexArray());
             g.DrawArrays(GL_TRIANGLES, 0, 36);
@@ -236,21 +217,21 @@ private:
             const float zero[4] = {0, 0, 0, 0};
             g.ClearTexImage(t.id(), 0, GL_RGBA, GL_FLOAT, zero);
         }
-        g.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
         levelSize_.clear();
         for (int k = 0; k < levels; ++k) {
             const EnvMap& m = chain.levels[std::size_t(k)];
             const EnvSampler& sm = *chain.samplers[std::size_t(k)];
             levelSize_.push_back({m.faceWidth(), m.faceHeight()});
-            for (int f = 0; f < m.faceCount(); ++f) {
-                const int border = cube ? 0 : 1;
-                const std::vector<float> px = levelTexels(m, sm, f, border);
-                if (cube)
-                    g.TextureSubImage3D(t.id(), k, 0, 0, f, m.faceWidth(), m.faceHeight(), 1, GL_RGBA, GL_FLOAT, px.data());
-                else
-                    g.TextureSubImage3D(t.id(), 0, 0, 0, k * faces + f, m.faceWidth() + 2, m.faceHeight() + 2, 1, GL_RGBA,
-                                        GL_FLOAT, px.data());
-            }
+            // Every face texel as EnvSampler::fetch reads it (guard values outside a disk),
+            // non-finite values as 0 (the sampler's repair), RGBA (grey maps replicated, as
+            // EnvChain::lookup reads them).
+            gpu::PadOptions pad;
+            pad.pad = cube ? 0 : 1;
+            pad.rgba = true;
+            pad.zeroNonFinite = true;
+            pad.threads = s_.options.threads;
+            if (cube) gpu::uploadPadded(t.id(), k, 0, sm, pad);
+            else gpu::uploadPadded(t.id(), 0, k * faces, sm, pad);
             float r[4] = {0, 0, 0, 0};
             if (m.format() == Format::Sphere) {
                 sm.sampleFace(0, 1.0, 0.5, r);  // the rim value (EnvSampler blends to it)
@@ -304,7 +285,7 @@ private:
     }
 
     Scene& s_;
-    GpuContext::Impl& ctx_;
+    gpu::Context& ctx_;
     GLuint skyProg_ = 0, objProg_ = 0;
     gpu::Texture env_, env2_, mask_, displace_, color_;
     std::vector<Vec3d> rim_, rim2_;

@@ -134,7 +134,7 @@ int chainLevels(Format f, int size) {
     // Down to a 2 x 2 cube face (45-degree texels) or a 4-texel disk / lat-long width.
     const int smallest = f == Format::Cube ? 2 : 4;
     int levels = 1;
-    while (levels < 10) {
+    while (levels < shared::PREVIEW_MAX_LEVELS) {
         const int s = size >> levels;
         if (s < smallest || (f == Format::LatLong && s % 2 != 0)) break;
         ++levels;

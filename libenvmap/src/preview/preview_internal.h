@@ -5,6 +5,7 @@
 
 #include "envmap/preview.h"
 #include "envmap/sampler.h"
+#include "shared_constants.h"
 
 #include <cmath>
 #include <memory>
@@ -13,7 +14,7 @@
 
 namespace envmap::preview {
 
-inline constexpr double kTorusMajor = 0.7, kTorusMinor = 0.3;
+inline constexpr double kTorusMajor = shared::TORUS_MAJOR, kTorusMinor = shared::TORUS_MINOR;
 
 // --- camera -------------------------------------------------------------------------------
 struct Camera {
@@ -76,7 +77,7 @@ struct EnvChain {
 };
 void buildChain(EnvChain& chain, const EnvMap& map, int levels, int threads);
 // Number of glossy levels for a format and size: halvings down to a 2-texel cube face or a
-// 4-texel width of the other formats (lat-long widths stay even), at most 10.
+// 4-texel width of the other formats (lat-long widths stay even), at most PREVIEW_MAX_LEVELS.
 int chainLevels(Format f, int size);
 double nominalTexelAngle(Format f, int size);
 double lodForRoughness(double roughness, double texelAngle, int levels);
