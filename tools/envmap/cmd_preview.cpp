@@ -121,24 +121,20 @@ std::shared_ptr<const Image> readRaw(const std::string& path) {
     return std::make_shared<const Image>(readImage(path, "raw"));
 }
 
-}  // namespace
+// What one invocation asks for, after the options are parsed (in the order they are checked).
+struct Request {
+    std::string envPath, out;
+    bool json = false, quiet = false, exr = false;
+    PreviewOptions options;
+    double exposure = 0.0;
+    ToneCurve tone = ToneCurve::Aces;
+    int frames = 1;
+    PreviewDevice device = PreviewDevice::Cpu;
+};
 
-int cmdPreview(const std::vector<std::string>& argv) {
-    const auto sp = spec();
-    Args a(argv, sp);
-    if (a.has("help")) {
-        std::cout << usageText("envmap preview ENV OUT [options]   |   envmap preview --compare ENV OUT.png [options]",
-                               "Render a reflective object lit by ENV (any format), with ENV behind it as a skybox.\n"
-                               "OUT.exr is linear (exposure applied); other outputs are tone-mapped and sRGB-encoded.\n"
-                               "See docs/preview.md for the camera, the objects' uv, the materials and the bounds.",
-                               sp);
-        return kOk;
-    }
-    if (a.positional().size() != 2) throw Error(Error::Kind::Usage, "preview needs ENV and OUT (see --help)");
-    const std::string& envPath = a.positional()[0];
-    const std::string& out = a.positional()[1];
-    const bool json = a.has("json"), quiet = a.has("quiet");
-
+// The renderer's options from size, camera, fov, object, material, ripple, mask, displace,
+// amount, no-skybox and threads.
+PreviewOptions previewOptionsFrom(const Args& a) {
     PreviewOptions o;
     if (a.has("size")) std::tie(o.width, o.height) = parseSize(a.get("size"));
     else if (a.has("compare")) o.width = o.height = 384;
@@ -169,139 +165,182 @@ int cmdPreview(const std::vector<std::string>& argv) {
     o.displaceAmount = a.getDouble("amount", 0.1);
     o.skybox = !a.has("no-skybox");
     o.threads = a.getInt("threads", 0);
-    const double exposure = a.getDouble("exposure", 0.0);
-    ToneCurve tone = ToneCurve::Aces;
+    return o;
+}
+
+PreviewDevice deviceFrom(const Args& a, bool quiet, bool json) {
+    const std::string device = a.get("device", "auto");
+    if (device == "auto") {
+        const GpuInfo gi = gpuInfo();
+        if (!gi.available && !quiet && !json) warn("--device auto: rendering on the CPU (" + gi.reason + ")");
+        return gi.available ? PreviewDevice::Gpu : PreviewDevice::Cpu;
+    }
+    if (auto d = parsePreviewDevice(device)) return *d;
+    throw Error(Error::Kind::Usage, "--device: expected gpu, cpu or auto, got '" + device + "'");
+}
+
+Request requestFrom(const Args& a) {
+    if (a.positional().size() != 2) throw Error(Error::Kind::Usage, "preview needs ENV and OUT (see --help)");
+    Request r;
+    r.envPath = a.positional()[0];
+    r.out = a.positional()[1];
+    r.json = a.has("json");
+    r.quiet = a.has("quiet");
+    r.options = previewOptionsFrom(a);
+    r.exposure = a.getDouble("exposure", 0.0);
     if (a.has("tone")) {
         auto t = parseToneCurve(a.get("tone"));
         if (!t) throw Error(Error::Kind::Usage, "--tone: expected aces, reinhard or clamp, got '" + a.get("tone") + "'");
-        tone = *t;
+        r.tone = *t;
     }
-    const int frames = a.getInt("frames", 1);
-    if (frames < 1 || frames > 100000) throw Error(Error::Kind::Usage, "--frames must lie in 1..100000");
+    r.frames = a.getInt("frames", 1);
+    if (r.frames < 1 || r.frames > 100000) throw Error(Error::Kind::Usage, "--frames must lie in 1..100000");
+    r.device = deviceFrom(a, r.quiet, r.json);
+    r.exr = extensionOf(r.out) == ".exr";
+    return r;
+}
 
-    const std::string device = a.get("device", "auto");
-    PreviewDevice dev = PreviewDevice::Cpu;
-    if (device == "auto") {
-        const GpuInfo gi = gpuInfo();
-        dev = gi.available ? PreviewDevice::Gpu : PreviewDevice::Cpu;
-        if (!gi.available && !quiet && !json) warn("--device auto: rendering on the CPU (" + gi.reason + ")");
-    } else if (auto d = parsePreviewDevice(device)) {
-        dev = *d;
-    } else {
-        throw Error(Error::Kind::Usage, "--device: expected gpu, cpu or auto, got '" + device + "'");
+void warnStaleTemps(const WriteReport& wr, bool quiet) {
+    for (const auto& t : wr.staleTempsRemoved)
+        if (!quiet) warn("removed " + t + ", left behind by an earlier run that was killed");
+}
+
+nlohmann::json envJson(const Request& r, const EnvMap& env) {
+    return {{"path", r.envPath}, {"format", toString(env.format())}, {"size", env.size()}};
+}
+
+// --compare: the four formats of ENV side by side, one frame.
+int runCompare(const Args& a, const Request& r, const EnvMap& env) {
+    if (r.frames != 1 || a.has("blend")) throw Error(Error::Kind::Usage, "--compare renders one frame without --blend");
+    CompareOptions co;
+    co.preview = r.options;
+    co.device = r.device;
+    co.exposure = r.exposure;
+    co.tone = r.tone;
+    co.diffScale = a.getDouble("diff-scale", 8.0);
+    if (a.has("budget")) {
+        const double b = a.getDouble("budget", 0);
+        if (!(b >= 64 && b < 1e10)) throw Error(Error::Kind::Usage, "--budget must lie in [64, 1e10) texels");
+        co.texelBudget = std::int64_t(b);
     }
-
-    const ReadOptions ro = readOptionsFrom(a);
-    FileInfo fi;
-    const EnvMap env = readEnvMap(envPath, ro, &fi);
-    const bool exr = extensionOf(out) == ".exr";
-
-    if (a.has("compare")) {
-        if (frames != 1 || a.has("blend")) throw Error(Error::Kind::Usage, "--compare renders one frame without --blend");
-        CompareOptions co;
-        co.preview = o;
-        co.device = dev;
-        co.exposure = exposure;
-        co.tone = tone;
-        co.diffScale = a.getDouble("diff-scale", 8.0);
-        if (a.has("budget")) {
-            const double b = a.getDouble("budget", 0);
-            if (!(b >= 64 && b < 1e10)) throw Error(Error::Kind::Usage, "--budget must lie in [64, 1e10) texels");
-            co.texelBudget = std::int64_t(b);
-        }
-        Progress progress("comparing", !json && !quiet);
-        progress(0.0);
-        const CompareResult r = previewCompare(env, co);
-        progress.finish();
-        if (r.font.empty() && !quiet) warn("no TrueType font found (install fonts-dejavu-core): the sheet has no labels");
-        const WriteReport wr = writeImage(r.sheet, out);
-        for (const auto& t : wr.staleTempsRemoved)
-            if (!quiet) warn("removed " + t + ", left behind by an earlier run that was killed");
-        if (json) {
-            nlohmann::json j;
-            j["env"] = {{"path", envPath}, {"format", toString(env.format())}, {"size", env.size()}};
-            j["device"] = toString(dev);
-            j["font"] = r.font;
-            j["reference_seconds"] = r.referenceSeconds;
-            for (const auto& e : r.entries)
-                j["versions"].push_back({{"format", toString(e.format)}, {"size", e.size}, {"texels", e.texels},
-                                         {"rmse", e.rmse}, {"max_error", e.maxError}, {"render_seconds", e.renderSeconds}});
-            j["output"] = wr.files;
-            printJson(j);
-        } else if (!quiet) {
-            for (const auto& f : wr.files) std::cout << f << "\n";
-        }
-        return kOk;
+    Progress progress("comparing", !r.json && !r.quiet);
+    progress(0.0);
+    const CompareResult c = previewCompare(env, co);
+    progress.finish();
+    if (c.font.empty() && !r.quiet) warn("no TrueType font found (install fonts-dejavu-core): the sheet has no labels");
+    const WriteReport wr = writeImage(c.sheet, r.out);
+    warnStaleTemps(wr, r.quiet);
+    if (r.json) {
+        nlohmann::json j;
+        j["env"] = envJson(r, env);
+        j["device"] = toString(r.device);
+        j["font"] = c.font;
+        j["reference_seconds"] = c.referenceSeconds;
+        for (const auto& e : c.entries)
+            j["versions"].push_back({{"format", toString(e.format)}, {"size", e.size}, {"texels", e.texels},
+                                     {"rmse", e.rmse}, {"max_error", e.maxError}, {"render_seconds", e.renderSeconds}});
+        j["output"] = wr.files;
+        printJson(j);
+    } else if (!r.quiet) {
+        for (const auto& f : wr.files) std::cout << f << "\n";
     }
+    return kOk;
+}
 
+// The --json report of a rendering run.
+void printRenderJson(const Request& r, const EnvMap& env, const PreviewInfo& info, double total,
+                     const nlohmann::json& frames) {
+    const PreviewOptions& o = r.options;
+    nlohmann::json j;
+    j["env"] = envJson(r, env);
+    j["device"] = toString(info.device);
+    j["renderer"] = info.device == PreviewDevice::Gpu ? info.renderer : "cpu";
+    j["object"] = o.object == PreviewObject::Mesh ? o.meshPath : std::string(toString(o.object));
+    j["analytic"] = info.analytic;
+    j["triangles"] = info.triangles;
+    j["material"] = toString(o.material);
+    j["lookup_format"] = toString(info.format);
+    j["glossy_levels"] = info.glossyLevels;
+    j["size"] = {o.width, o.height};
+    j["camera"] = {{"yaw", o.camera.yaw}, {"pitch", o.camera.pitch}, {"distance", o.camera.distance},
+                   {"fov", o.camera.fov}};
+    j["exposure"] = r.exposure;
+    j["tone"] = r.exr ? "none (linear EXR)" : std::string(toString(r.tone));
+    nlohmann::json vars = nlohmann::json::array();
+    for (const auto& v : info.variants) {
+        nlohmann::json d = nlohmann::json::object();
+        for (const auto& [k, val] : v) d[k] = val;
+        vars.push_back(d);
+    }
+    j["shader_variants"] = vars;
+    j["notes"] = info.notes;
+    j["prepare_seconds"] = info.prepareSeconds;
+    j["compile_seconds"] = info.compileSeconds;
+    j["render_seconds_total"] = total;
+    j["frames"] = frames;
+    printJson(j);
+}
+
+// Renders the frames (a turntable when there are several) and writes one file per frame.
+int runFrames(const Args& a, const Request& r, const EnvMap& env, const ReadOptions& ro) {
+    const PreviewOptions& o = r.options;
     std::unique_ptr<EnvMap> env2;
     if (a.has("blend")) env2 = std::make_unique<EnvMap>(readEnvMap(a.get("blend"), ro));
-    PreviewRenderer renderer(env, o, dev, env2.get());
+    PreviewRenderer renderer(env, o, r.device, env2.get());
     const PreviewInfo& info = renderer.info();
-    if (!quiet && !json)
+    if (!r.quiet && !r.json)
         for (const auto& n : info.notes) warn(n);
 
-    const bool turntable = frames > 1 && !a.has("no-turntable");
-    Progress progress("rendering", !json && !quiet);
+    const bool turntable = r.frames > 1 && !a.has("no-turntable");
+    Progress progress("rendering", !r.json && !r.quiet);
     nlohmann::json jf = nlohmann::json::array();
     std::vector<std::string> files;
     std::int64_t clipped = 0;
     double total = 0;
-    for (int i = 0; i < frames; ++i) {
-        const PreviewFrame f = previewFrame(i, frames, turntable);
+    for (int i = 0; i < r.frames; ++i) {
+        const PreviewFrame f = previewFrame(i, r.frames, turntable);
         double seconds = 0;
         Image img = renderer.render(f, &seconds);
         total += seconds;
         // EXR: the exposure only (Clamp's curve is the identity on positive values; the 8-bit
         // encode is what clips), linear values above 1 are kept.
-        toneMap(img, exposure, exr ? ToneCurve::Clamp : tone);
-        const std::string path = framePath(out, i, frames);
+        toneMap(img, r.exposure, r.exr ? ToneCurve::Clamp : r.tone);
+        const std::string path = framePath(r.out, i, r.frames);
         const WriteReport wr = writeImage(img, path, {}, {{"envmap:preview", std::string(toString(o.material))}});
         clipped += wr.clampedLdr;
-        for (const auto& t : wr.staleTempsRemoved)
-            if (!quiet) warn("removed " + t + ", left behind by an earlier run that was killed");
+        warnStaleTemps(wr, r.quiet);
         files.insert(files.end(), wr.files.begin(), wr.files.end());
         jf.push_back({{"file", path}, {"render_seconds", seconds}, {"yaw", o.camera.yaw + f.yawOffset},
                       {"time", f.time}, {"blend", env2 ? f.blend : 0.0}});
-        progress(double(i + 1) / frames);
+        progress(double(i + 1) / r.frames);
     }
     progress.finish();
-    if (clipped > 0 && !quiet && !json && tone == ToneCurve::Clamp && !exr)
+    if (clipped > 0 && !r.quiet && !r.json && r.tone == ToneCurve::Clamp && !r.exr)
         warn(std::to_string(clipped) + " values outside [0,1] were clipped (--tone clamp)");
-
-    if (json) {
-        nlohmann::json j;
-        j["env"] = {{"path", envPath}, {"format", toString(env.format())}, {"size", env.size()}};
-        j["device"] = toString(info.device);
-        j["renderer"] = info.device == PreviewDevice::Gpu ? info.renderer : "cpu";
-        j["object"] = o.object == PreviewObject::Mesh ? o.meshPath : std::string(toString(o.object));
-        j["analytic"] = info.analytic;
-        j["triangles"] = info.triangles;
-        j["material"] = toString(o.material);
-        j["lookup_format"] = toString(info.format);
-        j["glossy_levels"] = info.glossyLevels;
-        j["size"] = {o.width, o.height};
-        j["camera"] = {{"yaw", o.camera.yaw}, {"pitch", o.camera.pitch}, {"distance", o.camera.distance},
-                       {"fov", o.camera.fov}};
-        j["exposure"] = exposure;
-        j["tone"] = exr ? "none (linear EXR)" : std::string(toString(tone));
-        nlohmann::json vars = nlohmann::json::array();
-        for (const auto& v : info.variants) {
-            nlohmann::json d = nlohmann::json::object();
-            for (const auto& [k, val] : v) d[k] = val;
-            vars.push_back(d);
-        }
-        j["shader_variants"] = vars;
-        j["notes"] = info.notes;
-        j["prepare_seconds"] = info.prepareSeconds;
-        j["compile_seconds"] = info.compileSeconds;
-        j["render_seconds_total"] = total;
-        j["frames"] = jf;
-        printJson(j);
-    } else if (!quiet) {
+    if (r.json) printRenderJson(r, env, info, total, jf);
+    else if (!r.quiet)
         for (const auto& f : files) std::cout << f << "\n";
-    }
     return kOk;
+}
+
+}  // namespace
+
+int cmdPreview(const std::vector<std::string>& argv) {
+    const auto sp = spec();
+    Args a(argv, sp);
+    if (a.has("help")) {
+        std::cout << usageText("envmap preview ENV OUT [options]   |   envmap preview --compare ENV OUT.png [options]",
+                               "Render a reflective object lit by ENV (any format), with ENV behind it as a skybox.\n"
+                               "OUT.exr is linear (exposure applied); other outputs are tone-mapped and sRGB-encoded.\n"
+                               "See docs/preview.md for the camera, the objects' uv, the materials and the bounds.",
+                               sp);
+        return kOk;
+    }
+    const Request r = requestFrom(a);
+    const ReadOptions ro = readOptionsFrom(a);
+    FileInfo fi;
+    const EnvMap env = readEnvMap(r.envPath, ro, &fi);
+    return a.has("compare") ? runCompare(a, r, env) : runFrames(a, r, env, ro);
 }
 
 }  // namespace envmap::cli
