@@ -40,9 +40,7 @@ class Embree {
 public:
     explicit Embree(int threads) {
         const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
-        device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
-        if (!device_)
-            throw Error(Error::Kind::Unsupported, "Embree could not start: error " + std::to_string(int(rtcGetDeviceError(nullptr))));
+        device_ = embree::newDevice(config);
         rtcSetDeviceErrorFunction(device_, onDeviceError, &errors_);
     }
     ~Embree() {

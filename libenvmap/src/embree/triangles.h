@@ -1,15 +1,26 @@
-// Internal: one triangle mesh into an Embree 3 scene, shared by the baker and the preview's
-// mesh tracer (the BVH is built only where those run).
+// Internal: an Embree 3 device and one triangle mesh into an Embree scene, shared by the
+// baker and the preview's mesh tracer (the BVH is built only where those run).
 #pragma once
 
+#include "envmap/error.h"
 #include "envmap/mapping/common.h"
 
 #include <embree3/rtcore.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace envmap::embree {
+
+// rtcNewDevice(config), "" for Embree's defaults. Throws Error(Unsupported) when Embree
+// cannot start.
+inline RTCDevice newDevice(const std::string& config = "") {
+    RTCDevice device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+    if (!device)
+        throw Error(Error::Kind::Unsupported, "Embree could not start: error " + std::to_string(int(rtcGetDeviceError(nullptr))));
+    return device;
+}
 
 // Copies float3 positions and uint32 triangle indices into new Embree buffers, commits the
 // geometry and attaches it to `scene` under `id` (or the next free id when id < 0). Returns

@@ -16,9 +16,7 @@ namespace {
 class EmbreeTracer final : public MeshTracer {
 public:
     explicit EmbreeTracer(const Mesh& m) {
-        device_ = rtcNewDevice(nullptr);
-        if (!device_)
-            throw Error(Error::Kind::Unsupported, "Embree could not start: error " + std::to_string(int(rtcGetDeviceError(nullptr))));
+        device_ = embree::newDevice();
         scene_ = rtcNewScene(device_);
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
