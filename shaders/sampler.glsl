@@ -8,8 +8,7 @@
 // the poles, the disk formats' guard texels), and inside the face the guard values outside
 // the disk. Filtering is done here with texelFetch and float weights, not by the texture
 // unit, whose filter weights carry only a few fractional bits (8 on current NVIDIA GPUs).
-#include "mapping/dispatch.glsl"
-
+#include "blends.glsl"
 
 layout(binding = 0) uniform sampler2DArray uSource;
 uniform ivec2 uSourceSize;  // face width and height, without the padding
@@ -112,31 +111,19 @@ vec4 sampleFace(int face, float u, float v) {
 #else
     vec4 o = interpolate(face, u, v);
 #if FORMAT_IN == FORMAT_SPHERE
-    vec2 p = sphereToDisk(u, v);
-    float rho = sqrt(p.x * p.x + p.y * p.y), rho0 = max(0.0, 1.0 - 1.0 / float(uSourceSize.x));
-    if (rho > rho0) {
-        float t = min(1.0, (rho - rho0) / (1.0 - rho0));
-        o += t * (uRimMean - o);
-    }
+    o = sphereRimBlend(o, uRimMean, u, v, uSourceSize.x);
 #endif
     return o;
 #endif
 }
 
-vec4 sampleHalf(int half_, vec3 n) {
-    float den = 1.0 + (half_ == PARABOLOID_FRONT ? n.z : -n.z);
-    return interpolate(half_, (n.x / den + 1.0) * 0.5, (1.0 - n.y / den) * 0.5);
-}
-
 vec4 sampleDirection(vec3 d) {
 #if FORMAT_IN == FORMAT_PARABOLOID && FILTER != 0
-    // Within one rim texel of the seam the two halves blend linearly in z.
-    float band = 1.0 / float(uSourceSize.x);
     vec3 n;
-    if (safeNormalize(d, n) && abs(n.z) < band) {
-        vec4 front = sampleHalf(PARABOLOID_FRONT, n), back = sampleHalf(PARABOLOID_BACK, n);
-        float t = (n.z + band) / (2.0 * band);
-        return back + t * (front - back);
+    float t;
+    if (paraboloidSeam(d, uSourceSize.x, n, t)) {
+        vec2 f = paraboloidHalfUV(PARABOLOID_FRONT, n), b = paraboloidHalfUV(PARABOLOID_BACK, n);
+        return paraboloidSeamBlend(interpolate(PARABOLOID_FRONT, f.x, f.y), interpolate(PARABOLOID_BACK, b.x, b.y), t);
     }
 #endif
     FaceUV p = envToFace(FORMAT_IN, d);

@@ -13,7 +13,7 @@
 // own lod blend has fewer fractional bits); cube levels are the texture's mip levels.
 //
 // Variant defines: FORMAT (FORMAT_*), BLEND (0/1: a second map of the same format and size).
-#include "mapping/dispatch.glsl"
+#include "blends.glsl"
 
 #if FORMAT == FORMAT_CUBE
 layout(binding = 0) uniform samplerCube uEnv;
@@ -53,25 +53,18 @@ vec4 faceLookup(sampler2DArray s, int face, float u, float v, int level) {
 vec3 levelLookup(sampler2DArray s, vec4 rim, vec3 d, int level) {
     int n = uLevelSize[level].x;
 #if FORMAT == FORMAT_PARABOLOID
-    float band = 1.0 / float(n);
     vec3 nd;
-    if (safeNormalize(d, nd) && abs(nd.z) < band) {
-        float df = 1.0 + nd.z, db = 1.0 - nd.z;
-        vec4 front = faceLookup(s, PARABOLOID_FRONT, (nd.x / df + 1.0) * 0.5, (1.0 - nd.y / df) * 0.5, level);
-        vec4 back = faceLookup(s, PARABOLOID_BACK, (nd.x / db + 1.0) * 0.5, (1.0 - nd.y / db) * 0.5, level);
-        float t = (nd.z + band) / (2.0 * band);
-        return (back + t * (front - back)).rgb;
+    float t;
+    if (paraboloidSeam(d, n, nd, t)) {
+        vec2 f = paraboloidHalfUV(PARABOLOID_FRONT, nd), b = paraboloidHalfUV(PARABOLOID_BACK, nd);
+        vec4 front = faceLookup(s, PARABOLOID_FRONT, f.x, f.y, level), back = faceLookup(s, PARABOLOID_BACK, b.x, b.y, level);
+        return paraboloidSeamBlend(front, back, t).rgb;
     }
 #endif
     FaceUV p = envToFace(FORMAT, d);
     vec4 o = faceLookup(s, p.face, p.u, p.v, level);
 #if FORMAT == FORMAT_SPHERE
-    vec2 q = sphereToDisk(p.u, p.v);
-    float rho = sqrt(q.x * q.x + q.y * q.y), rho0 = max(0.0, 1.0 - 1.0 / float(n));
-    if (rho > rho0) {
-        float t = min(1.0, (rho - rho0) / (1.0 - rho0));
-        o += t * (rim - o);
-    }
+    o = sphereRimBlend(o, rim, p.u, p.v, n);
 #endif
     return o.rgb;
 }
@@ -97,7 +90,7 @@ vec3 env2Lookup(vec3 d, float lod) {
 }
 #endif
 
-// The lecture's mix: (1 - w) L1(r1) + w L2(r2).
+// The two-map mix: (1 - w) L1(r1) + w L2(r2).
 vec3 envBlend(vec3 r1, vec3 r2, float lod, float w) {
 #if BLEND
     return (1.0 - w) * envLookup(r1, lod) + w * env2Lookup(r2, lod);
