@@ -9,11 +9,12 @@
 // with the source density taken at the footprint's centre and corners, up to kMaxArea.
 // Weights are the output mapping's dOmega/(du dv) at each sub-sample (the rule's error is
 // O(1/k^2)); normalising by their sum keeps a constant map constant to rounding. Texels that
-// a disk's rim cuts get at least 8 x 8 sub-samples, and only the inside ones count.
+// a disk's rim cuts get at least AREA_RIM_MIN^2 sub-samples, and only the inside ones count.
 // shaders/convert.frag mirrors this on the GPU with the same k, sub-samples and weights.
 #include "envmap/formats.h"
 #include "envmap/parallel.h"
 #include "kernels.h"
+#include "shared_constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,8 +23,8 @@ namespace envmap::detail {
 
 namespace {
 
-constexpr int kMaxArea = 32;         // at most 32 x 32 sub-samples per output texel
-constexpr double kOversample = 2.0;  // sub-samples per source texel, per axis
+constexpr int kMaxArea = shared::AREA_MAX;              // at most 32 x 32 sub-samples per output texel
+constexpr double kOversample = shared::AREA_OVERSAMPLE;  // sub-samples per source texel, per axis
 
 // Sub-samples per axis for output texel [bu] x [bv] of format M read from source format S.
 template <class M, class S>
@@ -43,7 +44,7 @@ int subSamples(const ConvertJob& job, int face, Vec2d bu, Vec2d bv, double uc, d
     if constexpr (M::disk) {  // a texel the rim cuts is integrated over its inside part only
         const bool c0 = M::inDomain(bu.x, bv.x), c1 = M::inDomain(bu.y, bv.x), c2 = M::inDomain(bu.x, bv.y),
                    c3 = M::inDomain(bu.y, bv.y);
-        if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || M::inDomain(uc, vc))) k = std::max(k, 8);
+        if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || M::inDomain(uc, vc))) k = std::max(k, shared::AREA_RIM_MIN);
     }
     return k;
 }

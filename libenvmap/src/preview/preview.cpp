@@ -83,7 +83,7 @@ int chainLevels(Format f, int size) {
     return visit(f, [&](auto m) {
         using M = decltype(m);
         int levels = 1;
-        while (levels < 10) {
+        while (levels < shared::PREVIEW_MAX_LEVELS) {
             const int s = size >> levels;
             if (s < M::smallestLevel || !M::validSize(s)) break;
             ++levels;

@@ -9,7 +9,7 @@
 // driver message is the k-th file of the legend appended to the error.
 #pragma once
 
-#include "gpu/resources.h"
+#include "gl/resources.h"
 
 #include <cstddef>
 #include <string>
@@ -28,6 +28,10 @@ struct ProgramDesc {
     std::vector<std::pair<std::string, std::string>> defines;  // name, value
     std::string key() const;  // identifies the variant (files and defines)
 };
+
+// "generated/constants.glsl": the #defines of libenvmap/src/shared_constants.h, served by the
+// loader itself (also when $ENVMAP_SHADER_DIR is set), never read from a folder.
+inline constexpr const char* kSharedConstantsFile = "generated/constants.glsl";
 
 // Where shaders come from: $ENVMAP_SHADER_DIR if set, else "" (the embedded copies).
 std::string shaderDir();

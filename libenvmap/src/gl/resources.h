@@ -1,10 +1,10 @@
 // RAII handles for GL objects. Each owns one GL name and deletes it when it goes out of
 // scope; handles are move-only. They must be destroyed while their context is current
-// (inside a GpuContext::Impl::Current scope), which every user in this library ensures by
+// (inside a gpu::Context::Current scope), which every user in this library ensures by
 // declaring them inside that scope or as members of the context itself.
 #pragma once
 
-#include "gpu/gl_api.h"
+#include "gl/gl_api.h"
 
 #include <utility>
 
