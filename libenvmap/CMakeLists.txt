@@ -12,11 +12,22 @@ add_library(envmap STATIC ${ENVMAP_CORE_SOURCES})
 target_include_directories(envmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(envmap PUBLIC glm::glm Threads::Threads PRIVATE envmap_warnings OpenImageIO::OpenImageIO)
 target_compile_definitions(envmap PUBLIC GLM_FORCE_XYZW_ONLY
-  PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ENVMAP_VERSION="${PROJECT_VERSION}")
+  PRIVATE ENVMAP_VERSION="${PROJECT_VERSION}")
 
 if(ENVMAP_HAS_OCIO)
   target_link_libraries(envmap PRIVATE OpenColorIO::OpenColorIO)
   target_compile_definitions(envmap PRIVATE ENVMAP_HAS_OCIO=1)
+  # data/ocio/config.ocio is compiled into the library (cmake/EmbedText.cmake; it names no LUT
+  # files); ENVMAP_OCIO_CONFIG still overrides it at run time.
+  set(ENVMAP_OCIO_CONFIG_FILE ${PROJECT_SOURCE_DIR}/data/ocio/config.ocio)
+  set(ENVMAP_EMBEDDED_OCIO ${CMAKE_CURRENT_BINARY_DIR}/embedded_ocio_config.cpp)
+  add_custom_command(OUTPUT ${ENVMAP_EMBEDDED_OCIO}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${ENVMAP_OCIO_CONFIG_FILE} -DOUTPUT=${ENVMAP_EMBEDDED_OCIO}
+            -DSYMBOL=kEmbeddedOcioConfig -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+    DEPENDS ${ENVMAP_OCIO_CONFIG_FILE} ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+    COMMENT "Embedding the OpenColorIO config"
+    VERBATIM)
+  target_sources(envmap PRIVATE ${ENVMAP_EMBEDDED_OCIO})
 endif()
 if(ENVMAP_HAS_GL)
   target_sources(envmap PRIVATE ${ENVMAP_GL_SOURCES})

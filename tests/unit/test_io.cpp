@@ -8,8 +8,10 @@
 #include <OpenImageIO/imageio.h>  // only to craft files our writer refuses to make
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -506,4 +508,41 @@ TEST(Io, MoreThanFourChannelsTakeLeadingRgbaOrAreRefused) {
     EXPECT_EQ(kindOf([&] { readImage(dir / "aovs.exr"); }, &msg), Error::Kind::Input);
     EXPECT_NE(msg.find("5 channels"), std::string::npos) << msg;
     EXPECT_NE(msg.find("aovs.exr"), std::string::npos) << msg;
+}
+
+// The library carries its OpenColorIO config: with ENVMAP_OCIO_CONFIG unset and the working
+// directory far from the source tree the colour spaces are there and an sRGB file decodes;
+// ENVMAP_OCIO_CONFIG still names another config, and a broken one is an input error.
+TEST(Io, OcioConfigIsBuiltInAndEnvironmentOverridesIt) {
+    if (ocioConfigPath().empty()) GTEST_SKIP() << "OpenColorIO is not built in";
+    TempDir dir;
+    const char* saved = std::getenv("ENVMAP_OCIO_CONFIG");
+    const std::string savedValue = saved ? saved : "";
+    const fs::path savedCwd = fs::current_path();
+    ::unsetenv("ENVMAP_OCIO_CONFIG");
+    fs::current_path(dir.path());
+    EXPECT_EQ(ocioConfigPath().find(ENVMAP_SOURCE_DIR), std::string::npos) << ocioConfigPath();
+    const std::vector<std::string> spaces = colorspaces();
+    EXPECT_NE(std::find(spaces.begin(), spaces.end(), "lin_rec2020"), spaces.end());
+    Image grey(1, 1, 3);
+    for (int c = 0; c < 3; ++c) grey.data()[c] = 0.2158605f;  // sRGB code 128: ((128/255 + 0.055) / 1.055)^2.4
+    writeImage(grey, "grey.png");
+    EXPECT_NEAR(readImage("grey.png", "raw").data()[0], 128.0 / 255.0, 1e-7);
+
+    const std::string source = std::string(ENVMAP_SOURCE_DIR) + "/data/ocio/config.ocio";
+    ::setenv("ENVMAP_OCIO_CONFIG", source.c_str(), 1);
+    EXPECT_EQ(ocioConfigPath(), source);
+    EXPECT_EQ(colorspaces(), spaces);
+    std::ofstream(dir / "broken.ocio") << "not a config\n";
+    ::setenv("ENVMAP_OCIO_CONFIG", (dir / "broken.ocio").c_str(), 1);
+    try {
+        (void)colorspaces();
+        ADD_FAILURE() << "a broken config was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Input);
+    }
+
+    fs::current_path(savedCwd);
+    if (saved) ::setenv("ENVMAP_OCIO_CONFIG", savedValue.c_str(), 1);
+    else ::unsetenv("ENVMAP_OCIO_CONFIG");
 }

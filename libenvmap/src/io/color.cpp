@@ -1,7 +1,8 @@
-// Colour transforms at the file boundary: OpenColorIO with the config in data/ocio/ when
+// Colour transforms at the file boundary: OpenColorIO with the config of data/ocio/ when
 // built with it, else a built-in exact sRGB curve (IEC 61966-2-1) and the identity.
 //
-// Config lookup: $ENVMAP_OCIO_CONFIG, else ENVMAP_SOURCE_DIR/data/ocio/config.ocio.
+// Config: the file $ENVMAP_OCIO_CONFIG names, else data/ocio/config.ocio as compiled into the
+// library (kEmbeddedOcioConfig, cmake/EmbedText.cmake): nothing is read from the source tree.
 #include "io/io_internal.h"
 
 #include "envmap/error.h"
@@ -16,10 +17,15 @@
 
 #ifdef ENVMAP_HAS_OCIO
 #include <OpenColorIO/OpenColorIO.h>
+#include <sstream>
 namespace OCIO = OCIO_NAMESPACE;
 #endif
 
 namespace envmap {
+
+#ifdef ENVMAP_HAS_OCIO
+extern const char kEmbeddedOcioConfig[];  // data/ocio/config.ocio (embedded_ocio_config.cpp)
+#endif
 
 namespace {
 
@@ -29,12 +35,16 @@ std::string joinNames(const std::vector<std::string>& names) {
     return r;
 }
 
+#ifdef ENVMAP_HAS_OCIO
+
+// What ocioConfigPath() names when no ENVMAP_OCIO_CONFIG is set.
+constexpr const char* kEmbeddedConfigName = "built-in data/ocio/config.ocio";
+
+// $ENVMAP_OCIO_CONFIG, or kEmbeddedConfigName.
 std::string configPath() {
     if (const char* env = std::getenv("ENVMAP_OCIO_CONFIG"); env && *env) return env;
-    return ENVMAP_SOURCE_DIR "/data/ocio/config.ocio";
+    return kEmbeddedConfigName;
 }
-
-#ifdef ENVMAP_HAS_OCIO
 
 // One config per path, loaded on first use; processors cached per (from, to).
 struct OcioState {
@@ -55,7 +65,13 @@ OCIO::ConstConfigRcPtr config() {
     auto it = s.configs.find(path);
     if (it != s.configs.end()) return it->second;
     try {
-        OCIO::ConstConfigRcPtr c = OCIO::Config::CreateFromFile(path.c_str());
+        OCIO::ConstConfigRcPtr c;
+        if (path == kEmbeddedConfigName) {
+            std::istringstream text(kEmbeddedOcioConfig);
+            c = OCIO::Config::CreateFromStream(text);
+        } else {
+            c = OCIO::Config::CreateFromFile(path.c_str());
+        }
         c->validate();
         s.configs[path] = c;
         return c;
