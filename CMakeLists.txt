@@ -27,7 +27,7 @@ option(ENVMAP_WITH_OCIO "Use OpenColorIO for 8-bit colour transforms (if found)"
 option(ENVMAP_WITH_GL "Build the EGL/OpenGL GPU back-end (if found)" ON)
 option(ENVMAP_WITH_EMBREE "Build the Embree ray-tracing back-end (if found)" ON)
 option(ENVMAP_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(ENVMAP_BUILD_BENCH "Build the Google Benchmark programs (if found)" ON)
+option(ENVMAP_BUILD_BENCH "Build envmap-bench, and the Google Benchmark programs (if found)" ON)
 option(ENVMAP_WERROR "Treat warnings as errors" OFF)
 set(ENVMAP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 option(ENVMAP_FUZZ "Build libFuzzer targets (needs clang)" OFF)
@@ -101,6 +101,10 @@ message(STATUS "libenvmap back-ends: OCIO=${ENVMAP_HAS_OCIO} GL=${ENVMAP_HAS_GL}
 
 add_subdirectory(libenvmap)
 add_subdirectory(tools)
+# Verification support for the tests, and envmap-bench (bench/accuracy/CMakeLists.txt).
+if(ENVMAP_BUILD_TESTS OR ENVMAP_BUILD_BENCH)
+  add_subdirectory(bench/accuracy)
+endif()
 
 if(ENVMAP_BUILD_TESTS)
   enable_testing()

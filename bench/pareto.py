@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Summarise bench/results/accuracy.tsv (envmap bench accuracy) per output size:
+"""Summarise bench/results/accuracy.tsv (envmap-bench accuracy) per output size:
   1. every method's median time and error over the conversion pairs it ran, and on how many of
      those pairs it is on the error/time Pareto frontier of that pair (like with like: a
      frontier is computed among the methods that ran the same pair);

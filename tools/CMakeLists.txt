@@ -1,8 +1,12 @@
 # The `envmap` command-line tool: one source file per subcommand (tools/envmap/cmd_*.cpp).
-file(GLOB ENVMAP_CLI_SOURCES CONFIGURE_DEPENDS envmap/*.cpp)
-add_executable(envmap_cli ${ENVMAP_CLI_SOURCES})
-set_target_properties(envmap_cli PROPERTIES OUTPUT_NAME envmap)
-target_link_libraries(envmap_cli PRIVATE envmap envmap_warnings)
-target_compile_definitions(envmap_cli PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Its shared layer (argument parsing, exit codes, option groups, JSON output) is the library
+# envmap_cli_common, which envmap-bench (bench/accuracy/) links as well.
 find_package(nlohmann_json 3 CONFIG REQUIRED)
-target_link_libraries(envmap_cli PRIVATE nlohmann_json::nlohmann_json)
+add_library(envmap_cli_common STATIC envmap/cli.cpp envmap/options.cpp)
+target_include_directories(envmap_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/envmap)
+target_link_libraries(envmap_cli_common PUBLIC envmap nlohmann_json::nlohmann_json PRIVATE envmap_warnings)
+
+file(GLOB ENVMAP_CLI_SOURCES CONFIGURE_DEPENDS envmap/cmd_*.cpp)
+add_executable(envmap_cli envmap/main.cpp ${ENVMAP_CLI_SOURCES})
+set_target_properties(envmap_cli PROPERTIES OUTPUT_NAME envmap)
+target_link_libraries(envmap_cli PRIVATE envmap_cli_common envmap_warnings)

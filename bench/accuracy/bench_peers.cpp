@@ -1,4 +1,4 @@
-// Peers of `envmap bench accuracy`: exrenvmap (OpenEXR), ffmpeg's v360 filter, cmgen
+// Peers of `envmap-bench accuracy`: exrenvmap (OpenEXR), ffmpeg's v360 filter, cmgen
 // (Filament), each run as a process on files when it is on PATH.
 //
 // Nothing about a peer's face order, face orientation, lat-long centre or texel grid is
@@ -44,7 +44,7 @@
 #include <mutex>
 #include <sstream>
 
-namespace envmap::cli {
+namespace envmap::bench {
 
 namespace {
 
@@ -750,11 +750,11 @@ std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs, 
                 out.push_back(std::move(r));
             }
         } catch (const Error& err) {
-            std::cerr << "envmap bench: peer " << peer << " skipped for " << toString(from) << " -> " << toString(to)
+            std::cerr << "envmap-bench: peer " << peer << " skipped for " << toString(from) << " -> " << toString(to)
                       << " at size " << size << ": " << err.what() << "\n";
         }
     }
     return out;
 }
 
-}  // namespace envmap::cli
+}  // namespace envmap::bench

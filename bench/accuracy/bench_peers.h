@@ -1,4 +1,4 @@
-// Peers for `envmap bench accuracy`: OpenEXR's exrenvmap, ffmpeg's v360 filter and
+// Peers for `envmap-bench accuracy`: OpenEXR's exrenvmap, ffmpeg's v360 filter and
 // Filament's cmgen, run on the same source as libenvmap when they are installed. Each
 // peer's conventions (face order and orientation, lat-long centre and texel grid) are learnt
 // from what it writes for a map whose texels hold their own direction, not assumed.
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace envmap::cli {
+namespace envmap::bench {
 
 struct PeerRun {
     std::string peer;    // "exrenvmap", "ffmpeg-v360", "cmgen"
@@ -21,7 +21,7 @@ struct PeerRun {
     int runs = 0;        // timed runs behind the median
     EnvMap output;       // resampled into libenvmap's conventions (format `to`, the same size)
     std::string note;    // e.g. "clips HDR to half", "single-threaded"
-    // Added by bench_peers.cpp (cmd_bench.cpp does not need them):
+    // Added by bench_peers.cpp (cmd_accuracy.cpp does not need them):
     EnvMap native;           // the peer's texels moved (never resampled) into our face order and
                              // orientation, on the peer's own grid; `output` is this map when
                              // that grid is Cell, else this map resampled onto Cell
@@ -71,4 +71,4 @@ std::vector<std::string> installedPeers();
 // Learns (or returns the cached) conventions of `peer` for from -> to.
 PeerConvention learnPeer(const std::string& peer, Format from, Format to);
 
-}  // namespace envmap::cli
+}  // namespace envmap::bench

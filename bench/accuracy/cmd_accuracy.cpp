@@ -1,10 +1,13 @@
-// envmap bench accuracy: error against run time for every conversion pair, filter, output
+// envmap-bench accuracy: error against run time for every conversion pair, filter, output
 // size, thread count and device, on an analytic HDR environment with known truth; peers
 // (exrenvmap, ffmpeg v360, cmgen) run on the same cases when installed (bench_peers.h).
-// Writes a TSV, a markdown table and a log-log plot under --out (bench/results by default).
+// Writes a TSV, a markdown table and a log-log plot under --out (./bench-results by default:
+// committed results under bench/results are only rewritten when --out names them).
 #include "bench_peers.h"
+#include "bench_tool.h"
 #include "cli.h"
 #include "options.h"
+#include "synthetic.h"
 
 #include <envmap/analyze.h>
 #include <envmap/convert.h>
@@ -12,7 +15,6 @@
 #include <envmap/io.h>
 #include <envmap/parallel.h>
 #include <envmap/plot.h>
-#include <envmap/synthetic.h>
 
 #include <algorithm>
 #include <chrono>
@@ -23,12 +25,18 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
-namespace envmap::cli {
+namespace envmap::bench {
+
+using namespace cli;
 
 namespace {
+
+// The default --out: a fresh folder in the working directory, never the committed results.
+constexpr const char* kDefaultOut = "bench-results";
 
 std::vector<OptionSpec> spec() {
     return {
@@ -45,33 +53,12 @@ std::vector<OptionSpec> spec() {
          "S"},
         {"no-peers", false, "do not run exrenvmap, ffmpeg or cmgen"},
         {"quick", false, "small smoke run: sizes 16,32, source 64, 3 runs"},
-        {"out", true, "folder for accuracy.tsv, accuracy.md, accuracy.png (default bench/results)", "DIR"},
+        {"out", true, "folder for accuracy.tsv, accuracy.md, accuracy.png (default ./bench-results)", "DIR"},
         {"replot", true, "no runs: rewrite the table and plot under --out from this accuracy.tsv", "TSV"},
         {"json", false, "print all rows as JSON on stdout"},
         {"quiet", false, "no progress"},
         {"help", false, "this text"},
     };
-}
-
-std::vector<std::string> splitList(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string item;
-    while (std::getline(ss, item, ','))
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
-
-std::vector<int> intList(const std::string& s, const char* option) {
-    std::vector<int> out;
-    for (const auto& i : splitList(s)) {
-        try {
-            out.push_back(std::stoi(i));
-        } catch (const std::exception&) {
-            throw Error(Error::Kind::Usage, std::string(option) + ": '" + i + "' is not an integer");
-        }
-    }
-    return out;
 }
 
 // The test environment: smooth terms plus a 2-degree sun of peak 1000 (HDR).
@@ -226,6 +213,10 @@ RunInfo thisRun(double memcpyGBs) {
     return {date, int(std::thread::hardware_concurrency()), memcpyGBs};
 }
 
+// The first line of an accuracy.tsv starts with this tag: a fixed format tag, so that every
+// accuracy.tsv, those under bench/results included, replots.
+constexpr const char* kTsvTag = "# envmap bench accuracy";
+
 // Rows of an accuracy.tsv written by writeOutputs, and the run it came from (its first line),
 // for --replot. Columns are found by their header names.
 std::vector<Row> readTsv(const std::string& path, RunInfo& info) {
@@ -235,10 +226,10 @@ std::vector<Row> readTsv(const std::string& path, RunInfo& info) {
     std::getline(in, first);
     std::getline(in, header);
     {
-        // "# envmap bench accuracy, DATE, N cores, memcpy X GB/s"
+        // "# envmap bench accuracy, DATE, N cores, memcpy X GB/s" (kTsvTag)
         std::vector<std::string> parts = splitList(first);
-        if (parts.size() < 4 || first.rfind("# envmap bench accuracy", 0) != 0)
-            throw Error(Error::Kind::Input, "--replot: " + path + " is not an accuracy.tsv of envmap bench");
+        if (parts.size() < 4 || first.rfind(kTsvTag, 0) != 0)
+            throw Error(Error::Kind::Input, "--replot: " + path + " is not an accuracy.tsv of envmap-bench");
         // Fields: " DATE", " N cores", " memcpy X GB/s" (leading spaces; atoi/atof skip them).
         const std::size_t d = parts[1].find_first_not_of(' ');
         info.date = d == std::string::npos ? std::string() : parts[1].substr(d);
@@ -300,7 +291,7 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, const Ru
     const char* date = run.date.c_str();
     {
         std::ofstream tsv(dir + "/accuracy.tsv.tmp");
-        tsv << "# envmap bench accuracy, " << date << ", " << cores << " cores, memcpy " << fmt(memcpyGBs) << " GB/s\n";
+        tsv << kTsvTag << ", " << date << ", " << cores << " cores, memcpy " << fmt(memcpyGBs) << " GB/s\n";
         tsv << "from\tto\tfilter\tdevice\tsize\tthreads\ttexels\truns\tseconds\tmtexel_per_s\tupload_s\tdraw_s\treadback_s"
                "\trmse_avg\tmax_rel_avg\trmse_point\tmax_rel_point\tlobe_energy_err\tenergy_err\tnote\n";
         for (const Row& r : rows)
@@ -313,7 +304,7 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, const Ru
     std::filesystem::rename(dir + "/accuracy.tsv.tmp", dir + "/accuracy.tsv");
     {
         std::ofstream md(dir + "/accuracy.md.tmp");
-        md << "# Error against run time\n\nGenerated by `envmap bench accuracy` on " << date << ", " << cores
+        md << "# Error against run time\n\nGenerated by `envmap-bench accuracy` on " << date << ", " << cores
            << " cores (memcpy " << fmt(memcpyGBs) << " GB/s). Environment: smooth terms plus a 2-degree sun of peak "
               "1000; the source holds texel averages at the source size. Errors are solid-angle weighted and "
               "relative: `rmse avg` against the true texel averages, `rmse point` against the value at texel "
@@ -379,35 +370,26 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, const Ru
     }
     if (!panels.empty())
         writeImage(plot::linePlot(panels, 760, 460,
-                                  "envmap bench accuracy, " + std::string(date) + ", " + std::to_string(cores) +
+                                  "envmap-bench accuracy, " + std::string(date) + ", " + std::to_string(cores) +
                                       " cores: each point one conversion pair; filled: CPU (" +
                                       std::to_string(maxThreads) + " threads) and peers (their widest variant), outlined: GPU"),
                    dir + "/accuracy.png");
 }
 
-}  // namespace
+// The matrix of cases a run measures, from the options.
+struct Matrix {
+    std::vector<std::pair<Format, Format>> pairs;
+    std::vector<Filter> filters;
+    std::vector<int> sizes, threads;
+    std::vector<std::string> devices;
+    int sourceSize = 0, runs = 0;
+    double caseSeconds = 0;
+    bool peers = true;
+    std::string outDir;
+    std::size_t caseCount() const { return pairs.size() * filters.size() * sizes.size() * (threads.size() + 1); }
+};
 
-int cmdBench(const std::vector<std::string>& argv) {
-    const auto sp = spec();
-    Args a(argv, sp);
-    if (a.has("help") || a.positional().empty()) {
-        std::cout << usageText("envmap bench accuracy [options]",
-                               "Error against run time for conversion pairs x filters x sizes x threads x devices\n"
-                               "on an analytic HDR environment; peers run on the same cases when installed.",
-                               sp);
-        return a.has("help") ? kOk : kUsage;
-    }
-    if (a.positional()[0] != "accuracy")
-        throw Error(Error::Kind::Usage, "unknown benchmark '" + a.positional()[0] + "' (expected: accuracy)");
-    const bool quick = a.has("quick"), json = a.has("json"), quiet = a.has("quiet") || json;
-    if (a.has("replot")) {
-        RunInfo info;
-        const std::vector<Row> old = readTsv(a.get("replot"), info);
-        writeOutputs(old, a.get("out", std::string(ENVMAP_SOURCE_DIR) + "/bench/results"), info);
-        if (!quiet) std::cout << "rewrote " << a.get("out", "bench/results") << "/accuracy.{tsv,md,png} from " << old.size() << " rows\n";
-        return kOk;
-    }
-
+std::vector<std::pair<Format, Format>> pairsFrom(const Args& a) {
     std::vector<std::pair<Format, Format>> pairs;
     if (a.has("pairs")) {
         for (const auto& p : splitList(a.get("pairs"))) {
@@ -415,144 +397,196 @@ int cmdBench(const std::vector<std::string>& argv) {
             if (colon == std::string::npos) throw Error(Error::Kind::Usage, "--pairs: expected FROM:TO, got '" + p + "'");
             pairs.push_back({parseFormatOrThrow(p.substr(0, colon), "--pairs"), parseFormatOrThrow(p.substr(colon + 1), "--pairs")});
         }
-    } else {
-        const std::pair<Format, Format> base[] = {{Format::Cube, Format::LatLong}, {Format::Cube, Format::Sphere},
-                                                  {Format::Cube, Format::Paraboloid}, {Format::LatLong, Format::Sphere},
-                                                  {Format::LatLong, Format::Paraboloid}};
-        for (auto [x, y] : base) {
-            pairs.push_back({x, y});
-            pairs.push_back({y, x});
-        }
+        return pairs;
     }
-    std::vector<Filter> filters;
-    for (const auto& f : splitList(a.get("filters", "nearest,bilinear,bicubic,area"))) filters.push_back(parseFilterOrThrow(f));
-    const std::vector<int> sizes = intList(a.get("sizes", quick ? "16,32" : "64,256,1024"), "--sizes");
-    const int sourceSize = a.getInt("source-size", quick ? 64 : 1024);
-    const std::vector<int> threadList = intList(a.get("threads", "1,0"), "--threads");
-    const int runs = a.getInt("runs", quick ? 3 : 5);
-    const double caseSeconds = a.getDouble("case-seconds", 10.0);
-    if (!(caseSeconds > 0)) throw Error(Error::Kind::Usage, "--case-seconds must be positive");
-    if (runs < 1 || sourceSize < 1) throw Error(Error::Kind::Usage, "--runs and --source-size must be positive");
-    for (int s : sizes)
+    const std::pair<Format, Format> base[] = {{Format::Cube, Format::LatLong}, {Format::Cube, Format::Sphere},
+                                              {Format::Cube, Format::Paraboloid}, {Format::LatLong, Format::Sphere},
+                                              {Format::LatLong, Format::Paraboloid}};
+    for (auto [x, y] : base) {
+        pairs.push_back({x, y});
+        pairs.push_back({y, x});
+    }
+    return pairs;
+}
+
+Matrix matrixFrom(const Args& a) {
+    const bool quick = a.has("quick");
+    Matrix m;
+    m.pairs = pairsFrom(a);
+    for (const auto& f : splitList(a.get("filters", "nearest,bilinear,bicubic,area"))) m.filters.push_back(parseFilterOrThrow(f));
+    m.sizes = intList(a.get("sizes", quick ? "16,32" : "64,256,1024"), "--sizes");
+    m.sourceSize = a.getInt("source-size", quick ? 64 : 1024);
+    m.threads = intList(a.get("threads", "1,0"), "--threads");
+    m.runs = a.getInt("runs", quick ? 3 : 5);
+    m.caseSeconds = a.getDouble("case-seconds", 10.0);
+    if (!(m.caseSeconds > 0)) throw Error(Error::Kind::Usage, "--case-seconds must be positive");
+    if (m.runs < 1 || m.sourceSize < 1) throw Error(Error::Kind::Usage, "--runs and --source-size must be positive");
+    for (int s : m.sizes)
         if (s < 1) throw Error(Error::Kind::Usage, "--sizes must be positive");
-    std::vector<std::string> devices = splitList(a.get("devices", gpuAvailable() ? "cpu,gpu" : "cpu"));
-    for (const auto& d : devices)
+    m.devices = splitList(a.get("devices", gpuAvailable() ? "cpu,gpu" : "cpu"));
+    for (const auto& d : m.devices)
         if (d != "cpu" && d != "gpu") throw Error(Error::Kind::Usage, "--devices: expected cpu or gpu, got '" + d + "'");
-    const std::string outDir = a.get("out", std::string(ENVMAP_SOURCE_DIR) + "/bench/results");
+    m.peers = !a.has("no-peers");
+    m.outDir = a.get("out", kDefaultOut);
+    return m;
+}
 
-    const AnalyticEnv env = benchEnv();
-    // memcpy bandwidth in this run, for the distance to the memory limit.
-    double memcpyGBs = 0;
-    {
-        std::vector<float> x(std::size_t(1) << 24, 1.0f), y(x.size());
-        std::vector<double> t;
-        for (int i = 0; i < 5; ++i) {
-            const auto t0 = std::chrono::steady_clock::now();
-            std::copy(x.begin(), x.end(), y.begin());
-            t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-        }
-        memcpyGBs = double(x.size() * sizeof(float)) / median(t) * 1e-9;
+// memcpy bandwidth in this run, for the distance to the memory limit.
+double memcpyBandwidthGBs() {
+    std::vector<float> x(std::size_t(1) << 24, 1.0f), y(x.size());
+    std::vector<double> t;
+    for (int i = 0; i < 5; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        std::copy(x.begin(), x.end(), y.begin());
+        t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
+    return double(x.size() * sizeof(float)) / median(t) * 1e-9;
+}
 
+// One case of libenvmap: `src` converted by `o` on `device`, timed by the repetition rule and
+// measured against `truth`. Nothing when the device does not offer the case (e.g. a filter
+// the GPU path lacks).
+std::optional<Row> runOurCase(const EnvMap& src, const ConvertOptions& o, const std::string& device, int size,
+                              const EnvMap& truth, const AnalyticEnv& env, const Matrix& m) {
+    Row r{std::string(toString(src.format())), std::string(toString(o.to)), std::string(toString(o.filter)),
+          device, size, device == "gpu" ? 0 : resolveThreads(o.threads)};
+    std::vector<double> t, up, dr, rb;
+    EnvMap out;
+    try {
+        // The warm-up also compiles the GPU's shaders.
+        GpuTimings gt;
+        double dt = 0;
+        budgetedRuns(
+            m.runs, m.caseSeconds,
+            [&] {
+                const auto t0 = std::chrono::steady_clock::now();
+                gt = {};
+                out = device == "gpu" ? convertGpu(src, o, &gt) : convert(src, o);
+                dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                return dt;
+            },
+            [&] {
+                t.push_back(dt);
+                up.push_back(gt.upload);
+                dr.push_back(gt.draw);
+                rb.push_back(gt.readback);
+            });
+    } catch (const Error& e) {
+        if (e.kind() != Error::Kind::Unsupported) throw;
+        return std::nullopt;
+    }
+    r.seconds = median(t);
+    r.runs = int(t.size());
+    r.upload = median(up);
+    r.draw = median(dr);
+    r.readback = median(rb);
+    r.texels = std::int64_t(out.texelCount());
+    r.mtexelPerS = double(r.texels) / r.seconds * 1e-6;
+    r.err = measure(out, truth, env);
+    return r;
+}
+
+// The peers on the same case (they take lat-long or cube sources). `k` is the truth's
+// quadrature order, for a peer measured on its own texel grid.
+void addPeerRows(const EnvMap& src, Format to, int size, int outSize, int k, const EnvMap& truth, const AnalyticEnv& env,
+                 const Matrix& m, std::vector<Row>& rows) {
+    for (const PeerRun& pr : runPeers(src, to, outSize, m.runs, {}, m.caseSeconds)) {
+        Row r{std::string(toString(src.format())), std::string(toString(to)), pr.filter, pr.peer, size, pr.threads};
+        r.seconds = pr.seconds;
+        r.runs = pr.runs;
+        r.texels = std::int64_t(pr.output.texelCount());
+        r.mtexelPerS = double(r.texels) / r.seconds * 1e-6;
+        // A peer on another texel grid (exrenvmap: node) is measured on its own grid,
+        // against truth on that grid, so no resampling of ours adds to its error.
+        if (!pr.native.empty() && pr.native.grid() != Grid::Cell) {
+            const EnvMap nodeTruth = averagedTruth(to, outSize, pr.native.grid(), env, k);
+            r.err = measure(pr.native, nodeTruth, env);
+        } else {
+            r.err = measure(pr.output, truth, env);
+        }
+        r.note = pr.note;
+        rows.push_back(r);
+    }
+}
+
+// Every case of the matrix, pair by pair; the outputs are rewritten after every pair, so a
+// long run that is stopped keeps what it measured.
+std::vector<Row> runMatrix(const Matrix& m, const AnalyticEnv& env, double memcpyGBs, bool quiet) {
     std::vector<Row> rows;
     std::size_t caseIndex = 0;
-    const std::size_t caseCount = pairs.size() * filters.size() * sizes.size() * (threadList.size() + 1);
     Progress progress("bench", !quiet);
-    for (auto [from, to] : pairs) {
+    for (auto [from, to] : m.pairs) {
         // Source: texel averages of the environment at the source size.
-        const EnvMap src = averagedTruth(from, defaultSize(Format::Cube, sourceSize, from), Grid::Cell, env, 4);
-        for (int size : sizes) {
+        const EnvMap src = averagedTruth(from, defaultSize(Format::Cube, m.sourceSize, from), Grid::Cell, env, 4);
+        for (int size : m.sizes) {
             const int outSize = defaultSize(Format::Cube, size, to);
             const int k = std::clamp(int(std::ceil(512.0 / size)), 2, 8);
             const EnvMap truth = averagedTruth(to, outSize, Grid::Cell, env, k);
-            for (Filter filter : filters) {
-                for (const auto& device : devices) {
-                    const std::vector<int> tl = device == "gpu" ? std::vector<int>{0} : threadList;
-                    for (int threads : tl) {
-                        progress(double(caseIndex++) / double(caseCount));
+            for (Filter filter : m.filters)
+                for (const auto& device : m.devices)
+                    for (int threads : device == "gpu" ? std::vector<int>{0} : m.threads) {
+                        progress(double(caseIndex++) / double(m.caseCount()));
                         ConvertOptions o;
                         o.to = to;
                         o.size = outSize;
                         o.filter = filter;
                         o.threads = threads;
-                        Row r{std::string(toString(from)), std::string(toString(to)), std::string(toString(filter)),
-                              device, size, device == "gpu" ? 0 : resolveThreads(threads)};
-                        std::vector<double> t, up, dr, rb;
-                        EnvMap out;
-                        try {
-                            // The warm-up also compiles the GPU's shaders.
-                            GpuTimings gt;
-                            double dt = 0;
-                            budgetedRuns(
-                                runs, caseSeconds,
-                                [&] {
-                                    const auto t0 = std::chrono::steady_clock::now();
-                                    gt = {};
-                                    out = device == "gpu" ? convertGpu(src, o, &gt) : convert(src, o);
-                                    dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                                    return dt;
-                                },
-                                [&] {
-                                    t.push_back(dt);
-                                    up.push_back(gt.upload);
-                                    dr.push_back(gt.draw);
-                                    rb.push_back(gt.readback);
-                                });
-                        } catch (const Error& e) {
-                            if (e.kind() != Error::Kind::Unsupported) throw;
-                            continue;  // e.g. a filter the GPU path does not offer
-                        }
-                        r.seconds = median(t);
-                        r.runs = int(t.size());
-                        r.upload = median(up);
-                        r.draw = median(dr);
-                        r.readback = median(rb);
-                        r.texels = std::int64_t(out.texelCount());
-                        r.mtexelPerS = double(r.texels) / r.seconds * 1e-6;
-                        r.err = measure(out, truth, env);
-                        rows.push_back(r);
+                        if (auto r = runOurCase(src, o, device, size, truth, env, m)) rows.push_back(*r);
                     }
-                }
-            }
-            // Peers on the same case (they take lat-long or cube sources).
-            if (!a.has("no-peers"))
-                for (const PeerRun& pr : runPeers(src, to, outSize, runs, {}, caseSeconds)) {
-                    Row r{std::string(toString(from)), std::string(toString(to)), pr.filter, pr.peer, size, pr.threads};
-                    r.seconds = pr.seconds;
-                    r.runs = pr.runs;
-                    r.texels = std::int64_t(pr.output.texelCount());
-                    r.mtexelPerS = double(r.texels) / r.seconds * 1e-6;
-                    // A peer on another texel grid (exrenvmap: node) is measured on its own grid,
-                    // against truth on that grid, so no resampling of ours adds to its error.
-                    if (!pr.native.empty() && pr.native.grid() != Grid::Cell) {
-                        const EnvMap nodeTruth = averagedTruth(to, outSize, pr.native.grid(), env, k);
-                        r.err = measure(pr.native, nodeTruth, env);
-                    } else {
-                        r.err = measure(pr.output, truth, env);
-                    }
-                    r.note = pr.note;
-                    rows.push_back(r);
-                }
+            if (m.peers) addPeerRows(src, to, size, outSize, k, truth, env, m, rows);
         }
-        // Rewrite the outputs after every pair: a long run that is stopped keeps what it measured.
-        writeOutputs(rows, outDir, thisRun(memcpyGBs));
+        writeOutputs(rows, m.outDir, thisRun(memcpyGBs));
     }
     progress.finish();
-    writeOutputs(rows, outDir, thisRun(memcpyGBs));
-    if (json) {
-        nlohmann::json j = nlohmann::json::array();
-        for (const Row& r : rows)
-            j.push_back({{"from", r.from}, {"to", r.to}, {"filter", r.filter}, {"device", r.device}, {"size", r.size},
-                         {"threads", r.threads}, {"texels", r.texels}, {"runs", r.runs}, {"seconds", r.seconds},
-                         {"mtexel_per_s", r.mtexelPerS}, {"upload_s", r.upload}, {"draw_s", r.draw},
-                         {"readback_s", r.readback}, {"rmse_avg", r.err.rmseAvg}, {"max_rel_avg", r.err.maxRelAvg},
-                         {"rmse_point", r.err.rmsePoint}, {"max_rel_point", r.err.maxRelPoint},
-                         {"lobe_energy_err", r.err.lobeEnergy}, {"energy_err", r.err.energy}, {"note", r.note}});
-        printJson(j);
-    } else if (!a.has("quiet")) {
-        std::cout << "wrote " << outDir << "/accuracy.tsv and accuracy.md (" << rows.size() << " rows)\n";
-    }
+    return rows;
+}
+
+void printRowsJson(const std::vector<Row>& rows) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const Row& r : rows)
+        j.push_back({{"from", r.from}, {"to", r.to}, {"filter", r.filter}, {"device", r.device}, {"size", r.size},
+                     {"threads", r.threads}, {"texels", r.texels}, {"runs", r.runs}, {"seconds", r.seconds},
+                     {"mtexel_per_s", r.mtexelPerS}, {"upload_s", r.upload}, {"draw_s", r.draw},
+                     {"readback_s", r.readback}, {"rmse_avg", r.err.rmseAvg}, {"max_rel_avg", r.err.maxRelAvg},
+                     {"rmse_point", r.err.rmsePoint}, {"max_rel_point", r.err.maxRelPoint},
+                     {"lobe_energy_err", r.err.lobeEnergy}, {"energy_err", r.err.energy}, {"note", r.note}});
+    printJson(j);
+}
+
+int replot(const Args& a, bool quiet) {
+    RunInfo info;
+    const std::vector<Row> old = readTsv(a.get("replot"), info);
+    const std::string outDir = a.get("out", kDefaultOut);
+    writeOutputs(old, outDir, info);
+    if (!quiet) std::cout << "rewrote " << outDir << "/accuracy.{tsv,md,png} from " << old.size() << " rows\n";
     return kOk;
 }
 
-}  // namespace envmap::cli
+}  // namespace
+
+int cmdAccuracy(const std::vector<std::string>& argv) {
+    const auto sp = spec();
+    Args a(argv, sp);
+    if (a.has("help")) {
+        std::cout << usageText("envmap-bench accuracy [options]",
+                               "Error against run time for conversion pairs x filters x sizes x threads x devices\n"
+                               "on an analytic HDR environment; peers run on the same cases when installed.",
+                               sp);
+        return kOk;
+    }
+    if (!a.positional().empty())
+        throw Error(Error::Kind::Usage, "accuracy takes no positional arguments, got '" + a.positional()[0] + "'");
+    const bool json = a.has("json"), quiet = a.has("quiet") || json;
+    if (a.has("replot")) return replot(a, quiet);
+
+    const Matrix m = matrixFrom(a);
+    const AnalyticEnv env = benchEnv();
+    const double memcpyGBs = memcpyBandwidthGBs();
+    const std::vector<Row> rows = runMatrix(m, env, memcpyGBs, quiet);
+    writeOutputs(rows, m.outDir, thisRun(memcpyGBs));
+    if (json) printRowsJson(rows);
+    else if (!a.has("quiet")) std::cout << "wrote " << m.outDir << "/accuracy.tsv and accuracy.md (" << rows.size() << " rows)\n";
+    return kOk;
+}
+
+}  // namespace envmap::bench

@@ -1,6 +1,7 @@
 // Synthetic environments with known values: the analytic truth behind the tests, the
-// benchmarks and `envmap bench`. Smooth low-order terms plus an optional small bright lobe
+// benchmarks and `envmap-bench`. Smooth low-order terms plus an optional small bright lobe
 // (a "sun"), with closed-form integrals so energy can be checked without a reference map.
+// Verification code, not part of the library (envmap_verify in bench/accuracy/CMakeLists.txt).
 #pragma once
 
 #include <envmap/envmap.h>

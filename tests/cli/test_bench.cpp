@@ -1,6 +1,7 @@
-// `envmap bench accuracy` end to end on a small matrix: the TSV's rows and columns, errors
+// `envmap-bench accuracy` end to end on a small matrix: the TSV's rows and columns, errors
 // that order the filters as they must on a 4:1 reduction, the markdown table and plot, and
-// --replot rewriting them from the TSV alone.
+// --replot rewriting them from the TSV alone; `envmap-bench solid-angle`; and `envmap` itself
+// without the benchmark commands.
 #include "support/cli_run.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,9 @@ using namespace envmap::test;
 namespace fs = std::filesystem;
 
 namespace {
+
+// Runs `envmap-bench ARGS`.
+Result runBench(const std::string& args, const TempDir& dir) { return runProgram(ENVMAP_BENCH_TOOL, args, dir); }
 
 std::vector<std::map<std::string, std::string>> readRows(const std::string& tsv) {
     std::istringstream in(readText(tsv));
@@ -44,7 +48,7 @@ TEST(BenchAccuracy, SmallMatrixWritesOrderedErrorsAndReplots) {
     TempDir dir;
     const std::string out = dir / "results";
     // Sources of 64 (cube-face equivalent) to outputs of 16 and 32: reductions of 4:1 and 2:1.
-    const Result r = runEnvmap("bench accuracy --quick --no-peers --devices cpu --pairs latlong:cube,cube:sphere "
+    const Result r = runBench("accuracy --quick --no-peers --devices cpu --pairs latlong:cube,cube:sphere "
                                "--filters nearest,bilinear,area --threads 1,2 --quiet --out " + q(out),
                                dir);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -84,7 +88,7 @@ TEST(BenchAccuracy, SmallMatrixWritesOrderedErrorsAndReplots) {
     const std::string tsv = readText(out + "/accuracy.tsv");
     fs::remove(out + "/accuracy.md");
     fs::remove(out + "/accuracy.png");
-    const Result rp = runEnvmap("bench accuracy --replot " + q(out + "/accuracy.tsv") + " --quiet --out " + q(out), dir);
+    const Result rp = runBench("accuracy --replot " + q(out + "/accuracy.tsv") + " --quiet --out " + q(out), dir);
     ASSERT_EQ(rp.code, 0) << rp.err;
     EXPECT_EQ(readText(out + "/accuracy.tsv"), tsv);
     EXPECT_EQ(readText(out + "/accuracy.md"), md);
@@ -92,8 +96,38 @@ TEST(BenchAccuracy, SmallMatrixWritesOrderedErrorsAndReplots) {
 
     // A file that is not such a TSV is an input error (exit 3), and nothing is written.
     std::ofstream(dir / "bad.tsv") << "hello\n";
-    const Result bad = runEnvmap("bench accuracy --replot " + q(dir / "bad.tsv") + " --out " + q(dir / "none"), dir);
+    const Result bad = runBench("accuracy --replot " + q(dir / "bad.tsv") + " --out " + q(dir / "none"), dir);
     EXPECT_EQ(bad.code, 3) << bad.err;
     EXPECT_NE(bad.err.find("not an accuracy.tsv"), std::string::npos) << bad.err;
     EXPECT_FALSE(fs::exists(dir / "none"));
+}
+
+// The solid-angle check: one row per size with the reference's verdict, the same JSON keys as
+// before it left `envmap analyze`.
+TEST(BenchSolidAngle, ReportsTheLibraryWithinAFewUlpsOfTheReference) {
+    TempDir dir;
+    const Result r = runBench("solid-angle --format cube --grid cell --sizes 1,16 --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* key : {"\"accuracy\"", "\"texels_checked\"", "\"all_texels\"", "\"rim_texels_checked\"",
+                            "\"max_rel_error\"", "\"max_rel_error_rim\"", "\"max_rel_error_textbook_double\"",
+                            "\"max_rel_error_textbook_float\""})
+        EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
+    const Result t = runBench("solid-angle --format sphere --sizes 16", dir);
+    ASSERT_EQ(t.code, 0) << t.err;
+    EXPECT_NE(t.out.find("textbook f64"), std::string::npos) << t.out;
+    EXPECT_EQ(runBench("solid-angle --sizes x", dir).code, 2);
+}
+
+// The shipped tool carries no benchmark: `envmap bench` and `envmap analyze --accuracy` are
+// usage errors, and its help does not list them.
+TEST(BenchSolidAngle, EnvmapHasNoBenchmarkCommands) {
+    TempDir dir;
+    EXPECT_EQ(runEnvmap("bench accuracy --quick", dir).code, 2);
+    EXPECT_EQ(runEnvmap("analyze --accuracy", dir).code, 2);
+    const Result help = runEnvmap("--help", dir);
+    EXPECT_EQ(help.code, 0);
+    EXPECT_EQ(help.out.find("bench"), std::string::npos) << help.out;
+    const Result bench = runBench("--help", dir);
+    EXPECT_EQ(bench.code, 0);
+    EXPECT_NE(bench.out.find("solid-angle"), std::string::npos) << bench.out;
 }

@@ -1,4 +1,4 @@
-// Peers of `envmap bench accuracy` (tools/envmap/bench_peers.cpp): the conventions learnt
+// Peers of `envmap-bench accuracy` (bench/accuracy/bench_peers.cpp): the conventions learnt
 // from each installed peer fit its output exactly, a direction map comes back through runPeers
 // as our own direction map, and a smooth analytic map agrees with libenvmap's conversion.
 // Each peer is skipped when it is not installed.
@@ -6,7 +6,7 @@
 
 #include <envmap/convert.h>
 #include <envmap/mapping/sphere.h>
-#include <envmap/synthetic.h>
+#include "synthetic.h"
 
 #include <gtest/gtest.h>
 
@@ -18,10 +18,10 @@
 namespace {
 
 using namespace envmap;
-using envmap::cli::PeerRun;
+using envmap::bench::PeerRun;
 
 bool installed(const std::string& peer) {
-    const auto v = cli::installedPeers();
+    const auto v = bench::installedPeers();
     return std::find(v.begin(), v.end(), peer) != v.end();
 }
 
@@ -63,7 +63,7 @@ double pitch(Format f, int w) { return f == Format::Cube ? 2.0 / w : f == Format
 void checkConventions(const std::string& peer) {
     if (!installed(peer)) GTEST_SKIP() << peer << " is not installed";
     for (const Pair& p : pairsOf(peer)) {
-        const cli::PeerConvention c = cli::learnPeer(peer, p.from, p.to);
+        const bench::PeerConvention c = bench::learnPeer(peer, p.from, p.to);
         SCOPED_TRACE(c.describe());
         ASSERT_TRUE(c.ok) << c.error;
         // An exact index permutation: the direction written into each texel is within a small
@@ -87,7 +87,7 @@ void checkDirectionsComeBack(const std::string& peer) {
     for (const Pair& p : pairsOf(peer)) {
         const int outSize = p.to == Format::Cube ? 32 : 128;
         const EnvMap src = directions(p.from, defaultSize(Format::Cube, 64, p.from));
-        const std::vector<PeerRun> runs = cli::runPeers(src, p.to, outSize, 0, {peer});
+        const std::vector<PeerRun> runs = bench::runPeers(src, p.to, outSize, 0, {peer});
         ASSERT_FALSE(runs.empty()) << peer << " gave nothing for " << toString(p.from) << " -> " << toString(p.to);
         const EnvMap want = directions(p.to, outSize);
         for (const PeerRun& r : runs) {
@@ -162,7 +162,7 @@ void checkAgreement(const std::string& peer) {
         o.size = outSize;
         const EnvMap ours = convert(src, o);
         const double oursErr = relRmse(ours, truth);
-        const std::vector<PeerRun> runs = cli::runPeers(src, p.to, outSize, 0, {peer});
+        const std::vector<PeerRun> runs = bench::runPeers(src, p.to, outSize, 0, {peer});
         ASSERT_FALSE(runs.empty());
         for (const PeerRun& r : runs) {
             if (r.peer != peer) continue;

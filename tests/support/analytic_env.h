@@ -1,8 +1,9 @@
-// The analytic test environments live in the library (envmap/synthetic.h) so that the
-// benchmarks and `envmap bench` use the same truth; tests keep their short names here.
+// The analytic test environments live in the verification support library
+// (bench/accuracy/synthetic.h) so that the tests, the benchmarks and `envmap-bench` use the
+// same truth; tests keep their short names here.
 #pragma once
 
-#include <envmap/synthetic.h>
+#include "synthetic.h"
 
 namespace envmap::test {
 using envmap::AnalyticEnv;

@@ -1,4 +1,4 @@
-// Running the built `envmap` (ENVMAP_CLI) from the CLI tests: a per-test temporary folder,
+// Running the built `envmap` (ENVMAP_CLI) and `envmap-bench` (ENVMAP_BENCH_TOOL) from the CLI tests: a per-test temporary folder,
 // the command's exit code and captured output.
 #pragma once
 
@@ -42,16 +42,19 @@ struct Result {
     std::string out, err;
 };
 
-// Runs `envmap ARGS` (arguments already shell-quoted where needed).
-inline Result runEnvmap(const std::string& args, const TempDir& dir) {
+// Runs `PROGRAM ARGS` (arguments already shell-quoted where needed).
+inline Result runProgram(const std::string& program, const std::string& args, const TempDir& dir) {
     const std::string o = dir / "stdout.txt", e = dir / "stderr.txt";
-    const int status = std::system((std::string("'") + ENVMAP_CLI + "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
+    const int status = std::system(("'" + program + "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
     Result r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.out = readText(o);
     r.err = readText(e);
     return r;
 }
+
+// Runs `envmap ARGS`.
+inline Result runEnvmap(const std::string& args, const TempDir& dir) { return runProgram(ENVMAP_CLI, args, dir); }
 
 inline std::string q(const std::string& s) { return "'" + s + "'"; }
 

@@ -3,6 +3,8 @@
 #include <envmap/analyze.h>
 #include <envmap/error.h>
 
+#include "solid_angle_accuracy.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>

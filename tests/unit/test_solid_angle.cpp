@@ -5,6 +5,7 @@
 #include <envmap/envmap.h>
 #include <envmap/mapping/solid_angle.h>
 
+#include "solid_angle_accuracy.h"
 #include "solid_angle_internal.h"
 #include "solid_angle_reference.h"
 

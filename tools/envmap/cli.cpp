@@ -1,6 +1,9 @@
 #include "cli.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
@@ -140,6 +143,36 @@ std::function<bool(double)> Progress::callback() {
 void Progress::finish() {
     if (enabled_ && !finished_ && lastPercent_ >= 0) std::fprintf(stderr, "\n");
     finished_ = true;
+}
+
+std::string commandList(const std::vector<Command>& table) {
+    std::size_t width = 10;
+    for (const auto& c : table) width = std::max(width, std::string(c.name).size() + 2);
+    std::string out;
+    for (const auto& c : table)
+        out += "  " + std::string(c.name) + std::string(width - std::string(c.name).size(), ' ') + c.summary + "\n";
+    return out;
+}
+
+int dispatch(const char* program, const std::vector<Command>& table, const std::vector<std::string>& args) {
+    for (const auto& c : table) {
+        if (args.empty() || args[0] != c.name) continue;
+        try {
+            return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
+        } catch (const Error& e) {
+            std::cerr << program << " " << c.name << ": error: " << e.what() << std::endl;
+            return exitCodeFor(e.kind());
+        } catch (const std::bad_alloc&) {
+            std::cerr << program << " " << c.name << ": error: out of memory" << std::endl;
+            return kInternal;
+        } catch (const std::exception& e) {
+            std::cerr << program << " " << c.name << ": internal error: " << e.what() << std::endl;
+            return kInternal;
+        }
+    }
+    std::cerr << program << ": unknown command '" << (args.empty() ? std::string() : args[0]) << "' (see " << program
+              << " --help)" << std::endl;
+    return kUsage;
 }
 
 void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }

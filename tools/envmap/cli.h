@@ -84,6 +84,12 @@ struct Command {
     int (*run)(const std::vector<std::string>& args);
 };
 const std::vector<Command>& commands();
+// Runs the command of `table` named by args[0] with the remaining arguments: its exit code, or
+// the code of the error it threw, printed as "PROGRAM NAME: error: ..."; kUsage for an
+// unknown command.
+// "  name      summary" lines, the summaries aligned (at column 12 at least).
+std::string commandList(const std::vector<Command>& table);
+int dispatch(const char* program, const std::vector<Command>& table, const std::vector<std::string>& args);
 
 // Entry points (one file each: cmd_<name>.cpp).
 int cmdConvert(const std::vector<std::string>& args);
@@ -91,6 +97,5 @@ int cmdInfo(const std::vector<std::string>& args);
 int cmdAnalyze(const std::vector<std::string>& args);
 int cmdBake(const std::vector<std::string>& args);
 int cmdPreview(const std::vector<std::string>& args);
-int cmdBench(const std::vector<std::string>& args);
 
 }  // namespace envmap::cli

@@ -3,7 +3,8 @@
 //   envmap analyze --format F --size N [--layout L] [--grid G] [--json] [--maps PREFIX]
 //   envmap analyze FILE [--json] [--maps PREFIX]          geometry of the map in FILE
 //   envmap analyze --compare --budget TEXELS [--grid G] [--plot FILE.png] [--json]
-//   envmap analyze --accuracy [--format F] [--grid G] [--sizes N,N,...] [--json]
+// The accuracy of the solid angles against a 113-bit reference is measured by
+// `envmap-bench solid-angle` (bench/accuracy/).
 #include "cli.h"
 #include "options.h"
 
@@ -15,7 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <sstream>
+
 
 namespace envmap::cli {
 
@@ -34,8 +35,6 @@ std::vector<OptionSpec> spec() {
         {"compare", false, "every format at the same texel budget (needs --budget)"},
         {"budget", true, "texel budget for --compare", "TEXELS"},
         {"plot", true, "--compare: write the distributions as a PNG plot", "FILE"},
-        {"accuracy", false, "measure the solid angles against a 113-bit reference and the textbook formulas"},
-        {"sizes", true, "--accuracy: comma-separated sizes (default 1,16,256,4096,65536)", "LIST"},
         {"threads", true, "worker threads (0 = all; results do not depend on it)", "N"},
         {"json", false, "print one JSON object"},
         {"help", false, "this text"},
@@ -46,9 +45,7 @@ std::vector<OptionSpec> spec() {
 
 Grid gridFrom(const Args& a, Grid fallback = Grid::Cell) {
     if (!a.has("grid")) return fallback;
-    auto g = parseGrid(a.get("grid"));
-    if (!g) throw Error(Error::Kind::Usage, "--grid: expected cell or node, got '" + a.get("grid") + "'");
-    return *g;
+    return parseGridOrThrow(a.get("grid"), "--grid");
 }
 
 nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -247,62 +244,6 @@ int runCompare(const Args& a) {
     return kOk;
 }
 
-int runAccuracy(const Args& a) {
-    std::vector<Format> formats;
-    if (a.has("format")) formats.push_back(parseFormatOrThrow(a.get("format"), "--format"));
-    else formats.assign(std::begin(kAllFormats), std::end(kAllFormats));
-    std::vector<Grid> grids;
-    if (a.has("grid")) grids.push_back(gridFrom(a));
-    else grids = {Grid::Cell, Grid::Node};
-    std::vector<int> sizes{1, 16, 256, 4096, 65536};
-    if (a.has("sizes")) {
-        sizes.clear();
-        std::stringstream ss(a.get("sizes"));
-        std::string item;
-        while (std::getline(ss, item, ',')) {
-            try {
-                sizes.push_back(std::stoi(item));
-            } catch (const std::exception&) {
-                throw Error(Error::Kind::Usage, "--sizes: '" + item + "' is not an integer");
-            }
-        }
-    }
-    const int threads = a.getInt("threads", 0);
-    nlohmann::json rows = nlohmann::json::array();
-    if (!a.has("json"))
-        std::printf("%-11s %-5s %6s %8s %8s %12s %12s %12s %12s\n", "format", "grid", "size", "texels", "rim", "library",
-                    "rim texels", "textbook f64", "textbook f32");
-    for (Format f : formats)
-        for (Grid g : grids)
-            for (int n : sizes) {
-                if (f == Format::LatLong && (n < 2 || n % 2)) continue;
-                const SolidAngleAccuracy r = measureSolidAngleAccuracy(f, g, n, 4096, threads);
-                if (a.has("json")) {
-                    rows.push_back({{"format", toString(f)},
-                                    {"grid", toString(g)},
-                                    {"size", n},
-                                    {"texels_checked", r.texelsChecked},
-                                    {"all_texels", r.allTexels},
-                                    {"rim_texels_checked", r.partialChecked},
-                                    {"max_rel_error", r.maxRelError},
-                                    {"max_rel_error_rim", r.maxRelErrorPartial},
-                                    {"max_rel_error_textbook_double", r.maxRelErrorNaiveDouble},
-                                    {"max_rel_error_textbook_float", r.maxRelErrorNaiveFloat}});
-                } else {
-                    std::printf("%-11s %-5s %6d %8lld %8lld %12.3g %12.3g %12.3g %12.3g\n", std::string(toString(f)).c_str(),
-                                std::string(toString(g)).c_str(), n, static_cast<long long>(r.texelsChecked),
-                                static_cast<long long>(r.partialChecked), r.maxRelError, r.maxRelErrorPartial,
-                                r.maxRelErrorNaiveDouble, r.maxRelErrorNaiveFloat);
-                }
-            }
-    if (a.has("json")) printJson({{"accuracy", rows}});
-    else
-        std::cout << "\nworst relative error per texel against a binary128 reference (one face: all texels up to 4096,\n"
-                     "else a 64x64 grid of texels plus every rim texel of the sampled rows). textbook: cube four-corner\n"
-                     "atan antiderivative, lat-long sine difference, disks Green's theorem on the clipped texel.\n";
-    return kOk;
-}
-
 }  // namespace
 
 int cmdAnalyze(const std::vector<std::string>& argv) {
@@ -310,17 +251,17 @@ int cmdAnalyze(const std::vector<std::string>& argv) {
     Args a(argv, sp);
     if (a.has("help")) {
         std::cout << usageText(
-            "envmap analyze --format F --size N [options] | FILE [options] | --compare --budget TEXELS | --accuracy",
+            "envmap analyze --format F --size N [options] | FILE [options] | --compare --budget TEXELS",
             "Exact per-texel solid angle and distortion of an environment-map format: totals, extremes,\n"
             "coefficient of variation, unused texels, anisotropy (singular value ratio of the mapping's\n"
             "Jacobian), worst angular size per texel and the effective resolution for the texel budget.\n"
             "FILE takes the geometry (format, size, grid, layout) of a map file. --compare puts every format\n"
-            "at one texel budget side by side; --accuracy checks the solid angles against a 113-bit reference.",
+            "at one texel budget side by side. (envmap-bench solid-angle checks the solid angles against a\n"
+            "113-bit reference.)",
             sp);
         return kOk;
     }
     if (a.has("compare")) return runCompare(a);
-    if (a.has("accuracy")) return runAccuracy(a);
 
     Format f;
     int size;
@@ -337,7 +278,7 @@ int cmdAnalyze(const std::vector<std::string>& argv) {
         if (!a.has("layout")) layout = m.layout();
     } else {
         if (!a.has("format") || !a.has("size"))
-            throw Error(Error::Kind::Usage, "analyze needs --format and --size, a FILE, --compare or --accuracy (see --help)");
+            throw Error(Error::Kind::Usage, "analyze needs --format and --size, a FILE or --compare (see --help)");
         f = parseFormatOrThrow(a.get("format"), "--format");
         size = a.getInt("size", 0);
         g = gridFrom(a);

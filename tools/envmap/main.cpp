@@ -4,7 +4,6 @@
 #include <envmap/features.h>
 #include <envmap/gpu.h>
 
-#include <exception>
 #include <iostream>
 
 namespace envmap::cli {
@@ -16,7 +15,6 @@ const std::vector<Command>& commands() {
         {"analyze", "per-texel solid angle and distortion of a format", cmdAnalyze},
         {"bake", "bake a cube map from a scene (raster on the GPU or Embree rays)", cmdBake},
         {"preview", "render a reflective object lit by a map", cmdPreview},
-        {"bench", "measure error against run time", cmdBench},
     };
     return table;
 }
@@ -43,9 +41,7 @@ void printVersion() {
 
 void printHelp() {
     std::cout << "usage: envmap <command> [options]    (envmap <command> --help for details)\n\ncommands:\n";
-    for (const auto& c : envmap::cli::commands())
-        std::cout << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
-    std::cout << "\nexit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 output failed,\n"
+    std::cout << envmap::cli::commandList(envmap::cli::commands()) << "\nexit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 output failed,\n"
                  "            5 unsupported here (back-end missing), 6 numeric policy (--nan error)\n";
 }
 
@@ -62,21 +58,5 @@ int main(int argc, char** argv) {
         printVersion();
         return kOk;
     }
-    for (const auto& c : commands()) {
-        if (args[0] != c.name) continue;
-        try {
-            return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
-        } catch (const envmap::Error& e) {
-            std::cerr << "envmap " << c.name << ": error: " << e.what() << std::endl;
-            return exitCodeFor(e.kind());
-        } catch (const std::bad_alloc&) {
-            std::cerr << "envmap " << c.name << ": error: out of memory" << std::endl;
-            return kInternal;
-        } catch (const std::exception& e) {
-            std::cerr << "envmap " << c.name << ": internal error: " << e.what() << std::endl;
-            return kInternal;
-        }
-    }
-    std::cerr << "envmap: unknown command '" << args[0] << "' (see envmap --help)" << std::endl;
-    return kUsage;
+    return dispatch("envmap", commands(), args);
 }

@@ -28,6 +28,11 @@ Layout parseLayoutOrThrow(const std::string& s, const char* option) {
                                         "hstrip, vstrip or exr");
 }
 
+Grid parseGridOrThrow(const std::string& s, const char* option) {
+    if (auto g = parseGrid(s)) return *g;
+    throw Error(Error::Kind::Usage, std::string(option) + ": expected cell or node, got '" + s + "'");
+}
+
 Filter parseFilterOrThrow(const std::string& s) {
     if (auto f = parseFilter(s)) return *f;
     throw Error(Error::Kind::Usage, "--filter: unknown filter '" + s + "'; expected nearest, bilinear, bicubic or area");
@@ -37,11 +42,7 @@ ReadOptions readOptionsFrom(const Args& a) {
     ReadOptions r;
     if (a.has("from")) r.format = parseFormatOrThrow(a.get("from"), "--from");
     if (a.has("in-layout")) r.layout = parseLayoutOrThrow(a.get("in-layout"), "--in-layout");
-    if (a.has("in-grid")) {
-        auto g = parseGrid(a.get("in-grid"));
-        if (!g) throw Error(Error::Kind::Usage, "--in-grid: expected cell or node, got '" + a.get("in-grid") + "'");
-        r.grid = *g;
-    }
+    if (a.has("in-grid")) r.grid = parseGridOrThrow(a.get("in-grid"), "--in-grid");
     r.colorspace = a.get("in-colorspace");
     return r;
 }

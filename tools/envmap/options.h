@@ -28,6 +28,7 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
 
 Format parseFormatOrThrow(const std::string& s, const char* option);
 Layout parseLayoutOrThrow(const std::string& s, const char* option);
+Grid parseGridOrThrow(const std::string& s, const char* option);
 Filter parseFilterOrThrow(const std::string& s);
 std::string extensionOf(const std::string& path);
 

@@ -4,7 +4,7 @@
 // 2v - 1) in [-1, 1], texel i covers [a0 / d, a1 / d] (TexelSpan). Widths, mid-points and the
 // radial quantities of the disk formats (d^2 - a^2 - b^2) are then exact, so nothing cancels
 // however small the texel is: every texelSolidAngle below is accurate to a few ulps at any
-// size (measured against a 113-bit reference: analyze.h, measureSolidAngleAccuracy, and
+// size (measured against a 113-bit reference: bench/accuracy/solid_angle_accuracy.h, and
 // docs/sampling.md). Totals over a map are 4 pi (2 pi per paraboloid half).
 //
 // Derivations (s, t the face coordinates of the mapping headers; X, Y the disk coordinates):

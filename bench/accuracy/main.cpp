@@ -1,0 +1,56 @@
+// envmap-bench — benchmarks and verification reports (bench_tool.h).
+#include "bench_tool.h"
+#include "cli.h"
+
+#include <iostream>
+#include <sstream>
+
+namespace envmap::bench {
+
+std::vector<std::string> splitList(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+std::vector<int> intList(const std::string& s, const char* option) {
+    std::vector<int> out;
+    for (const auto& i : splitList(s)) {
+        try {
+            out.push_back(std::stoi(i));
+        } catch (const std::exception&) {
+            throw Error(Error::Kind::Usage, std::string(option) + ": '" + i + "' is not an integer");
+        }
+    }
+    return out;
+}
+
+namespace {
+
+const std::vector<cli::Command>& commands() {
+    static const std::vector<cli::Command> table{
+        {"accuracy", "error against run time of every conversion, with peers (exrenvmap, ffmpeg, cmgen)", cmdAccuracy},
+        {"solid-angle", "texel solid angles against a 113-bit reference and the textbook formulas", cmdSolidAngle},
+        {"stability-report", "write docs/stability.md: the stiff and extreme cases, measured", cmdStabilityReport},
+    };
+    return table;
+}
+
+}  // namespace
+
+}  // namespace envmap::bench
+
+int main(int argc, char** argv) {
+    using namespace envmap;
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+        std::cout << "usage: envmap-bench <command> [options]    (envmap-bench <command> --help for details)\n\n"
+                     "Benchmarks and verification reports of libenvmap; nothing here is part of `envmap`.\n\ncommands:\n"
+                  << cli::commandList(bench::commands());
+        return args.empty() ? cli::kUsage : cli::kOk;
+    }
+    return cli::dispatch("envmap-bench", bench::commands(), args);
+}
