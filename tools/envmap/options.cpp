@@ -17,6 +17,7 @@ std::vector<OptionSpec> readOptionSpecs() {
 
 Format parseFormatOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Format>(s, option); }
 Layout parseLayoutOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Layout>(s, option); }
+Grid parseGridOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Grid>(s, option); }
 Filter parseFilterOrThrow(const std::string& s) { return parseModeOrThrow<Filter>(s, "--filter"); }
 
 ReadOptions readOptionsFrom(const Args& a) {
