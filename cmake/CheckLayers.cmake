@@ -3,7 +3,14 @@
 #     nothing from src/bake/, src/preview/, src/convert/ (features include infrastructure,
 #     never the reverse);
 #   * the math layer (libenvmap/include/envmap/mapping/) includes only mapping/ headers, GLM
-#     and the standard library.
+#     and the standard library;
+#   * the data layer (images, maps, layouts, the format registry, modes, errors) includes no
+#     algorithm, feature or back-end header (no sampler.h, convert.h, analyze.h, io.h, ...);
+#   * the sampler includes no conversion, analysis or feature header;
+#   * public headers include no dependency (OpenImageIO, OpenEXR, OpenColorIO, EGL, GL,
+#     Embree) and nothing from src/;
+#   * the library includes nothing from tools/, tests/ or bench/ (the product apart from its
+#     proof).
 # Run by ctest (tests/CMakeLists.txt, test "layers.include_rules"):
 #   cmake -DROOT=<source dir> -P cmake/CheckLayers.cmake
 # Fails (FATAL_ERROR) listing every file:line that breaks a rule.
@@ -41,6 +48,37 @@ foreach(f IN LISTS math)
     endif()
   endforeach()
 endforeach()
+
+# (file globs, forbidden include pattern, rule) of the other layers.
+set(dataFiles image envmap layout formats modes error filter parallel features)
+set(data)
+foreach(n IN LISTS dataFiles)
+  list(APPEND data "${ROOT}/libenvmap/include/envmap/${n}.h" "${ROOT}/libenvmap/src/${n}.cpp")
+endforeach()
+set(upper "envmap/(sampler|convert|analyze|io|bake|scene|preview|gpu|plot)\\.h")
+function(envmap_forbid files pattern rule)
+  foreach(f IN LISTS files)
+    if(NOT EXISTS "${f}")
+      continue()
+    endif()
+    file(RELATIVE_PATH rel "${ROOT}" "${f}")
+    envmap_includes("${f}" lines)
+    foreach(l IN LISTS lines)
+      if(l MATCHES "#[ \t]*include[ \t]*[\"<]${pattern}")
+        set(broken ${broken} "${rel}: ${rule}: ${l}")
+      endif()
+    endforeach()
+  endforeach()
+  set(broken "${broken}" PARENT_SCOPE)
+endfunction()
+envmap_forbid("${data}" "${upper}" "the data layer includes an upper layer")
+envmap_forbid("${ROOT}/libenvmap/include/envmap/sampler.h;${ROOT}/libenvmap/src/sampler.cpp"
+              "envmap/(convert|analyze|io|bake|scene|preview|gpu|plot)\\.h" "the sampler includes an upper layer")
+file(GLOB_RECURSE public "${ROOT}/libenvmap/include/*.h")
+envmap_forbid("${public}" "(OpenImageIO|OpenEXR|Imath|OpenColorIO|EGL|GL|embree3)/" "a public header includes a dependency")
+envmap_forbid("${public}" "(gl|embree|io|bake|preview|convert)/" "a public header includes the library's sources")
+file(GLOB_RECURSE lib "${ROOT}/libenvmap/*.h" "${ROOT}/libenvmap/*.cpp")
+envmap_forbid("${lib}" "(\\.\\./)*(tools|tests|bench|support)/" "the library includes the tools, tests or benchmarks")
 
 list(LENGTH infra ni)
 list(LENGTH math nm)

@@ -45,3 +45,26 @@ endif()
 # includes no feature folder; the math headers (include/envmap/mapping) only mapping/, GLM, std.
 add_test(NAME layers.include_rules
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+
+# The README's library example, compiled and run as it is written: the first ```cpp block
+# after "## Library" becomes a program that runs in a folder holding data/forest.exr, and
+# the cube it writes must read back as an OpenEXR cube on the node grid.
+file(READ ${PROJECT_SOURCE_DIR}/README.md _readme)
+string(FIND "${_readme}" "## Library" _at)
+string(SUBSTRING "${_readme}" ${_at} -1 _readme)
+string(REGEX MATCH "```cpp\n([^`]*)```" _block "${_readme}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "README.md: no ```cpp block after '## Library'")
+endif()
+set(ENVMAP_README_EXAMPLE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
+file(CONFIGURE OUTPUT ${ENVMAP_README_EXAMPLE} CONTENT "${CMAKE_MATCH_1}" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)
+add_executable(envmap_readme_example ${ENVMAP_README_EXAMPLE})
+target_link_libraries(envmap_readme_example PRIVATE envmap)
+set(_readme_dir ${CMAKE_CURRENT_BINARY_DIR}/readme_run)
+file(MAKE_DIRECTORY ${_readme_dir}/data)
+file(COPY ${PROJECT_SOURCE_DIR}/data/forest.exr DESTINATION ${_readme_dir}/data)
+add_test(NAME readme.library_example COMMAND envmap_readme_example WORKING_DIRECTORY ${_readme_dir})
+add_test(NAME readme.library_example_output COMMAND envmap_cli info cube.exr --json WORKING_DIRECTORY ${_readme_dir})
+set_tests_properties(readme.library_example_output PROPERTIES DEPENDS readme.library_example
+  PASS_REGULAR_EXPRESSION "\"exr_envmap\": \"cube\"[^}]*\"grid\": \"node\"[^}]*\"layout\": \"exr\"[^}]*\"size\": 256")

@@ -236,12 +236,7 @@ std::string describeOrient(Format f, const Orient& o) {
 
 // Angular size of one output texel near the middle of a face, for residuals in texels.
 double texelPitch(Format f, int w) {
-    switch (f) {
-        case Format::Cube: return 2.0 / w;
-        case Format::LatLong: return 2 * kPi<double> / w;
-        case Format::Sphere: return 4.0 / w;
-        default: return 4.0 / w;
-    }
+    return visit(f, [&](auto m) { return decltype(m)::centreTexelAngle(w); });
 }
 
 // ---- values in files ---------------------------------------------------------------------

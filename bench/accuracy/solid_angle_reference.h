@@ -15,6 +15,7 @@
 // face, which leaves a reference ~1e-22 relative: far below double's rounding.
 #pragma once
 
+#include <envmap/formats.h>
 #include "envmap/envmap.h"
 #include "envmap/mapping/solid_angle.h"
 
@@ -169,16 +170,24 @@ template <class T> T diskGreen(TexelSpan sx, TexelSpan sy, bool paraboloid) {
     return total;
 }
 
+// The textbook formula of each format, in precision T (one overload per format: a new
+// format without one does not compile here).
+template <class T> T textbook(cube::Mapping, Grid g, int size, int x, int y) {
+    return cubeFourCorner<T>(texelSpan(g, x, size), texelSpan(g, y, size));
+}
+template <class T> T textbook(latlong::Mapping, Grid g, int size, int x, int y) {
+    return latlongSinDifference<T>(texelSpan(g, x, size), texelSpan(g, y, size / 2));
+}
+template <class T> T textbook(sphere::Mapping, Grid g, int size, int x, int y) {
+    return diskGreen<T>(texelSpan(g, x, size), texelSpan(g, y, size).mirrored(), false);
+}
+template <class T> T textbook(paraboloid::Mapping, Grid g, int size, int x, int y) {
+    return diskGreen<T>(texelSpan(g, x, size), texelSpan(g, y, size).mirrored(), true);
+}
+
 // Texel (x, y) of any face of a map of the given format and --size, in precision T.
 template <class T> T texelSolidAngle(Format f, Grid g, int size, int x, int y) {
-    switch (f) {
-        case Format::Cube: return cubeFourCorner<T>(texelSpan(g, x, size), texelSpan(g, y, size));
-        case Format::LatLong: return latlongSinDifference<T>(texelSpan(g, x, size), texelSpan(g, y, size / 2));
-        case Format::Sphere:
-        case Format::Paraboloid:
-            return diskGreen<T>(texelSpan(g, x, size), texelSpan(g, y, size).mirrored(), f == Format::Paraboloid);
-    }
-    return T(0);
+    return visit(f, [&](auto m) { return textbook<T>(m, g, size, x, y); });
 }
 
 }  // namespace envmap::reference

@@ -47,7 +47,7 @@ Footprint footprint(Grid g, double u, double v, int w, int h) {
 }  // namespace
 
 EnvSampler::EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite)
-    : map_(map), filter_(filter), repair_(repairNonFinite) {
+    : map_(map), filter_(filter), seams_(seamsOf(map.format())), repair_(repairNonFinite) {
     if (filter == Filter::Area)
         throw Error(Error::Kind::Usage, "EnvSampler: 'area' is not a point filter (use nearest, bilinear or bicubic)");
     if (map.empty()) throw Error(Error::Kind::Usage, "EnvSampler: the map is empty");
@@ -57,7 +57,7 @@ EnvSampler::EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite)
     for (int f = 0; f < map.faceCount(); ++f) base_[f] = map.face(f).data;
     stride_ = map.face(0).rowStride;
     if (isDisk(map.format())) buildGuards();
-    if (map.format() == Format::Cube && map.grid() == Grid::Cell) buildCubeBorders();
+    if (seams_ == Seams::CubeEdges && map.grid() == Grid::Cell) buildCubeBorders();
 }
 
 std::size_t EnvSampler::borderSlot(int face, int x, int y) const {
@@ -191,7 +191,7 @@ void EnvSampler::buildGuards() {
                 for (int x = run.x0; x <= run.x1; ++x) {
                     float* out = guardValues_.data() + (std::size_t(f) * guardCount_ + run.offset + (x - run.x0)) * c_;
                     const double u = gridCentre<double>(g, x, w_), v = gridCentre<double>(g, y, h_);
-                    if (map_.format() == Format::Paraboloid) {
+                    if (seams_ == Seams::DiskHalves) {
                         // The continuation lands strictly inside the other half (radius 1/rho).
                         const FaceUV<double> p = paraboloid::toFace(paraboloid::toDirection(f, u, v));
                         interiorBilinear(p.face, p.u, p.v, out);
@@ -204,7 +204,7 @@ void EnvSampler::buildGuards() {
                     }
                 }
             }
-    if (map_.format() == Format::Sphere) {
+    if (seams_ == Seams::DiskRimPoint) {
         rimMean_.assign(c_, 0.0f);
         std::vector<double> sum(c_, 0.0);
         long n = 0;
@@ -241,11 +241,10 @@ const float* EnvSampler::guard(int face, int x, int y) const {
 }
 
 const float* EnvSampler::border(int face, int x, int y) const {
-    const Format f = map_.format();
     const Grid g = map_.grid();
-    if (f == Format::Cube && g == Grid::Cell)
+    if (seams_ == Seams::CubeEdges && g == Grid::Cell)
         return borders_.data() + borderSlot(face, std::clamp(x, -2, w_ + 1), std::clamp(y, -2, h_ + 1));
-    if (f == Format::LatLong && g == Grid::Cell) {
+    if (seams_ == Seams::Wrap && g == Grid::Cell) {
         // Over a pole: the mirrored row, half a turn around. Across the seam: wrap.
         if (y < 0) { y = std::min(-1 - y, h_ - 1); x += w_ / 2; }
         else if (y >= h_) { y = std::max(2 * h_ - 1 - y, 0); x += w_ / 2; }
@@ -333,7 +332,7 @@ void EnvSampler::sampleFace(int face, double u, double v, float* out) const {
         return;
     }
     interpolate(face, u, v, out);
-    if (map_.format() == Format::Sphere) {
+    if (seams_ == Seams::DiskRimPoint) {
         const Vec2d p = sphere::toDisk(u, v);
         const double rho = std::sqrt(p.x * p.x + p.y * p.y), rho0 = std::max(0.0, 1.0 - 1.0 / w_);
         if (rho > rho0) {
@@ -365,7 +364,7 @@ void EnvSampler::prefetch(const FaceUV<double>& p) const {
 void EnvSampler::sample(const Vec3d& d, float* out) const { sample(d, locate(d), out); }
 
 void EnvSampler::sample(const Vec3d& d, const FaceUV<double>& p, float* out) const {
-    if (map_.format() == Format::Paraboloid && filter_ != Filter::Nearest) {
+    if (seams_ == Seams::DiskHalves && filter_ != Filter::Nearest) {
         const double band = 1.0 / w_;
         const std::optional<Vec3d> n = safeNormalize(d);
         if (n && std::abs(n->z) < band) {

@@ -8,7 +8,7 @@
 //             one where it faces away, so that mask cut-outs show the inside) and writes its depth
 //   MATERIAL  0 mirror, 1 Fresnel (Schlick), 2 glossy (uLod), 3 matcap (eye-frame lookup)
 //   MASK      discard where the mask (channel 0, bilinear, repeat) < 0.5
-//   RIPPLE    the lecture's ripple on the reflection direction
+//   RIPPLE    a ripple on the reflection direction (docs/preview.md)
 #include "preview/common.glsl"
 #include "preview/lookup.glsl"
 

@@ -2,8 +2,8 @@
 // With DISPLACE, each vertex moves along its normal by uAmount x h(uv) and its normal is
 // rebuilt from the displaced tangents (preview::displaceMesh, geometry.cpp):
 //   P' = P + a h N,  N' = normalize((P_u + a h_u N) x (P_v + a h_v N)), on N's side,
-// with h_u, h_v central differences of one texel (the lecture's displacement shader moves
-// the position only).
+// with h_u, h_v central differences of one texel (the normal follows the displaced surface,
+// not only the position).
 // Variant defines: DISPLACE (0/1).
 #include "preview/common.glsl"
 

@@ -1,4 +1,4 @@
-// Robustness of the `envmap` tool (issue 7): a conversion killed (SIGKILL) while it writes
+// Robustness of the `envmap` tool: a conversion killed (SIGKILL) while it writes
 // leaves the earlier output byte-identical; bad inputs and options give one error line that
 // names the file, the problem and what was expected, with the documented exit code and
 // never a stack trace, an internal error or an uncaught exception; --half and --nan report

@@ -8,6 +8,7 @@
 
 #include "support/analytic_env.h"
 
+#include <envmap/formats.h>
 #include <envmap/analyze.h>
 #include <envmap/convert.h>
 #include <envmap/error.h>
@@ -102,23 +103,11 @@ inline std::vector<StiffCase> stiffCases() {
 #undef BOTH
 
 template <class T> FaceUV<T> toFaceT(Format f, const Vec3<T>& d) {
-    switch (f) {
-        case Format::Cube: return cube::toFace(d);
-        case Format::LatLong: return latlong::toFace(d);
-        case Format::Sphere: return sphere::toFace(d);
-        case Format::Paraboloid: return paraboloid::toFace(d);
-    }
-    return {};
+    return visit(f, [&](auto m) { return decltype(m)::toFace(d); });
 }
 
 template <class T> Vec3<T> toDirectionT(Format f, int face, T u, T v) {
-    switch (f) {
-        case Format::Cube: return cube::toDirection<T>(face, u, v);
-        case Format::LatLong: return latlong::toDirection<T>(u, v);
-        case Format::Sphere: return sphere::toDirection<T>(u, v);
-        case Format::Paraboloid: return paraboloid::toDirection<T>(face, u, v);
-    }
-    return {};
+    return visit(f, [&](auto m) { return decltype(m)::toDirection(face, u, v); });
 }
 
 inline LD angle(const Vec3<LD>& a, const Vec3<LD>& b) {

@@ -40,12 +40,13 @@ EnvMap directionCube(int n, Grid grid) {
     return m;
 }
 
+// Every single-image layout the format can be stored in.
 std::vector<Layout> layoutsFor(Format f) {
-    switch (f) {
-        case Format::Cube: return {Layout::HCross, Layout::VCross, Layout::HStrip, Layout::VStrip, Layout::ExrCube};
-        case Format::Paraboloid: return {Layout::SideBySide};
-        default: return {Layout::Single};
-    }
+    std::vector<Layout> r;
+    for (const ModeName<Layout>& l : modeNames(Layout{}))
+        if (modeName(l.value) == l.name && l.value != Layout::Auto && l.value != Layout::Separate && layoutValidFor(f, l.value))
+            r.push_back(l.value);
+    return r;
 }
 
 }  // namespace

@@ -207,7 +207,7 @@ TEST(Mapping, SphereMatchesGLSphereMapAndNotTheSeed) {
         const auto p = sphere::toFace(r);
         EXPECT_NEAR(p.u, s, 1e-12);
         EXPECT_NEAR(p.v, 1.0 - t, 1e-12);  // v runs down the stored image: v = 1 - t
-        // The seed's m (without the factor 2) sends many directions outside [0, 1].
+        // m without the factor 2 (a common slip) sends many directions outside [0, 1].
         const double mSeed = m / 2, sSeed = r.x / mSeed + 0.5;
         seedWouldLeave += (sSeed < 0 || sSeed > 1);
     }
@@ -264,7 +264,7 @@ TEST(Mapping, ParaboloidRimsCoincideAndContinuationCrossesOver) {
     EXPECT_EQ(b.face, paraboloid::Back);
     const Vec2d q = paraboloid::toDisk(b.u, b.v);
     EXPECT_NEAR(std::sqrt(q.x * q.x + q.y * q.y), 1.0 / std::sqrt(1.0 + 0.36), 1e-14);
-    // The seed's fragment shader: frontUV = R.xy / (2 (1 + R.z)) + 0.5 (with t = 1 - v).
+    // The usual fragment-shader form: frontUV = R.xy / (2 (1 + R.z)) + 0.5 (with t = 1 - v).
     const Vec3d r = glm::normalize(Vec3d(0.3, -0.5, 0.4));
     const auto fr = paraboloid::toFace(r);
     EXPECT_NEAR(fr.u, r.x / (2 * (1 + r.z)) + 0.5, 1e-15);

@@ -1,6 +1,7 @@
 // Exact texel solid angles and distortion (envmap/mapping/solid_angle.h, analyze.h):
 // totals, known limits, agreement with brute-force integration and with a 113-bit reference,
 // stability at every size, and how much the textbook formulas lose.
+#include <envmap/formats.h>
 #include <envmap/analyze.h>
 #include <envmap/envmap.h>
 #include <envmap/mapping/solid_angle.h>
@@ -39,16 +40,8 @@ double faceTotal(Format f) {
 }
 
 // The area element dOmega / (du dv) of each mapping, as derived in solid_angle.h.
-double density(Format f, double u, double v) {
-    const double s = 2 * u - 1, t = 2 * v - 1, r2 = s * s + t * t;
-    switch (f) {
-        case Format::Cube: return 4.0 / std::pow(1 + r2, 1.5);
-        case Format::LatLong: return 2 * kPiD * kPiD * std::cos(kPiD * (0.5 - v));
-        case Format::Sphere: return r2 <= 1 ? 16.0 : 0.0;
-        case Format::Paraboloid: return r2 <= 1 ? 16.0 / ((1 + r2) * (1 + r2)) : 0.0;
-    }
-    return 0;
-}
+// dOmega / (du dv) as the mappings state it (the registry's closed forms).
+double density(Format f, double u, double v) { return solidAngleDensity(f, u, v); }
 
 // Jacobian columns d(direction)/du, d(direction)/dv by central differences.
 void numericJacobian(Format f, int face, double u, double v, Vec3d& du, Vec3d& dv, double h = 1e-6) {

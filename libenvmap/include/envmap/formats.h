@@ -10,11 +10,13 @@
 // else in the library, the CLI or the tests switches on Format.
 //
 // What every Mapping provides (mapping/cube.h documents each member):
-//   format, names, faces, disk, rowsAlike              identity and symmetry
+//   format, names, label, faces, disk, rowsAlike       identity and symmetry
+//   seams, exrEnvmap                                   continuity rule, OpenEXR's name for it
 //   dims(size), validSize(size), sizeRule              what --size means
 //   toFace, toDirection, inDomain                      the mapping (float or double)
 //   solidAngleDensity, texelDensity                    local measures (area filter)
 //   texelSolidAngle, centreTexelAngle                  exact measures (analysis, bakers)
+//   smallestLevel                                      the end of a mip chain
 //   cubeEquivalent, sizeForCubeEquivalent              the default size rule
 //   shapeLayouts, otherLayouts, detectedByShape,
 //   defaultLayout(exr), faceNames, shapes              file layouts (layout.h)
@@ -123,6 +125,20 @@ inline int faceCount(Format f) {
 }
 inline bool isDisk(Format f) {
     return visit(f, [](auto m) { return decltype(m)::disk; });
+}
+inline Seams seamsOf(Format f) {
+    return visit(f, [](auto m) { return decltype(m)::seams; });
+}
+inline std::string_view exrEnvmapOf(Format f) {
+    return visit(f, [](auto m) { return std::string_view(decltype(m)::exrEnvmap); });
+}
+// The format whose OpenEXR `envmap` attribute is `value` ("latlong", "cube"), if any.
+inline std::optional<Format> formatOfExrEnvmap(std::string_view value) {
+    std::optional<Format> r;
+    forEachFormat([&](auto m) {
+        if (!r && !value.empty() && value == decltype(m)::exrEnvmap) r = decltype(m)::format;
+    });
+    return r;
 }
 // dOmega / (du dv) of a face at (u, v) (0 outside a disk).
 inline double solidAngleDensity(Format f, double u, double v) {

@@ -1,49 +1,11 @@
 // Preview: a reflective object lit by an environment map of any format, drawn in front of
-// that environment as a skybox. Two renderers compute the same picture (docs/preview.md):
-//   Gpu  OpenGL 4.5 (src/preview/gl.cpp, shaders/preview/): the skybox first with depth
-//        writes off (as the lecture draws it), then the object; the lookup goes through the
-//        format's own mapping in the shader: samplerCube for cubes, the sphere map's
-//        GL_SPHERE_MAP formula, front/back selection for paraboloids, lat-long.
-//   Cpu  the reference (src/preview/): rays against the analytic sphere or torus (Embree for
-//        meshes when built with it), the same camera, material, EnvSampler lookup and tone curve.
-//
-// Conventions (world frame of mapping/common.h: right-handed, +Y up):
-//   camera   orbits the origin: position = distance (sin yaw cos pitch, sin pitch, cos yaw cos pitch),
-//            looking at the origin with +Y up; fov is vertical, in degrees. yaw = pitch = 0 is the
-//            sphere map's own viewer (on +Z looking down -Z): there the world frame is the eye frame.
-//   objects  centred at the origin, radius 1: sphere (radius 1), torus (axis +Y, major radius 0.7,
-//            tube radius 0.3), teapot (Newell's 32 Bezier patches, tessellated in code), a mesh
-//            file (.obj, .gltf, .glb) centred on its bounding box and scaled to a bounding sphere
-//            of radius 1. Shading is two-sided: the normal is turned towards the viewer.
-//   uv       sphere: the lat-long (u, v) of the object-space normal (mapping/latlong.h); torus:
-//            u = 1/2 - atan2(x, z) / 2 pi around the axis, v = tube angle / 2 pi from the outer
-//            equator, upwards first; teapot: each patch covers [0,1]^2; mesh: the file's uvs.
-//            Mask and displacement images repeat outside [0,1]^2 and are read bilinearly
-//            (texel centres at (i + 1/2) / n), channel 0.
-//
-// Lookup per material, for the view ray d and the unit normal n facing the viewer,
-// r = d - 2 (d.n) n:
-//   Mirror   L(r)
-//   Fresnel  F L(r), F = F0 + (1 - F0) (1 - n.v)^5 (Schlick 1994), F0 = baseColor, v = -d
-//   Glossy   L_lod(r) of a prefiltered chain: level k is convert(env, size >> k, Filter::Area),
-//            i.e. the solid-angle-weighted mean over each coarser texel; lod = log2(w / t0),
-//            w = roughness * pi/2 the lobe width and t0 the format's texel angle at its
-//            face centre; levels are blended linearly (manual trilinear on both devices).
-//   Matcap   the sphere map as view-space lighting: the GL_SPHERE_MAP lookup of r expressed
-//            in the camera's eye frame (so it turns with the camera). Other formats are first
-//            converted to a sphere map (bilinear, matched size).
-// Sphere maps in the other materials (and the skybox) are looked up in their own frame, the
-// world frame of their viewer on +Z: exactly GL_SPHERE_MAP at the default camera, and as the
-// camera moves away the map's singular rim direction (-Z) comes into view.
-// Ripple (the lecture's ripple shader, on the reflection instead of a uv):
-//   phase = frequency * |uv - (1/2, 1/2)| + speed * time,
-//   r' = normalize(r + (amplitude / 1000) (sin(phase) e1 + cos(phase) e2)), with (e1, e2) an
-//   orthonormal basis perpendicular to r (Duff et al., "Building an Orthonormal Basis,
-//   Revisited", JCGT 6(1), 2017). The skybox is not rippled.
-// Blend (the lecture's mix of two textures over time): L = mix(L1(r + ripple w), L2(r +
-// ripple (1 - w)), w) with w = PreviewFrame::blend; the second map is converted to the first
-// one's format and size (bilinear) before rendering.
-//
+// that environment as a skybox, by two renderers that compute the same picture:
+//   Gpu  OpenGL 4.5 (src/preview/gl.cpp, shaders/preview/): the lookup goes through the
+//        format's own mapping in the shader.
+//   Cpu  the reference (src/preview/): rays against the analytic objects (Embree for meshes),
+//        the same camera, material, EnvSampler lookup and tone curve.
+// The camera, objects, uv, materials (mirror, Schlick's Fresnel, a glossy chain prefiltered
+// with Filter::Area, matcap), ripple and blend are defined in docs/preview.md.
 // Output: linear RGB (float, 3 channels), before exposure. toneMap() applies exposure and the
 // tone curve for 8-bit outputs; EXR outputs get the exposure only.
 #pragma once
@@ -110,7 +72,7 @@ struct PreviewCamera {
 };
 
 struct PreviewRipple {
-    double amplitude = 0.0, frequency = 0.0, speed = 0.0;  // the lecture's units (amplitude / 1000)
+    double amplitude = 0.0, frequency = 0.0, speed = 0.0;  // amplitude in thousandths of a radian
     bool enabled() const { return amplitude != 0.0; }
 };
 
@@ -138,7 +100,7 @@ struct PreviewFrame {
 };
 
 // Frame `index` of `frames`: yawOffset = 360 index / frames when `turntable`, time = index / 24
-// (24 frames per second), blend = (1 - cos(pi index / (frames - 1))) / 2 (the lecture's sine mix
+// (24 frames per second), blend = (1 - cos(pi index / (frames - 1))) / 2 (a sine mix
 // over half a period: the first map at the first frame, the second at the last; 1/2 for one frame).
 PreviewFrame previewFrame(int index, int frames, bool turntable);
 

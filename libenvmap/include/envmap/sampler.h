@@ -77,6 +77,7 @@ private:
 
     const EnvMap& map_;
     Filter filter_;
+    Seams seams_;  // the format's continuity rule
     bool repair_ = false;
     int w_ = 0, h_ = 0, c_ = 0;
     const float* base_[6] = {};

@@ -58,7 +58,7 @@ void prepareSource(const EnvMap& src, const ConvertOptions& o, PreparedSource& p
     p.texels = gpu::paddedTexels(sampler, p.pad);
     // The sphere map's rim value (EnvSampler blends to it in the outermost ring): the
     // sampler's own value at the rim point, where the blend weight is 1.
-    if (p.map->format() == Format::Sphere && p.lookup != Filter::Nearest) sampler.sampleFace(0, 1.0, 0.5, p.rimMean);
+    if (seamsOf(p.map->format()) == Seams::DiskRimPoint && p.lookup != Filter::Nearest) sampler.sampleFace(0, 1.0, 0.5, p.rimMean);
 }
 
 GLuint conversionProgram(gpu::Context& ctx, const EnvMap& source, const ConvertOptions& o, double* compile) {

@@ -208,8 +208,9 @@ OutputTarget outputTarget(Format format, const std::string& path, Layout layout,
         if (t.layout == Layout::ExrCube && t.grid != Grid::Node)
             throw Error(Error::Kind::Usage, "layout exr is OpenEXR's cube, whose texel grid is node");
     } else {
-        const bool exrLatLong = ext == ".exr" && t.layout == Layout::Single && format == Format::LatLong;
-        t.grid = t.layout == Layout::ExrCube || exrLatLong ? Grid::Node : Grid::Cell;
+        // OpenEXR's envmaps sample on the node grid (ImfEnvmap divides by size - 1).
+        const bool exrEnvmap = ext == ".exr" && !exrEnvmapOf(format).empty() && t.layout == defaultLayout(format, ".exr");
+        t.grid = t.layout == Layout::ExrCube || exrEnvmap ? Grid::Node : Grid::Cell;
     }
     return t;
 }

@@ -223,17 +223,18 @@ FileInfo infoFrom(const std::string& path, const OIIO::ImageInput& in, const OII
     // OpenEXR tools (exrenvmap) copy every input attribute, ours included, into their output
     // and set their own envmap attribute: tags that contradict it describe the input of such
     // a conversion, not this file.
-    const bool stale = !fi.exrEnvmap.empty() && fi.taggedFormat &&
-                       *fi.taggedFormat != (fi.exrEnvmap == "cube" ? Format::Cube : Format::LatLong);
+    const std::optional<Format> exrFormat = formatOfExrEnvmap(fi.exrEnvmap);
+    const bool stale = exrFormat && fi.taggedFormat && *fi.taggedFormat != *exrFormat;
     if (stale) {
         fi.taggedFormat.reset();
         fi.taggedLayout.reset();
         fi.taggedGrid.reset();
     }
-    if (!fi.taggedFormat && !fi.taggedLayout && !fi.exrEnvmap.empty()) {
-        // OpenEXR's own attribute: ImfEnvmap's conventions, node grid.
-        fi.taggedFormat = fi.exrEnvmap == "cube" ? Format::Cube : Format::LatLong;
-        fi.taggedLayout = fi.exrEnvmap == "cube" ? Layout::ExrCube : Layout::Single;
+    if (!fi.taggedFormat && !fi.taggedLayout && exrFormat) {
+        // OpenEXR's own attribute: ImfEnvmap's conventions (its layout is the format's
+        // default for .exr), node grid.
+        fi.taggedFormat = exrFormat;
+        fi.taggedLayout = defaultLayout(*exrFormat, ".exr");
         if (!fi.taggedGrid) fi.taggedGrid = Grid::Node;
     }
     return fi;

@@ -206,7 +206,7 @@ private:
         const gpu::GlApi& g = gpu::gl();
         const EnvMap& base = chain.levels.front();
         const int levels = int(chain.levels.size()), faces = base.faceCount();
-        const bool cube = base.format() == Format::Cube;
+        const bool cube = seamsOf(base.format()) == Seams::CubeEdges;  // a GL cube texture
         gpu::Texture t = gpu::makeTexture(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D_ARRAY);
         // Cube: the levels are mip levels. 2D formats: layer k * faces + f holds face f of
         // level k with a one-texel border (lookup.glsl, faceLookup), no mip levels.
@@ -233,7 +233,7 @@ private:
             if (cube) gpu::uploadPadded(t.id(), k, 0, sm, pad);
             else gpu::uploadPadded(t.id(), 0, k * faces, sm, pad);
             float r[4] = {0, 0, 0, 0};
-            if (m.format() == Format::Sphere) {
+            if (seamsOf(m.format()) == Seams::DiskRimPoint) {
                 sm.sampleFace(0, 1.0, 0.5, r);  // the rim value (EnvSampler blends to it)
                 if (m.channels() < 3) r[1] = r[2] = r[0];
             }

@@ -61,6 +61,15 @@ enum class Layout : std::uint8_t {
                  // Grid::Node; written with envmap = cube (default for EXR cube files)
 };
 
+// How a format's faces continue past their edges and rims: which reconstruction rule the
+// sampler (sampler.h) and its GLSL mirror apply there.
+enum class Seams : std::uint8_t {
+    CubeEdges,     // each edge continues on the adjacent face; three faces meet at a corner
+    Wrap,          // columns wrap around; a row continues over the pole half a turn on
+    DiskRimPoint,  // one disk whose whole rim is one direction: guards, and a blend to the rim's mean
+    DiskHalves,    // two disks sharing their rim: guards from the other half, and a blend across it
+};
+
 // Width and height of one face.
 struct FaceDims {
     int width, height;

@@ -9,7 +9,7 @@
 //     +Y    +ry    +rx   +rz    ry           (s, t) are this library's (u, v):
 //     -Y    -ry    +rx   -rz    ry           u right, v down the stored face image,
 //     +Z    +rz    +rx   -ry    rz           because glTexImage2D takes the first stored
-//     -Z    -rz    -rx   -ry    rz           row as t = 0 (as the seed's loadCubemap does).
+//     -Z    -rz    -rx   -ry    rz           row as t = 0.
 //
 // Seen from the cube's centre, every face is mirrored left-right (OpenGL inherits
 // RenderMan's left-handed cube convention); the faces still join up in the usual cross:
@@ -97,6 +97,9 @@ struct Mapping {
     static constexpr int faces = kFaces;
     static constexpr bool disk = false;  // every (u, v) of a face is in the domain
     // Texel statistics are the same under the 8 symmetries of the square face.
+    static constexpr Seams seams = Seams::CubeEdges;
+    // The value of OpenEXR's `envmap` attribute for this format ("" where ImfEnvmap has none).
+    static constexpr const char* exrEnvmap = "cube";
     static constexpr bool rowsAlike = false;
 
     // --size N is the face edge: N x N faces.

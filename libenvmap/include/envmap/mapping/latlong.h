@@ -74,6 +74,9 @@ struct Mapping {
     static constexpr bool disk = false;
     // Every texel of a row has the same solid angle and distortion (and rows mirror about
     // the equator).
+    static constexpr Seams seams = Seams::Wrap;
+    // The value of OpenEXR's `envmap` attribute for this format ("" where ImfEnvmap has none).
+    static constexpr const char* exrEnvmap = "latlong";
     static constexpr bool rowsAlike = true;
 
     // --size N is the width: N x N/2.

@@ -7,7 +7,7 @@
 //     u = (X + 1) / 2,  v = (1 - Y) / 2           (image top row is +Y)
 // and the inverse, with rho^2 = X^2 + Y^2,
 //     d = (2X, 2Y, +-(1 - rho^2)) / (1 + rho^2).
-// The lecture's fragment shader (xy / (2 (1 +- z)) + 1/2) agrees. The map is conformal;
+// Equivalently (X, Y) = xy / (1 +- z) for a unit direction. The map is conformal;
 // texel solid angle varies 4:1 between the rim and the centre of each half.
 //
 // Both halves use the same X = +x, Y = +y, so the two rims are the same circle point for
@@ -23,8 +23,10 @@
 //
 // Outside the unit disk the same formula continues smoothly into the other hemisphere:
 // toDirection returns that direction there, so conversions fill those texels with real
-// data ("guard" texels) and bilinear lookups near the rim stay continuous. Lookups pick the
-// half by the sign of z (z = +-0 goes front); with the guard fill no blend is needed.
+// data ("guard" texels) and bilinear lookups near the rim stay continuous. toFace picks the
+// half by the sign of z (z = +-0 goes front); within one texel of the rim the sampler also
+// blends the two halves' values linearly in z (sampler.h), so a lookup is continuous across
+// the seam whichever half it starts from.
 #pragma once
 
 #include "envmap/mapping/common.h"
@@ -68,6 +70,9 @@ struct Mapping {
     static constexpr const char* label = "paraboloid";  // for plots and tables
     static constexpr int faces = 2;
     static constexpr bool disk = true;
+    static constexpr Seams seams = Seams::DiskHalves;
+    // The value of OpenEXR's `envmap` attribute for this format ("" where ImfEnvmap has none).
+    static constexpr const char* exrEnvmap = "";
     static constexpr bool rowsAlike = false;
 
     static FaceDims dims(int size) { return {size, size}; }

@@ -7,9 +7,9 @@
 //     r = u - 2 n (n . u)                      reflection of the eye vector u about n
 //     m = 2 sqrt(rx^2 + ry^2 + (rz + 1)^2)
 //     s = rx / m + 1/2,   t = ry / m + 1/2
-// The lecture (shared/seed) writes m = sqrt(...) without the factor 2: its s, t then span
-// [-1/2, 3/2] and only the middle half of the image is addressed. (It also writes
-// r = 2 (n.u) n - u, the negated reflection.) We follow the specification.
+// Without the factor 2 in m, s and t would span [-1/2, 3/2] and only the middle half of the
+// image would be addressed; r = 2 (n.u) n - u is the negated reflection. Both slips are
+// common in course material; the tests pin the specification's form.
 //
 // Derivation of the inverse: the disk point (X, Y) = (2s - 1, 2t - 1) is the sphere normal
 // n = (X, Y, sqrt(1 - X^2 - Y^2)); reflecting the view ray (0, 0, -1) about it gives
@@ -89,6 +89,9 @@ struct Mapping {
     static constexpr const char* label = "sphere";  // for plots and tables
     static constexpr int faces = 1;
     static constexpr bool disk = true;  // the domain is the unit disk of toDisk
+    static constexpr Seams seams = Seams::DiskRimPoint;
+    // The value of OpenEXR's `envmap` attribute for this format ("" where ImfEnvmap has none).
+    static constexpr const char* exrEnvmap = "";
     static constexpr bool rowsAlike = false;
 
     static FaceDims dims(int size) { return {size, size}; }
