@@ -24,7 +24,7 @@ endif()
 if(ENVMAP_CLI_TESTS)
   add_executable(envmap_cli_tests ${ENVMAP_CLI_TESTS})
   # test_peers.cpp calls the benchmark's peer runners directly (envmap_bench_peers).
-  target_link_libraries(envmap_cli_tests PRIVATE envmap envmap_verify envmap_bench_peers envmap_warnings GTest::gtest
+  target_link_libraries(envmap_cli_tests PRIVATE envmap envmap_cli_common envmap_verify envmap_bench_peers envmap_warnings GTest::gtest
     GTest::gtest_main)
   target_include_directories(envmap_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(envmap_cli_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

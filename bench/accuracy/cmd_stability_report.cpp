@@ -192,11 +192,7 @@ std::string report(std::vector<std::string>& violations) {
           "and normalises by the summed weights.\n\n"
           "| target | cube-equivalent size | energy / source energy - 1 |\n|---|---|---|\n";
     {
-        AnalyticEnv env;
-        env.lobePeak = 1e6;
-        env.lobeWidthDeg = 2;
-        env.lobeDir = kSunFront;
-        const EnvMap src = makeAnalytic(Format::LatLong, 2048, env, 1);
+        const EnvMap src = millionToOneSun();
         const LD e0 = energyOf(src);
         ConvertOptions o;
         o.filter = Filter::Area;

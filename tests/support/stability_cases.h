@@ -286,6 +286,16 @@ inline double spreadBound(Filter f, Format to) {
 // filter's midpoint rule (not its accumulation) limits the accuracy at tiny output sizes.
 inline const Vec3d kSunFront = glm::normalize(Vec3d(0.2, 0.3, 0.93));
 
+// A lat-long 2048 with a 2-degree sun of peak 1e6 at kSunFront over a background of ~1: the
+// energy case of the tests and the report.
+inline EnvMap millionToOneSun() {
+    AnalyticEnv env;
+    env.lobePeak = 1e6;
+    env.lobeWidthDeg = 2;
+    env.lobeDir = kSunFront;
+    return makeAnalytic(Format::LatLong, 2048, env, 1);
+}
+
 // Integral of channel 0: exact texel solid angles, long-double sum.
 inline LD energyOf(const EnvMap& m) {
     LD e = 0;

@@ -113,11 +113,7 @@ TEST(StabilityGpu, GpuBicubicKeepsNonFiniteValuesLikeTheCpu) {
 // for small and large outputs alike.
 
 TEST(StabilityEnergy, MillionToOneRangeKeepsItsTotalAtSmallAndLargeSizes) {
-    AnalyticEnv env;
-    env.lobePeak = 1e6;  // peak / background ~ 1e6
-    env.lobeWidthDeg = 2;
-    env.lobeDir = kSunFront;
-    const EnvMap src = makeAnalytic(Format::LatLong, 2048, env, 1);
+    const EnvMap src = millionToOneSun();  // peak / background ~ 1e6
     const LD e0 = energyOf(src);
     ConvertOptions o;
     o.filter = Filter::Area;

@@ -1,11 +1,14 @@
 #include "cli.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <exception>
 #include <new>
 #include <iostream>
 #include <sstream>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 namespace envmap::cli {
@@ -121,19 +124,85 @@ std::string usageText(const std::string& synopsis, const std::string& descriptio
 
 bool stderrIsTerminal() { return isatty(fileno(stderr)) != 0; }
 
-Progress::Progress(std::string label, bool enabled) : label_(std::move(label)), enabled_(enabled && stderrIsTerminal()) {}
+namespace {
+
+double nowSeconds() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+int terminalColumns() {
+    if (const char* c = std::getenv("COLUMNS"); c && std::atoi(c) > 0) return std::atoi(c);
+    winsize ws{};
+    if (ioctl(fileno(stderr), TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) return ws.ws_col;
+    return 80;
+}
+
+std::string seconds(double s) {
+    char b[32];
+    if (s < 60) std::snprintf(b, sizeof b, "%.1fs", s);
+    else std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(s) % 60);
+    return b;
+}
+
+}  // namespace
+
+Progress::Progress(std::string label, bool enabled)
+    : label_(std::move(label)), enabled_(enabled && stderrIsTerminal()), start_(nowSeconds()), phaseStart_(start_) {}
 Progress::~Progress() { finish(); }
+
+std::string Progress::line(const std::string& label, double fraction, double elapsed, double inPhase, int columns) {
+    fraction = std::clamp(fraction, 0.0, 1.0);
+    char pct[8];
+    std::snprintf(pct, sizeof pct, "%3d%%", int(fraction * 100.0 + 0.5));
+    const std::string time = " " + seconds(elapsed);
+    const std::string eta = fraction > 0.02 && fraction < 1.0 ? " ETA " + seconds(inPhase * (1 - fraction) / fraction) : "";
+    // label [bar] pct time eta: the bar takes what is left, from 30 columns down to none.
+    std::string tail = std::string(" ") + pct + time + eta;
+    if (int(label.size() + tail.size()) > columns - 1) tail = std::string(" ") + pct + time;
+    if (int(label.size() + tail.size()) > columns - 1) tail = std::string(" ") + pct;
+    // Room for the bar as if an estimate were shown, so that it keeps one width all along.
+    const std::size_t widest = std::max(tail.size(), std::string(" 100% 00.0s ETA 00.0s").size());
+    const int room = columns - 1 - int(label.size() + widest) - 3;
+    const int width = std::min(30, room);
+    std::string out = label;
+    if (width >= 10) {
+        const int filled = int(fraction * width + 0.5);
+        out += " [" + std::string(filled, '#') + std::string(width - filled, ' ') + "]";
+    }
+    out += tail;
+    if (int(out.size()) > columns - 1) out.resize(std::size_t(std::max(0, columns - 1)));
+    return out;
+}
+
+void Progress::draw(double fraction) {
+    const double now = nowSeconds();
+    const int permille = int(fraction * 1000.0);
+    // At most ten redraws a second, and only when something shown has changed.
+    if (permille == lastPermille_ || (now - lastDraw_ < 0.1 && fraction < 1.0)) return;
+    lastPermille_ = permille;
+    lastDraw_ = now;
+    const std::string text = line(label_, fraction, now - start_, now - phaseStart_, terminalColumns());
+    // Overwrite the previous line completely, without writing past the terminal's width.
+    const std::size_t pad = lastWidth_ > text.size() ? lastWidth_ - text.size() : 0;
+    std::fprintf(stderr, "\r%s%s", text.c_str(), std::string(pad, ' ').c_str());
+    if (pad) std::fprintf(stderr, "\r%s", text.c_str());
+    std::fflush(stderr);
+    lastWidth_ = text.size();
+    drawn_ = true;
+}
 
 bool Progress::operator()(double fraction) {
     if (!enabled_ || finished_) return true;
-    const int pct = int(fraction * 100.0 + 0.5);
-    if (pct == lastPercent_) return true;
-    lastPercent_ = pct;
-    const int width = 30, filled = pct * width / 100;
-    std::fprintf(stderr, "\r%s [%s%s] %3d%%", label_.c_str(), std::string(filled, '#').c_str(),
-                 std::string(width - filled, ' ').c_str(), pct);
-    std::fflush(stderr);
+    draw(fraction);
     return true;
+}
+
+void Progress::phase(std::string label) {
+    label_ = std::move(label);
+    phaseStart_ = nowSeconds();
+    lastPermille_ = -1;
+    lastDraw_ = -1;
+    if (enabled_ && !finished_) draw(0.0);
 }
 
 std::function<bool(double)> Progress::callback() {
@@ -141,7 +210,7 @@ std::function<bool(double)> Progress::callback() {
 }
 
 void Progress::finish() {
-    if (enabled_ && !finished_ && lastPercent_ >= 0) std::fprintf(stderr, "\n");
+    if (enabled_ && !finished_ && drawn_) std::fprintf(stderr, "\n");
     finished_ = true;
 }
 

@@ -54,6 +54,10 @@ std::string usageText(const std::string& synopsis, const std::string& descriptio
                       const std::vector<OptionSpec>& spec);
 
 // A progress bar on stderr when it is a terminal (and not under --json or --quiet); no-op otherwise.
+// A one-line progress bar on stderr when it is a terminal: the phase ("reading",
+// "converting", "writing"), a bar, the percentage, the elapsed time and an estimate of the
+// time left, fitted to the terminal's width ($COLUMNS, else the tty's, else 80 columns; the bar
+// shrinks first, then the estimate, so a 40-column terminal still gets one line).
 class Progress {
 public:
     Progress(std::string label, bool enabled);
@@ -61,13 +65,24 @@ public:
     // Returns true (continue); usable as ConvertOptions::progress.
     bool operator()(double fraction);
     std::function<bool(double)> callback();
+    // Starts a new phase on the same line: its fraction restarts at 0, the elapsed time not.
+    void phase(std::string label);
     void finish();
 
+    // The line shown for `fraction` of a phase that has run `inPhase` seconds, `elapsed` since
+    // the start, at most `columns` wide (the estimate extrapolates the phase's own rate).
+    static std::string line(const std::string& label, double fraction, double elapsed, double inPhase, int columns);
+
 private:
+    void draw(double fraction);
     std::string label_;
     bool enabled_;
-    int lastPercent_ = -1;
+    int lastPermille_ = -1;
+    double lastDraw_ = -1;
+    std::size_t lastWidth_ = 0;
     bool finished_ = false;
+    bool drawn_ = false;
+    double start_ = 0, phaseStart_ = 0;
 };
 
 bool stderrIsTerminal();

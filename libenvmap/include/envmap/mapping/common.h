@@ -75,6 +75,13 @@ struct FaceDims {
     int width, height;
 };
 
+// The size rule of formats whose faces are N x N for --size N (a base of their Mapping).
+struct SquareFaces {
+    static FaceDims dims(int size) { return {size, size}; }
+    static bool validSize(int) { return true; }
+    static constexpr const char* sizeRule = "";
+};
+
 // Texels per radian of a face along its densest and sparsest directions at a point: how
 // finely the area filter subdivides a footprint.
 struct TexelDensity {

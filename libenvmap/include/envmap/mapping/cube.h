@@ -89,7 +89,7 @@ template <class T> constexpr bool inDomain(T u, T v) {
 }
 
 // Every fact of the format in one place (envmap/formats.h lists the formats).
-struct Mapping {
+struct Mapping : SquareFaces {
     static constexpr Format format = Format::Cube;
     // Names for parsing and printing; the first is the canonical one.
     static constexpr std::array<std::string_view, 2> names{"cube", "cubemap"};
@@ -102,10 +102,6 @@ struct Mapping {
     static constexpr const char* exrEnvmap = "cube";
     static constexpr bool rowsAlike = false;
 
-    // --size N is the face edge: N x N faces.
-    static FaceDims dims(int size) { return {size, size}; }
-    static constexpr const char* sizeRule = "";
-    static bool validSize(int) { return true; }
 
     // The smallest level of a mip chain (a 2 x 2 face: 45-degree texels).
     static constexpr int smallestLevel = 2;

@@ -64,7 +64,7 @@ template <class T> Vec3<T> toDirection(int half, T u, T v) {
 }
 
 // Every fact of the format in one place (envmap/formats.h lists the formats).
-struct Mapping {
+struct Mapping : SquareFaces {
     static constexpr Format format = Format::Paraboloid;
     static constexpr std::array<std::string_view, 2> names{"paraboloid", "dualparaboloid"};
     static constexpr const char* label = "paraboloid";  // for plots and tables
@@ -75,9 +75,6 @@ struct Mapping {
     static constexpr const char* exrEnvmap = "";
     static constexpr bool rowsAlike = false;
 
-    static FaceDims dims(int size) { return {size, size}; }
-    static constexpr const char* sizeRule = "";
-    static bool validSize(int) { return true; }
 
     // The smallest level of a mip chain (4 texels across).
     static constexpr int smallestLevel = 4;

@@ -83,7 +83,7 @@ template <class T> Vec3<T> toDirection(T u, T v) {
 }
 
 // Every fact of the format in one place (envmap/formats.h lists the formats).
-struct Mapping {
+struct Mapping : SquareFaces {
     static constexpr Format format = Format::Sphere;
     static constexpr std::array<std::string_view, 2> names{"sphere", "mirrorball"};
     static constexpr const char* label = "sphere";  // for plots and tables
@@ -94,9 +94,6 @@ struct Mapping {
     static constexpr const char* exrEnvmap = "";
     static constexpr bool rowsAlike = false;
 
-    static FaceDims dims(int size) { return {size, size}; }
-    static constexpr const char* sizeRule = "";
-    static bool validSize(int) { return true; }
 
     // The smallest level of a mip chain (4 texels across).
     static constexpr int smallestLevel = 4;
