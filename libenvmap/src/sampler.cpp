@@ -46,8 +46,32 @@ Footprint footprint(Grid g, double u, double v, int w, int h) {
 
 }  // namespace
 
+struct EnvSampler::Tables {
+    // Cube (cell grid) borders, two texels deep: per face the rows y = -2, -1, h, h+1 (w+4
+    // texels each, x = -2 .. w+1), then the columns x = -2, -1, w, w+1 (h texels each).
+    std::vector<float> borders;
+    int borderStride = 0;
+    // Disk formats: [first, last] texel column inside the disk for each row (last < first if none).
+    std::vector<int> spanFirst, spanLast;
+    // Guard texels: for rows y = -2 .. h+1, up to two runs of outside texels near the disk.
+    struct GuardRun {
+        int x0 = 0, x1 = -1;
+        std::size_t offset = 0;
+    };
+    std::vector<GuardRun> guardRuns;  // 2 per row
+    std::vector<float> guardValues;   // [face][guard texel][channel]
+    std::size_t guardCount = 0;
+    std::vector<float> rimMean;       // DiskRimPoint: mean of the outermost texel ring
+};
+
+EnvSampler::~EnvSampler() = default;
+
+inline bool EnvSampler::inside(int x, int y) const {
+    return y >= 0 && y < h_ && x >= t_->spanFirst[std::size_t(y)] && x <= t_->spanLast[std::size_t(y)];
+}
+
 EnvSampler::EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite)
-    : map_(map), filter_(filter), seams_(seamsOf(map.format())), repair_(repairNonFinite) {
+    : map_(map), filter_(filter), seams_(seamsOf(map.format())), repair_(repairNonFinite), t_(std::make_unique<Tables>()) {
     if (filter == Filter::Area)
         throw Error(Error::Kind::Usage, "EnvSampler: 'area' is not a point filter (use nearest, bilinear or bicubic)");
     if (map.empty()) throw Error(Error::Kind::Usage, "EnvSampler: the map is empty");
@@ -67,7 +91,7 @@ std::size_t EnvSampler::borderSlot(int face, int x, int y) const {
     else if (y >= h_) s = 2 * row + (y - h_) * row + (x + 2);
     else if (x < 0) s = 4 * row + (x + 2) * h_ + y;
     else s = 4 * row + 2 * h_ + (x - w_) * h_ + y;
-    return (std::size_t(face) * borderStride_ + s) * c_;
+    return (std::size_t(face) * t_->borderStride + s) * c_;
 }
 
 // Cube faces (cell grid): the texel beyond an edge is the neighbouring face's texel that
@@ -75,9 +99,9 @@ std::size_t EnvSampler::borderSlot(int face, int x, int y) const {
 // neighbour). The texel diagonally beyond a corner is the mean of the three texels that
 // meet there; the rest of each 2x2 corner block repeats it.
 void EnvSampler::buildCubeBorders() {
-    borderStride_ = 4 * (w_ + 4) + 4 * h_;
-    borders_.assign(std::size_t(6) * borderStride_ * c_, 0.0f);
-    auto slot = [&](int face, int x, int y) { return borders_.data() + borderSlot(face, x, y); };
+    t_->borderStride = 4 * (w_ + 4) + 4 * h_;
+    t_->borders.assign(std::size_t(6) * t_->borderStride * c_, 0.0f);
+    auto slot = [&](int face, int x, int y) { return t_->borders.data() + borderSlot(face, x, y); };
     auto neighbour = [&](int face, int x, int y) -> const float* {
         const double u = (x + 0.5) / w_, v = (y + 0.5) / h_;
         const FaceUV<double> p = cube::toFace(cube::toCubePoint(face, u, v));
@@ -148,48 +172,48 @@ void EnvSampler::interiorBilinear(int face, double u, double v, float* out) cons
 // Guard texels of disk formats: every outside texel within three texels of an inside one, on
 // rows -2 .. h+1 and columns -2 .. w+1 (covers the bicubic footprint of any point of the disk).
 void EnvSampler::buildGuards() {
-    spanFirst_.assign(h_, 0);
-    spanLast_.assign(h_, -1);
+    t_->spanFirst.assign(h_, 0);
+    t_->spanLast.assign(h_, -1);
     for (int y = 0; y < h_; ++y) {
         for (int x = 0; x < w_; ++x)
-            if (map_.texelInDomain(0, x, y)) { spanFirst_[y] = x; break; }
+            if (map_.texelInDomain(0, x, y)) { t_->spanFirst[y] = x; break; }
         for (int x = w_ - 1; x >= 0; --x)
-            if (map_.texelInDomain(0, x, y)) { spanLast_[y] = x; break; }
+            if (map_.texelInDomain(0, x, y)) { t_->spanLast[y] = x; break; }
     }
     const int rows = h_ + 4;
-    guardRuns_.assign(std::size_t(rows) * 2, GuardRun{});
-    guardCount_ = 0;
+    t_->guardRuns.assign(std::size_t(rows) * 2, Tables::GuardRun{});
+    t_->guardCount = 0;
     for (int y = -2; y <= h_ + 1; ++y) {
         int lo = w_ + 2, hi = -3;
         for (int yy = y - 3; yy <= y + 3; ++yy)
-            if (yy >= 0 && yy < h_ && spanLast_[yy] >= spanFirst_[yy]) {
-                lo = std::min(lo, spanFirst_[yy] - 3);
-                hi = std::max(hi, spanLast_[yy] + 3);
+            if (yy >= 0 && yy < h_ && t_->spanLast[yy] >= t_->spanFirst[yy]) {
+                lo = std::min(lo, t_->spanFirst[yy] - 3);
+                hi = std::max(hi, t_->spanLast[yy] + 3);
             }
         lo = std::max(lo, -2);
         hi = std::min(hi, w_ + 1);
         if (hi < lo) continue;
-        GuardRun* run = &guardRuns_[std::size_t(y + 2) * 2];
-        if (y >= 0 && y < h_ && spanLast_[y] >= spanFirst_[y]) {
-            run[0] = {lo, spanFirst_[y] - 1, 0};
-            run[1] = {spanLast_[y] + 1, hi, 0};
+        Tables::GuardRun* run = &t_->guardRuns[std::size_t(y + 2) * 2];
+        if (y >= 0 && y < h_ && t_->spanLast[y] >= t_->spanFirst[y]) {
+            run[0] = {lo, t_->spanFirst[y] - 1, 0};
+            run[1] = {t_->spanLast[y] + 1, hi, 0};
         } else {
             run[0] = {lo, hi, 0};
         }
         for (int i = 0; i < 2; ++i) {
-            run[i].offset = guardCount_;
-            if (run[i].x1 >= run[i].x0) guardCount_ += std::size_t(run[i].x1 - run[i].x0 + 1);
+            run[i].offset = t_->guardCount;
+            if (run[i].x1 >= run[i].x0) t_->guardCount += std::size_t(run[i].x1 - run[i].x0 + 1);
         }
     }
     const int faces = map_.faceCount();
     const Grid g = map_.grid();
-    guardValues_.assign(std::size_t(faces) * guardCount_ * c_, 0.0f);
+    t_->guardValues.assign(std::size_t(faces) * t_->guardCount * c_, 0.0f);
     for (int f = 0; f < faces; ++f)
         for (int y = -2; y <= h_ + 1; ++y)
             for (int i = 0; i < 2; ++i) {
-                const GuardRun& run = guardRuns_[std::size_t(y + 2) * 2 + i];
+                const Tables::GuardRun& run = t_->guardRuns[std::size_t(y + 2) * 2 + i];
                 for (int x = run.x0; x <= run.x1; ++x) {
-                    float* out = guardValues_.data() + (std::size_t(f) * guardCount_ + run.offset + (x - run.x0)) * c_;
+                    float* out = t_->guardValues.data() + (std::size_t(f) * t_->guardCount + run.offset + (x - run.x0)) * c_;
                     const double u = gridCentre<double>(g, x, w_), v = gridCentre<double>(g, y, h_);
                     if (seams_ == Seams::DiskHalves) {
                         // The continuation lands strictly inside the other half (radius 1/rho).
@@ -205,12 +229,12 @@ void EnvSampler::buildGuards() {
                 }
             }
     if (seams_ == Seams::DiskRimPoint) {
-        rimMean_.assign(c_, 0.0f);
+        t_->rimMean.assign(c_, 0.0f);
         std::vector<double> sum(c_, 0.0);
         long n = 0;
         const double ring = 1.0 - 2.0 / w_;
         for (int y = 0; y < h_; ++y)
-            for (int x = spanFirst_[y]; x <= spanLast_[y]; ++x) {
+            for (int x = t_->spanFirst[y]; x <= t_->spanLast[y]; ++x) {
                 const Vec2d p = sphere::toDisk(gridCentre<double>(g, x, w_), gridCentre<double>(g, y, h_));
                 if (std::sqrt(p.x * p.x + p.y * p.y) < ring) continue;
                 const float* t = texel(0, x, y);
@@ -223,27 +247,27 @@ void EnvSampler::buildGuards() {
                     const float* t = texel(0, x, y);
                     for (int k = 0; k < c_; ++k) sum[k] += tap(t, k);
                 }
-        for (int k = 0; k < c_; ++k) rimMean_[k] = float(sum[k] / double(n));
+        for (int k = 0; k < c_; ++k) t_->rimMean[k] = float(sum[k] / double(n));
     }
 }
 
 const float* EnvSampler::guard(int face, int x, int y) const {
     if (y >= -2 && y <= h_ + 1)
         for (int i = 0; i < 2; ++i) {
-            const GuardRun& run = guardRuns_[std::size_t(y + 2) * 2 + i];
+            const Tables::GuardRun& run = t_->guardRuns[std::size_t(y + 2) * 2 + i];
             if (x >= run.x0 && x <= run.x1)
-                return guardValues_.data() + (std::size_t(face) * guardCount_ + run.offset + (x - run.x0)) * c_;
+                return t_->guardValues.data() + (std::size_t(face) * t_->guardCount + run.offset + (x - run.x0)) * c_;
         }
     // Not reachable by a footprint of a point in the disk; nearest inside texel of the row.
     y = std::clamp(y, 0, h_ - 1);
-    if (spanLast_[y] < spanFirst_[y]) return texel(face, w_ / 2, h_ / 2);
-    return texel(face, std::clamp(x, spanFirst_[y], spanLast_[y]), y);
+    if (t_->spanLast[y] < t_->spanFirst[y]) return texel(face, w_ / 2, h_ / 2);
+    return texel(face, std::clamp(x, t_->spanFirst[y], t_->spanLast[y]), y);
 }
 
 const float* EnvSampler::border(int face, int x, int y) const {
     const Grid g = map_.grid();
     if (seams_ == Seams::CubeEdges && g == Grid::Cell)
-        return borders_.data() + borderSlot(face, std::clamp(x, -2, w_ + 1), std::clamp(y, -2, h_ + 1));
+        return t_->borders.data() + borderSlot(face, std::clamp(x, -2, w_ + 1), std::clamp(y, -2, h_ + 1));
     if (seams_ == Seams::Wrap && g == Grid::Cell) {
         // Over a pole: the mirrored row, half a turn around. Across the seam: wrap.
         if (y < 0) { y = std::min(-1 - y, h_ - 1); x += w_ / 2; }
@@ -256,7 +280,7 @@ const float* EnvSampler::border(int face, int x, int y) const {
 }
 
 const float* EnvSampler::fetch(int face, int x, int y) const {
-    if (!spanFirst_.empty()) return inside(x, y) ? texel(face, x, y) : guard(face, x, y);
+    if (!t_->spanFirst.empty()) return inside(x, y) ? texel(face, x, y) : guard(face, x, y);
     if (x >= 0 && x < w_ && y >= 0 && y < h_) return texel(face, x, y);
     return border(face, x, y);
 }
@@ -337,7 +361,7 @@ void EnvSampler::sampleFace(int face, double u, double v, float* out) const {
         const double rho = std::sqrt(p.x * p.x + p.y * p.y), rho0 = std::max(0.0, 1.0 - 1.0 / w_);
         if (rho > rho0) {
             const float t = float(std::min(1.0, (rho - rho0) / (1.0 - rho0)));
-            for (int k = 0; k < c_; ++k) out[k] += t * (rimMean_[k] - out[k]);
+            for (int k = 0; k < c_; ++k) out[k] += t * (t_->rimMean[k] - out[k]);
         }
     }
 }

@@ -25,6 +25,7 @@
 #include "envmap/filter.h"
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 namespace envmap {
@@ -36,6 +37,9 @@ public:
     // With `repairNonFinite`, NaN and Inf texels read as 0 (NanPolicy::Repair applied per tap,
     // so no pass over the whole source is needed).
     EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite = false);
+    ~EnvSampler();
+    EnvSampler(const EnvSampler&) = delete;
+    EnvSampler& operator=(const EnvSampler&) = delete;
 
     // Writes map.channels() floats for direction d (need not be normalised).
     void sample(const Vec3d& d, float* out) const;
@@ -62,7 +66,7 @@ private:
     const float* border(int face, int x, int y) const;
     std::size_t borderSlot(int face, int x, int y) const;
     const float* guard(int face, int x, int y) const;
-    bool inside(int x, int y) const { return y >= 0 && y < h_ && x >= spanFirst_[y] && x <= spanLast_[y]; }
+    bool inside(int x, int y) const;  // a disk format's texel inside the disk
     // Bilinear over texels inside the disk only (weights renormalised); used to fill guards.
     void interiorBilinear(int face, double u, double v, float* out) const;
     void bilinear(int face, double u, double v, float* out) const;
@@ -82,21 +86,9 @@ private:
     int w_ = 0, h_ = 0, c_ = 0;
     const float* base_[6] = {};
     std::ptrdiff_t stride_ = 0;
-    // Cube (cell grid) borders, two texels deep: per face the rows y = -2, -1, h, h+1 (w+4
-    // texels each, x = -2 .. w+1), then the columns x = -2, -1, w, w+1 (h texels each).
-    std::vector<float> borders_;
-    int borderStride_ = 0;
-    // Disk formats: [first, last] texel column inside the disk for each row (last < first if none).
-    std::vector<int> spanFirst_, spanLast_;
-    // Guard texels: for rows y = -2 .. h+1, up to two runs of outside texels near the disk.
-    struct GuardRun {
-        int x0 = 0, x1 = -1;
-        std::size_t offset = 0;
-    };
-    std::vector<GuardRun> guardRuns_;  // 2 per row
-    std::vector<float> guardValues_;   // [face][guard texel][channel]
-    std::size_t guardCount_ = 0;
-    std::vector<float> rimMean_;       // sphere: mean of the outermost texel ring
+    // The border, guard and rim tables (sampler.cpp), built once per source: O(perimeter).
+    struct Tables;
+    std::unique_ptr<Tables> t_;
 };
 
 }  // namespace envmap
