@@ -329,7 +329,45 @@ int sizeForBudget(Format f, std::int64_t texels) {
     });
 }
 
-SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& o) {
+namespace {
+
+// The map being analysed, walked one fundamental row (symmetry class) at a time.
+struct Subject {
+    Format f;
+    Grid g;
+    int size;
+    Fundamental fund;
+    template <class F> void forRow(int r, F&& fn) const { fund.forRow(r, g, fn); }
+};
+
+// Per-worker bin counts: one vector per parallelFor worker, summed over workers in order.
+using WorkerBins = std::vector<std::vector<std::int64_t>>;
+WorkerBins workerBins(int workers, int bins) {
+    return WorkerBins(workers, std::vector<std::int64_t>(std::max(bins, 0), 0));
+}
+
+// The median is selected on the float bits of the anisotropy, 16 bits per pass.
+constexpr std::uint32_t kHalfBins = 1u << 16;
+
+// Radix-select step: the bin that holds rank `rank`, `below` advanced past the counts of the
+// bins before it; kHalfBins if all the counts together do not reach the rank.
+std::uint32_t selectBin(const WorkerBins& counts, std::int64_t rank, std::int64_t& below) {
+    for (std::uint32_t bin = 0; bin < kHalfBins; ++bin) {
+        std::int64_t c = 0;
+        for (const auto& w : counts) c += w[bin];
+        if (below + c > rank) return bin;
+        below += c;
+    }
+    return kHalfBins;
+}
+
+float floatFromBits(std::uint32_t bits) {
+    float v;
+    std::memcpy(&v, &bits, sizeof v);
+    return v;
+}
+
+SamplingStats describeMap(Format f, int size, Grid g) {
     const FaceDims dims = faceDims(f, size);
     SamplingStats st;
     st.format = f;
@@ -339,42 +377,45 @@ SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& 
     st.faceHeight = dims.height;
     st.faces = faceCount(f);
     st.texels = std::int64_t(dims.width) * dims.height * st.faces;
-    const Fundamental fund{visit(f, [](auto m) { return decltype(m)::rowsAlike; }), dims.width, dims.height, st.faces};
-    const int rows = fund.rows();
-    const int workers = resolveThreads(o.threads);
-    const double uniform = 4 * kPiD / double(st.texels);
+    return st;
+}
 
-    // Pass 1: sums, counts, extremes, and the high 16 bits of the anisotropy (for the median).
-    std::vector<RowAcc> acc(rows);
-    std::vector<std::vector<std::int64_t>> high(workers, std::vector<std::int64_t>(1 << 16, 0));
-    parallelFor(rows, o.threads, [&](std::int64_t b, std::int64_t e, int worker) {
-        for (std::int64_t r = b; r < e; ++r) {
-            RowAcc& a = acc[r];
-            fund.forRow(int(r), g, [&](const ClassTexel& t) {
-                const double sa = texelSolidAngle(f, g, size, 0, t.x, t.y);
-                a.sumAll.addProduct(double(t.mult), sa);
-                const DiskCoverage cov = texelCoverage(f, g, size, t.x, t.y);
-                if (cov == DiskCoverage::Outside) {
-                    a.outside += t.mult;
-                    return;
-                }
-                const TexelDistortion d = texelDistortion(f, g, size, 0, t.x, t.y);
-                a.anisoWorstMax = std::max(a.anisoWorstMax, d.anisotropyWorst);
-                a.angMax = std::max(a.angMax, d.angularSize);
-                if (cov == DiskCoverage::Partial) {
-                    a.partial += t.mult;
-                    return;
-                }
-                a.inside += t.mult;
-                a.sumInside.addProduct(double(t.mult), sa);
-                a.minSa = std::min(a.minSa, sa);
-                a.maxSa = std::max(a.maxSa, sa);
-                a.anisoMax = std::max(a.anisoMax, d.anisotropyCentre);
-                a.angMaxInside = std::max(a.angMaxInside, d.angularSize);
-                high[worker][floatBits(d.anisotropyCentre) >> 16] += t.mult;
-            });
-        }
+// Pass 1, one class of texels: sums, counts, extremes, and the high 16 bits of the centre
+// anisotropy of the texels wholly inside (for the median).
+void firstPassTexel(const Subject& s, const ClassTexel& t, RowAcc& a, std::vector<std::int64_t>& high) {
+    const double sa = texelSolidAngle(s.f, s.g, s.size, 0, t.x, t.y);
+    a.sumAll.addProduct(double(t.mult), sa);
+    const DiskCoverage cov = texelCoverage(s.f, s.g, s.size, t.x, t.y);
+    if (cov == DiskCoverage::Outside) {
+        a.outside += t.mult;
+        return;
+    }
+    const TexelDistortion d = texelDistortion(s.f, s.g, s.size, 0, t.x, t.y);
+    a.anisoWorstMax = std::max(a.anisoWorstMax, d.anisotropyWorst);
+    a.angMax = std::max(a.angMax, d.angularSize);
+    if (cov == DiskCoverage::Partial) {
+        a.partial += t.mult;
+        return;
+    }
+    a.inside += t.mult;
+    a.sumInside.addProduct(double(t.mult), sa);
+    a.minSa = std::min(a.minSa, sa);
+    a.maxSa = std::max(a.maxSa, sa);
+    a.anisoMax = std::max(a.anisoMax, d.anisotropyCentre);
+    a.angMaxInside = std::max(a.angMaxInside, d.angularSize);
+    high[floatBits(d.anisotropyCentre) >> 16] += t.mult;
+}
+
+void firstPass(const Subject& s, int threads, std::vector<RowAcc>& acc, WorkerBins& high) {
+    parallelFor(std::int64_t(acc.size()), threads, [&](std::int64_t b, std::int64_t e, int worker) {
+        for (std::int64_t r = b; r < e; ++r)
+            s.forRow(int(r), [&](const ClassTexel& t) { firstPassTexel(s, t, acc[r], high[worker]); });
     }, 1);
+}
+
+// The rows' pass-1 accumulators merged in row order (fixed, so the sums do not depend on
+// the thread count).
+RowAcc mergeRows(const std::vector<RowAcc>& acc) {
     RowAcc tot;
     for (const RowAcc& a : acc) {
         tot.sumAll.merge(a.sumAll);
@@ -389,6 +430,11 @@ SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& 
         tot.angMax = std::max(tot.angMax, a.angMax);
         tot.angMaxInside = std::max(tot.angMaxInside, a.angMaxInside);
     }
+    return tot;
+}
+
+// What pass 1 decides over all texels used, partial ones included.
+void setUsage(SamplingStats& st, const RowAcc& tot) {
     st.insideTexels = tot.inside;
     st.partialTexels = tot.partial;
     st.usedTexels = tot.inside + tot.partial;
@@ -397,73 +443,60 @@ SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& 
     st.maxAngularSize = tot.angMax;
     st.maxAngularSizeInside = tot.angMaxInside;
     st.anisotropyMaxInTexel = tot.anisoWorstMax;
-    if (tot.inside == 0) return st;  // (a 1 x 1 disk map: its only texel is cut by the rim)
+}
+
+// What pass 1 decides over the texels wholly inside (at least one).
+void setInside(SamplingStats& st, const RowAcc& tot) {
     st.minSolidAngle = tot.minSa;
     st.maxSolidAngle = tot.maxSa;
     st.meanSolidAngle = tot.sumInside.value() / double(tot.inside);
     st.ratioMaxMin = tot.maxSa / tot.minSa;
     st.anisotropyMax = tot.anisoMax;
+}
 
-    // The median's high bits: lower median, rank (inside - 1) / 2.
-    const std::int64_t rank = (tot.inside - 1) / 2;
-    std::uint32_t highBin = 0;
-    std::int64_t below = 0;
-    for (std::uint32_t bin = 0; bin < (1u << 16); ++bin) {
-        std::int64_t c = 0;
-        for (const auto& hw : high) c += hw[bin];
-        if (below + c > rank) {
-            highBin = bin;
-            break;
-        }
-        below += c;
+// Pass 2 inputs and per-worker outputs: the median's high bin, the mean and the histograms'
+// ranges from pass 1; the median's low 16 bits and the histogram counts per worker.
+struct SecondPass {
+    std::uint32_t highBin;
+    double mean, uniform;
+    const Histogram &solidAngle, &anisotropy;
+    int bins;
+    WorkerBins low, solidAngleCounts, anisotropyCounts;
+};
+
+// Pass 2, one class of texels wholly inside: variance about the mean, histograms, the
+// median's low bits.
+void secondPassTexel(const Subject& s, const ClassTexel& t, RowAcc& a, SecondPass& p, int worker) {
+    if (texelCoverage(s.f, s.g, s.size, t.x, t.y) != DiskCoverage::Inside) return;
+    const double sa = texelSolidAngle(s.f, s.g, s.size, 0, t.x, t.y);
+    a.var.addProduct(double(t.mult), (sa - p.mean) * (sa - p.mean));
+    const double an = texelDistortion(s.f, s.g, s.size, 0, t.x, t.y).anisotropyCentre;
+    const std::uint32_t bits = floatBits(an);
+    if ((bits >> 16) == p.highBin) p.low[worker][bits & 0xffffu] += t.mult;
+    if (p.bins > 0) {
+        p.solidAngleCounts[worker][histBin(sa / p.uniform, p.solidAngle, p.bins)] += t.mult;
+        p.anisotropyCounts[worker][histBin(an, p.anisotropy, p.bins)] += t.mult;
     }
+}
 
-    // Pass 2: variance about the mean, histograms, the median's low bits.
-    const int bins = o.histogramBins;
-    st.solidAngleHistogram = {o.solidAngleLo, o.solidAngleHi, true, std::vector<double>(std::max(bins, 0), 0.0)};
-    st.anisotropyHistogram = {o.anisotropyLo, o.anisotropyHi, true, std::vector<double>(std::max(bins, 0), 0.0)};
-    std::vector<std::vector<std::int64_t>> low(workers, std::vector<std::int64_t>(1 << 16, 0));
-    std::vector<std::vector<std::int64_t>> hs(workers, std::vector<std::int64_t>(std::max(bins, 0), 0)),
-        ha(workers, std::vector<std::int64_t>(std::max(bins, 0), 0));
-    const double mean = st.meanSolidAngle;
-    parallelFor(rows, o.threads, [&](std::int64_t b, std::int64_t e, int worker) {
-        for (std::int64_t r = b; r < e; ++r) {
-            RowAcc& a = acc[r];
-            fund.forRow(int(r), g, [&](const ClassTexel& t) {
-                if (texelCoverage(f, g, size, t.x, t.y) != DiskCoverage::Inside) return;
-                const double sa = texelSolidAngle(f, g, size, 0, t.x, t.y);
-                a.var.addProduct(double(t.mult), (sa - mean) * (sa - mean));
-                const double an = texelDistortion(f, g, size, 0, t.x, t.y).anisotropyCentre;
-                const std::uint32_t bits = floatBits(an);
-                if ((bits >> 16) == highBin) low[worker][bits & 0xffffu] += t.mult;
-                if (bins > 0) {
-                    hs[worker][histBin(sa / uniform, st.solidAngleHistogram, bins)] += t.mult;
-                    ha[worker][histBin(an, st.anisotropyHistogram, bins)] += t.mult;
-                }
-            });
-        }
+void secondPass(const Subject& s, int threads, std::vector<RowAcc>& acc, SecondPass& p) {
+    parallelFor(std::int64_t(acc.size()), threads, [&](std::int64_t b, std::int64_t e, int worker) {
+        for (std::int64_t r = b; r < e; ++r)
+            s.forRow(int(r), [&](const ClassTexel& t) { secondPassTexel(s, t, acc[r], p, worker); });
     }, 1);
-    DD var;
-    for (const RowAcc& a : acc) var.merge(a.var);
-    st.cv = std::sqrt(std::max(0.0, var.value() / double(tot.inside))) / mean;
-    for (std::uint32_t bin = 0; bin < (1u << 16); ++bin) {
-        std::int64_t c = 0;
-        for (const auto& lw : low) c += lw[bin];
-        if (below + c > rank) {
-            const std::uint32_t bits = (highBin << 16) | bin;
-            float v;
-            std::memcpy(&v, &bits, sizeof v);
-            st.anisotropyMedian = v;
-            break;
-        }
-        below += c;
-    }
-    for (int k = 0; k < bins; ++k)
-        for (int w = 0; w < workers; ++w) {
-            st.solidAngleHistogram.counts[k] += double(hs[w][k]);
-            st.anisotropyHistogram.counts[k] += double(ha[w][k]);
-        }
+}
 
+// The workers' histogram counts, added in worker order.
+void addHistogramCounts(SamplingStats& st, const SecondPass& p, int workers) {
+    for (int k = 0; k < p.bins; ++k)
+        for (int w = 0; w < workers; ++w) {
+            st.solidAngleHistogram.counts[k] += double(p.solidAngleCounts[w][k]);
+            st.anisotropyHistogram.counts[k] += double(p.anisotropyCounts[w][k]);
+        }
+}
+
+// Effective resolution against the ideal equal-area map (see SamplingStats).
+void setEfficiency(SamplingStats& st, double uniform) {
     st.idealAngularSize = std::sqrt(2.0 * uniform);
     st.effectiveTexelsSolidAngle = 4 * kPiD / st.maxSolidAngle;
     st.efficiencySolidAngle = st.effectiveTexelsSolidAngle / double(st.texels);
@@ -471,6 +504,44 @@ SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& 
         st.effectiveTexelsAngular = 8 * kPiD / (st.maxAngularSize * st.maxAngularSize);
         st.efficiencyAngular = st.effectiveTexelsAngular / double(st.texels);
     }
+}
+
+}  // namespace
+
+SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& o) {
+    SamplingStats st = describeMap(f, size, g);
+    const Fundamental fund{visit(f, [](auto m) { return decltype(m)::rowsAlike; }), st.faceWidth, st.faceHeight, st.faces};
+    const Subject s{f, g, size, fund};
+    const int workers = resolveThreads(o.threads);
+    const double uniform = 4 * kPiD / double(st.texels);
+
+    std::vector<RowAcc> acc(fund.rows());
+    WorkerBins high = workerBins(workers, int(kHalfBins));
+    firstPass(s, o.threads, acc, high);
+    const RowAcc tot = mergeRows(acc);
+    setUsage(st, tot);
+    if (tot.inside == 0) return st;  // (a 1 x 1 disk map: its only texel is cut by the rim)
+    setInside(st, tot);
+
+    // The median's high bits: lower median, rank (inside - 1) / 2.
+    const std::int64_t rank = (tot.inside - 1) / 2;
+    std::int64_t below = 0;
+    std::uint32_t highBin = selectBin(high, rank, below);
+    if (highBin == kHalfBins) highBin = 0;
+
+    const int bins = o.histogramBins;
+    st.solidAngleHistogram = {o.solidAngleLo, o.solidAngleHi, true, std::vector<double>(std::max(bins, 0), 0.0)};
+    st.anisotropyHistogram = {o.anisotropyLo, o.anisotropyHi, true, std::vector<double>(std::max(bins, 0), 0.0)};
+    SecondPass p{highBin, st.meanSolidAngle, uniform, st.solidAngleHistogram, st.anisotropyHistogram, bins,
+                 workerBins(workers, int(kHalfBins)), workerBins(workers, bins), workerBins(workers, bins)};
+    secondPass(s, o.threads, acc, p);
+    DD var;
+    for (const RowAcc& a : acc) var.merge(a.var);
+    st.cv = std::sqrt(std::max(0.0, var.value() / double(tot.inside))) / p.mean;
+    if (const std::uint32_t lowBin = selectBin(p.low, rank, below); lowBin != kHalfBins)
+        st.anisotropyMedian = floatFromBits((highBin << 16) | lowBin);
+    addHistogramCounts(st, p, workers);
+    setEfficiency(st, uniform);
     return st;
 }
 
