@@ -90,6 +90,172 @@ struct WorkerCounts {
     char pad[32];
 };
 
+
+// Jitter of sample s within its stratum of texel x in row r: (0.5, 0.5) without --jitter.
+Vec2d jitterAt(const BakeOptions& o, std::int64_t r, int x, int s) {
+    if (!o.jitter) return {0.5, 0.5};
+    const std::uint64_t h = mix(mix(mix(o.seed) ^ std::uint64_t(r)) ^ (std::uint64_t(x) << 24 | std::uint64_t(s)));
+    return {unit(h), unit(mix(h))};
+}
+
+RTCRayHit primaryRay(const Vec3f& origin, const Vec3d& dir, float tnear) {
+    RTCRayHit rh;
+    rh.ray.org_x = origin.x;
+    rh.ray.org_y = origin.y;
+    rh.ray.org_z = origin.z;
+    rh.ray.dir_x = float(dir.x);
+    rh.ray.dir_y = float(dir.y);
+    rh.ray.dir_z = float(dir.z);
+    rh.ray.tnear = tnear;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.time = 0.0f;
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
+// The shadow ray from p towards the light, stopping short of a light at a finite distance.
+RTCRay shadowRay(const Vec3f& p, const LightEval& e, float shadowEps) {
+    RTCRay sr;
+    sr.org_x = p.x;
+    sr.org_y = p.y;
+    sr.org_z = p.z;
+    sr.dir_x = e.toLight.x;
+    sr.dir_y = e.toLight.y;
+    sr.dir_z = e.toLight.z;
+    sr.tnear = 0.0f;
+    sr.tfar = std::isfinite(e.distance) ? e.distance * (1.0f - 1e-5f) - shadowEps : std::numeric_limits<float>::infinity();
+    sr.time = 0.0f;
+    sr.mask = 0xFFFFFFFFu;
+    sr.id = 0;
+    sr.flags = 0;
+    return sr;
+}
+
+// Offset of shadow-ray origins off the surface, relative to the scene's and the probe's scale.
+float shadowOffset(const Scene& scene, const Vec3f& origin) {
+    const float scale = std::max(1.0f, std::max(std::abs(origin.x), std::max(std::abs(origin.y), std::abs(origin.z))));
+    const Vec3d bmin = scene.boundsMin(), bmax = scene.boundsMax();
+    const float extent = bmin.x <= bmax.x ? float(glm::length(bmax - bmin)) : 1.0f;
+    return 1e-5f * std::max(scale, extent);
+}
+
+// What every ray of one bake shares.
+struct Tracer {
+    const BakeJob& job;
+    RTCScene rtScene;
+    const Background& background;
+    Vec3f origin;
+    float shadowEps;
+
+    // Sum of the lights' terms at sp, each unless its shadow ray is blocked (--shadows).
+    Vec3f lightSum(const SurfacePoint& sp, WorkerCounts& c) const {
+        Vec3f sum(0.0f);
+        for (const SceneLight& l : job.scene.lights) {
+            const LightEval e = evalLight(l, sp.position);
+            const Vec3f term = lightTerm(e, sp.normal);
+            if (!(term.x > 0.0f || term.y > 0.0f || term.z > 0.0f)) continue;
+            if (job.options.shadows) {
+                // The shadow ray leaves from just above the surface, on the side seen.
+                RTCRay sr = shadowRay(sp.position + sp.geometric * shadowEps, e, shadowEps);
+                RTCIntersectContext ctx;
+                rtcInitIntersectContext(&ctx);
+                if (sr.tfar > 0.0f) rtcOccluded1(rtScene, &ctx, &sr);
+                ++c.shadow;
+                if (sr.tfar < 0.0f && sr.tfar == -std::numeric_limits<float>::infinity()) continue;
+            }
+            sum += term;
+        }
+        return sum;
+    }
+
+    // Radiance along the ray from the probe through cube point cp: the shaded nearest hit, or
+    // the background where it misses.
+    Vec3d radiance(const Vec3d& cp, WorkerCounts& c) const {
+        const double len = glm::length(cp);
+        const Vec3d dir = cp / len;
+        RTCRayHit rh = primaryRay(origin, dir, float(job.options.nearPlane * len));
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        rtcIntersect1(rtScene, &ctx, &rh);
+        ++c.primary;
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+            ++c.miss;
+            return Vec3d(background(dir));
+        }
+        SurfacePoint sp = evalSurface(job.scene, int(rh.hit.geomID), int(rh.hit.primID), rh.hit.u, rh.hit.v);
+        if (faceTowards(sp, Vec3f(dir))) ++c.backface;
+        return Vec3d(shade(sp.baseColor, sp.emissive, lightSum(sp, c), job.ambient));
+    }
+
+    // Row r of the six faces' rows (face r / size, row r % size): each texel the mean of its
+    // n x n stratified samples.
+    void row(std::int64_t r, ImageView fv, WorkerCounts& c) const {
+        const BakeOptions& o = job.options;
+        const int size = o.size, n = job.samplesPerAxis;
+        const int face = int(r / size), y = int(r % size);
+        for (int x = 0; x < size; ++x) {
+            Vec3d sum(0.0);
+            for (int sy = 0; sy < n; ++sy)
+                for (int sx = 0; sx < n; ++sx) {
+                    const Vec2d j = jitterAt(o, r, x, sy * n + sx);
+                    const double u = sampleCoord(o.grid, x, size, sx, n, j.x);
+                    const double v = sampleCoord(o.grid, y, size, sy, n, j.y);
+                    sum += radiance(cube::toCubePoint(face, u, v), c);
+                }
+            float* px = fv.at(x, y);
+            const double inv = 1.0 / double(n * n);
+            px[0] = float(sum.x * inv);
+            px[1] = float(sum.y * inv);
+            px[2] = float(sum.z * inv);
+        }
+    }
+};
+
+// Progress over finished rows for the caller's callback, which is called by one worker at a
+// time: a worker that finds it busy skips this report.
+class RowProgress {
+public:
+    RowProgress(const std::function<bool(double)>& callback, std::int64_t rows) : callback_(callback), rows_(rows) {}
+    void rowDone() {
+        const std::int64_t done = rowsDone_.fetch_add(1) + 1;
+        if (callback_ && mutex_.try_lock()) {
+            if (done > lastReported_) {
+                lastReported_ = done;
+                if (!callback_(double(done) / double(rows_))) cancelled_ = true;
+            }
+            mutex_.unlock();
+        }
+    }
+    bool cancelled() const { return cancelled_.load(); }
+
+private:
+    const std::function<bool(double)>& callback_;
+    const std::int64_t rows_;
+    std::atomic<std::int64_t> rowsDone_{0};
+    std::atomic<bool> cancelled_{false};
+    std::mutex mutex_;
+    std::int64_t lastReported_ = 0;  // guarded by mutex_
+};
+
+void fillReport(BakeReport& rep, const std::vector<WorkerCounts>& counts, double setupSeconds, double renderSeconds,
+                int threads) {
+    for (const auto& c : counts) {
+        rep.primaryRays += c.primary;
+        rep.shadowRays += c.shadow;
+        rep.backfaceSamples += c.backface;
+        rep.missSamples += c.miss;
+    }
+    rep.setupSeconds = setupSeconds;
+    rep.renderSeconds = renderSeconds;
+    rep.mraysPerSecond = rep.renderSeconds > 0 ? double(rep.primaryRays + rep.shadowRays) / rep.renderSeconds * 1e-6 : 0.0;
+    rep.device = "cpu (Embree " RTC_VERSION_STRING ", " + std::to_string(threads) + " threads)";
+}
+
 }  // namespace
 
 bool embreeAvailable(std::string* why) {
@@ -104,141 +270,33 @@ bool embreeAvailable(std::string* why) {
 
 EnvMap bakeEmbree(const BakeJob& job) {
     const BakeOptions& o = job.options;
-    const Scene& scene = job.scene;
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     Embree rt(o.threads);
-    rt.build(scene);
-    const Background background(scene);
+    rt.build(job.scene);
+    const Background background(job.scene);
     const auto t1 = clock::now();
 
-    const int size = o.size, n = job.samplesPerAxis;
     const int threads = resolveThreads(o.threads);
-    EnvMap out(Format::Cube, size, 3, o.grid);
+    EnvMap out(Format::Cube, o.size, 3, o.grid);
     std::vector<WorkerCounts> counts(std::size_t(threads) + 1);
-    std::atomic<std::int64_t> rowsDone{0};
-    std::atomic<bool> cancelled{false};
-    std::mutex progressMutex;
-    std::int64_t lastReported = 0;  // guarded by progressMutex
-    const std::int64_t rows = std::int64_t(size) * 6;
+    const std::int64_t rows = std::int64_t(o.size) * 6;
+    RowProgress progress(o.progress, rows);
     const Vec3f origin(o.position);
-    const float scale = std::max(1.0f, std::max(std::abs(origin.x), std::max(std::abs(origin.y), std::abs(origin.z))));
-    const Vec3d bmin = scene.boundsMin(), bmax = scene.boundsMax();
-    const float extent = bmin.x <= bmax.x ? float(glm::length(bmax - bmin)) : 1.0f;
-    const float shadowEps = 1e-5f * std::max(scale, extent);
-
+    const Tracer tracer{job, rt.scene(), background, origin, shadowOffset(job.scene, origin)};
     parallelFor(rows, o.threads, [&](std::int64_t begin, std::int64_t end, int worker) {
-        WorkerCounts& c = counts[std::size_t(worker)];
-        RTCIntersectContext ctx;
         for (std::int64_t r = begin; r < end; ++r) {
-            const int face = int(r / size), y = int(r % size);
-            ImageView fv = out.face(face);
-            for (int x = 0; x < size; ++x) {
-                Vec3d sum(0.0);
-                for (int sy = 0; sy < n; ++sy)
-                    for (int sx = 0; sx < n; ++sx) {
-                        double jx = 0.5, jy = 0.5;
-                        if (o.jitter) {
-                            const std::uint64_t h = mix(mix(mix(o.seed) ^ std::uint64_t(r)) ^
-                                                        (std::uint64_t(x) << 24 | std::uint64_t(sy * n + sx)));
-                            jx = unit(h);
-                            jy = unit(mix(h));
-                        }
-                        const double u = sampleCoord(o.grid, x, size, sx, n, jx);
-                        const double v = sampleCoord(o.grid, y, size, sy, n, jy);
-                        const Vec3d cp = cube::toCubePoint(face, u, v);
-                        const double len = glm::length(cp);
-                        const Vec3d dir = cp / len;
-                        RTCRayHit rh;
-                        rh.ray.org_x = origin.x;
-                        rh.ray.org_y = origin.y;
-                        rh.ray.org_z = origin.z;
-                        rh.ray.dir_x = float(dir.x);
-                        rh.ray.dir_y = float(dir.y);
-                        rh.ray.dir_z = float(dir.z);
-                        rh.ray.tnear = float(o.nearPlane * len);
-                        rh.ray.tfar = std::numeric_limits<float>::infinity();
-                        rh.ray.time = 0.0f;
-                        rh.ray.mask = 0xFFFFFFFFu;
-                        rh.ray.id = 0;
-                        rh.ray.flags = 0;
-                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                        rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-                        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-                        rtcInitIntersectContext(&ctx);
-                        rtcIntersect1(rt.scene(), &ctx, &rh);
-                        ++c.primary;
-                        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-                            ++c.miss;
-                            sum += Vec3d(background(dir));
-                            continue;
-                        }
-                        SurfacePoint sp = evalSurface(scene, int(rh.hit.geomID), int(rh.hit.primID), rh.hit.u, rh.hit.v);
-                        if (faceTowards(sp, Vec3f(dir))) ++c.backface;
-                        Vec3f lightSum(0.0f);
-                        for (const SceneLight& l : scene.lights) {
-                            const LightEval e = evalLight(l, sp.position);
-                            const Vec3f term = lightTerm(e, sp.normal);
-                            if (!(term.x > 0.0f || term.y > 0.0f || term.z > 0.0f)) continue;
-                            if (o.shadows) {
-                                // The shadow ray leaves from just above the surface, on the side seen.
-                                const Vec3f p = sp.position + sp.geometric * shadowEps;
-                                RTCRay sr;
-                                sr.org_x = p.x;
-                                sr.org_y = p.y;
-                                sr.org_z = p.z;
-                                sr.dir_x = e.toLight.x;
-                                sr.dir_y = e.toLight.y;
-                                sr.dir_z = e.toLight.z;
-                                sr.tnear = 0.0f;
-                                sr.tfar = std::isfinite(e.distance) ? e.distance * (1.0f - 1e-5f) - shadowEps
-                                                                    : std::numeric_limits<float>::infinity();
-                                sr.time = 0.0f;
-                                sr.mask = 0xFFFFFFFFu;
-                                sr.id = 0;
-                                sr.flags = 0;
-                                rtcInitIntersectContext(&ctx);
-                                if (sr.tfar > 0.0f) rtcOccluded1(rt.scene(), &ctx, &sr);
-                                ++c.shadow;
-                                if (sr.tfar < 0.0f && sr.tfar == -std::numeric_limits<float>::infinity()) continue;
-                            }
-                            lightSum += term;
-                        }
-                        sum += Vec3d(shade(sp.baseColor, sp.emissive, lightSum, job.ambient));
-                    }
-                float* px = fv.at(x, y);
-                const double inv = 1.0 / double(n * n);
-                px[0] = float(sum.x * inv);
-                px[1] = float(sum.y * inv);
-                px[2] = float(sum.z * inv);
-            }
-            const std::int64_t done = rowsDone.fetch_add(1) + 1;
-            // One caller at a time; a worker that finds the callback busy skips this report.
-            if (o.progress && progressMutex.try_lock()) {
-                if (done > lastReported) {
-                    lastReported = done;
-                    if (!o.progress(double(done) / double(rows))) cancelled = true;
-                }
-                progressMutex.unlock();
-            }
+            tracer.row(r, out.face(int(r / o.size)), counts[std::size_t(worker)]);
+            progress.rowDone();
         }
-    }, 1, [&] { return cancelled.load(); });
+    }, 1, [&] { return progress.cancelled(); });
     rt.check("tracing");
-    if (cancelled) throw Error(Error::Kind::Output, "bake cancelled");
+    if (progress.cancelled()) throw Error(Error::Kind::Output, "bake cancelled");
     if (o.progress) o.progress(1.0);
     const auto t2 = clock::now();
 
-    BakeReport& rep = job.report;
-    for (const auto& c : counts) {
-        rep.primaryRays += c.primary;
-        rep.shadowRays += c.shadow;
-        rep.backfaceSamples += c.backface;
-        rep.missSamples += c.miss;
-    }
-    rep.setupSeconds = std::chrono::duration<double>(t1 - t0).count();
-    rep.renderSeconds = std::chrono::duration<double>(t2 - t1).count();
-    rep.mraysPerSecond = rep.renderSeconds > 0 ? double(rep.primaryRays + rep.shadowRays) / rep.renderSeconds * 1e-6 : 0.0;
-    rep.device = "cpu (Embree " RTC_VERSION_STRING ", " + std::to_string(threads) + " threads)";
+    fillReport(job.report, counts, std::chrono::duration<double>(t1 - t0).count(),
+               std::chrono::duration<double>(t2 - t1).count(), threads);
     return out;
 }
 
