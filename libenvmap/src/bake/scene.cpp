@@ -108,94 +108,121 @@ namespace {
 
 bool finite3(const Vec3f& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+constexpr std::uint64_t kFileNormal = ~std::uint64_t(0);  // accumulator key of a vertex keeping the file's normal
+
+// The cleaned SceneMesh of one RawMesh. Output vertices: a file vertex with a usable normal is
+// kept shared; one whose normal is computed is split per smoothing group (group 0: one vertex
+// per triangle corner, flat), its normal the sum of the area-weighted face normals of its
+// (position, group).
+class MeshCleaner {
+public:
+    MeshCleaner(const RawMesh& raw, SceneReport& report)
+        : raw_(raw), report_(report), fileNormals_(raw.normals.size() == raw.positions.size() && !raw.positions.empty()),
+          uvs_(raw.uvs.size() == raw.positions.size() && !raw.positions.empty()) {
+        out_.name = raw.name;
+        out_.material = raw.material;
+    }
+
+    // Triangle t, unless a vertex is not finite or its area is zero (both counted).
+    void addTriangle(std::size_t t) {
+        const std::uint32_t* idx = &raw_.indices[3 * t];
+        const Vec3f &p0 = raw_.positions[idx[0]], &p1 = raw_.positions[idx[1]], &p2 = raw_.positions[idx[2]];
+        if (!finite3(p0) || !finite3(p1) || !finite3(p2)) { ++report_.droppedNonFinite; return; }
+        const Vec3f face = glm::cross(p1 - p0, p2 - p0);
+        const float area2 = glm::length(face);
+        if (!(area2 > 0.0f) || !std::isfinite(area2)) { ++report_.droppedDegenerate; return; }
+        const std::uint32_t g = raw_.smoothing.empty() ? 0u : raw_.smoothing[t];
+        for (int c = 0; c < 3; ++c) addCorner(idx[c], g, face);
+    }
+
+    // The computed normals: each vertex's accumulated face normals, normalised.
+    void normaliseComputedNormals() {
+        for (std::size_t i = 0; i < out_.positions.size(); ++i) {
+            if (accumKey_[i] == kFileNormal) continue;
+            const Vec3f n = accum_[accumKey_[i]];
+            const float l = glm::length(n);
+            out_.normals[i] = l > 0.0f && std::isfinite(l) ? n / l : Vec3f(0.0f);
+        }
+    }
+
+    // Opposite faces in one smoothing group can cancel: such vertices take their first face's normal.
+    void replaceCancelledNormals() {
+        for (std::size_t t = 0; t < out_.indices.size() / 3; ++t) {
+            const std::uint32_t* idx = &out_.indices[3 * t];
+            for (int c = 0; c < 3; ++c) {
+                Vec3f& n = out_.normals[idx[c]];
+                if (glm::dot(n, n) > 0.0f) continue;
+                n = glm::normalize(glm::cross(out_.positions[idx[1]] - out_.positions[idx[0]],
+                                              out_.positions[idx[2]] - out_.positions[idx[0]]));
+            }
+        }
+    }
+
+    SceneMesh& mesh() { return out_; }
+
+private:
+    bool normalUsable(std::uint32_t v) const {
+        if (!fileNormals_ || (!raw_.hasNormal.empty() && !raw_.hasNormal[v])) return false;
+        const Vec3f& n = raw_.normals[v];
+        return finite3(n) && glm::dot(n, n) > 0.0f;
+    }
+
+    // Corner v of a triangle of smoothing group g with face normal `face` (|face| = 2 x area).
+    void addCorner(std::uint32_t v, std::uint32_t g, const Vec3f& face) {
+        const bool keep = normalUsable(v);
+        std::uint64_t vkey, akey;
+        if (keep) {
+            vkey = v;
+            akey = kFileNormal;
+        } else if (g == 0) {
+            vkey = (std::uint64_t(1) << 63) | uniqueCounter_;
+            akey = (std::uint64_t(1) << 63) | uniqueCounter_;
+            ++uniqueCounter_;
+        } else {
+            vkey = (std::uint64_t(g) << 32) | v;
+            akey = (std::uint64_t(g) << 32) | (raw_.positionId.empty() ? v : raw_.positionId[v]);
+        }
+        auto [it, inserted] = vertexOf_.try_emplace(vkey, std::uint32_t(out_.positions.size()));
+        if (inserted) addVertex(v, keep, akey);
+        if (akey != kFileNormal) accum_[akey] += face;  // area weighting
+        out_.indices.push_back(it->second);
+    }
+
+    void addVertex(std::uint32_t v, bool keep, std::uint64_t akey) {
+        out_.positions.push_back(raw_.positions[v]);
+        out_.normals.push_back(keep ? glm::normalize(raw_.normals[v]) : Vec3f(0.0f));
+        if (uvs_) {
+            Vec2f uv = raw_.uvs[v];
+            if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = Vec2f(0.0f);
+            out_.uvs.push_back(uv);
+        }
+        accumKey_.push_back(akey);
+        if (!keep) {
+            if (fileNormals_ && (raw_.hasNormal.empty() || raw_.hasNormal[v])) ++report_.repairedNormals;
+            else ++report_.computedNormals;
+        }
+    }
+
+    const RawMesh& raw_;
+    SceneReport& report_;
+    const bool fileNormals_, uvs_;
+    SceneMesh out_;
+    std::unordered_map<std::uint64_t, std::uint32_t> vertexOf_;
+    std::unordered_map<std::uint64_t, Vec3f> accum_;  // per (position, group) of computed normals
+    std::vector<std::uint64_t> accumKey_;             // per output vertex; kFileNormal when the file's normal is used
+    std::uint64_t uniqueCounter_ = 0;
+};
+
 }  // namespace
 
 void appendMesh(Scene& scene, RawMesh&& raw, SceneReport& report) {
-    const std::size_t nv = raw.positions.size();
     const std::size_t nt = raw.indices.size() / 3;
     report.trianglesRead += std::int64_t(nt);
-    const bool fileNormals = raw.normals.size() == nv && nv > 0;
-    const auto posId = [&](std::uint32_t v) { return raw.positionId.empty() ? v : raw.positionId[v]; };
-    const auto group = [&](std::size_t t) { return raw.smoothing.empty() ? 0u : raw.smoothing[t]; };
-    const auto normalUsable = [&](std::uint32_t v) {
-        if (!fileNormals || (!raw.hasNormal.empty() && !raw.hasNormal[v])) return false;
-        const Vec3f& n = raw.normals[v];
-        return finite3(n) && glm::dot(n, n) > 0.0f;
-    };
-
-    SceneMesh out;
-    out.name = raw.name;
-    out.material = raw.material;
-    const bool uvs = raw.uvs.size() == nv && nv > 0;
-
-    // Output vertices: a file vertex with a usable normal is kept shared; one whose normal is
-    // computed is split per smoothing group (group 0: one vertex per triangle corner, flat).
-    std::unordered_map<std::uint64_t, std::uint32_t> vertexOf;
-    // Accumulated area-weighted face normals per (position, group) for computed normals.
-    std::unordered_map<std::uint64_t, Vec3f> accum;
-    std::vector<std::uint64_t> accumKey;  // per output vertex; ~0 when the file's normal is used
-    std::uint64_t uniqueCounter = 0;
-    constexpr std::uint64_t kFileNormal = ~std::uint64_t(0);
-
-    for (std::size_t t = 0; t < nt; ++t) {
-        const std::uint32_t* idx = &raw.indices[3 * t];
-        const Vec3f &p0 = raw.positions[idx[0]], &p1 = raw.positions[idx[1]], &p2 = raw.positions[idx[2]];
-        if (!finite3(p0) || !finite3(p1) || !finite3(p2)) { ++report.droppedNonFinite; continue; }
-        const Vec3f face = glm::cross(p1 - p0, p2 - p0);
-        const float area2 = glm::length(face);
-        if (!(area2 > 0.0f) || !std::isfinite(area2)) { ++report.droppedDegenerate; continue; }
-        const std::uint32_t g = group(t);
-        for (int c = 0; c < 3; ++c) {
-            const std::uint32_t v = idx[c];
-            const bool keep = normalUsable(v);
-            std::uint64_t vkey, akey;
-            if (keep) {
-                vkey = v;
-                akey = kFileNormal;
-            } else if (g == 0) {
-                vkey = (std::uint64_t(1) << 63) | uniqueCounter;
-                akey = (std::uint64_t(1) << 63) | uniqueCounter;
-                ++uniqueCounter;
-            } else {
-                vkey = (std::uint64_t(g) << 32) | v;
-                akey = (std::uint64_t(g) << 32) | posId(v);
-            }
-            auto [it, inserted] = vertexOf.try_emplace(vkey, std::uint32_t(out.positions.size()));
-            if (inserted) {
-                out.positions.push_back(raw.positions[v]);
-                out.normals.push_back(keep ? glm::normalize(raw.normals[v]) : Vec3f(0.0f));
-                if (uvs) {
-                    Vec2f uv = raw.uvs[v];
-                    if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = Vec2f(0.0f);
-                    out.uvs.push_back(uv);
-                }
-                accumKey.push_back(akey);
-                if (!keep) {
-                    if (fileNormals && (raw.hasNormal.empty() || raw.hasNormal[v])) ++report.repairedNormals;
-                    else ++report.computedNormals;
-                }
-            }
-            if (akey != kFileNormal) accum[akey] += face;  // |face| = 2 x area: area weighting
-            out.indices.push_back(it->second);
-        }
-    }
-    for (std::size_t i = 0; i < out.positions.size(); ++i) {
-        if (accumKey[i] == kFileNormal) continue;
-        const Vec3f n = accum[accumKey[i]];
-        const float l = glm::length(n);
-        out.normals[i] = l > 0.0f && std::isfinite(l) ? n / l : Vec3f(0.0f);
-    }
-    // Opposite faces in one smoothing group can cancel: such vertices take their first face's normal.
-    for (std::size_t t = 0; t < out.indices.size() / 3; ++t) {
-        const std::uint32_t* idx = &out.indices[3 * t];
-        for (int c = 0; c < 3; ++c) {
-            Vec3f& n = out.normals[idx[c]];
-            if (glm::dot(n, n) > 0.0f) continue;
-            n = glm::normalize(glm::cross(out.positions[idx[1]] - out.positions[idx[0]],
-                                          out.positions[idx[2]] - out.positions[idx[0]]));
-        }
-    }
-    if (!out.indices.empty()) scene.meshes.push_back(std::move(out));
+    MeshCleaner cleaner(raw, report);
+    for (std::size_t t = 0; t < nt; ++t) cleaner.addTriangle(t);
+    cleaner.normaliseComputedNormals();
+    cleaner.replaceCancelledNormals();
+    if (!cleaner.mesh().indices.empty()) scene.meshes.push_back(std::move(cleaner.mesh()));
 }
 
 }  // namespace baking
