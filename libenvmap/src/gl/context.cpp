@@ -68,100 +68,147 @@ EGLContext tryDisplay(const Attempt& a, GpuInfo& info, std::string& why) {
     return ctx;
 }
 
-}  // namespace
-
-gpu::Context::Context() {
-    const gpu::EglApi& e = egl();
-    info_.built = true;
-    const char* client = e.QueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+// ENVMAP_EGL_PLATFORM: "" (try both), "device" or "surfaceless".
+std::string platformChoice() {
     const std::string only = str(std::getenv("ENVMAP_EGL_PLATFORM"));
     if (!only.empty() && only != "device" && only != "surfaceless")
         throw Error(Error::Kind::Usage, "ENVMAP_EGL_PLATFORM must be 'device' or 'surfaceless', not '" + only + "'");
-    std::vector<Attempt> attempts;
-    std::string why;
-    if (!e.GetPlatformDisplayEXT || !hasExtension(client, "EGL_EXT_platform_base")) {
-        why += "\n  libEGL has no EGL_EXT_platform_base (needed for a headless display)";
-    } else {
-        if (only != "surfaceless") {
-            if (hasExtension(client, "EGL_EXT_platform_device") && e.QueryDevicesEXT) {
-                EGLDeviceEXT devices[16];
-                EGLint n = 0;
-                if (e.QueryDevicesEXT(16, devices, &n) && n > 0) {
-                    for (EGLint i = 0; i < n; ++i) {
-                        Attempt a;
-                        a.platform = "device";
-                        const char* dext = e.QueryDeviceStringEXT ? e.QueryDeviceStringEXT(devices[i], EGL_EXTENSIONS) : nullptr;
-                        if (hasExtension(dext, "EGL_EXT_device_drm"))
-                            a.device = str(e.QueryDeviceStringEXT(devices[i], EGL_DRM_DEVICE_FILE_EXT));
-                        else if (hasExtension(dext, "EGL_MESA_device_software"))
-                            a.device = "software";
-                        a.name = "EGL device " + std::to_string(i) + (a.device.empty() ? "" : " (" + a.device + ")");
-                        a.display = e.GetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
-                        attempts.push_back(a);
-                    }
-                } else {
-                    why += "\n  EGL_EXT_platform_device: no EGL devices";
-                }
-            } else {
-                why += "\n  libEGL has no EGL_EXT_platform_device";
-            }
-        }
-        if (only != "device") {
-            if (hasExtension(client, "EGL_MESA_platform_surfaceless")) {
-                Attempt a;
-                a.platform = "surfaceless";
-                a.name = "EGL_MESA_platform_surfaceless";
-                a.display = e.GetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-                attempts.push_back(a);
-            } else {
-                why += "\n  libEGL has no EGL_MESA_platform_surfaceless";
-            }
-        }
+    return only;
+}
+
+// 1. EGL_EXT_platform_device: one display per EGL device.
+void addDeviceDisplays(const char* client, std::vector<Attempt>& attempts, std::string& why) {
+    const gpu::EglApi& e = egl();
+    if (!hasExtension(client, "EGL_EXT_platform_device") || !e.QueryDevicesEXT) {
+        why += "\n  libEGL has no EGL_EXT_platform_device";
+        return;
     }
-    // Remember what was current so that making our context does not disturb the caller.
-    const EGLDisplay prevD = e.GetCurrentDisplay();
-    const EGLContext prevC = e.GetCurrentContext();
-    const EGLSurface prevDraw = e.GetCurrentSurface(EGL_DRAW), prevRead = e.GetCurrentSurface(EGL_READ);
+    EGLDeviceEXT devices[16];
+    EGLint n = 0;
+    if (!e.QueryDevicesEXT(16, devices, &n) || n <= 0) {
+        why += "\n  EGL_EXT_platform_device: no EGL devices";
+        return;
+    }
+    for (EGLint i = 0; i < n; ++i) {
+        Attempt a;
+        a.platform = "device";
+        const char* dext = e.QueryDeviceStringEXT ? e.QueryDeviceStringEXT(devices[i], EGL_EXTENSIONS) : nullptr;
+        if (hasExtension(dext, "EGL_EXT_device_drm"))
+            a.device = str(e.QueryDeviceStringEXT(devices[i], EGL_DRM_DEVICE_FILE_EXT));
+        else if (hasExtension(dext, "EGL_MESA_device_software"))
+            a.device = "software";
+        a.name = "EGL device " + std::to_string(i) + (a.device.empty() ? "" : " (" + a.device + ")");
+        a.display = e.GetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+        attempts.push_back(a);
+    }
+}
+
+// 2. EGL_MESA_platform_surfaceless: Mesa's display without a window system.
+void addSurfacelessDisplay(const char* client, std::vector<Attempt>& attempts, std::string& why) {
+    if (!hasExtension(client, "EGL_MESA_platform_surfaceless")) {
+        why += "\n  libEGL has no EGL_MESA_platform_surfaceless";
+        return;
+    }
+    Attempt a;
+    a.platform = "surfaceless";
+    a.name = "EGL_MESA_platform_surfaceless";
+    a.display = egl().GetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    attempts.push_back(a);
+}
+
+// The headless displays to try, in order; what is missing is appended to `why`.
+std::vector<Attempt> headlessDisplays(const char* client, const std::string& only, std::string& why) {
+    std::vector<Attempt> attempts;
+    if (!egl().GetPlatformDisplayEXT || !hasExtension(client, "EGL_EXT_platform_base")) {
+        why += "\n  libEGL has no EGL_EXT_platform_base (needed for a headless display)";
+        return attempts;
+    }
+    if (only != "surfaceless") addDeviceDisplays(client, attempts, why);
+    if (only != "device") addSurfacelessDisplay(client, attempts, why);
+    return attempts;
+}
+
+// What was current on this thread, so that making our context does not disturb the caller.
+struct PreviousCurrent {
+    EGLDisplay display;
+    EGLContext context;
+    EGLSurface draw, read;
+
+    static PreviousCurrent get() {
+        const gpu::EglApi& e = egl();
+        PreviousCurrent p;
+        p.display = e.GetCurrentDisplay();
+        p.context = e.GetCurrentContext();
+        p.draw = e.GetCurrentSurface(EGL_DRAW);
+        p.read = e.GetCurrentSurface(EGL_READ);
+        return p;
+    }
+    // Makes it current again; if there was none, makes nothing current on `ours`.
+    void restore(EGLDisplay ours) const {
+        const gpu::EglApi& e = egl();
+        if (context != EGL_NO_CONTEXT) e.MakeCurrent(display, draw, read, context);
+        else e.MakeCurrent(ours, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    }
+};
+
+void releaseContext(EGLDisplay display, EGLContext ctx) {
+    const gpu::EglApi& e = egl();
+    e.MakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    e.DestroyContext(display, ctx);
+}
+
+// The context `ctx` made on a.display is current: checks what it really is, fills the GL part
+// of `info` and sets the state the library relies on. Below 4.5 it is destroyed, why is
+// appended and the result is false; on an error it is destroyed and the error rethrown.
+bool setUpCurrent(const Attempt& a, EGLContext ctx, GpuInfo& info, gpu::VertexArray& emptyVao, std::string& why) {
+    try {
+        const gpu::GlApi& g = gl();
+        GLint maj = 0, min = 0;
+        g.GetIntegerv(GL_MAJOR_VERSION, &maj);
+        g.GetIntegerv(GL_MINOR_VERSION, &min);
+        if (maj < 4 || (maj == 4 && min < 5)) {
+            why += "\n  " + a.name + ": OpenGL " + std::to_string(maj) + "." + std::to_string(min) + " < 4.5";
+            releaseContext(a.display, ctx);
+            return false;
+        }
+        auto s = [&](GLenum n) { return str(reinterpret_cast<const char*>(g.GetString(n))); };
+        info.glVendor = s(GL_VENDOR);
+        info.glRenderer = s(GL_RENDERER);
+        info.glVersion = s(GL_VERSION);
+        info.glslVersion = s(GL_SHADING_LANGUAGE_VERSION);
+        g.GetIntegerv(GL_MAX_TEXTURE_SIZE, &info.maxTextureSize);
+        g.GetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &info.maxArrayLayers);
+        g.Enable(GL_TEXTURE_CUBE_MAP_SEAMLESS);  // for the samplerCube users (preview)
+        g.PixelStorei(GL_PACK_ALIGNMENT, 1);
+        g.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        emptyVao = gpu::makeVertexArray();
+        gpu::checkGl("context set-up");
+    } catch (...) {
+        emptyVao = {};
+        releaseContext(a.display, ctx);
+        throw;
+    }
+    return true;
+}
+
+}  // namespace
+
+gpu::Context::Context() {
+    info_.built = true;
+    const char* client = egl().QueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    const std::string only = platformChoice();
+    std::string why;
+    const std::vector<Attempt> attempts = headlessDisplays(client, only, why);
+    const PreviousCurrent previous = PreviousCurrent::get();
     for (const Attempt& a : attempts) {
         GpuInfo info = info_;
         EGLContext ctx = tryDisplay(a, info, why);
-        if (ctx == EGL_NO_CONTEXT) continue;
-        // The context is current: check what it really is.
-        try {
-            const gpu::GlApi& g = gl();
-            GLint maj = 0, min = 0;
-            g.GetIntegerv(GL_MAJOR_VERSION, &maj);
-            g.GetIntegerv(GL_MINOR_VERSION, &min);
-            if (maj < 4 || (maj == 4 && min < 5)) {
-                why += "\n  " + a.name + ": OpenGL " + std::to_string(maj) + "." + std::to_string(min) + " < 4.5";
-                e.MakeCurrent(a.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-                e.DestroyContext(a.display, ctx);
-                continue;
-            }
-            auto s = [&](GLenum n) { return str(reinterpret_cast<const char*>(g.GetString(n))); };
-            info.glVendor = s(GL_VENDOR);
-            info.glRenderer = s(GL_RENDERER);
-            info.glVersion = s(GL_VERSION);
-            info.glslVersion = s(GL_SHADING_LANGUAGE_VERSION);
-            g.GetIntegerv(GL_MAX_TEXTURE_SIZE, &info.maxTextureSize);
-            g.GetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &info.maxArrayLayers);
-            g.Enable(GL_TEXTURE_CUBE_MAP_SEAMLESS);  // for the samplerCube users (preview)
-            g.PixelStorei(GL_PACK_ALIGNMENT, 1);
-            g.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            emptyVao_ = gpu::makeVertexArray();
-            gpu::checkGl("context set-up");
-        } catch (...) {
-            emptyVao_ = {};
-            e.MakeCurrent(a.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-            e.DestroyContext(a.display, ctx);
-            throw;
-        }
+        if (ctx == EGL_NO_CONTEXT || !setUpCurrent(a, ctx, info, emptyVao_, why)) continue;
         info.available = true;
         info_ = info;
         display_ = a.display;
         context_ = ctx;
-        if (prevC != EGL_NO_CONTEXT) e.MakeCurrent(prevD, prevDraw, prevRead, prevC);
-        else e.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        previous.restore(display_);
         return;
     }
     // Displays are left initialised: EGL displays are per-process singletons that another
