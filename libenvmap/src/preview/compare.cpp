@@ -66,6 +66,96 @@ std::string count(std::int64_t n) {
     return b;
 }
 
+// The source map converted to format f at `budget` texels (Area filter) and rendered, with
+// its RMSE and largest error against the reference render.
+CompareEntry renderVersion(const EnvMap& env, const CompareOptions& co, Format f, std::int64_t budget, const Image& ref,
+                           Image& img) {
+    CompareEntry e;
+    e.format = f;
+    e.size = sizeForBudget(f, budget);
+    if (e.size <= 0)
+        throw Error(Error::Kind::Usage, "preview --compare: a budget of " + std::to_string(budget) +
+                                            " texels is too small for a " + std::string(toString(f)) + " map");
+    e.texels = texelCount(f, e.size);
+    ConvertOptions cv;
+    cv.to = f;
+    cv.size = e.size;
+    cv.filter = Filter::Area;
+    cv.threads = co.preview.threads;
+    const EnvMap version = convert(env, cv);
+    PreviewRenderer r(version, co.preview, co.device);
+    img = r.render({}, &e.renderSeconds);
+    double sum = 0, mx = 0;
+    for (std::size_t i = 0; i < img.pixels().size(); ++i) {
+        const double d = std::abs(double(img.pixels()[i]) - ref.pixels()[i]);
+        sum += d * d;
+        mx = std::max(mx, d);
+    }
+    e.rmse = std::sqrt(sum / double(img.pixels().size()));
+    e.maxError = mx;
+    return e;
+}
+
+// Where the cells of the sheet lie: five columns, a label strip above each of the two rows.
+struct SheetLayout {
+    int W, H;
+    int pad = 4, strip = std::max(20, H / 12), font = std::max(10, strip * 11 / 20);
+    int cols = 5, sheetW = cols * W + (cols + 1) * pad, sheetH = 2 * (H + strip) + 3 * pad;
+    int row1 = pad + strip, row2 = 2 * pad + 2 * strip + H;
+    int base1 = pad + strip * 3 / 4, base2 = row1 + H + pad + strip * 3 / 4;  // label baselines
+    int cellX(int c) const { return pad + c * (W + pad); }
+};
+
+// The W x H difference ramp of |render - reference| (RGB mean) x scale.
+Image differenceImage(const Image& render, const Image& ref, int W, int H, double scale) {
+    Image diff(W, H, 3);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const float* a = render.at(x, y);
+            const float* b = ref.at(x, y);
+            const double d = (std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2])) / 3.0;
+            ramp(float(d * scale), diff.at(x, y));
+        }
+    return diff;
+}
+
+// The images of the sheet: tone-mapped reference and renders, the difference images below.
+Image drawSheet(const SheetLayout& l, const Image& ref, const std::vector<Image>& renders, const CompareOptions& co) {
+    Image sheet(l.sheetW, l.sheetH, 3, 0.02f);
+    const double scale = std::exp2(co.exposure) * co.diffScale;
+    Image shown = ref;
+    toneMap(shown, co.exposure, co.tone);
+    blit(sheet, shown, l.cellX(0), l.row1);
+    for (std::size_t k = 0; k < renders.size(); ++k) {
+        Image t = renders[k];
+        toneMap(t, co.exposure, co.tone);
+        blit(sheet, t, l.cellX(int(k) + 1), l.row1);
+        blit(sheet, differenceImage(renders[k], ref, l.W, l.H, scale), l.cellX(int(k) + 1), l.row2);
+    }
+    return sheet;
+}
+
+// Labels, drawn through OpenImageIO on a wrapper of the sheet's pixels.
+void drawLabels(Image& sheet, const SheetLayout& l, const EnvMap& env, const CompareOptions& co, const CompareResult& res) {
+    OIIO_NS::ImageSpec spec(l.sheetW, l.sheetH, 3, OIIO_NS::TypeDesc::FLOAT);
+    OIIO_NS::ImageBuf buf(spec, sheet.data());
+    label(buf, l.cellX(0) + 4, l.base1,
+          "reference: " + formatLabel(env.format()) + " " + std::to_string(env.size()) + " (" + count(std::int64_t(env.texelCount())) +
+              ")",
+          l.font, res.font);
+    char legend[96];
+    std::snprintf(legend, sizeof legend, "below: |diff| x %.3g", co.diffScale);
+    label(buf, l.cellX(0) + 4, l.base2, legend, l.font, res.font);
+    for (std::size_t k = 0; k < res.entries.size(); ++k) {
+        const CompareEntry& e = res.entries[k];
+        label(buf, l.cellX(int(k) + 1) + 4, l.base1,
+              formatLabel(e.format) + " " + std::to_string(e.size) + " (" + count(e.texels) + " texels)", l.font, res.font);
+        char b[96];
+        std::snprintf(b, sizeof b, "RMSE %.4f  max %.3f", e.rmse, e.maxError);
+        label(buf, l.cellX(int(k) + 1) + 4, l.base2, b, l.font, res.font);
+    }
+}
+
 }  // namespace
 
 CompareResult previewCompare(const EnvMap& env, const CompareOptions& co) {
@@ -83,78 +173,14 @@ CompareResult previewCompare(const EnvMap& env, const CompareOptions& co) {
 
     std::vector<Image> renders;
     for (Format f : kAllFormats) {
-        CompareEntry e;
-        e.format = f;
-        e.size = sizeForBudget(f, budget);
-        if (e.size <= 0)
-            throw Error(Error::Kind::Usage, "preview --compare: a budget of " + std::to_string(budget) +
-                                                " texels is too small for a " + std::string(toString(f)) + " map");
-        e.texels = texelCount(f, e.size);
-        ConvertOptions cv;
-        cv.to = f;
-        cv.size = e.size;
-        cv.filter = Filter::Area;
-        cv.threads = co.preview.threads;
-        const EnvMap version = convert(env, cv);
-        PreviewRenderer r(version, co.preview, co.device);
-        Image img = r.render({}, &e.renderSeconds);
-        double sum = 0, mx = 0;
-        for (std::size_t i = 0; i < img.pixels().size(); ++i) {
-            const double d = std::abs(double(img.pixels()[i]) - ref.pixels()[i]);
-            sum += d * d;
-            mx = std::max(mx, d);
-        }
-        e.rmse = std::sqrt(sum / double(img.pixels().size()));
-        e.maxError = mx;
-        res.entries.push_back(e);
+        Image img;
+        res.entries.push_back(renderVersion(env, co, f, budget, ref, img));
         renders.push_back(std::move(img));
     }
 
-    const int W = co.preview.width, H = co.preview.height;
-    const int pad = 4, strip = std::max(20, H / 12), font = std::max(10, strip * 11 / 20);
-    const int cols = 5, sheetW = cols * W + (cols + 1) * pad, sheetH = 2 * (H + strip) + 3 * pad;
-    Image sheet(sheetW, sheetH, 3, 0.02f);
-    const double scale = std::exp2(co.exposure) * co.diffScale;
-    auto cellX = [&](int c) { return pad + c * (W + pad); };
-    const int row1 = pad + strip, row2 = 2 * pad + 2 * strip + H;
-
-    Image shown = ref;
-    toneMap(shown, co.exposure, co.tone);
-    blit(sheet, shown, cellX(0), row1);
-    for (std::size_t k = 0; k < renders.size(); ++k) {
-        Image t = renders[k];
-        toneMap(t, co.exposure, co.tone);
-        blit(sheet, t, cellX(int(k) + 1), row1);
-        Image diff(W, H, 3);
-        for (int y = 0; y < H; ++y)
-            for (int x = 0; x < W; ++x) {
-                const float* a = renders[k].at(x, y);
-                const float* b = ref.at(x, y);
-                const double d = (std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2])) / 3.0;
-                ramp(float(d * scale), diff.at(x, y));
-            }
-        blit(sheet, diff, cellX(int(k) + 1), row2);
-    }
-
-    // Labels, drawn through OpenImageIO on a wrapper of the sheet's pixels.
-    OIIO_NS::ImageSpec spec(sheetW, sheetH, 3, OIIO_NS::TypeDesc::FLOAT);
-    OIIO_NS::ImageBuf buf(spec, sheet.data());
-    const int base1 = pad + strip * 3 / 4, base2 = row1 + H + pad + strip * 3 / 4;
-    label(buf, cellX(0) + 4, base1,
-          "reference: " + formatLabel(env.format()) + " " + std::to_string(env.size()) + " (" + count(std::int64_t(env.texelCount())) +
-              ")",
-          font, res.font);
-    char legend[96];
-    std::snprintf(legend, sizeof legend, "below: |diff| x %.3g", co.diffScale);
-    label(buf, cellX(0) + 4, base2, legend, font, res.font);
-    for (std::size_t k = 0; k < res.entries.size(); ++k) {
-        const CompareEntry& e = res.entries[k];
-        label(buf, cellX(int(k) + 1) + 4, base1,
-              formatLabel(e.format) + " " + std::to_string(e.size) + " (" + count(e.texels) + " texels)", font, res.font);
-        char b[96];
-        std::snprintf(b, sizeof b, "RMSE %.4f  max %.3f", e.rmse, e.maxError);
-        label(buf, cellX(int(k) + 1) + 4, base2, b, font, res.font);
-    }
+    const SheetLayout layout{co.preview.width, co.preview.height};
+    Image sheet = drawSheet(layout, ref, renders, co);
+    drawLabels(sheet, layout, env, co, res);
     res.sheet = std::move(sheet);
     return res;
 }
