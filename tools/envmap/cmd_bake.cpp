@@ -92,6 +92,71 @@ std::vector<SceneLight> parseLights(const std::string& specs) {
     return lights;
 }
 
+// The bake options the command line sets; the grid and the probe position are decided later.
+BakeOptions bakeOptionsFrom(const Args& a) {
+    BakeOptions bo;
+    bo.method = parseModeOrThrow<BakeMethod>(a.get("method", "embree"), "--method");
+    bo.size = a.getInt("size", 256);
+    bo.spp = a.getInt("spp", 1);
+    bo.jitter = a.has("jitter");
+    bo.seed = std::uint32_t(a.getInt("seed", 0));
+    bo.shadows = a.has("shadows");
+    bo.nearPlane = a.getDouble("near", 1e-3);
+    bo.threads = a.getInt("threads", 0);
+    return bo;
+}
+
+// The scene file with the --light lights added.
+Scene loadBakeScene(const Args& a, const std::string& path, SceneReport& sr) {
+    SceneOptions so;
+    so.background = a.get("background");
+    so.sceneBackground = !a.has("no-scene-background");
+    so.textures = !a.has("no-textures");
+    Scene scene = loadScene(path, so, &sr);
+    if (a.has("light"))
+        for (auto& l : parseLights(a.get("light"))) scene.lights.push_back(l);
+    return scene;
+}
+
+void printBakeJson(const std::string& scenePath, const Scene& scene, const SceneReport& sr, const BakeOptions& bo,
+                   const BakeReport& br, const WriteReport& wr, const EnvMap& written, const WriteOptions& wo,
+                   const ConvertStats& cs) {
+    nlohmann::json j;
+    j["scene"] = {{"path", scenePath},
+                  {"meshes", scene.meshes.size()},
+                  {"triangles", scene.triangleCount()},
+                  {"materials", scene.materials.size()},
+                  {"textures_decoded", sr.texturesDecoded},
+                  {"textures_missing", sr.texturesMissing},
+                  {"lights", scene.lights.size()},
+                  {"background", scene.backgroundPath},
+                  {"dropped_nonfinite", sr.droppedNonFinite},
+                  {"dropped_degenerate", sr.droppedDegenerate},
+                  {"warnings", sr.warnings}};
+    j["probe"] = {bo.position.x, bo.position.y, bo.position.z};
+    j["bake"] = {{"method", br.method},
+                 {"device", br.device},
+                 {"size", bo.size},
+                 {"spp", br.spp},
+                 {"grid", toString(bo.grid)},
+                 {"shadows", bo.shadows},
+                 {"ambient", {br.ambient.x, br.ambient.y, br.ambient.z}},
+                 {"primary_rays", br.primaryRays},
+                 {"shadow_rays", br.shadowRays},
+                 {"samples", br.samples},
+                 {"miss_samples", br.missSamples},
+                 {"backface_samples", br.backfaceSamples},
+                 {"setup_seconds", br.setupSeconds},
+                 {"render_seconds", br.renderSeconds},
+                 {"mrays_per_second", br.mraysPerSecond},
+                 {"frames_per_second", br.framesPerSecond},
+                 {"warnings", br.warnings}};
+    j["output"] = {{"files", wr.files},       {"format", toString(written.format())},
+                   {"layout", toString(wo.layout)}, {"size", written.size()},
+                   {"grid", toString(written.grid())}, {"convert_seconds", cs.seconds}};
+    printJson(j);
+}
+
 }  // namespace
 
 int cmdBake(const std::vector<std::string>& argv) {
@@ -111,16 +176,7 @@ int cmdBake(const std::vector<std::string>& argv) {
     const std::string& out = a.positional()[1];
     const bool json = a.has("json"), quiet = a.has("quiet");
 
-    BakeOptions bo;
-    bo.method = parseModeOrThrow<BakeMethod>(a.get("method", "embree"), "--method");
-    bo.size = a.getInt("size", 256);
-    bo.spp = a.getInt("spp", 1);
-    bo.jitter = a.has("jitter");
-    bo.seed = std::uint32_t(a.getInt("seed", 0));
-    bo.shadows = a.has("shadows");
-    bo.nearPlane = a.getDouble("near", 1e-3);
-    bo.threads = a.getInt("threads", 0);
-
+    BakeOptions bo = bakeOptionsFrom(a);
     const Format to = a.has("to") ? parseFormatOrThrow(a.get("to"), "--to") : Format::Cube;
     const OutputTarget target = outputTargetFrom(a, to, out);
     const WriteOptions& wo = target.write;
@@ -128,14 +184,8 @@ int cmdBake(const std::vector<std::string>& argv) {
     // A cube is baked directly on its output grid; other formats are converted from a cell-grid cube.
     bo.grid = to == Format::Cube ? outGrid : Grid::Cell;
 
-    SceneOptions so;
-    so.background = a.get("background");
-    so.sceneBackground = !a.has("no-scene-background");
-    so.textures = !a.has("no-textures");
     SceneReport sr;
-    Scene scene = loadScene(scenePath, so, &sr);
-    if (a.has("light"))
-        for (auto& l : parseLights(a.get("light"))) scene.lights.push_back(l);
+    const Scene scene = loadBakeScene(a, scenePath, sr);
     if (a.has("at")) bo.position = Vec3d(parseTriple(a.get("at"), "--at"));
     else bo.position = findNode(scene, a.get("probe"));
     if (!quiet && !json)
@@ -163,44 +213,9 @@ int cmdBake(const std::vector<std::string>& argv) {
     const WriteReport wr = writeEnvMap(written, out, wo);
     warnWriteReport(wr, quiet);
 
-    if (json) {
-        nlohmann::json j;
-        j["scene"] = {{"path", scenePath},
-                      {"meshes", scene.meshes.size()},
-                      {"triangles", scene.triangleCount()},
-                      {"materials", scene.materials.size()},
-                      {"textures_decoded", sr.texturesDecoded},
-                      {"textures_missing", sr.texturesMissing},
-                      {"lights", scene.lights.size()},
-                      {"background", scene.backgroundPath},
-                      {"dropped_nonfinite", sr.droppedNonFinite},
-                      {"dropped_degenerate", sr.droppedDegenerate},
-                      {"warnings", sr.warnings}};
-        j["probe"] = {bo.position.x, bo.position.y, bo.position.z};
-        j["bake"] = {{"method", br.method},
-                     {"device", br.device},
-                     {"size", bo.size},
-                     {"spp", br.spp},
-                     {"grid", toString(bo.grid)},
-                     {"shadows", bo.shadows},
-                     {"ambient", {br.ambient.x, br.ambient.y, br.ambient.z}},
-                     {"primary_rays", br.primaryRays},
-                     {"shadow_rays", br.shadowRays},
-                     {"samples", br.samples},
-                     {"miss_samples", br.missSamples},
-                     {"backface_samples", br.backfaceSamples},
-                     {"setup_seconds", br.setupSeconds},
-                     {"render_seconds", br.renderSeconds},
-                     {"mrays_per_second", br.mraysPerSecond},
-                     {"frames_per_second", br.framesPerSecond},
-                     {"warnings", br.warnings}};
-        j["output"] = {{"files", wr.files},       {"format", toString(written.format())},
-                       {"layout", toString(wo.layout)}, {"size", written.size()},
-                       {"grid", toString(written.grid())}, {"convert_seconds", cs.seconds}};
-        printJson(j);
-    } else if (!quiet) {
+    if (json) printBakeJson(scenePath, scene, sr, bo, br, wr, written, wo, cs);
+    else if (!quiet)
         for (const auto& f : wr.files) std::cout << f << "\n";
-    }
     return kOk;
 }
 
