@@ -24,84 +24,80 @@ std::vector<OptionSpec> spec() {
     return s;
 }
 
-}  // namespace
-
-int cmdInfo(const std::vector<std::string>& argv) {
-    const auto sp = spec();
-    Args a(argv, sp);
-    if (a.has("help")) {
-        std::cout << usageText("envmap info FILE [options]",
-                               "Describe an environment map file: format, layout, size, texel grid,\n"
-                               "colour space, and per-channel min/max/mean with the NaN/Inf count.",
-                               sp);
-        return kOk;
+// envmap info --gpu: the GPU back-end's description; kUnsupported when it is unavailable.
+int describeGpu(bool json) {
+    const GpuInfo g = gpuInfo();
+    if (json) {
+        printJson({{"built", g.built}, {"available", g.available}, {"reason", g.reason}, {"platform", g.platform},
+                   {"device", g.device}, {"egl_vendor", g.eglVendor}, {"egl_version", g.eglVersion},
+                   {"gl_vendor", g.glVendor}, {"gl_renderer", g.glRenderer}, {"gl_version", g.glVersion},
+                   {"glsl_version", g.glslVersion}, {"max_texture_size", g.maxTextureSize}});
+    } else if (g.available) {
+        std::cout << "GPU back-end: available\n  EGL:      " << g.eglVendor << " " << g.eglVersion << " (platform "
+                  << g.platform << (g.device.empty() ? "" : ", device " + g.device) << ")\n  GL:       "
+                  << g.glVendor << ", " << g.glRenderer << "\n  version:  " << g.glVersion << ", GLSL "
+                  << g.glslVersion << "\n  textures: up to " << g.maxTextureSize << " texels\n";
+    } else {
+        std::cout << "GPU back-end: " << (g.built ? "unavailable" : "not built") << "\n  " << g.reason << "\n";
     }
-    if (a.has("gpu")) {
-        const GpuInfo g = gpuInfo();
-        if (a.has("json")) {
-            printJson({{"built", g.built}, {"available", g.available}, {"reason", g.reason}, {"platform", g.platform},
-                       {"device", g.device}, {"egl_vendor", g.eglVendor}, {"egl_version", g.eglVersion},
-                       {"gl_vendor", g.glVendor}, {"gl_renderer", g.glRenderer}, {"gl_version", g.glVersion},
-                       {"glsl_version", g.glslVersion}, {"max_texture_size", g.maxTextureSize}});
-        } else if (g.available) {
-            std::cout << "GPU back-end: available\n  EGL:      " << g.eglVendor << " " << g.eglVersion << " (platform "
-                      << g.platform << (g.device.empty() ? "" : ", device " + g.device) << ")\n  GL:       "
-                      << g.glVendor << ", " << g.glRenderer << "\n  version:  " << g.glVersion << ", GLSL "
-                      << g.glslVersion << "\n  textures: up to " << g.maxTextureSize << " texels\n";
-        } else {
-            std::cout << "GPU back-end: " << (g.built ? "unavailable" : "not built") << "\n  " << g.reason << "\n";
-        }
-        return g.available ? kOk : kUnsupported;
-    }
-    if (a.positional().size() != 1) throw Error(Error::Kind::Usage, "info needs exactly one FILE");
-    const std::string& path = a.positional()[0];
-    FileInfo fi;
-    const EnvMap m = readEnvMap(path, readOptionsFrom(a), &fi);
+    return g.available ? kOk : kUnsupported;
+}
 
-    const int c = m.channels();
-    std::vector<double> mn(c, std::numeric_limits<double>::infinity()), mx(c, -std::numeric_limits<double>::infinity()),
-        sum(c, 0.0);
-    std::vector<std::int64_t> finite(c, 0);
+// Per-channel min, max and mean of the finite values, and the NaN and Inf counts.
+struct ChannelStats {
+    int c;
+    std::vector<double> mn, mx, sum;
+    std::vector<std::int64_t> finite;
     std::int64_t nan = 0, inf = 0;
-    const auto& px = m.storage().pixels();
-    for (std::size_t i = 0; i < px.size(); ++i) {
-        const float v = px[i];
-        const int k = int(i % c);
-        if (std::isnan(v)) { ++nan; continue; }
-        if (std::isinf(v)) { ++inf; continue; }
-        mn[k] = std::min(mn[k], double(v));
-        mx[k] = std::max(mx[k], double(v));
-        sum[k] += v;
-        ++finite[k];
-    }
-    static const char* names[] = {"R", "G", "B", "A"};
 
-    if (a.has("json")) {
-        nlohmann::json j;
-        j["path"] = path;
-        j["file_format"] = fi.fileFormat;
-        j["pixel_type"] = fi.pixelType;
-        j["colorspace"] = fi.colorspace;
-        j["format"] = toString(m.format());
-        j["layout"] = toString(m.layout());
-        j["size"] = m.size();
-        j["face_width"] = m.faceWidth();
-        j["face_height"] = m.faceHeight();
-        j["faces"] = m.faceCount();
-        j["grid"] = toString(m.grid());
-        j["channels"] = c;
-        j["exr_envmap"] = fi.exrEnvmap;
-        j["nan"] = nan;
-        j["inf"] = inf;
-        for (int k = 0; k < c; ++k) {
-            const std::string n = c == 1 ? "Y" : names[k];
-            j["stats"][n] = {{"min", finite[k] ? mn[k] : 0.0},
-                             {"max", finite[k] ? mx[k] : 0.0},
-                             {"mean", finite[k] ? sum[k] / double(finite[k]) : 0.0}};
+    explicit ChannelStats(const EnvMap& m)
+        : c(m.channels()), mn(c, std::numeric_limits<double>::infinity()), mx(c, -std::numeric_limits<double>::infinity()),
+          sum(c, 0.0), finite(c, 0) {
+        const auto& px = m.storage().pixels();
+        for (std::size_t i = 0; i < px.size(); ++i) {
+            const float v = px[i];
+            const int k = int(i % c);
+            if (std::isnan(v)) { ++nan; continue; }
+            if (std::isinf(v)) { ++inf; continue; }
+            mn[k] = std::min(mn[k], double(v));
+            mx[k] = std::max(mx[k], double(v));
+            sum[k] += v;
+            ++finite[k];
         }
-        printJson(j);
-        return kOk;
     }
+    // 0 for a channel without finite values.
+    double min(int k) const { return finite[k] ? mn[k] : 0.0; }
+    double max(int k) const { return finite[k] ? mx[k] : 0.0; }
+    double mean(int k) const { return finite[k] ? sum[k] / double(finite[k]) : 0.0; }
+    const char* name(int k) const {
+        static const char* names[] = {"R", "G", "B", "A"};
+        return c == 1 ? "Y" : names[k];
+    }
+};
+
+void printInfoJson(const std::string& path, const FileInfo& fi, const EnvMap& m, const ChannelStats& st) {
+    nlohmann::json j;
+    j["path"] = path;
+    j["file_format"] = fi.fileFormat;
+    j["pixel_type"] = fi.pixelType;
+    j["colorspace"] = fi.colorspace;
+    j["format"] = toString(m.format());
+    j["layout"] = toString(m.layout());
+    j["size"] = m.size();
+    j["face_width"] = m.faceWidth();
+    j["face_height"] = m.faceHeight();
+    j["faces"] = m.faceCount();
+    j["grid"] = toString(m.grid());
+    j["channels"] = st.c;
+    j["exr_envmap"] = fi.exrEnvmap;
+    j["nan"] = st.nan;
+    j["inf"] = st.inf;
+    for (int k = 0; k < st.c; ++k)
+        j["stats"][std::string(st.name(k))] = {{"min", st.min(k)}, {"max", st.max(k)}, {"mean", st.mean(k)}};
+    printJson(j);
+}
+
+void printInfoText(const std::string& path, const FileInfo& fi, const EnvMap& m, const ChannelStats& st) {
     std::cout << path << "\n"
               << "  file:     " << fi.fileFormat << ", " << fi.width << "x" << fi.height << ", " << fi.channels
               << " channels, " << fi.pixelType << ", colour space " << fi.colorspace << "\n"
@@ -114,11 +110,32 @@ int cmdInfo(const std::vector<std::string>& argv) {
               << "\n";
     if (!fi.exrEnvmap.empty()) std::cout << "  envmap:   " << fi.exrEnvmap << " (OpenEXR attribute)\n";
     std::cout << std::setprecision(6);
-    for (int k = 0; k < c; ++k)
-        std::cout << "  " << (c == 1 ? "Y" : names[k]) << ":        min " << (finite[k] ? mn[k] : 0.0) << "  max "
-                  << (finite[k] ? mx[k] : 0.0) << "  mean " << (finite[k] ? sum[k] / double(finite[k]) : 0.0)
-                  << "\n";
-    std::cout << "  NaN/Inf:  " << nan << " NaN, " << inf << " Inf\n";
+    for (int k = 0; k < st.c; ++k)
+        std::cout << "  " << st.name(k) << ":        min " << st.min(k) << "  max " << st.max(k) << "  mean "
+                  << st.mean(k) << "\n";
+    std::cout << "  NaN/Inf:  " << st.nan << " NaN, " << st.inf << " Inf\n";
+}
+
+}  // namespace
+
+int cmdInfo(const std::vector<std::string>& argv) {
+    const auto sp = spec();
+    Args a(argv, sp);
+    if (a.has("help")) {
+        std::cout << usageText("envmap info FILE [options]",
+                               "Describe an environment map file: format, layout, size, texel grid,\n"
+                               "colour space, and per-channel min/max/mean with the NaN/Inf count.",
+                               sp);
+        return kOk;
+    }
+    if (a.has("gpu")) return describeGpu(a.has("json"));
+    if (a.positional().size() != 1) throw Error(Error::Kind::Usage, "info needs exactly one FILE");
+    const std::string& path = a.positional()[0];
+    FileInfo fi;
+    const EnvMap m = readEnvMap(path, readOptionsFrom(a), &fi);
+    const ChannelStats st(m);
+    if (a.has("json")) printInfoJson(path, fi, m, st);
+    else printInfoText(path, fi, m, st);
     return kOk;
 }
 
