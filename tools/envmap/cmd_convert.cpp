@@ -34,6 +34,63 @@ std::vector<OptionSpec> spec() {
     return s;
 }
 
+// The conversion options the command line sets, but the grid (the output target's) and progress.
+ConvertOptions convertOptionsFrom(const Args& a) {
+    ConvertOptions co;
+    co.to = parseFormatOrThrow(a.get("to"), "--to");
+    co.size = a.getInt("size", 0);
+    if (a.has("size") && co.size <= 0) throw Error(Error::Kind::Usage, "--size must be positive");
+    co.filter = parseFilterOrThrow(a.get("filter", "bilinear"));
+    co.rotation = rotationFrom(a);
+    co.threads = a.getInt("threads", 0);
+    if (co.threads < 0) throw Error(Error::Kind::Usage, "--threads must be 0 (all cores) or positive");
+    co.outside = parseModeOrThrow<Outside>(a.get("outside", "extend"), "--outside");
+    co.nan = parseModeOrThrow<NanPolicy>(a.get("nan", "repair"), "--nan");
+    return co;
+}
+
+// --device: whether the GPU path runs (it replaces only the resampling step).
+bool useGpu(const Args& a, bool quiet) {
+    const Device device = parseModeOrThrow<Device>(a.get("device", "cpu"), "--device");
+    if (device != Device::Auto) return device == Device::Gpu;
+    const GpuInfo gi = gpuInfo();
+    if (!gi.available && !quiet) warn("--device auto: using the CPU (" + gi.reason + ")");
+    return gi.available;
+}
+
+// What one conversion did, for the report.
+struct ConvertRun {
+    bool onGpu = false;
+    ConvertStats stats;
+    GpuTimings gpu;
+};
+
+void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& dst, const ConvertOptions& co,
+                      const WriteOptions& wo, const WriteReport& wr, const ConvertRun& run) {
+    nlohmann::json j;
+    j["input"] = {{"path", in}, {"format", toString(src.format())}, {"layout", toString(src.layout())},
+                  {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()}};
+    j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", toString(wo.layout)},
+                   {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()}};
+    j["filter"] = toString(co.filter);
+    j["device"] = run.onGpu ? "gpu" : "cpu";
+    if (run.onGpu) {
+        const GpuInfo& gi = GpuContext::shared().info();
+        const GpuTimings& gt = run.gpu;
+        j["gpu"] = {{"renderer", gi.glRenderer}, {"version", gi.glVersion}, {"platform", gi.platform}};
+        j["timings"] = {{"prepare", gt.prepare}, {"compile", gt.compile}, {"upload", gt.upload},
+                        {"draw", gt.draw}, {"readback", gt.readback}, {"total", gt.total}, {"passes", gt.passes}};
+    }
+    const ConvertStats& stats = run.stats;
+    j["threads"] = resolveThreads(co.threads);
+    j["seconds"] = stats.seconds;
+    j["mtexels_per_second"] = stats.seconds > 0 ? double(dst.texelCount()) / stats.seconds * 1e-6 : 0.0;
+    j["nonfinite_source"] = stats.nonFiniteSource;
+    j["clamped_half"] = wr.clampedHalf;
+    j["clipped_ldr"] = wr.clampedLdr;
+    printJson(j);
+}
+
 }  // namespace
 
 int cmdConvert(const std::vector<std::string>& argv) {
@@ -51,17 +108,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     const std::string& in = a.positional()[0];
     const std::string& out = a.positional()[1];
 
-    ConvertOptions co;
-    co.to = parseFormatOrThrow(a.get("to"), "--to");
-    co.size = a.getInt("size", 0);
-    if (a.has("size") && co.size <= 0) throw Error(Error::Kind::Usage, "--size must be positive");
-    co.filter = parseFilterOrThrow(a.get("filter", "bilinear"));
-    co.rotation = rotationFrom(a);
-    co.threads = a.getInt("threads", 0);
-    if (co.threads < 0) throw Error(Error::Kind::Usage, "--threads must be 0 (all cores) or positive");
-    co.outside = parseModeOrThrow<Outside>(a.get("outside", "extend"), "--outside");
-    co.nan = parseModeOrThrow<NanPolicy>(a.get("nan", "repair"), "--nan");
-
+    ConvertOptions co = convertOptionsFrom(a);
     const OutputTarget target = outputTargetFrom(a, co.to, out);
     const WriteOptions& wo = target.write;
     co.grid = target.grid;
@@ -72,26 +119,19 @@ int cmdConvert(const std::vector<std::string>& argv) {
 
     Progress progress("converting", !json && !quiet);
     co.progress = progress.callback();
-    // --device: the GPU path replaces only the resampling step.
-    const Device device = parseModeOrThrow<Device>(a.get("device", "cpu"), "--device");
-    bool onGpu = device == Device::Gpu;
-    if (device == Device::Auto) {
-        const GpuInfo gi = gpuInfo();
-        onGpu = gi.available;
-        if (!onGpu && !quiet) warn("--device auto: using the CPU (" + gi.reason + ")");
-    }
-    ConvertStats stats;
-    GpuTimings gt;
+    ConvertRun run;
+    run.onGpu = useGpu(a, quiet);
     EnvMap dst;
-    if (onGpu) {
-        dst = convertGpu(src, co, &gt);
-        stats.nonFiniteSource = gt.nonFiniteSource;
-        stats.seconds = gt.total;
+    if (run.onGpu) {
+        dst = convertGpu(src, co, &run.gpu);
+        run.stats.nonFiniteSource = run.gpu.nonFiniteSource;
+        run.stats.seconds = run.gpu.total;
     } else {
-        dst = convert(src, co, &stats);
+        dst = convert(src, co, &run.stats);
     }
     progress.finish();
     // The CLI counts what the library's per-tap repair does not need to.
+    ConvertStats& stats = run.stats;
     if (stats.nonFiniteSource < 0) stats.nonFiniteSource = countNonFinite(src.storage());
     if (stats.nonFiniteSource > 0 && !quiet)
         warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in +
@@ -100,30 +140,9 @@ int cmdConvert(const std::vector<std::string>& argv) {
     const WriteReport wr = writeEnvMap(dst, out, wo);
     warnWriteReport(wr, quiet);
 
-    if (json) {
-        nlohmann::json j;
-        j["input"] = {{"path", in}, {"format", toString(src.format())}, {"layout", toString(src.layout())},
-                      {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()}};
-        j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", toString(wo.layout)},
-                       {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()}};
-        j["filter"] = toString(co.filter);
-        j["device"] = onGpu ? "gpu" : "cpu";
-        if (onGpu) {
-            const GpuInfo& gi = GpuContext::shared().info();
-            j["gpu"] = {{"renderer", gi.glRenderer}, {"version", gi.glVersion}, {"platform", gi.platform}};
-            j["timings"] = {{"prepare", gt.prepare}, {"compile", gt.compile}, {"upload", gt.upload},
-                            {"draw", gt.draw}, {"readback", gt.readback}, {"total", gt.total}, {"passes", gt.passes}};
-        }
-        j["threads"] = resolveThreads(co.threads);
-        j["seconds"] = stats.seconds;
-        j["mtexels_per_second"] = stats.seconds > 0 ? double(dst.texelCount()) / stats.seconds * 1e-6 : 0.0;
-        j["nonfinite_source"] = stats.nonFiniteSource;
-        j["clamped_half"] = wr.clampedHalf;
-        j["clipped_ldr"] = wr.clampedLdr;
-        printJson(j);
-    } else if (!quiet) {
+    if (json) printConvertJson(in, src, dst, co, wo, wr, run);
+    else if (!quiet)
         for (const auto& f : wr.files) std::cout << f << "\n";
-    }
     return kOk;
 }
 
