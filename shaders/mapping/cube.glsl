@@ -44,3 +44,15 @@ vec3 cubeToCubePoint(int face, float u, float v) {
 vec3 cubeToDirection(int face, float u, float v) { return normalize(cubeToCubePoint(face, u, v)); }
 
 bool cubeInDomain(float u, float v) { return u >= 0.0 && u <= 1.0 && v >= 0.0 && v <= 1.0; }
+
+// dOmega / (du dv) and (maxPerRad, minPerRad) texels per radian: Mapping::solidAngleDensity and
+// Mapping::texelDensity of mapping/cube.h.
+float cubeSolidAngleDensity(float u, float v) {
+    float a = 2.0 * u - 1.0, b = 2.0 * v - 1.0, q = 1.0 + a * a + b * b;
+    return 4.0 / (q * sqrt(q));
+}
+
+vec2 cubeTexelDensity(int w, int h, float u, float v) {
+    float a = 2.0 * u - 1.0, b = 2.0 * v - 1.0, q = 1.0 + a * a + b * b;
+    return vec2(0.5 * float(w) * q, 0.5 * float(w) * sqrt(q));
+}

@@ -25,3 +25,17 @@ vec3 latlongToDirection(float u, float v) {
 }
 
 bool latlongInDomain(float u, float v) { return u >= 0.0 && u <= 1.0 && v >= 0.0 && v <= 1.0; }
+
+// dOmega / (du dv) and (maxPerRad, minPerRad) texels per radian: Mapping::solidAngleDensity and
+// Mapping::texelDensity of mapping/latlong.h. One deviation for float: cos(lat) =
+// cos(pi (0.5 - v)) is computed as sin(pi min(v, 1 - v)), the same value without float's
+// absolute error of ~4e-8 near the poles, where cos(lat) itself is small.
+float latlongCosLat(float v) { return sin(ENV_PI * min(v, 1.0 - v)); }
+
+float latlongSolidAngleDensity(float u, float v) { return 2.0 * ENV_PI * ENV_PI * latlongCosLat(v); }
+
+vec2 latlongTexelDensity(int w, int h, float u, float v) {
+    float c = max(latlongCosLat(v), 1e-12);
+    float along = float(w) / (2.0 * ENV_PI * c), across = float(h) / ENV_PI;
+    return vec2(max(along, across), min(along, across));
+}

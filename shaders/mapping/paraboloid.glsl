@@ -25,3 +25,17 @@ vec3 paraboloidToDirection(int half_, float u, float v) {
     float z = (1.0 - rho2) * s;
     return vec3(2.0 * p.x * s, 2.0 * p.y * s, half_ == PARABOLOID_FRONT ? z : -z);
 }
+
+// dOmega / (du dv) and (maxPerRad, minPerRad) texels per radian: Mapping::solidAngleDensity and
+// Mapping::texelDensity of mapping/paraboloid.h.
+float paraboloidSolidAngleDensity(float u, float v) {
+    vec2 p = paraboloidToDisk(u, v);
+    float r2 = p.x * p.x + p.y * p.y;
+    return r2 <= 1.0 ? 16.0 / ((1.0 + r2) * (1.0 + r2)) : 0.0;
+}
+
+vec2 paraboloidTexelDensity(int w, int h, float u, float v) {
+    vec2 p = paraboloidToDisk(u, v);
+    float d = 0.25 * float(w) * (1.0 + p.x * p.x + p.y * p.y);
+    return vec2(d, d);
+}

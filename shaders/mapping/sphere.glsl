@@ -37,3 +37,16 @@ vec3 sphereToDirection(float u, float v) {
     vec3 r = vec3(2.0 * p.x * nz, 2.0 * p.y * nz, 1.0 - 2.0 * rho2);
     return normalize(r);
 }
+
+// dOmega / (du dv) and (maxPerRad, minPerRad) texels per radian: Mapping::solidAngleDensity and
+// Mapping::texelDensity of mapping/sphere.h.
+float sphereSolidAngleDensity(float u, float v) {
+    vec2 p = sphereToDisk(u, v);
+    return p.x * p.x + p.y * p.y <= 1.0 ? 16.0 : 0.0;
+}
+
+vec2 sphereTexelDensity(int w, int h, float u, float v) {
+    vec2 p = sphereToDisk(u, v);
+    float c = sqrt(max(1e-24, 1.0 - min(1.0, p.x * p.x + p.y * p.y)));  // cos(theta/2)
+    return vec2(0.25 * float(w) / c, 0.25 * float(w) * c);
+}

@@ -243,3 +243,20 @@ TEST(Cli, HelpOnConvertAndInfo) {
     EXPECT_EQ(top.code, 0);
     EXPECT_NE(top.out.find("exit codes"), std::string::npos);
 }
+
+TEST(Cli, ConvertJsonReportsEveryPhaseAsTheUserWaitsForIt) {
+    TempDir dir;
+    const Result r = envmapRun("convert " + q(kSample) + " " + q(dir / "c.exr") + " --to cube --size 64 --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto s = nlohmann::json::parse(r.out).at("seconds");
+    double sum = 0;
+    for (const char* k : {"startup", "read", "convert", "write"}) {
+        ASSERT_TRUE(s.contains(k)) << s.dump();
+        EXPECT_GE(s[k].get<double>(), 0.0) << k;
+        sum += s[k].get<double>();
+    }
+    EXPECT_GT(s["read"].get<double>(), 0.0);  // a 1024 x 512 float EXR is not read in no time
+    EXPECT_GT(s["write"].get<double>(), 0.0);
+    EXPECT_NEAR(s["total"].get<double>(), sum, 1e-9);
+    EXPECT_LT(s["startup"].get<double>(), 60.0);  // seconds since this process started, not since boot
+}

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <iterator>
 #include <cstdio>
 #include <exception>
 #include <new>
@@ -145,6 +148,29 @@ std::string seconds(double s) {
 }
 
 }  // namespace
+
+Stopwatch::Stopwatch() : last_(nowSeconds()) {}
+double Stopwatch::lap() {
+    const double now = nowSeconds(), d = now - last_;
+    last_ = now;
+    return d;
+}
+
+double secondsSinceProcessStart() {
+    // Field 22 of /proc/self/stat is the start time in clock ticks after boot; CLOCK_BOOTTIME
+    // counts from the same origin.
+    std::ifstream in("/proc/self/stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t close = stat.rfind(')');  // the command name may hold spaces
+    if (close == std::string::npos) return 0.0;
+    std::istringstream fields(stat.substr(close + 2));
+    std::string f;
+    for (int i = 3; i <= 22 && fields >> f; ++i) {}
+    const double ticks = std::strtod(f.c_str(), nullptr), hz = double(sysconf(_SC_CLK_TCK));
+    timespec ts{};
+    if (hz <= 0 || clock_gettime(CLOCK_BOOTTIME, &ts) != 0) return 0.0;
+    return std::max(0.0, double(ts.tv_sec) + ts.tv_nsec * 1e-9 - ticks / hz);
+}
 
 Progress::Progress(std::string label, bool enabled)
     : label_(std::move(label)), enabled_(enabled && stderrIsTerminal()), start_(nowSeconds()), phaseStart_(start_) {}

@@ -85,6 +85,19 @@ private:
     double start_ = 0, phaseStart_ = 0;
 };
 
+// Wall-clock phases: lap() gives the seconds since the last lap (or the construction).
+class Stopwatch {
+public:
+    Stopwatch();
+    double lap();
+
+private:
+    double last_;
+};
+// Seconds since this process started (the kernel's start time: 10 ms resolution), so that a
+// report includes the dynamic loader's and static constructors' share.
+double secondsSinceProcessStart();
+
 bool stderrIsTerminal();
 void printJson(const nlohmann::json& j);
 void warn(const std::string& message);  // "envmap: warning: ..." on stderr

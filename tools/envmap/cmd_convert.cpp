@@ -63,6 +63,9 @@ struct ConvertRun {
     bool onGpu = false;
     ConvertStats stats;
     GpuTimings gpu;
+    // Wall-clock seconds as the user waits for them: from the process' start to the first
+    // read, then each phase.
+    double startup = 0, read = 0, convert = 0, write = 0;
 };
 
 void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& dst, const ConvertOptions& co,
@@ -83,7 +86,8 @@ void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& ds
     }
     const ConvertStats& stats = run.stats;
     j["threads"] = resolveThreads(co.threads);
-    j["seconds"] = stats.seconds;
+    j["seconds"] = {{"startup", run.startup}, {"read", run.read}, {"convert", run.convert}, {"write", run.write},
+                    {"total", run.startup + run.read + run.convert + run.write}};
     j["mtexels_per_second"] = stats.seconds > 0 ? double(dst.texelCount()) / stats.seconds * 1e-6 : 0.0;
     j["nonfinite_source"] = stats.nonFiniteSource;
     j["clamped_half"] = wr.clampedHalf;
@@ -114,12 +118,17 @@ int cmdConvert(const std::vector<std::string>& argv) {
     co.grid = target.grid;
 
     const bool json = a.has("json"), quiet = a.has("quiet");
+    ConvertRun run;
+    Stopwatch clock;
+    run.startup = secondsSinceProcessStart();
+    Progress progress("reading", !json && !quiet);
+    progress(0.0);
     FileInfo info;
     const EnvMap src = readEnvMap(in, readOptionsFrom(a), &info);
+    run.read = clock.lap();
 
-    Progress progress("converting", !json && !quiet);
+    progress.phase("converting");
     co.progress = progress.callback();
-    ConvertRun run;
     run.onGpu = useGpu(a, quiet);
     EnvMap dst;
     if (run.onGpu) {
@@ -129,7 +138,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     } else {
         dst = convert(src, co, &run.stats);
     }
-    progress.finish();
+    run.convert = clock.lap();
     // The CLI counts what the library's per-tap repair does not need to.
     ConvertStats& stats = run.stats;
     if (stats.nonFiniteSource < 0) stats.nonFiniteSource = countNonFinite(src.storage());
@@ -137,7 +146,11 @@ int cmdConvert(const std::vector<std::string>& argv) {
         warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in +
              (co.nan == NanPolicy::Repair ? " were set to 0" : " were kept"));
 
+    progress.phase("writing");
     const WriteReport wr = writeEnvMap(dst, out, wo);
+    run.write = clock.lap();
+    progress(1.0);
+    progress.finish();
     warnWriteReport(wr, quiet);
 
     if (json) printConvertJson(in, src, dst, co, wo, wr, run);
