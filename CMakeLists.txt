@@ -2,7 +2,7 @@
 #
 #   cmake -B build && cmake --build build      ->  build/bin/envmap
 #
-# Required: OpenImageIO (+ OpenEXR/Imath), GLM.
+# Required: OpenEXR (linked), OpenImageIO (in the module libenvmap_oiio.so, loaded on first use), GLM.
 # Optional back-ends switch on when found and never fail the configure step:
 #   ENVMAP_WITH_OCIO    OpenColorIO 2.x   (8-bit file colour transforms; without it a built-in sRGB curve is used)
 #   ENVMAP_WITH_GL      EGL + OpenGL 4.5  (GPU conversion, raster baking, GPU preview)
@@ -47,6 +47,7 @@ endif()
 
 find_package(Threads REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
 # Debian's imported targets list include directories that may not exist: OpenImageIO's
 # names /usr/include/opencv4 (only for OIIO's own OpenCV functions, unused here) and
 # OpenColorIO's config, found through /usr/share/cmake, computes its prefix as "/" and names

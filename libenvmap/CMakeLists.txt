@@ -8,6 +8,8 @@
 #   src/gl/                  infrastructure: EGL context, GL loader, RAII resources, shaders,
 #                            the padded-source upload
 #   src/embree/              infrastructure: Embree triangle upload (header only)
+#   src/oiio/                the OpenImageIO module libenvmap_oiio.so (module.cpp: every file
+#                            format but OpenEXR, plot and sheet drawing) and its loader (load.cpp)
 # A source's back-end follows from its name, not its folder:
 #   src/gl/*, gl.cpp, *_gl.cpp              need ENVMAP_HAS_GL
 #   src/embree/*, embree.cpp, *_embree.cpp  need ENVMAP_HAS_EMBREE
@@ -20,7 +22,9 @@ set(ENVMAP_GL_SOURCES)
 set(ENVMAP_EMBREE_SOURCES)
 foreach(_src IN LISTS ENVMAP_ALL_SOURCES)
   get_filename_component(_name ${_src} NAME)
-  if(_src MATCHES "^src/gl/" OR _name MATCHES "^(.*_)?gl\\.cpp$")
+  if(_src STREQUAL "src/oiio/module.cpp")
+    continue()  # the module below
+  elseif(_src MATCHES "^src/gl/" OR _name MATCHES "^(.*_)?gl\\.cpp$")
     list(APPEND ENVMAP_GL_SOURCES ${_src})
   elseif(_src MATCHES "^src/embree/" OR _name MATCHES "^(.*_)?embree\\.cpp$")
     list(APPEND ENVMAP_EMBREE_SOURCES ${_src})
@@ -31,9 +35,23 @@ endforeach()
 
 add_library(envmap STATIC ${ENVMAP_CORE_SOURCES})
 target_include_directories(envmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(envmap PUBLIC glm::glm Threads::Threads PRIVATE envmap_warnings OpenImageIO::OpenImageIO)
+# OpenEXR files are read and written through OpenEXR itself (src/io/exr.cpp); OpenImageIO is
+# not linked: it lives in the module libenvmap_oiio.so, dlopen()ed on first use (src/oiio/),
+# because its dependencies cost ~0.4 s at every process start.
+target_link_libraries(envmap PUBLIC glm::glm Threads::Threads
+  PRIVATE envmap_warnings OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
 target_compile_definitions(envmap PUBLIC GLM_FORCE_XYZW_ONLY
   PRIVATE ENVMAP_VERSION="${PROJECT_VERSION}")
+
+# build/lib/libenvmap_oiio.so, found from the executable as ../lib/ (src/oiio/load.cpp).
+add_library(envmap_oiio MODULE src/oiio/module.cpp)
+set_target_properties(envmap_oiio PROPERTIES OUTPUT_NAME envmap_oiio PREFIX lib
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib CXX_VISIBILITY_PRESET hidden)
+target_include_directories(envmap_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(envmap_oiio PRIVATE envmap_warnings OpenImageIO::OpenImageIO)
+# Whatever loads the library may load the module: build it with the library.
+add_dependencies(envmap envmap_oiio)
+install(TARGETS envmap_oiio LIBRARY DESTINATION lib)
 
 if(ENVMAP_HAS_OCIO)
   target_link_libraries(envmap PRIVATE OpenColorIO::OpenColorIO)

@@ -6,7 +6,10 @@ include(GoogleTest)
 
 file(GLOB ENVMAP_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(envmap_tests ${ENVMAP_UNIT_TESTS})
-target_link_libraries(envmap_tests PRIVATE envmap envmap_verify envmap_warnings GTest::gtest GTest::gtest_main)
+# OpenImageIO and OpenEXR: to craft files the library's writer does not make, and to read
+# its output with a second reader.
+target_link_libraries(envmap_tests PRIVATE envmap envmap_verify envmap_warnings GTest::gtest GTest::gtest_main
+  OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
 target_include_directories(envmap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libenvmap/src)
 target_compile_definitions(envmap_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ENVMAP_BINARY_DIR="${PROJECT_BINARY_DIR}")

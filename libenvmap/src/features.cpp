@@ -1,6 +1,6 @@
 #include "envmap/features.h"
 
-#include <OpenImageIO/oiioversion.h>
+#include "oiio/api.h"
 
 namespace envmap {
 
@@ -16,7 +16,10 @@ BuildFeatures buildFeatures() {
     f.embree = true;
 #endif
     f.version = ENVMAP_VERSION;
-    f.oiioVersion = OIIO_VERSION_STRING;
+    // Asking loads the OpenImageIO module (src/oiio/api.h).
+    std::string why;
+    const oiio::Api* m = oiio::tryModule(&why);
+    f.oiioVersion = m ? m->version() : "not loaded: " + why;
     return f;
 }
 

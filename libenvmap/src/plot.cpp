@@ -1,11 +1,10 @@
-// Plots for reports (envmap/plot.h), drawn with OpenImageIO's ImageBufAlgo in sRGB display
-// values and converted to linear light at the end.
+// Plots for reports (envmap/plot.h), drawn with OpenImageIO's ImageBufAlgo (through the
+// OpenImageIO module, src/oiio/api.h) in sRGB display values and converted to linear light at
+// the end.
 #include "envmap/plot.h"
 
 #include "envmap/error.h"
-
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include "oiio/api.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,12 +14,18 @@
 
 namespace envmap::plot {
 
-namespace OIIO_NS = OIIO;
-using OIIO_NS::ImageBuf;
-using OIIO_NS::ImageSpec;
-namespace IBA = OIIO_NS::ImageBufAlgo;
-
 namespace {
+
+// An RGB float picture being drawn.
+struct ImageBuf {
+    int width = 0, height = 0;
+    std::vector<float> px;
+};
+
+enum class TextAlignX { Left, Right, Center };
+enum class TextAlignY { Baseline, Top, Bottom, Center };
+
+const oiio::Api& drawing() { return oiio::module("drawing a plot"); }
 
 const Rgb kBackground{1, 1, 1}, kInk{0.1f, 0.1f, 0.1f}, kGrid{0.85f, 0.85f, 0.85f}, kNoData{0.22f, 0.22f, 0.22f};
 
@@ -42,47 +47,45 @@ Rgb viridis(double t) {
 float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
 Image toLinearImage(const ImageBuf& buf) {
-    const ImageSpec& s = buf.spec();
-    Image out(s.width, s.height, 3);
-    std::vector<float> px(std::size_t(s.width) * s.height * 3);
-    buf.get_pixels(OIIO_NS::ROI(0, s.width, 0, s.height, 0, 1, 0, 3), OIIO_NS::TypeDesc::FLOAT, px.data());
+    Image out(buf.width, buf.height, 3);
+    const std::vector<float>& px = buf.px;
     for (std::size_t i = 0; i < px.size(); ++i) out.pixels()[i] = srgbToLinear(std::clamp(px[i], 0.0f, 1.0f));
     return out;
 }
 
 ImageBuf canvas(int w, int h) {
-    ImageBuf buf(ImageSpec(w, h, 3, OIIO_NS::TypeDesc::FLOAT));
-    IBA::fill(buf, {kBackground[0], kBackground[1], kBackground[2]});
+    ImageBuf buf{w, h, std::vector<float>(std::size_t(w) * std::size_t(h) * 3)};
+    for (std::size_t i = 0; i < buf.px.size(); ++i) buf.px[i] = kBackground[i % 3];
     return buf;
 }
 
 void text(ImageBuf& buf, int x, int y, const std::string& s, int size, const Rgb& c,
-          IBA::TextAlignX ax = IBA::TextAlignX::Left, IBA::TextAlignY ay = IBA::TextAlignY::Baseline) {
+          TextAlignX ax = TextAlignX::Left, TextAlignY ay = TextAlignY::Baseline) {
     const std::string font = fontPath();
     if (font.empty() || s.empty()) return;
     // Align here and keep the text inside the image (OpenImageIO 2.4 asserts on text that
     // leaves it). text_size is relative to the left end of the baseline.
-    const OIIO_NS::ROI r = IBA::text_size(s, size, font);
-    if (!r.defined()) return;
+    const oiio::TextBox r = drawing().textSize(s, size, font);
+    if (!r.defined) return;
     int bx = x, by = y;
-    if (ax == IBA::TextAlignX::Right) bx = x - r.xend;
-    else if (ax == IBA::TextAlignX::Center) bx = x - (r.xbegin + r.xend) / 2;
-    if (ay == IBA::TextAlignY::Center) by = y - (r.ybegin + r.yend) / 2;
-    else if (ay == IBA::TextAlignY::Top) by = y - r.ybegin;
-    else if (ay == IBA::TextAlignY::Bottom) by = y - r.yend;
-    const int W = buf.spec().width, H = buf.spec().height;
+    if (ax == TextAlignX::Right) bx = x - r.xend;
+    else if (ax == TextAlignX::Center) bx = x - (r.xbegin + r.xend) / 2;
+    if (ay == TextAlignY::Center) by = y - (r.ybegin + r.yend) / 2;
+    else if (ay == TextAlignY::Top) by = y - r.ybegin;
+    else if (ay == TextAlignY::Bottom) by = y - r.yend;
+    const int W = buf.width, H = buf.height;
     bx = std::clamp(bx, -r.xbegin + 1, std::max(-r.xbegin + 1, W - 1 - r.xend));
     by = std::clamp(by, -r.ybegin + 1, std::max(-r.ybegin + 1, H - 1 - r.yend));
     if (bx + r.xbegin < 0 || bx + r.xend >= W || by + r.ybegin < 0 || by + r.yend >= H) return;  // does not fit
-    IBA::render_text(buf, bx, by, s, size, font, {c[0], c[1], c[2]});  // a failure only loses the label
+    drawing().renderText(buf.px.data(), W, H, bx, by, s, size, font, c.data());  // a failure only loses the label
 }
 
 void box(ImageBuf& buf, int x0, int y0, int x1, int y1, const Rgb& c, bool fill) {
-    IBA::render_box(buf, x0, y0, x1, y1, {c[0], c[1], c[2]}, fill);
+    drawing().renderBox(buf.px.data(), buf.width, buf.height, x0, y0, x1, y1, c.data(), fill);
 }
 
 void line(ImageBuf& buf, int x0, int y0, int x1, int y1, const Rgb& c) {
-    IBA::render_line(buf, x0, y0, x1, y1, {c[0], c[1], c[2]});
+    drawing().renderLine(buf.px.data(), buf.width, buf.height, x0, y0, x1, y1, c.data());
 }
 
 std::string formatNumber(double v) {
@@ -184,7 +187,7 @@ Image falseColour(ConstImageView values, ConstImageView valid, const ColourBarOp
             const Rgb c = n == 0 ? kNoData : viridis(inf ? 1.0 : norm(sum / n));
             for (int k = 0; k < 3; ++k) row[std::size_t(px) * 3 + k] = c[k];
         }
-        buf.set_pixels(OIIO_NS::ROI(ox, ox + pw, oy + py, oy + py + 1, 0, 1, 0, 3), OIIO_NS::TypeDesc::FLOAT, row.data());
+        std::copy(row.begin(), row.end(), buf.px.begin() + (std::ptrdiff_t(oy + py) * buf.width + ox) * 3);
     }
     text(buf, margin, 24, o.title + (o.units.empty() ? "" : " [" + o.units + "]"), 18, kInk);
 
@@ -200,7 +203,7 @@ Image falseColour(ConstImageView values, ConstImageView valid, const ColourBarOp
         if (!(f >= -1e-9 && f <= 1 + 1e-9)) continue;
         const int y = by1 - int(std::lround(f * (by1 - by0)));
         line(buf, bx + barW, y, bx + barW + 5, y, kInk);
-        text(buf, bx + barW + 8, y, formatNumber(t), 13, kInk, IBA::TextAlignX::Left, IBA::TextAlignY::Center);
+        text(buf, bx + barW + 8, y, formatNumber(t), 13, kInk, TextAlignX::Left, TextAlignY::Center);
     }
     if (!o.units.empty()) text(buf, bx, by1 + 18, o.units, 13, kInk);
     return toLinearImage(buf);
@@ -236,15 +239,15 @@ Image linePlot(const std::vector<Panel>& panels, int panelWidth, int panelHeight
         auto Y = [&](double y) { return py1 - int(std::lround(y / yhi * (py1 - py0))); };
         for (double t : ticks(xlo, xhi, pan.logX)) {
             line(buf, X(t), py0, X(t), py1, kGrid);
-            text(buf, X(t), py1 + 18, formatNumber(t), 12, kInk, IBA::TextAlignX::Center);
+            text(buf, X(t), py1 + 18, formatNumber(t), 12, kInk, TextAlignX::Center);
         }
         for (double t : ticks(0, yhi, false)) {
             line(buf, px0, Y(t), px1, Y(t), kGrid);
-            text(buf, px0 - 6, Y(t), formatNumber(t), 12, kInk, IBA::TextAlignX::Right, IBA::TextAlignY::Center);
+            text(buf, px0 - 6, Y(t), formatNumber(t), 12, kInk, TextAlignX::Right, TextAlignY::Center);
         }
         box(buf, px0, py0, px1, py1, kInk, false);
-        text(buf, (px0 + px1) / 2, py0 - 12, pan.title, 15, kInk, IBA::TextAlignX::Center);
-        text(buf, (px0 + px1) / 2, py1 + 40, pan.xLabel, 13, kInk, IBA::TextAlignX::Center);
+        text(buf, (px0 + px1) / 2, py0 - 12, pan.title, 15, kInk, TextAlignX::Center);
+        text(buf, (px0 + px1) / 2, py1 + 40, pan.xLabel, 13, kInk, TextAlignX::Center);
         text(buf, int(p) * panelWidth + 8, py0 - 30, pan.yLabel, 12, kInk);
         int ly = py0 + 18;
         for (const Series& s : pan.series) {

@@ -26,6 +26,7 @@ ReadOptions readOptionsFrom(const Args& a) {
     if (a.has("in-layout")) r.layout = parseLayoutOrThrow(a.get("in-layout"), "--in-layout");
     if (a.has("in-grid")) r.grid = parseModeOrThrow<Grid>(a.get("in-grid"), "--in-grid");
     r.colorspace = a.get("in-colorspace");
+    r.threads = a.getInt("threads", 0);  // OpenEXR's decoding threads, where the command has --threads
     return r;
 }
 
@@ -77,6 +78,7 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
     WriteOptions& wo = t.write;
     wo.half = a.has("half");
     wo.colorspace = a.get("colorspace");
+    wo.threads = a.getInt("threads", 0);  // OpenEXR's encoding threads, where the command has --threads
     const Layout layout = a.has("layout") ? parseLayoutOrThrow(a.get("layout"), "--layout") : Layout::Auto;
     const std::string grid = a.get("grid", "auto");
     std::optional<Grid> g;

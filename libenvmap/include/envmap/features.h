@@ -13,7 +13,7 @@ struct BuildFeatures {
     bool gl = false;      // EGL + OpenGL 4.5 back-end (compiled in; whether a context can be made is a run-time question)
     bool embree = false;  // Embree 3 ray tracing
     std::string version;
-    std::string oiioVersion;
+    std::string oiioVersion;  // of the OpenImageIO module (loaded to answer), or why it cannot be loaded
 };
 
 BuildFeatures buildFeatures();

@@ -1,6 +1,8 @@
-// File access. Reads and writes every file format OpenImageIO handles (EXR, HDR, PNG, JPEG,
-// TIFF, ...). 8-bit and 16-bit integer files are decoded to scene-linear through OpenColorIO
-// (config in data/ocio/) and encoded back on write; float files are taken as linear.
+// File access. Reads and writes OpenEXR files through OpenEXR, and every other format
+// OpenImageIO handles (HDR, PNG, JPEG, TIFF, ...) through the OpenImageIO module
+// libenvmap_oiio.so, loaded on first use. 8-bit and 16-bit integer files are decoded to
+// scene-linear through OpenColorIO (config in data/ocio/) and encoded back on write; float
+// files are taken as linear.
 // Outputs are written atomically: a temporary file in the same folder, then rename(2), so a
 // failed or killed run never leaves a half-written file or destroys an existing one.
 //
@@ -36,12 +38,14 @@ struct ReadOptions {
     Layout layout = Layout::Auto;  // force the layout
     std::optional<Grid> grid;      // force the texel grid
     std::string colorspace;        // decode from this colour space ("" = from the file / its type)
+    int threads = 0;               // OpenEXR decoding threads (0 = all cores)
 };
 
 struct WriteOptions {
     Layout layout = Layout::Auto;  // Auto: defaultLayout(format, extension)
     bool half = false;             // EXR: 16-bit half floats (values clamped to +-65504)
     std::string colorspace;        // encode to this colour space ("" = sRGB for 8/16-bit files)
+    int threads = 0;               // OpenEXR encoding threads (0 = all cores)
 };
 
 struct WriteReport {

@@ -88,7 +88,7 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
     for (std::size_t i = 0; i < names.size(); ++i) {
         const std::string path = substitute(pattern, names[i]);
         FileInfo fi;
-        faces.push_back(readImage(path, options.colorspace, &fi));
+        faces.push_back(io::readImageFile(path, options.colorspace, options.threads, &fi));
         const Image& f = faces.back();
         if (f.width() != f.height())
             throw Error(Error::Kind::Input, quoted(path) + ": a face is " + std::to_string(f.width()) + "x" +
@@ -135,7 +135,7 @@ EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo*
                                             std::string(toString(*options.format)) + " map");
 
     FileInfo fi;
-    const Image img = readImage(path, options.colorspace, &fi);
+    const Image img = io::readImageFile(path, options.colorspace, options.threads, &fi);
     const int w = img.width(), h = img.height();
 
     std::optional<Format> format = options.format;

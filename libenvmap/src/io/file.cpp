@@ -1,5 +1,8 @@
-// Image files through OpenImageIO: header checks, decoding to linear float, encoding, and
-// atomic writes (temporary sibling + rename(2)).
+// Image files: header checks, decoding to linear float, encoding, and atomic writes
+// (temporary sibling + rename(2)). OpenEXR files go through OpenEXR (exr.cpp); every other
+// format through the OpenImageIO module (src/oiio/api.h), loaded when such a file is first met:
+// an OpenEXR file is recognised by its magic number on read and by the extension .exr on
+// write. Both back-ends fill the same oiio::Header, so the checks below see one shape.
 //
 // Channels: 1 to 4 are kept as they are (grey, grey+alpha, RGB, RGBA). A file with more
 // channels is read as its first four when they are R, G, B, A (or its first three when they
@@ -17,8 +20,6 @@
 
 #include "envmap/error.h"
 #include "envmap/io.h"
-
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <atomic>
@@ -46,7 +47,7 @@ std::string quoted(const std::string& path) { return "'" + path + "'"; }
 std::string trimMessage(std::string m) {
     while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
     std::replace(m.begin(), m.end(), '\n', ';');
-    return m.empty() ? "no details from OpenImageIO" : m;
+    return m.empty() ? "no details given" : m;
 }
 
 std::string lower(std::string s) {
@@ -65,9 +66,9 @@ struct Tags {
     std::string format, layout, grid, colorspace;
 };
 
-Tags readTags(const OIIO::ImageSpec& spec) {
+Tags readTags(const oiio::Header& spec) {
     Tags t;
-    auto get = [&](const char* key) { return std::string(spec.get_string_attribute(key)); };
+    auto get = [&](const char* key) { return spec.get(key); };
     t.format = get("envmap:format");
     t.layout = get("envmap:layout");
     t.grid = get("envmap:grid");
@@ -89,33 +90,46 @@ Tags readTags(const OIIO::ImageSpec& spec) {
     return t;
 }
 
-bool isIntegerType(OIIO::TypeDesc t) {
-    return t.basetype != OIIO::TypeDesc::FLOAT && t.basetype != OIIO::TypeDesc::HALF &&
-           t.basetype != OIIO::TypeDesc::DOUBLE;
+// The upper-case extension, for messages about a format ("PNG").
+std::string formatWord(const std::string& path) {
+    std::string e = extensionOf(path);
+    if (e.empty()) return "this";
+    e.erase(0, 1);
+    for (char& c : e) c = char(std::toupper(static_cast<unsigned char>(c)));
+    return e;
 }
 
-// Opens a file for reading; every failure is Error(Input) naming the file and the reason.
-std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
+// Reads a file's header and, if `allocate` asks for them, its pixels, through OpenEXR or the
+// OpenImageIO module. Every failure is Error(Input) naming the file and the reason (or
+// Error(Unsupported) when a file that is not OpenEXR meets a missing module).
+oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, int threads) {
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
     if (ec || !fs::exists(st)) throw Error(Error::Kind::Input, quoted(path) + ": no such file");
     if (fs::is_directory(st)) throw Error(Error::Kind::Input, quoted(path) + ": is a directory, not an image file");
     if (fs::is_regular_file(st) && fs::file_size(path, ec) == 0)
         throw Error(Error::Kind::Input, quoted(path) + ": the file is empty");
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);  // keep PNG/TIFF alpha as stored
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in)
-        throw Error(Error::Kind::Input, quoted(path) + ": not a readable image (" + trimMessage(OIIO::geterror()) +
+    oiio::Header h;
+    bool opened = false;
+    std::string error;
+    const bool exr = io::isOpenExr(path);
+    const bool ok = exr ? io::readExr(path, h, allocate, threads, opened, error)
+                        : oiio::module("reading " + quoted(path) + " (" + formatWord(path) + " file)")
+                              .read(path, h, allocate, opened, error);
+    if (ok) return h;
+    if (!opened)
+        throw Error(Error::Kind::Input, quoted(path) + ": not a readable " + (exr ? "OpenEXR file" : "image") + " (" +
+                                            trimMessage(error) +
                                             "); expected EXR, HDR, PNG, JPEG, TIFF or another format OpenImageIO reads");
-    return in;
+    throw Error(Error::Kind::Input, quoted(path) + ": cannot read the pixels (" + trimMessage(error) +
+                                        "); the file is truncated or corrupt");
 }
 
 // Which of the file's channels to read: [0, count).
-int channelsToRead(const std::string& path, const OIIO::ImageSpec& spec) {
-    const int n = spec.nchannels;
+int channelsToRead(const std::string& path, const oiio::Header& spec) {
+    const int n = int(spec.channelNames.size());
     if (n >= 1 && n <= 4) return n;
-    auto name = [&](int i) { return i < int(spec.channelnames.size()) ? spec.channelnames[std::size_t(i)] : ""; };
+    auto name = [&](int i) { return spec.channelNames[std::size_t(i)]; };
     if (n > 4 && name(0) == "R" && name(1) == "G" && name(2) == "B") return name(3) == "A" ? 4 : 3;
     std::string names;
     for (int i = 0; i < n && i < 8; ++i) {
@@ -128,7 +142,7 @@ int channelsToRead(const std::string& path, const OIIO::ImageSpec& spec) {
 }
 
 // Refuses shapes that cannot be held before anything is allocated.
-void checkHeader(const std::string& path, const OIIO::ImageSpec& spec, int channels) {
+void checkHeader(const std::string& path, const oiio::Header& spec, int channels) {
     if (spec.deep) throw Error(Error::Kind::Input, quoted(path) + ": deep images are not supported");
     if (spec.depth > 1) throw Error(Error::Kind::Input, quoted(path) + ": volume images are not supported");
     if (spec.width <= 0 || spec.height <= 0)
@@ -149,56 +163,13 @@ void checkHeader(const std::string& path, const OIIO::ImageSpec& spec, int chann
                                             " MiB as float, more than half of this machine's memory");
 }
 
-// OpenEXR's `envmap` attribute, read from the file's header itself: OpenImageIO maps it to
-// "textureformat", but a string attribute of that name (which OIIO writes next to it, and
-// exrenvmap copies from its input) overrides it, so OIIO's value cannot be trusted.
-// Header layout ("OpenEXR File Layout", openexr.com): magic 20000630, a 4-byte version
-// field, then attributes (name\0 type\0 int32 size, value) up to an empty name. An
-// attribute of type "envmap" holds one byte: 0 latlong, 1 cube. Returns "" if absent.
-std::string exrEnvmapOf(const std::string& path, const OIIO::ImageInput& in) {
-    if (std::string(in.format_name()) != "openexr") return "";
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) return "";
-    std::string header(1 << 16, '\0');
-    header.resize(std::fread(header.data(), 1, header.size(), f));
-    std::fclose(f);
-    auto u32 = [&](std::size_t at) {
-        std::uint32_t v = 0;
-        for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(header[at + std::size_t(i)]);
-        return v;
-    };
-    if (header.size() < 8 || u32(0) != 20000630u) return "";
-    std::size_t pos = 8;
-    auto cstr = [&](std::string& out) {
-        const std::size_t end = header.find('\0', pos);
-        if (end == std::string::npos) return false;
-        out = header.substr(pos, end - pos);
-        pos = end + 1;
-        return true;
-    };
-    std::string name, type;
-    while (cstr(name) && !name.empty() && cstr(type)) {
-        if (pos + 4 > header.size()) return "";
-        const std::uint32_t size = u32(pos);
-        pos += 4;
-        if (size > header.size() - pos) return "";
-        if (name == "envmap" && type == "envmap" && size == 1) {
-            const int v = static_cast<unsigned char>(header[pos]);
-            return v == 0 ? "latlong" : v == 1 ? "cube" : "";
-        }
-        pos += size;
-    }
-    return "";
-}
-
 // The colour space integer (or explicitly tagged) pixels are decoded from.
-std::string decodeSpace(const OIIO::ImageSpec& spec, const Tags& tags, const std::string& requested,
+std::string decodeSpace(const oiio::Header& spec, const Tags& tags, const std::string& requested,
                         const std::string& path) {
     if (!requested.empty()) return io::canonicalColorspace(requested, "colour space for " + quoted(path));
     if (std::string c = io::tryCanonicalColorspace(tags.colorspace); !c.empty()) return c;
-    const bool integer = isIntegerType(spec.format);
-    if (integer) {
-        if (std::string c = io::tryCanonicalColorspace(std::string(spec.get_string_attribute("oiio:ColorSpace")));
+    if (spec.integer) {
+        if (std::string c = io::tryCanonicalColorspace(spec.get("oiio:ColorSpace"));
             !c.empty())
             return c;
         return io::kSrgb;
@@ -206,15 +177,18 @@ std::string decodeSpace(const OIIO::ImageSpec& spec, const Tags& tags, const std
     return io::kLinear;
 }
 
-FileInfo infoFrom(const std::string& path, const OIIO::ImageInput& in, const OIIO::ImageSpec& spec) {
+FileInfo infoFrom(const std::string& path, const oiio::Header& spec) {
     FileInfo fi;
     fi.path = path;
-    fi.fileFormat = in.format_name();
+    fi.fileFormat = spec.fileFormat;
     fi.width = spec.width;
     fi.height = spec.height;
-    fi.channels = spec.nchannels;
-    fi.pixelType = spec.format.c_str();
-    fi.exrEnvmap = exrEnvmapOf(path, in);
+    fi.channels = int(spec.channelNames.size());
+    fi.pixelType = spec.pixelType;
+    // OpenEXR's `envmap` attribute as OpenEXR reads it (exr.cpp). OpenImageIO maps it to
+    // "textureformat", but a string attribute of that name (which OpenImageIO writes next to
+    // it, and exrenvmap copies from its input) overrides it, so that name is not read.
+    fi.exrEnvmap = spec.exrEnvmap;
     const Tags t = readTags(spec);
     fi.taggedFormat = parseFormat(t.format);
     fi.taggedLayout = parseLayout(t.layout);
@@ -259,7 +233,9 @@ std::vector<std::string> removeStaleTemps(const std::string& path) {
     std::vector<std::string> removed;
     const fs::path p(path);
     const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-    const std::string prefix = "." + p.filename().string() + ".tmp", ext = extensionOf(path);
+    std::string prefix(".");  // appended, not "." + name: GCC 12 warns (-Wrestrict) on the inlined operator+
+    prefix += p.filename().string() + ".tmp";
+    const std::string ext = extensionOf(path);
     std::error_code ec;
     fs::directory_iterator it(dir, ec), end;
     for (; !ec && it != end; it.increment(ec)) {
@@ -304,32 +280,31 @@ enum class Encoding { Float, Half, Uint8 };
 // Reading
 
 FileInfo readFileInfo(const std::string& path) {
-    auto in = openInput(path);
-    const OIIO::ImageSpec spec = in->spec();
-    FileInfo fi = infoFrom(path, *in, spec);
+    const oiio::Header spec = readFile(path, [](const oiio::Header&, int&) -> float* { return nullptr; }, 0);
+    FileInfo fi = infoFrom(path, spec);
     fi.colorspace = decodeSpace(spec, readTags(spec), "", path);
-    in->close();
     return fi;
 }
 
 Image readImage(const std::string& path, const std::string& colorspace, FileInfo* info) {
-    auto in = openInput(path);
-    const OIIO::ImageSpec spec = in->spec();
-    const int channels = channelsToRead(path, spec);
-    checkHeader(path, spec, channels);
-    FileInfo fi = infoFrom(path, *in, spec);
-    const std::string space = decodeSpace(spec, readTags(spec), colorspace, path);
-    fi.colorspace = space;
+    return io::readImageFile(path, colorspace, 0, info);
+}
 
-    Image img(spec.width, spec.height, channels);
-    const bool ok = in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, img.data());
-    if (!ok || in->has_error()) {
-        const std::string msg = trimMessage(in->geterror());
-        throw Error(Error::Kind::Input, quoted(path) + ": cannot read the pixels (" + msg +
-                                            "); the file is truncated or corrupt");
-    }
-    in->close();
-    io::transformColor(img.data(), img.pixelCount(), channels, space, io::kLinear);
+Image io::readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info) {
+    Image img;
+    FileInfo fi;
+    std::string space;
+    const auto allocate = [&](const oiio::Header& spec, int& channels) -> float* {
+        channels = channelsToRead(path, spec);
+        checkHeader(path, spec, channels);
+        fi = infoFrom(path, spec);
+        space = decodeSpace(spec, readTags(spec), colorspace, path);
+        fi.colorspace = space;
+        img = Image(spec.width, spec.height, channels);
+        return img.data();
+    };
+    readFile(path, allocate, threads);
+    io::transformColor(img.data(), img.pixelCount(), img.channels(), space, io::kLinear);
     if (info) *info = fi;
     return img;
 }
@@ -349,12 +324,14 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     if (fs::is_directory(path, ec))
         throw Error(Error::Kind::Output, quoted(path) + ": is a directory");
 
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out)
+    const bool exr = extensionOf(path) == ".exr";
+    const oiio::Api* module = exr ? nullptr : &oiio::module("writing " + quoted(path) + " (" + formatWord(path) + " file)");
+    std::string error;
+    const std::string fmt = exr ? "openexr" : module->writerFormat(path, error);
+    if (fmt.empty())
         throw Error(Error::Kind::Output, quoted(path) + ": no image writer for the extension '" + extensionOf(path) +
-                                             "' (" + trimMessage(OIIO::geterror()) +
+                                             "' (" + trimMessage(error) +
                                              "); expected .exr, .hdr, .png, .jpg, .tif or another OpenImageIO format");
-    const std::string fmt = out->format_name();
 
     // Channels the format can hold.
     const int c = image.channels();
@@ -390,10 +367,13 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     }
     transformColor(px.data(), image.pixelCount(), outChannels, kLinear, space);
 
-    OIIO::ImageSpec spec(image.width(), image.height(), outChannels,
-                         enc == Encoding::Half    ? OIIO::TypeDesc::HALF
-                         : enc == Encoding::Float ? OIIO::TypeDesc::FLOAT
-                                                  : OIIO::TypeDesc::UINT8);
+    oiio::WriteRequest request;
+    request.width = image.width();
+    request.height = image.height();
+    request.channels = outChannels;
+    request.type = enc == Encoding::Half    ? oiio::PixelType::Half
+                   : enc == Encoding::Float ? oiio::PixelType::Float
+                                            : oiio::PixelType::Uint8;
     std::vector<unsigned char> bytes;
     if (enc == Encoding::Half) {
         for (float& v : px)
@@ -413,34 +393,40 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
         }
     }
 
+    // Attributes by OpenImageIO's names (a later value of a name replaces the earlier one).
+    Attributes& spec = request.attributes;
+    auto attribute = [&](const std::string& k, const std::string& v) {
+        for (auto& [name, value] : spec)
+            if (name == k) {
+                value = v;
+                return;
+            }
+        spec.emplace_back(k, v);
+    };
     std::string description;
     for (const auto& [k, v] : attributes) {
-        spec.attribute(k, v);
+        attribute(k, v);
         if (k.rfind("envmap:", 0) == 0) description += (description.empty() ? "" : " ") + k + "=" + v;
     }
-    spec.attribute("envmap:colorspace", space);
+    attribute("envmap:colorspace", space);
     description += " envmap:colorspace=" + space;
-    if (fmt == "jpeg" || fmt == "tiff") spec.attribute("ImageDescription", description);
-    spec.attribute("Software", "libenvmap " ENVMAP_VERSION);
-    spec.attribute("oiio:ColorSpace", space == kSrgb ? "sRGB" : space);
-    spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (fmt == "openexr") spec.attribute("compression", "zip");
-    if (fmt == "tiff") spec.attribute("compression", "zip");
-    if (fmt == "jpeg") spec.attribute("compression", "jpeg:95");
+    if (fmt == "jpeg" || fmt == "tiff") attribute("ImageDescription", description);
+    attribute("Software", "libenvmap " ENVMAP_VERSION);
+    attribute("oiio:ColorSpace", space == kSrgb ? "sRGB" : space);
+    if (fmt == "openexr") attribute("compression", "zip");  // exr.cpp writes ZIP as well
+    if (fmt == "tiff") attribute("compression", "zip");
+    if (fmt == "jpeg") attribute("compression", "jpeg:95");
+    request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : px.data();
 
     const std::string temp = tempPathFor(path);
-    auto fail = [&](const std::string& what) {
-        const std::string msg = trimMessage(out->geterror());
-        out.reset();
+    const oiio::WriteStage stage = exr ? writeExr(temp, request, options.threads, error) : module->write(temp, request, error);
+    if (stage != oiio::WriteStage::Done) {
         removeQuietly(temp);
-        throw Error(Error::Kind::Output, quoted(path) + ": " + what + " (" + msg + ")");
-    };
-    if (!out->open(temp, spec)) fail("cannot create the file");
-    const bool ok = enc == Encoding::Uint8 ? out->write_image(OIIO::TypeDesc::UINT8, bytes.data())
-                                           : out->write_image(OIIO::TypeDesc::FLOAT, px.data());
-    if (!ok) fail("cannot write the pixels");
-    if (!out->close()) fail("cannot finish the file");
-    out.reset();  // some writers (EXR with an envmap attribute) finish only on destruction
+        const char* what = stage == oiio::WriteStage::Create   ? "cannot create the file"
+                           : stage == oiio::WriteStage::Pixels ? "cannot write the pixels"
+                                                               : "cannot finish the file";
+        throw Error(Error::Kind::Output, quoted(path) + ": " + what + " (" + trimMessage(error) + ")");
+    }
     syncFile(temp);
     return {temp, path};
 }

@@ -3,6 +3,7 @@
 
 #include "envmap/image.h"
 #include "envmap/io.h"
+#include "oiio/api.h"
 
 #include <cstddef>
 #include <string>
@@ -26,6 +27,17 @@ std::string tryCanonicalColorspace(const std::string& name);
 void transformColor(float* data, std::size_t pixels, int channels, const std::string& from, const std::string& to);
 
 using Attributes = std::vector<std::pair<std::string, std::string>>;
+
+// OpenEXR files without OpenImageIO (exr.cpp). isOpenExr checks the magic number.
+// readExr and writeExr follow oiio::Api::read and oiio::Api::write; `threads` sizes OpenEXR's
+// thread pool (0 = all cores).
+bool isOpenExr(const std::string& path);
+bool readExr(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, int threads, bool& opened,
+             std::string& error);
+oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& request, int threads, std::string& error);
+
+// readImage with OpenEXR's thread count (ReadOptions::threads).
+Image readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info);
 
 // A file written under a temporary name next to its final path, waiting for rename(2).
 struct PendingFile {

@@ -13,9 +13,7 @@
 #include "envmap/convert.h"
 #include "envmap/error.h"
 #include "envmap/plot.h"
-
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include "oiio/api.h"
 
 #include <algorithm>
 #include <chrono>
@@ -24,11 +22,7 @@
 
 namespace envmap {
 
-namespace OIIO_NS = OIIO;
-
 namespace {
-
-namespace IBA = OIIO_NS::ImageBufAlgo;
 
 float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
@@ -47,15 +41,16 @@ void blit(Image& dst, const Image& src, int x0, int y0) {
         std::copy_n(src.at(0, y), std::size_t(src.width()) * 3, dst.at(x0, y0 + y));
 }
 
-void label(OIIO_NS::ImageBuf& buf, int x, int y, const std::string& s, int size, const std::string& font) {
+void label(Image& buf, int x, int y, const std::string& s, int size, const std::string& font) {
     if (font.empty() || s.empty()) return;
-    const OIIO_NS::ROI r = IBA::text_size(s, size, font);
-    if (!r.defined()) return;
-    const int W = buf.spec().width, H = buf.spec().height;
+    const oiio::Api& draw = oiio::module("labelling a preview sheet");
+    const oiio::TextBox r = draw.textSize(s, size, font);
+    if (!r.defined) return;
+    const int W = buf.width(), H = buf.height();
     // OpenImageIO 2.4 asserts on text that leaves the image: draw only what fits.
     if (x + r.xbegin < 0 || x + r.xend >= W || y + r.ybegin < 0 || y + r.yend >= H) return;
     const float white[3] = {1.0f, 1.0f, 1.0f};
-    IBA::render_text(buf, x, y, s, size, font, white);
+    draw.renderText(buf.data(), W, H, x, y, s, size, font, white);
 }
 
 std::string count(std::int64_t n) {
@@ -136,9 +131,8 @@ CompareResult previewCompare(const EnvMap& env, const CompareOptions& co) {
         blit(sheet, diff, cellX(int(k) + 1), row2);
     }
 
-    // Labels, drawn through OpenImageIO on a wrapper of the sheet's pixels.
-    OIIO_NS::ImageSpec spec(sheetW, sheetH, 3, OIIO_NS::TypeDesc::FLOAT);
-    OIIO_NS::ImageBuf buf(spec, sheet.data());
+    // Labels, drawn through OpenImageIO on the sheet's pixels.
+    Image& buf = sheet;
     const int base1 = pad + strip * 3 / 4, base2 = row1 + H + pad + strip * 3 / 4;
     label(buf, cellX(0) + 4, base1,
           "reference: " + formatLabel(env.format()) + " " + std::to_string(env.size()) + " (" + count(std::int64_t(env.texelCount())) +

@@ -1,0 +1,225 @@
+// OpenEXR files through OpenEXR's C++ API, without OpenImageIO: the header in the terms of
+// oiio::Header (as OpenImageIO 2.4 presents an EXR file, so that both paths take the same
+// channels and tags), pixels of any part type as float, and the writer of what OpenImageIO
+// wrote before (same channels, pixel type, ZIP compression and attributes).
+//
+// Parts: the first part of a multi-part file is read (OpenImageIO's subimage 0); tiled parts
+// give their level 0, the full-resolution level of a mip- or rip-map. Decoding and encoding use
+// OpenEXR's global thread pool, sized per call from the caller's thread count.
+#include "io/io_internal.h"
+
+#include <ImfChannelList.h>
+#include <ImfEnvmapAttribute.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputPart.h>
+#include <ImfMultiPartInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfPartType.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
+#include <ImfThreading.h>
+#include <Imath/half.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <span>
+#include <thread>
+
+namespace envmap::io {
+
+namespace {
+
+bool iequals(const std::string& a, const char* b) {
+    std::size_t i = 0;
+    for (; i < a.size() && b[i]; ++i)
+        if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    return i == a.size() && !b[i];
+}
+
+// OpenImageIO's channel order for EXR (exrinput.cpp, query_channels): by layer (the name up to
+// its last '.'), then within a layer R, G, B, Y, A, ... first (X, Y, Z after B when the layer
+// has X and Y or Z), then the rest by name.
+struct Channel {
+    std::string name, layer, suffix;
+    Imf::PixelType type;
+    int special = 10000;
+};
+
+void sortLikeOiio(std::vector<Channel>& ch) {
+    static const char* const kUsual[] = {"R", "Red", "G", "Green", "B", "Blue", "Y", "real", "imag", "A",
+                                         "Alpha", "AR", "RA", "AG", "GA", "AB", "BA", "Z", "Depth", "Zback"};
+    static const char* const kXyz[] = {"R", "Red", "G", "Green", "B", "Blue", "X", "Y", "Z", "real", "imag",
+                                       "A", "Alpha", "AR", "RA", "AG", "GA", "AB", "BA", "Depth", "Zback"};
+    std::stable_sort(ch.begin(), ch.end(), [](const Channel& a, const Channel& b) { return a.layer < b.layer; });
+    for (auto begin = ch.begin(); begin != ch.end();) {
+        auto end = begin;
+        while (end != ch.end() && end->layer == begin->layer) ++end;
+        auto has = [&](const char* s) {
+            return std::any_of(begin, end, [&](const Channel& c) { return iequals(c.suffix, s); });
+        };
+        const bool xyz = has("X") && (has("Y") || has("Z"));
+        for (auto it = begin; it != end; ++it) {
+            int i = 0;
+            for (const char* s : xyz ? std::span<const char* const>(kXyz) : std::span<const char* const>(kUsual)) {
+                if (iequals(it->suffix, s)) {
+                    it->special = i;
+                    break;
+                }
+                ++i;
+            }
+        }
+        std::sort(begin, end, [](const Channel& a, const Channel& b) {
+            return a.special != b.special ? a.special < b.special : a.suffix < b.suffix;
+        });
+        begin = end;
+    }
+}
+
+int poolSize(int threads) {
+    const int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    return n > 1 ? n : 0;  // 0: OpenEXR works in the calling thread
+}
+
+}  // namespace
+
+bool isOpenExr(const std::string& path) {
+    // "OpenEXR File Layout" (openexr.com): the file starts with the magic number 20000630 as
+    // a little-endian int32.
+    std::ifstream f(path, std::ios::binary);
+    unsigned char m[4] = {};
+    return f.read(reinterpret_cast<char*>(m), 4) && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01;
+}
+
+bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& allocate, int threads, bool& opened,
+             std::string& error) {
+    opened = false;
+    try {
+        Imf::setGlobalThreadCount(poolSize(threads));
+        Imf::MultiPartInputFile file(path.c_str());
+        opened = true;
+        const Imf::Header& header = file.header(0);
+        h.fileFormat = "openexr";
+        const Imath::Box2i dw = header.dataWindow();
+        h.width = dw.max.x - dw.min.x + 1;
+        h.height = dw.max.y - dw.min.y + 1;
+        h.deep = header.hasType() && Imf::isDeepData(header.type());
+        std::vector<Channel> channels;
+        for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
+            Channel c{it.name(), "", it.name(), it.channel().type};
+            if (const auto dot = c.name.find_last_of('.'); dot != std::string::npos) {
+                c.layer = c.name.substr(0, dot + 1);
+                c.suffix = c.name.substr(dot + 1);
+            }
+            if (it.channel().xSampling != 1 || it.channel().ySampling != 1) {
+                error = "subsampled channels are not supported (channel \"" + c.name + "\")";
+                return false;
+            }
+            channels.push_back(std::move(c));
+        }
+        sortLikeOiio(channels);
+        // OpenImageIO's merged type: one type as it is, else float (half and uint both fit).
+        bool same = true;
+        for (const Channel& c : channels) {
+            h.channelNames.push_back(c.name);
+            same &= c.type == channels.front().type;
+        }
+        const Imf::PixelType type = channels.empty() || !same ? Imf::FLOAT : channels.front().type;
+        h.pixelType = type == Imf::HALF ? "half" : type == Imf::UINT ? "uint" : "float";
+        h.integer = type == Imf::UINT;
+        if (const auto* env = header.findTypedAttribute<Imf::EnvmapAttribute>("envmap"))
+            h.exrEnvmap = env->value() == Imf::ENVMAP_LATLONG ? "latlong" : env->value() == Imf::ENVMAP_CUBE ? "cube" : "";
+        for (auto it = header.begin(); it != header.end(); ++it)
+            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+                h.strings.emplace_back(std::string(it.name()) == "comments" ? "ImageDescription" : it.name(), s->value());
+
+        int n = 0;
+        float* data = allocate(h, n);
+        if (!data) return true;
+        Imf::InputPart part(file, 0);
+        Imf::FrameBuffer fb;
+        const std::size_t px = sizeof(float) * std::size_t(n), row = px * std::size_t(h.width);
+        // The slice's base is where texel (0, 0) would be: the data window need not start there.
+        char* base = reinterpret_cast<char*>(data) - std::ptrdiff_t(dw.min.x) * std::ptrdiff_t(px) -
+                     std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(row);
+        std::vector<std::vector<std::uint32_t>> uints;  // uint channels: read as stored, normalised below
+        for (int c = 0; c < n; ++c) {
+            const Channel& ch = channels[std::size_t(c)];
+            if (ch.type == Imf::UINT && h.integer) {
+                uints.emplace_back(std::size_t(h.width) * std::size_t(h.height));
+                char* ub = reinterpret_cast<char*>(uints.back().data()) -
+                           std::ptrdiff_t(dw.min.x) * std::ptrdiff_t(sizeof(std::uint32_t)) -
+                           std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(sizeof(std::uint32_t) * std::size_t(h.width));
+                fb.insert(ch.name, Imf::Slice(Imf::UINT, ub, sizeof(std::uint32_t), sizeof(std::uint32_t) * std::size_t(h.width)));
+            } else {
+                fb.insert(ch.name, Imf::Slice(Imf::FLOAT, base + sizeof(float) * std::size_t(c), px, row));
+            }
+        }
+        part.setFrameBuffer(fb);
+        part.readPixels(dw.min.y, dw.max.y);
+        // OpenImageIO reads uint channels as normalised values (x / (2^32 - 1)).
+        for (int c = 0, u = 0; c < n && h.integer; ++c, ++u)
+            for (std::size_t i = 0; i < uints[std::size_t(u)].size(); ++i)
+                data[i * std::size_t(n) + std::size_t(c)] = float(double(uints[std::size_t(u)][i]) / 4294967295.0);
+        return true;
+    } catch (const std::exception& e) {
+        error = e.what();
+        return false;
+    }
+}
+
+oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, int threads, std::string& error) {
+    bool created = false;
+    try {
+        Imf::setGlobalThreadCount(poolSize(threads));
+        Imf::Header header(r.width, r.height);
+        header.compression() = Imf::ZIP_COMPRESSION;
+        header.setType(Imf::SCANLINEIMAGE);
+        // OpenImageIO's default channel names (ImageSpec::default_channel_names): Y for one
+        // channel, else R, G, B, A.
+        static const char* const kNames[] = {"R", "G", "B", "A"};
+        const auto name = [&](int c) { return r.channels == 1 ? std::string("Y") : std::string(kNames[c]); };
+        const Imf::PixelType type = r.type == oiio::PixelType::Half ? Imf::HALF : Imf::FLOAT;
+        for (int c = 0; c < r.channels; ++c) header.channels().insert(name(c), Imf::Channel(type));
+        for (const auto& [k, v] : r.attributes) {
+            if (k.rfind("oiio:", 0) == 0 || k == "compression") continue;  // OpenImageIO's controls, not stored
+            header.insert(k == "ImageDescription" ? "comments" : k, Imf::StringAttribute(v));
+            // OpenImageIO sets OpenEXR's envmap attribute from textureformat.
+            if (k == "textureformat" && v == "CubeFace Environment") Imf::addEnvmap(header, Imf::ENVMAP_CUBE);
+            if (k == "textureformat" && v == "LatLong Environment") Imf::addEnvmap(header, Imf::ENVMAP_LATLONG);
+        }
+        // capDate as OpenImageIO writes its DateTime: "YYYY:MM:DD HH:MM:SS", local time.
+        const std::time_t now = std::time(nullptr);
+        std::tm local{};
+        localtime_r(&now, &local);
+        char date[32];
+        std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
+        Imf::addCapDate(header, date);
+
+        Imf::OutputFile out(path.c_str(), header, Imf::globalThreadCount());
+        created = true;
+        // OpenEXR's writer converts no pixel types: halves are made here (round to nearest even).
+        const float* src = static_cast<const float*>(r.pixels);
+        const std::size_t count = std::size_t(r.width) * std::size_t(r.height) * std::size_t(r.channels);
+        std::vector<half> halves(type == Imf::HALF ? count : 0);
+        for (std::size_t i = 0; i < halves.size(); ++i) halves[i] = half(src[i]);
+        const std::size_t size = type == Imf::HALF ? sizeof(half) : sizeof(float);
+        const std::size_t px = size * std::size_t(r.channels), row = px * std::size_t(r.width);
+        char* base = type == Imf::HALF ? reinterpret_cast<char*>(halves.data())
+                                       : const_cast<char*>(reinterpret_cast<const char*>(src));
+        Imf::FrameBuffer fb;
+        for (int c = 0; c < r.channels; ++c)
+            fb.insert(name(c), Imf::Slice(type, base + size * std::size_t(c), px, row));
+        out.setFrameBuffer(fb);
+        out.writePixels(r.height);
+        return oiio::WriteStage::Done;
+    } catch (const std::exception& e) {
+        error = e.what();
+        return created ? oiio::WriteStage::Pixels : oiio::WriteStage::Create;
+    }
+}
+
+}  // namespace envmap::io
