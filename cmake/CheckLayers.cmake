@@ -10,7 +10,8 @@
 #   * public headers include no dependency (OpenImageIO, OpenEXR, OpenColorIO, EGL, GL,
 #     Embree) and nothing from src/;
 #   * the library includes nothing from tools/, tests/ or bench/ (the product apart from its
-#     proof).
+#     proof);
+#   * OpenImageIO is included only by its module, libenvmap/src/oiio/module.cpp.
 # Run by ctest (tests/CMakeLists.txt, test "layers.include_rules"):
 #   cmake -DROOT=<source dir> -P cmake/CheckLayers.cmake
 # Fails (FATAL_ERROR) listing every file:line that breaks a rule.
@@ -79,6 +80,11 @@ envmap_forbid("${public}" "(OpenImageIO|OpenEXR|Imath|OpenColorIO|EGL|GL|embree3
 envmap_forbid("${public}" "(gl|embree|io|bake|preview|convert)/" "a public header includes the library's sources")
 file(GLOB_RECURSE lib "${ROOT}/libenvmap/*.h" "${ROOT}/libenvmap/*.cpp")
 envmap_forbid("${lib}" "(\\.\\./)*(tools|tests|bench|support)/" "the library includes the tools, tests or benchmarks")
+# OpenImageIO only in its module (src/oiio/module.cpp, loaded on first use): the library
+# itself never links it.
+set(libNotModule "${lib}")
+list(REMOVE_ITEM libNotModule "${ROOT}/libenvmap/src/oiio/module.cpp")
+envmap_forbid("${libNotModule}" "OpenImageIO/" "OpenImageIO outside its module src/oiio/module.cpp")
 
 list(LENGTH infra ni)
 list(LENGTH math nm)

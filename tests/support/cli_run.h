@@ -53,8 +53,10 @@ inline Result runProgram(const std::string& program, const std::string& args, co
     return r;
 }
 
+#ifdef ENVMAP_CLI  // the CLI tests; the unit tests use the folder only
 // Runs `envmap ARGS`.
 inline Result runEnvmap(const std::string& args, const TempDir& dir) { return runProgram(ENVMAP_CLI, args, dir); }
+#endif
 
 inline std::string q(const std::string& s) { return "'" + s + "'"; }
 

@@ -1,0 +1,344 @@
+// OpenEXR through OpenEXR (src/io/exr.cpp): round trips in half and float, scanline, tiled,
+// mip-mapped and multi-part inputs made with OpenEXR's API, the header and pixels OpenImageIO
+// gives for the same files (read through the OpenImageIO module, src/oiio/api.h), the writer's
+// files read back by OpenImageIO bit for bit and described by exrheader as OpenImageIO's own
+// writer describes them, and a PNG read through the module.
+#include "io/io_internal.h"
+#include "oiio/api.h"
+#include "support/cli_run.h"
+
+#include <envmap/error.h>
+#include <envmap/io.h>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfMultiPartOutputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfOutputPart.h>
+#include <ImfPartType.h>
+#include <ImfTiledOutputFile.h>
+#include <Imath/half.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+using namespace envmap;
+using test::TempDir;
+
+namespace {
+
+// Values every half holds exactly, distinct per texel and channel.
+float value(int x, int y, int c, int level = 0) { return float((x * 7 + y * 13 + c * 5) % 97) / 8.0f - 4.0f + 100.0f * float(level); }
+
+Image pattern(int w, int h, int channels) {
+    Image img(w, h, channels);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < channels; ++c) img.at(x, y)[c] = value(x, y, c);
+    return img;
+}
+
+bool sameBits(const Image& a, const Image& b) {
+    return a.width() == b.width() && a.height() == b.height() && a.channels() == b.channels() &&
+           std::memcmp(a.data(), b.data(), a.pixelCount() * std::size_t(a.channels()) * sizeof(float)) == 0;
+}
+
+// The file as OpenImageIO reads it: header, and every channel as float.
+struct OiioRead {
+    oiio::Header header;
+    std::vector<float> pixels;
+};
+OiioRead readWithOiio(const std::string& path) {
+    OiioRead r;
+    bool opened = false;
+    std::string error;
+    const bool ok = oiio::module("the test").read(
+        path, r.header,
+        [&](const oiio::Header& h, int& channels) {
+            channels = int(h.channelNames.size());
+            r.pixels.assign(std::size_t(h.width) * std::size_t(h.height) * std::size_t(channels), 0.0f);
+            return r.pixels.data();
+        },
+        opened, error);
+    EXPECT_TRUE(ok) << path << ": " << error;
+    return r;
+}
+
+// The header as exr.cpp reads it.
+oiio::Header readWithExr(const std::string& path) {
+    oiio::Header h;
+    bool opened = false;
+    std::string error;
+    EXPECT_TRUE(io::readExr(path, h, [](const oiio::Header&, int&) -> float* { return nullptr; }, 0, opened, error))
+        << path << ": " << error;
+    return h;
+}
+
+// A scanline file of `names` channels (one type, or `types` per channel) over a data window
+// starting at (x0, y0): channel k of texel (x, y) is value(x, y, k).
+void writeScanline(const std::string& path, const std::vector<std::string>& names, Imf::PixelType type, int w, int h,
+                   int x0 = 0, int y0 = 0, std::vector<Imf::PixelType> types = {}) {
+    if (types.empty()) types.assign(names.size(), type);
+    Imf::Header header(Imath::Box2i({0, 0}, {x0 + w - 1, y0 + h - 1}), Imath::Box2i({x0, y0}, {x0 + w - 1, y0 + h - 1}));
+    std::vector<std::vector<float>> f(names.size());
+    std::vector<std::vector<half>> hv(names.size());
+    std::vector<std::vector<unsigned>> u(names.size());
+    Imf::FrameBuffer fb;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+        header.channels().insert(names[k], Imf::Channel(types[k]));
+        f[k].resize(std::size_t(w) * std::size_t(h));
+        hv[k].resize(f[k].size());
+        u[k].resize(f[k].size());
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+                f[k][i] = value(x, y, int(k));
+                hv[k][i] = half(f[k][i]);
+                u[k][i] = unsigned(x * 1000003 + y * 7919 + int(k));
+            }
+        const std::ptrdiff_t shift = -std::ptrdiff_t(x0) - std::ptrdiff_t(y0) * w;
+        if (types[k] == Imf::FLOAT)
+            fb.insert(names[k], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(f[k].data() + shift), sizeof(float),
+                                           sizeof(float) * std::size_t(w)));
+        else if (types[k] == Imf::HALF)
+            fb.insert(names[k], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(hv[k].data() + shift), sizeof(half),
+                                           sizeof(half) * std::size_t(w)));
+        else
+            fb.insert(names[k], Imf::Slice(Imf::UINT, reinterpret_cast<char*>(u[k].data() + shift), sizeof(unsigned),
+                                           sizeof(unsigned) * std::size_t(w)));
+    }
+    Imf::OutputFile out(path.c_str(), header);
+    out.setFrameBuffer(fb);
+    out.writePixels(h);
+}
+
+// A tiled RGB half file; level (lx, ly) of a mip- or rip-map holds value(x, y, c, lx + ly).
+void writeTiled(const std::string& path, int w, int h, Imf::LevelMode mode) {
+    Imf::Header header(w, h);
+    for (const char* n : {"R", "G", "B"}) header.channels().insert(n, Imf::Channel(Imf::HALF));
+    header.setTileDescription(Imf::TileDescription(8, 8, mode));
+    Imf::TiledOutputFile out(path.c_str(), header);
+    for (int ly = 0; ly < out.numYLevels(); ++ly)
+        for (int lx = 0; lx < out.numXLevels(); ++lx) {
+            if (mode != Imf::RIPMAP_LEVELS && lx != ly) continue;
+            const int lw = out.levelWidth(lx), lh = out.levelHeight(ly);
+            std::vector<half> px(std::size_t(lw) * std::size_t(lh) * 3);
+            for (int y = 0; y < lh; ++y)
+                for (int x = 0; x < lw; ++x)
+                    for (int c = 0; c < 3; ++c)
+                        px[(std::size_t(y) * std::size_t(lw) + std::size_t(x)) * 3 + std::size_t(c)] = half(value(x, y, c, lx + ly));
+            Imf::FrameBuffer fb;
+            for (int c = 0; c < 3; ++c)
+                fb.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::HALF, reinterpret_cast<char*>(px.data() + c),
+                                                              3 * sizeof(half), 3 * sizeof(half) * std::size_t(lw)));
+            out.setFrameBuffer(fb);
+            out.writeTiles(0, out.numXTiles(lx) - 1, 0, out.numYTiles(ly) - 1, lx, ly);
+        }
+}
+
+// Runs exrheader on `path`: its lines but the file name and the capture date.
+std::string exrheaderOf(const std::string& path) {
+    std::FILE* p = ::popen(("exrheader '" + path + "' 2>&1").c_str(), "r");
+    if (!p) return "";
+    std::string text, line;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) text += buf;
+    ::pclose(p);
+    std::istringstream in(text);
+    std::string kept;
+    while (std::getline(in, line))
+        if (line.find(path) == std::string::npos && line.rfind("capDate", 0) != 0) kept += line + "\n";
+    return kept;
+}
+
+}  // namespace
+
+TEST(Exr, HalfAndFloatRoundTripBitExactlyForAnyThreadCount) {
+    TempDir dir;
+    for (const bool half : {false, true})
+        for (int channels = 1; channels <= 4; ++channels) {
+            const Image img = pattern(37, 19, channels);
+            const std::string path = dir / ("rt" + std::to_string(channels) + (half ? "h" : "f") + ".exr");
+            WriteOptions wo;
+            wo.half = half;
+            wo.threads = 3;
+            writeImage(img, path, wo);
+            FileInfo fi;
+            const Image back = readImage(path, "", &fi);
+            EXPECT_TRUE(sameBits(img, back)) << path;
+            EXPECT_EQ(fi.fileFormat, "openexr");
+            EXPECT_EQ(fi.pixelType, half ? "half" : "float");
+            EXPECT_EQ(fi.channels, channels);
+            EXPECT_EQ(fi.colorspace, "lin_rec709");
+            // One thread or several: the same file content and the same pixels.
+            wo.threads = 1;
+            writeImage(img, path + ".1.exr", wo);
+            EXPECT_TRUE(sameBits(readImage(path + ".1.exr"), back)) << path;
+        }
+}
+
+TEST(Exr, WrittenFilesReadBackIdenticallyWithOpenImageIO) {
+    TempDir dir;
+    const EnvMap cube(Format::Cube, 8, 3, Grid::Node);
+    EnvMap m = cube;
+    for (std::size_t i = 0; i < m.storage().pixelCount() * 3; ++i) m.storage().data()[i] = float(i % 251) * 0.37f - 9.0f;
+    for (const bool half : {false, true}) {
+        const std::string path = dir / (half ? "cube_h.exr" : "cube_f.exr");
+        WriteOptions wo;
+        wo.half = half;
+        writeEnvMap(m, path, wo);
+        FileInfo fi;
+        const Image ours = readImage(path, "", &fi);
+        const OiioRead theirs = readWithOiio(path);
+        ASSERT_EQ(theirs.pixels.size(), ours.pixelCount() * 3);
+        EXPECT_EQ(std::memcmp(theirs.pixels.data(), ours.data(), theirs.pixels.size() * sizeof(float)), 0) << path;
+        EXPECT_EQ(theirs.header.fileFormat, fi.fileFormat);
+        EXPECT_EQ(theirs.header.pixelType, fi.pixelType);
+        EXPECT_EQ(theirs.header.get("envmap:layout"), "exr");
+        EXPECT_EQ(fi.exrEnvmap, "cube");
+        const EnvMap back = readEnvMap(path);
+        EXPECT_EQ(back.format(), Format::Cube);
+        EXPECT_EQ(back.grid(), Grid::Node);
+    }
+}
+
+TEST(Exr, ExrheaderShowsWhatOpenImageIOsWriterWrote) {
+    if (std::system("exrheader > /dev/null 2>&1") == 127) GTEST_SKIP() << "exrheader (openexr-tools) is not installed";
+    TempDir dir;
+    for (const Format f : {Format::Cube, Format::LatLong})
+        for (const bool half : {false, true}) {
+            EnvMap m(f, 8, 3, Grid::Node);
+            const std::string ours = dir / "ours.exr", theirs = dir / "theirs.exr";
+            WriteOptions wo;
+            wo.half = half;
+            writeEnvMap(m, ours, wo);
+            // The same image and string attributes through OpenImageIO's writer, as written before.
+            const Image img = readImage(ours);
+            oiio::WriteRequest r;
+            r.width = img.width();
+            r.height = img.height();
+            r.channels = 3;
+            r.type = half ? oiio::PixelType::Half : oiio::PixelType::Float;
+            r.pixels = img.data();
+            for (const auto& [k, v] : readWithExr(ours).strings)
+                if (k != "type" && k != "capDate") r.attributes.emplace_back(k, v);
+            r.attributes.emplace_back("compression", "zip");
+            std::string error;
+            ASSERT_EQ(oiio::module("the test").write(theirs, r, error), oiio::WriteStage::Done) << error;
+            const std::string a = exrheaderOf(ours), b = exrheaderOf(theirs);
+            EXPECT_EQ(a, b);
+            EXPECT_NE(a.find("compression (type compression): zip"), std::string::npos) << a;
+            EXPECT_NE(a.find("envmap (type envmap)"), std::string::npos) << a;
+        }
+}
+
+TEST(Exr, TiledMipMappedAndMultiPartInputsGiveLevelZeroOfTheFirstPart) {
+    TempDir dir;
+    const Image expected = [] {
+        Image img(20, 12, 3);
+        for (int y = 0; y < 12; ++y)
+            for (int x = 0; x < 20; ++x)
+                for (int c = 0; c < 3; ++c) img.at(x, y)[c] = value(x, y, c);
+        return img;
+    }();
+    for (const Imf::LevelMode mode : {Imf::ONE_LEVEL, Imf::MIPMAP_LEVELS, Imf::RIPMAP_LEVELS}) {
+        const std::string path = dir / ("tiled" + std::to_string(int(mode)) + ".exr");
+        writeTiled(path, 20, 12, mode);
+        FileInfo fi;
+        EXPECT_TRUE(sameBits(readImage(path, "", &fi), expected)) << path;
+        EXPECT_EQ(fi.pixelType, "half");
+        const OiioRead theirs = readWithOiio(path);
+        EXPECT_EQ(std::memcmp(theirs.pixels.data(), expected.data(), theirs.pixels.size() * sizeof(float)), 0) << path;
+    }
+
+    // Two parts: the first is read, as OpenImageIO's subimage 0.
+    const std::string path = dir / "parts.exr";
+    {
+        std::vector<Imf::Header> headers(2, Imf::Header(20, 12));
+        for (int p = 0; p < 2; ++p) {
+            headers[std::size_t(p)].setName(p == 0 ? "first" : "second");
+            headers[std::size_t(p)].setType(Imf::SCANLINEIMAGE);
+            for (const char* n : {"R", "G", "B"}) headers[std::size_t(p)].channels().insert(n, Imf::Channel(Imf::FLOAT));
+        }
+        Imf::MultiPartOutputFile out(path.c_str(), headers.data(), 2);
+        for (int p = 0; p < 2; ++p) {
+            Image img = expected;
+            if (p == 1)
+                for (std::size_t i = 0; i < img.pixelCount() * 3; ++i) img.data()[i] += 1000.0f;
+            Imf::OutputPart part(out, p);
+            Imf::FrameBuffer fb;
+            for (int c = 0; c < 3; ++c)
+                fb.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(img.data() + c),
+                                                              3 * sizeof(float), 3 * sizeof(float) * 20));
+            part.setFrameBuffer(fb);
+            part.writePixels(12);
+        }
+    }
+    EXPECT_TRUE(sameBits(readImage(path), expected));
+    const OiioRead theirs = readWithOiio(path);
+    EXPECT_EQ(std::memcmp(theirs.pixels.data(), expected.data(), theirs.pixels.size() * sizeof(float)), 0);
+}
+
+// Channel order, pixel type, size and values as OpenImageIO reads the same file.
+TEST(Exr, ChannelsTypesAndWindowsMatchOpenImageIO) {
+    TempDir dir;
+    struct Case {
+        std::vector<std::string> names;
+        Imf::PixelType type;
+        std::vector<Imf::PixelType> types;
+        int x0, y0;
+    };
+    const std::vector<Case> cases = {
+        {{"R", "G", "B"}, Imf::HALF, {}, 0, 0},
+        {{"A", "B", "G", "R"}, Imf::FLOAT, {}, 0, 0},
+        {{"Y"}, Imf::HALF, {}, 0, 0},
+        {{"Y", "A"}, Imf::FLOAT, {}, 0, 0},
+        {{"R", "G", "B", "A", "Z"}, Imf::FLOAT, {}, 0, 0},
+        {{"P.x", "P.y", "P.z", "N.x", "N.y"}, Imf::FLOAT, {}, 0, 0},
+        {{"X", "Y", "Z"}, Imf::FLOAT, {}, 0, 0},
+        {{"diffuse.R", "diffuse.G", "diffuse.B", "R", "G", "B"}, Imf::HALF, {}, 0, 0},
+        {{"R", "G", "B"}, Imf::HALF, {Imf::HALF, Imf::FLOAT, Imf::HALF}, 0, 0},
+        {{"R"}, Imf::UINT, {}, 0, 0},
+        {{"R", "G", "B"}, Imf::FLOAT, {}, 5, 3},
+    };
+    int n = 0;
+    for (const Case& c : cases) {
+        const std::string path = dir / ("case" + std::to_string(n++) + ".exr");
+        writeScanline(path, c.names, c.type, 11, 6, c.x0, c.y0, c.types);
+        const oiio::Header ours = readWithExr(path);
+        const OiioRead theirs = readWithOiio(path);
+        EXPECT_EQ(ours.channelNames, theirs.header.channelNames) << path;
+        EXPECT_EQ(ours.pixelType, theirs.header.pixelType) << path;
+        EXPECT_EQ(ours.integer, theirs.header.integer) << path;
+        EXPECT_EQ(ours.width, theirs.header.width) << path;
+        EXPECT_EQ(ours.height, theirs.header.height) << path;
+        if (ours.channelNames.size() > 4 && ours.channelNames[0] != "R") continue;  // refused by both paths
+        FileInfo fi;
+        const Image img = readImage(path, "raw", &fi);
+        const std::size_t all = theirs.header.channelNames.size();
+        bool same = true;
+        for (std::size_t i = 0; i < img.pixelCount(); ++i)
+            for (int k = 0; k < img.channels(); ++k)
+                same &= img.data()[i * std::size_t(img.channels()) + std::size_t(k)] == theirs.pixels[i * all + std::size_t(k)];
+        EXPECT_TRUE(same) << path;
+    }
+}
+
+TEST(Exr, PngGoesThroughTheOpenImageIOModule) {
+    TempDir dir;
+    Image img(9, 5, 3);
+    for (std::size_t i = 0; i < img.pixelCount() * 3; ++i) img.data()[i] = float(i % 17) / 16.0f;
+    writeImage(img, dir / "a.png");
+    FileInfo fi;
+    const Image back = readImage(dir / "a.png", "", &fi);
+    EXPECT_EQ(fi.fileFormat, "png");
+    EXPECT_EQ(fi.pixelType, "uint8");
+    ASSERT_EQ(back.channels(), 3);
+    for (std::size_t i = 0; i < img.pixelCount() * 3; ++i) EXPECT_NEAR(back.data()[i], img.data()[i], 5e-3f);
+}
