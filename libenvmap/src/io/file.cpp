@@ -167,6 +167,9 @@ void checkHeader(const std::string& path, const oiio::Header& spec, int channels
 std::string decodeSpace(const oiio::Header& spec, const Tags& tags, const std::string& requested,
                         const std::string& path) {
     if (!requested.empty()) return io::canonicalColorspace(requested, "colour space for " + quoted(path));
+    // Float files tagged linear (what this library writes) are linear without asking OpenColorIO,
+    // whose config would otherwise be parsed for every such file.
+    if (!spec.integer && tags.colorspace == io::kLinear) return io::kLinear;
     if (std::string c = io::tryCanonicalColorspace(tags.colorspace); !c.empty()) return c;
     if (spec.integer) {
         if (std::string c = io::tryCanonicalColorspace(spec.get("oiio:ColorSpace"));
