@@ -2,8 +2,8 @@
 #   * infrastructure (libenvmap/src/gl/, libenvmap/src/embree/) includes no feature:
 #     nothing from src/bake/, src/preview/, src/convert/ (features include infrastructure,
 #     never the reverse);
-#   * the math layer (libenvmap/include/envmap/mapping/) includes only mapping/ headers, GLM
-#     and the standard library;
+#   * the math layer (libenvmap/include/envmap/mapping/) includes only mapping/ headers, GLM,
+#     the standard library and the generated export macro (envmap/export.h);
 #   * the data layer (images, maps, layouts, the format registry, modes, errors) includes no
 #     algorithm, feature or back-end header (no sampler.h, convert.h, analyze.h, io.h, ...);
 #   * the sampler includes no conversion, analysis or feature header;
@@ -41,10 +41,11 @@ foreach(f IN LISTS math)
   envmap_includes("${f}" lines)
   foreach(l IN LISTS lines)
     if(l MATCHES "#[ \t]*include[ \t]*\"envmap/mapping/[^\"/]+\"")
+    elseif(l MATCHES "#[ \t]*include[ \t]*\"envmap/export\.h\"")
     elseif(l MATCHES "#[ \t]*include[ \t]*<glm/[^>]+>")
     elseif(l MATCHES "#[ \t]*include[ \t]*<[a-z_]+>")  # the standard library: no extension, no folder
     else()
-      list(APPEND broken "${rel}: the math layer may include only mapping/, GLM and the standard library: ${l}")
+      list(APPEND broken "${rel}: the math layer may include only mapping/, GLM, the standard library and envmap/export.h: ${l}")
     endif()
   endforeach()
 endforeach()

@@ -21,6 +21,7 @@
 #pragma once
 
 #include "envmap/envmap.h"
+#include "envmap/export.h"
 #include "envmap/mapping/solid_angle.h"
 
 #include <cstdint>
@@ -31,17 +32,17 @@ namespace envmap {
 // Exact solid angle (steradians) of texel (x, y) of face `face` of a map of this format, grid and
 // --size. Cheap: a few transcendental calls (a 20-point rule for texels a paraboloid's rim cuts).
 // Arguments are not checked: x, y must lie inside the face (see faceDims).
-double texelSolidAngle(Format f, Grid g, int size, int face, int x, int y);
+ENVMAP_API double texelSolidAngle(Format f, Grid g, int size, int face, int x, int y);
 
 // Where texel (x, y) lies with respect to the domain (always Inside for cube and lat-long).
-DiskCoverage texelCoverage(Format f, Grid g, int size, int x, int y);
+ENVMAP_API DiskCoverage texelCoverage(Format f, Grid g, int size, int x, int y);
 
 struct TexelDistortion {
     double anisotropyCentre = 1;  // at the texel centre; +inf on a singular point; 0 outside the domain
     double anisotropyWorst = 1;   // supremum over the texel (its part inside the domain); may be +inf
     double angularSize = 0;       // radians
 };
-TexelDistortion texelDistortion(Format f, Grid g, int size, int face, int x, int y);
+ENVMAP_API TexelDistortion texelDistortion(Format f, Grid g, int size, int face, int x, int y);
 
 // Which per-texel quantity a sampling map holds.
 enum class SamplingQuantity : std::uint8_t {
@@ -54,9 +55,9 @@ enum class SamplingQuantity : std::uint8_t {
 
 // A one-channel map of the quantity, in the format's own faces (EnvMap's face order and
 // orientation, so that packLayout/writeEnvMap place it in any layout).
-EnvMap samplingMap(Format f, int size, Grid g, SamplingQuantity q, int threads = 0);
+ENVMAP_API EnvMap samplingMap(Format f, int size, Grid g, SamplingQuantity q, int threads = 0);
 
-struct Histogram {
+struct ENVMAP_API Histogram {
     double lo = 0, hi = 0;        // range of the bins (values outside are counted in the end bins)
     bool logScale = true;
     std::vector<double> counts;   // texels per bin (fractions after normalise())
@@ -101,10 +102,10 @@ struct SamplingStats {
 };
 
 // Throws Error(Usage) for a size faceDims refuses.
-SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& options = {});
+ENVMAP_API SamplingStats analyzeSampling(Format f, int size, Grid g, const AnalyzeOptions& options = {});
 
 // The largest valid --size whose map has at most `texels` texels (0 if none fits).
-int sizeForBudget(Format f, std::int64_t texels);
-std::int64_t texelCount(Format f, int size);
+ENVMAP_API int sizeForBudget(Format f, std::int64_t texels);
+ENVMAP_API std::int64_t texelCount(Format f, int size);
 
 }  // namespace envmap

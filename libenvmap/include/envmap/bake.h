@@ -22,6 +22,7 @@
 // orientation with 3 channels (RGB).
 #pragma once
 
+#include "envmap/export.h"
 #include "envmap/modes.h"
 #include "envmap/envmap.h"
 #include "envmap/scene.h"
@@ -75,12 +76,12 @@ struct BakeReport {
 };
 
 // Whether this build and machine can bake with `m`; if not, `why` says why.
-bool bakeAvailable(BakeMethod m, std::string* why = nullptr);
+ENVMAP_API bool bakeAvailable(BakeMethod m, std::string* why = nullptr);
 
 // Bakes the cube map. Throws Error(Usage) for invalid options (size, spp, an option the
 // method lacks), Error(Unsupported) when the method is not built or cannot run here, and
 // Error(Output) "cancelled" when progress returns false. Findings that leave a defined
 // result (a probe that sees mostly back faces, i.e. is probably inside geometry) are warnings.
-EnvMap bake(const Scene& scene, const BakeOptions& options, BakeReport* report = nullptr);
+ENVMAP_API EnvMap bake(const Scene& scene, const BakeOptions& options, BakeReport* report = nullptr);
 
 }  // namespace envmap

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "envmap/envmap.h"
+#include "envmap/export.h"
 #include "envmap/filter.h"
 
 #include <functional>
@@ -41,17 +42,17 @@ struct ConvertStats {
 
 // The output --size that keeps the angular resolution at the centre of the source's faces:
 // cube N  ~  lat-long 4N  ~  sphere 2N  ~  paraboloid 2N.
-int defaultSize(Format from, int fromSize, Format to);
+ENVMAP_API int defaultSize(Format from, int fromSize, Format to);
 
 // Counts NaN/Inf values of an image (used by the CLI's report and NanPolicy::Error).
-std::int64_t countNonFinite(const Image& image);
+ENVMAP_API std::int64_t countNonFinite(const Image& image);
 
 // Throws Error(Usage) for invalid sizes, Error(Numeric) under NanPolicy::Error,
 // Error(Output) "cancelled" when progress returns false.
-EnvMap convert(const EnvMap& src, const ConvertOptions& options, ConvertStats* stats = nullptr);
+ENVMAP_API EnvMap convert(const EnvMap& src, const ConvertOptions& options, ConvertStats* stats = nullptr);
 
 // Rotation from yaw (about +Y), pitch (about +X) and roll (about +Z), in degrees, applied
 // in that order: R = Ry(yaw) * Rx(pitch) * Rz(roll).
-Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg);
+ENVMAP_API Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg);
 
 }  // namespace envmap

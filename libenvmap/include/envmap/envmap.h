@@ -12,6 +12,7 @@
 // separate files) is a Layout, packed and unpacked by layout.h — never resampled.
 #pragma once
 
+#include "envmap/export.h"
 #include "envmap/formats.h"
 #include "envmap/image.h"
 #include "envmap/mapping/common.h"
@@ -36,19 +37,19 @@ inline constexpr ModeName<Layout> kLayoutNames[] = {
 constexpr std::span<const ModeName<Layout>> modeNames(Layout) { return kLayoutNames; }
 constexpr std::string_view modeKind(Layout) { return "layout"; }
 
-std::string_view toString(Format f);
-std::string_view toString(Layout l);
-std::optional<Format> parseFormat(std::string_view s);  // cube, latlong (equirect), sphere (mirrorball), paraboloid (dualparaboloid)
-std::optional<Layout> parseLayout(std::string_view s);  // auto, single, sidebyside, separate (faces), hcross, vcross, hstrip, vstrip, exr
+ENVMAP_API std::string_view toString(Format f);
+ENVMAP_API std::string_view toString(Layout l);
+ENVMAP_API std::optional<Format> parseFormat(std::string_view s);  // cube, latlong (equirect), sphere (mirrorball), paraboloid (dualparaboloid)
+ENVMAP_API std::optional<Layout> parseLayout(std::string_view s);  // auto, single, sidebyside, separate (faces), hcross, vcross, hstrip, vstrip, exr
 
 // Face dimensions for a --size value; throws Error(Usage) if the size is invalid for the
 // format (non-positive, odd lat-long width, or too large).
-FaceDims faceDims(Format f, int size);
+ENVMAP_API FaceDims faceDims(Format f, int size);
 // Layouts valid for a format, and the default one for a file extension (".exr", ".hdr", ...).
-bool layoutValidFor(Format f, Layout l);
-Layout defaultLayout(Format f, std::string_view extension);
+ENVMAP_API bool layoutValidFor(Format f, Layout l);
+ENVMAP_API Layout defaultLayout(Format f, std::string_view extension);
 
-class EnvMap {
+class ENVMAP_API EnvMap {
 public:
     EnvMap() = default;
     // Allocates a map of the given format and --size (see faceDims), zero-filled.
@@ -84,8 +85,8 @@ private:
 };
 
 // Generic mapping dispatch (the per-format headers hold the math).
-FaceUV<double> directionToFace(Format f, const Vec3d& d);
-Vec3d faceToDirection(Format f, int face, double u, double v);
-bool uvInDomain(Format f, double u, double v);
+ENVMAP_API FaceUV<double> directionToFace(Format f, const Vec3d& d);
+ENVMAP_API Vec3d faceToDirection(Format f, int face, double u, double v);
+ENVMAP_API bool uvInDomain(Format f, double u, double v);
 
 }  // namespace envmap

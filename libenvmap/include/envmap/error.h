@@ -3,12 +3,14 @@
 // any), the problem and what was expected. The CLI maps Error::Kind to its exit codes.
 #pragma once
 
+#include "envmap/export.h"
+
 #include <stdexcept>
 #include <string>
 
 namespace envmap {
 
-class Error : public std::runtime_error {
+class ENVMAP_API Error : public std::runtime_error {
 public:
     enum class Kind {
         Usage,        // an argument or option is invalid (bad size, unknown format name, ...)

@@ -1,6 +1,7 @@
 // What this build carries, for `envmap --version` and for tests that skip missing back-ends.
 #pragma once
 
+#include "envmap/export.h"
 #include "envmap/modes.h"
 
 #include <cstdint>
@@ -16,7 +17,7 @@ struct BuildFeatures {
     std::string oiioVersion;
 };
 
-BuildFeatures buildFeatures();
+ENVMAP_API BuildFeatures buildFeatures();
 
 // Where a conversion runs: the CPU, the GPU back-end, or the GPU when a context can be made.
 enum class Device : std::uint8_t { Cpu, Gpu, Auto };

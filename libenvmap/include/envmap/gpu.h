@@ -13,6 +13,7 @@
 
 #include "envmap/convert.h"
 #include "envmap/envmap.h"
+#include "envmap/export.h"
 
 #include <cstdint>
 #include <memory>
@@ -32,9 +33,9 @@ struct GpuInfo {
 };
 
 // Describes the shared context, making it on the first call. Never throws.
-GpuInfo gpuInfo();
+ENVMAP_API GpuInfo gpuInfo();
 // gpuInfo().available.
-bool gpuAvailable();
+ENVMAP_API bool gpuAvailable();
 
 // Where the time of one GPU conversion went, in seconds.
 struct GpuTimings {
@@ -53,13 +54,13 @@ class Context;  // the implementation, private to the library (src/gl/context.h)
 }  // namespace gpu
 class GpuContext;
 namespace gpu {
-Context& contextOf(GpuContext& context);  // defined with the implementation
+ENVMAP_API Context& contextOf(GpuContext& context);  // defined with the implementation
 }  // namespace gpu
 
 // A headless OpenGL 4.5 core context with its shader-variant cache. Usable from any thread;
 // operations on one context are serialised. The bakers and the preview draw through it
 // (through the library-internal src/gl/context.h).
-class GpuContext {
+class ENVMAP_API GpuContext {
 public:
     // Throws Error(Unsupported) listing what each EGL platform attempt lacked.
     GpuContext();
@@ -81,9 +82,9 @@ private:
 // The GPU counterpart of convert(): same options, same output within float rounding
 // (docs/gpu.md states the bounds). Every filter: nearest, bilinear, bicubic and
 // area. `threads` applies to the CPU-side preparation only.
-EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& options,
+ENVMAP_API EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& options,
                   GpuTimings* timings = nullptr);
 // Same, on GpuContext::shared().
-EnvMap convertGpu(const EnvMap& src, const ConvertOptions& options, GpuTimings* timings = nullptr);
+ENVMAP_API EnvMap convertGpu(const EnvMap& src, const ConvertOptions& options, GpuTimings* timings = nullptr);
 
 }  // namespace envmap

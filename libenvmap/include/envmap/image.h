@@ -7,6 +7,8 @@
 // copying through temporaries.
 #pragma once
 
+#include "envmap/export.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -43,7 +45,7 @@ struct ConstImageView {
     ConstImageView sub(int x0, int y0, int w, int h) const { return {at(x0, y0), w, h, channels, rowStride}; }
 };
 
-class Image {
+class ENVMAP_API Image {
 public:
     Image() = default;
     // Throws Error(Usage) for non-positive sizes, channels outside 1..4, or more than kMaxPixels.
@@ -71,9 +73,9 @@ private:
 };
 
 // Throws Error(Usage) unless 0 < width, height, width * height <= kMaxPixels and 1 <= channels <= 4.
-void checkImageSize(std::int64_t width, std::int64_t height, int channels, const char* what = "image");
+ENVMAP_API void checkImageSize(std::int64_t width, std::int64_t height, int channels, const char* what = "image");
 
 // Copies src into dst (same size and channels; throws Error(Internal) otherwise).
-void copyPixels(ConstImageView src, ImageView dst);
+ENVMAP_API void copyPixels(ConstImageView src, ImageView dst);
 
 }  // namespace envmap

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "envmap/envmap.h"
+#include "envmap/export.h"
 #include "envmap/layout.h"
 
 #include <cstdint>
@@ -56,14 +57,14 @@ struct WriteReport {
 };
 
 // Reads an image file as linear float. Throws Error(Input) naming the file and the problem.
-Image readImage(const std::string& path, const std::string& colorspace = "", FileInfo* info = nullptr);
+ENVMAP_API Image readImage(const std::string& path, const std::string& colorspace = "", FileInfo* info = nullptr);
 // Reads just the header (no pixels).
-FileInfo readFileInfo(const std::string& path);
+ENVMAP_API FileInfo readFileInfo(const std::string& path);
 
 // Reads an environment map. A path containing '%' reads Layout::Separate files. The layout
 // comes from (in order) options, the file's tags, the OpenEXR envmap attribute, the aspect
 // ratio; an ambiguous or impossible shape is Error(Input) saying what was expected.
-EnvMap readEnvMap(const std::string& path, const ReadOptions& options = {}, FileInfo* info = nullptr);
+ENVMAP_API EnvMap readEnvMap(const std::string& path, const ReadOptions& options = {}, FileInfo* info = nullptr);
 
 // How a map of `format` is stored at `path`: the one rule the CLI and library callers share.
 //   layout  `layout`, or for Auto: separate files when the path has a '%', else the format's
@@ -78,19 +79,19 @@ struct OutputTarget {
     Layout layout = Layout::Auto;  // never Auto in a result
     Grid grid = Grid::Cell;
 };
-OutputTarget outputTarget(Format format, const std::string& path, Layout layout = Layout::Auto,
+ENVMAP_API OutputTarget outputTarget(Format format, const std::string& path, Layout layout = Layout::Auto,
                           std::optional<Grid> grid = std::nullopt);
 
 // Writes an environment map atomically. Layout::Auto is outputTarget's layout for the map's
 // format and grid; Layout::Separate needs a '%' in the path.
-WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options = {});
+ENVMAP_API WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options = {});
 
 // Writes one image atomically, with optional string attributes (name, value).
-WriteReport writeImage(const Image& image, const std::string& path, const WriteOptions& options = {},
+ENVMAP_API WriteReport writeImage(const Image& image, const std::string& path, const WriteOptions& options = {},
                        const std::vector<std::pair<std::string, std::string>>& attributes = {});
 
 // The OpenColorIO config in use ("" when OCIO is not built in), and the colour spaces it offers.
-std::string ocioConfigPath();
-std::vector<std::string> colorspaces();
+ENVMAP_API std::string ocioConfigPath();
+ENVMAP_API std::vector<std::string> colorspaces();
 
 }  // namespace envmap

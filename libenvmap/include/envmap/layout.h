@@ -12,6 +12,7 @@
 #pragma once
 
 #include "envmap/envmap.h"
+#include "envmap/export.h"
 
 #include <optional>
 #include <string>
@@ -21,12 +22,12 @@ namespace envmap {
 
 // Packs a map into one image in a single-image layout (Single, SideBySide, crosses, strips,
 // ExrCube). Throws Error(Usage) if the layout does not suit the format.
-Image packLayout(const EnvMap& map, Layout layout);
+ENVMAP_API Image packLayout(const EnvMap& map, Layout layout);
 
 // Unpacks one image holding a whole map. The image's shape must match the layout exactly;
 // otherwise Error(Input) says which shape was expected. `grid` is the texel grid to record
 // (ExrCube always implies Grid::Node).
-EnvMap unpackLayout(ConstImageView image, Format format, Layout layout, Grid grid = Grid::Cell);
+ENVMAP_API EnvMap unpackLayout(ConstImageView image, Format format, Layout layout, Grid grid = Grid::Cell);
 
 // The format and layout an image of this shape most likely holds, from its aspect ratio:
 //   2:1 lat-long, 1:1 sphere, 4:3 HCross, 3:4 VCross, 6:1 HStrip, 1:6 VStrip.
@@ -36,12 +37,12 @@ struct DetectedLayout {
     Format format;
     Layout layout;
 };
-std::optional<DetectedLayout> detectLayout(int width, int height, std::optional<Format> format = std::nullopt);
+ENVMAP_API std::optional<DetectedLayout> detectLayout(int width, int height, std::optional<Format> format = std::nullopt);
 
 // A one-line description of the shapes accepted for a format, for error messages.
-std::string expectedShapes(std::optional<Format> format);
+ENVMAP_API std::string expectedShapes(std::optional<Format> format);
 
 // Face names used in Separate file names: "+X".."-Z" for cubes, "front"/"back" for paraboloids.
-std::vector<std::string> separateFaceNames(Format format);
+ENVMAP_API std::vector<std::string> separateFaceNames(Format format);
 
 }  // namespace envmap

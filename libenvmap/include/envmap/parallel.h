@@ -3,17 +3,19 @@
 // thread count. Per-thread state is reduced by the caller in worker order.
 #pragma once
 
+#include "envmap/export.h"
+
 #include <cstdint>
 #include <functional>
 
 namespace envmap {
 
-int resolveThreads(int threads);
+ENVMAP_API int resolveThreads(int threads);
 
 // Calls body(begin, end, worker) for disjoint chunks covering [0, count). Chunks are
 // `grain` items (0 = choose). Exceptions thrown by body are rethrown (the first one) after
 // all workers stop. `cancel`, polled between chunks, stops early when it returns true.
-void parallelFor(std::int64_t count, int threads,
+ENVMAP_API void parallelFor(std::int64_t count, int threads,
                  const std::function<void(std::int64_t begin, std::int64_t end, int worker)>& body,
                  std::int64_t grain = 0, const std::function<bool()>& cancel = {});
 

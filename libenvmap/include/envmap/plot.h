@@ -5,6 +5,7 @@
 // package fonts-dejavu-core), or "" when none is found, in which case plots carry no text.
 #pragma once
 
+#include "envmap/export.h"
 #include "envmap/image.h"
 
 #include <array>
@@ -16,7 +17,7 @@ namespace envmap::plot {
 using Rgb = std::array<float, 3>;  // sRGB-encoded display colour in [0, 1]
 
 // The TTF font used for labels, "" if none was found.
-std::string fontPath();
+ENVMAP_API std::string fontPath();
 
 struct ColourBarOptions {
     std::string title;     // e.g. "texel solid angle"
@@ -29,7 +30,7 @@ struct ColourBarOptions {
 
 // `values` (channel 0) in false colour (viridis), with a colour bar, tick labels and units.
 // Texels where `valid` (channel 0) is 0 are drawn dark grey; `valid` may be empty (all valid).
-Image falseColour(ConstImageView values, ConstImageView valid, const ColourBarOptions& options);
+ENVMAP_API Image falseColour(ConstImageView values, ConstImageView valid, const ColourBarOptions& options);
 
 struct Series {
     std::string label;
@@ -47,10 +48,10 @@ struct Panel {
 };
 
 // Panels side by side, each with axes, ticks, a legend and its series as polylines.
-Image linePlot(const std::vector<Panel>& panels, int panelWidth = 640, int panelHeight = 440,
+ENVMAP_API Image linePlot(const std::vector<Panel>& panels, int panelWidth = 640, int panelHeight = 440,
                const std::string& caption = "");
 
 // Distinct colours for series.
-Rgb seriesColour(int i);
+ENVMAP_API Rgb seriesColour(int i);
 
 }  // namespace envmap::plot

@@ -10,6 +10,7 @@
 // tone curve for 8-bit outputs; EXR outputs get the exposure only.
 #pragma once
 
+#include "envmap/export.h"
 #include "envmap/modes.h"
 #include "envmap/envmap.h"
 #include "envmap/image.h"
@@ -102,7 +103,7 @@ struct PreviewFrame {
 // Frame `index` of `frames`: yawOffset = 360 index / frames when `turntable`, time = index / 24
 // (24 frames per second), blend = (1 - cos(pi index / (frames - 1))) / 2 (a sine mix
 // over half a period: the first map at the first frame, the second at the last; 1/2 for one frame).
-PreviewFrame previewFrame(int index, int frames, bool turntable);
+ENVMAP_API PreviewFrame previewFrame(int index, int frames, bool turntable);
 
 struct PreviewInfo {
     PreviewDevice device = PreviewDevice::Cpu;
@@ -123,7 +124,7 @@ struct PreviewInfo {
 // chain, geometry, GPU textures and programs), then renders frames. Throws Error(Usage) for
 // invalid options, Error(Input) for unreadable meshes, Error(Unsupported) when the device or
 // (CPU meshes, displacement) Embree is not available.
-class PreviewRenderer {
+class ENVMAP_API PreviewRenderer {
 public:
     PreviewRenderer(const EnvMap& env, const PreviewOptions& options, PreviewDevice device,
                     const EnvMap* blend = nullptr);
@@ -143,12 +144,12 @@ private:
 };
 
 // One frame.
-Image renderPreview(const EnvMap& env, const PreviewOptions& options, PreviewDevice device,
+ENVMAP_API Image renderPreview(const EnvMap& env, const PreviewOptions& options, PreviewDevice device,
                     const EnvMap* blend = nullptr, const PreviewFrame& frame = {});
 
 // In place: multiply by 2^exposure, then the tone curve. Alpha (a 4th channel) is left alone.
-void toneMap(Image& image, double exposure, ToneCurve curve);
-float toneCurve(float x, ToneCurve curve);
+ENVMAP_API void toneMap(Image& image, double exposure, ToneCurve curve);
+ENVMAP_API float toneCurve(float x, ToneCurve curve);
 
 // --compare: the object lit through cube, lat-long, sphere and dual-paraboloid versions of one
 // environment at the same texel budget (convert(..., Filter::Area) to sizeForBudget), each
@@ -178,6 +179,6 @@ struct CompareResult {
 };
 
 // The reference is a CPU render of `env` itself (at its full resolution, bilinear).
-CompareResult previewCompare(const EnvMap& env, const CompareOptions& options);
+ENVMAP_API CompareResult previewCompare(const EnvMap& env, const CompareOptions& options);
 
 }  // namespace envmap

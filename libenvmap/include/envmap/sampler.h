@@ -22,6 +22,7 @@
 #pragma once
 
 #include "envmap/envmap.h"
+#include "envmap/export.h"
 #include "envmap/filter.h"
 
 #include <cmath>
@@ -29,7 +30,7 @@
 
 namespace envmap {
 
-class EnvSampler {
+class ENVMAP_API EnvSampler {
 public:
     // `map` must outlive the sampler. Filter::Area and Bicubic are not point filters:
     // they are rejected here (Error(Usage)).

@@ -22,6 +22,7 @@
 #pragma once
 
 #include "envmap/envmap.h"
+#include "envmap/export.h"
 #include "envmap/io.h"
 
 #include <cstdint>
@@ -77,7 +78,7 @@ struct SceneNode {
     Vec3d position{0.0};
 };
 
-struct Scene {
+struct ENVMAP_API Scene {
     std::string path;
     std::vector<SceneMesh> meshes;
     std::vector<SceneMaterial> materials;
@@ -113,9 +114,9 @@ struct SceneReport {
 
 // Loads a scene by extension (.gltf, .glb, .obj). Throws Error(Input) for unreadable or
 // malformed files, Error(Usage) for an unknown extension.
-Scene loadScene(const std::string& path, const SceneOptions& options = {}, SceneReport* report = nullptr);
+ENVMAP_API Scene loadScene(const std::string& path, const SceneOptions& options = {}, SceneReport* report = nullptr);
 
 // The position of the named node; Error(Usage) listing the names when there is none.
-Vec3d findNode(const Scene& scene, const std::string& name);
+ENVMAP_API Vec3d findNode(const Scene& scene, const std::string& name);
 
 }  // namespace envmap

@@ -19,6 +19,8 @@
 //     CPU conversion (double), the tests and the GLSL mirror in shaders/mapping/*.glsl.
 #pragma once
 
+#include "envmap/export.h"
+
 #include <glm/glm.hpp>
 
 #include <cmath>
@@ -81,8 +83,8 @@ struct TexelDensity {
     double maxPerRad, minPerRad;
 };
 
-std::string_view toString(Grid g);
-std::optional<Grid> parseGrid(std::string_view s);
+ENVMAP_API std::string_view toString(Grid g);
+ENVMAP_API std::optional<Grid> parseGrid(std::string_view s);
 
 // Continuous coordinate of texel i's centre on an n-texel axis.
 template <class T> constexpr T gridCentre(Grid g, int i, int n) {

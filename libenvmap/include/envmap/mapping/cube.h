@@ -28,6 +28,7 @@
 // Grid::Node; the mapping here is the same for both grids.
 #pragma once
 
+#include "envmap/export.h"
 #include "envmap/mapping/common.h"
 #include "envmap/mapping/solid_angle.h"
 
@@ -39,7 +40,7 @@ enum Face : int { PosX = 0, NegX = 1, PosY = 2, NegY = 3, PosZ = 4, NegZ = 5 };
 inline constexpr int kFaces = 6;
 
 // Face name as exrenvmap writes it into file names: "+X", "-X", ...
-std::string_view faceName(int face);
+ENVMAP_API std::string_view faceName(int face);
 
 // direction -> (face, u, v). d need not be normalised.
 template <class T> FaceUV<T> toFace(Vec3<T> d) {

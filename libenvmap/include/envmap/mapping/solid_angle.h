@@ -42,6 +42,7 @@
 // format outside the disk have solid angle 0.
 #pragma once
 
+#include "envmap/export.h"
 #include "envmap/mapping/common.h"
 
 #include <cstdint>
@@ -68,26 +69,26 @@ constexpr TexelSpan texelSpan(Grid g, int i, int n) {
 
 namespace cube {
 // Solid angle of the rectangle sx x sy of a face (face coordinates in [-1, 1]).
-double spanSolidAngle(TexelSpan sx, TexelSpan sy);
+ENVMAP_API double spanSolidAngle(TexelSpan sx, TexelSpan sy);
 // Texel (x, y) of an n x n face (every face has the same values, mirrored).
-double texelSolidAngle(Grid g, int n, int x, int y);
+ENVMAP_API double texelSolidAngle(Grid g, int n, int x, int y);
 // Ratio of the singular values of d(direction) / d(u, v) at face coordinates (s, t).
 inline double anisotropy(double s, double t) { return std::sqrt(1.0 + s * s + t * t); }
 }  // namespace cube
 
 namespace latlong {
 // Texel (x, y) of a width x width/2 map.
-double texelSolidAngle(Grid g, int width, int x, int y);
+ENVMAP_API double texelSolidAngle(Grid g, int width, int x, int y);
 // Anisotropy in texel units where cos(latitude) = cosLat: a texel spans 2 pi cosLat / wspan across
 // and pi / hspan along the meridian (wspan, hspan: width, height for Grid::Cell, minus one for
 // Grid::Node). For the cell grid, 1 / cosLat; +inf at a pole.
-double anisotropy(Grid g, int width, double cosLat);
+ENVMAP_API double anisotropy(Grid g, int width, double cosLat);
 }  // namespace latlong
 
 namespace sphere {
 // 4 x area(texel ∩ unit disk) of the rectangle sx x sy in disk coordinates (X, Y).
-double spanSolidAngle(TexelSpan sx, TexelSpan sy);
-double texelSolidAngle(Grid g, int n, int x, int y);
+ENVMAP_API double spanSolidAngle(TexelSpan sx, TexelSpan sy);
+ENVMAP_API double texelSolidAngle(Grid g, int n, int x, int y);
 // Radial over tangential scale: (2 / sqrt(1 - rho^2)) / (2 sqrt(1 - rho^2)). rho2 = 1 - oneMinusRho2.
 inline double anisotropyFromOneMinusRho2(double oneMinusRho2) {
     return oneMinusRho2 > 0.0 ? 1.0 / oneMinusRho2 : std::numeric_limits<double>::infinity();
@@ -96,8 +97,8 @@ inline double anisotropyFromOneMinusRho2(double oneMinusRho2) {
 
 namespace paraboloid {
 // Integral of 4 / (1 + X^2 + Y^2)^2 over the part of sx x sy inside the unit disk.
-double spanSolidAngle(TexelSpan sx, TexelSpan sy);
-double texelSolidAngle(Grid g, int n, int x, int y);  // the same for both halves
+ENVMAP_API double spanSolidAngle(TexelSpan sx, TexelSpan sy);
+ENVMAP_API double texelSolidAngle(Grid g, int n, int x, int y);  // the same for both halves
 // The map is conformal: the Jacobian's singular values are equal everywhere.
 inline constexpr double anisotropy() { return 1.0; }
 }  // namespace paraboloid
@@ -105,6 +106,6 @@ inline constexpr double anisotropy() { return 1.0; }
 // Whether texel sx x sy of a disk format lies wholly inside, partly inside (the rim cuts it:
 // positive area on both sides) or wholly outside the unit disk. Exact (integer arithmetic).
 enum class DiskCoverage : std::uint8_t { Inside, Partial, Outside };
-DiskCoverage diskCoverage(TexelSpan sx, TexelSpan sy);
+ENVMAP_API DiskCoverage diskCoverage(TexelSpan sx, TexelSpan sy);
 
 }  // namespace envmap
