@@ -29,15 +29,56 @@ foreach(_src IN LISTS ENVMAP_ALL_SOURCES)
   endif()
 endforeach()
 
-add_library(envmap STATIC ${ENVMAP_CORE_SOURCES})
-target_include_directories(envmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(envmap PUBLIC glm::glm Threads::Threads PRIVATE envmap_warnings OpenImageIO::OpenImageIO)
-target_compile_definitions(envmap PUBLIC GLM_FORCE_XYZW_ONLY
+# The sources are compiled once (envmap_objects) into the shipped library `envmap` (static, or
+# shared with BUILD_SHARED_LIBS: versioned SONAME, only the ENVMAP_API symbols of
+# include/envmap/ exported, envmap/export.h generated below) and, in a shared build, into the
+# static `envmap_internal` as well: the tests and envmap-bench reach the library's internals
+# (src/), which the shared library hides. In a static build envmap_internal is `envmap`.
+# OpenImageIO, OpenColorIO, Embree and dl are private: a shared `envmap` does not expose them,
+# a static one carries them as link-only dependencies (cmake/envmapConfig.cmake.in).
+include(GenerateExportHeader)
+set(ENVMAP_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/include)
+add_library(envmap_objects OBJECT ${ENVMAP_CORE_SOURCES})
+set_target_properties(envmap_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  POSITION_INDEPENDENT_CODE ${BUILD_SHARED_LIBS})
+target_include_directories(envmap_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${ENVMAP_GENERATED_INCLUDE}
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(envmap_objects PUBLIC glm::glm Threads::Threads PRIVATE envmap_warnings OpenImageIO::OpenImageIO)
+target_compile_definitions(envmap_objects PUBLIC GLM_FORCE_XYZW_ONLY
   PRIVATE ENVMAP_VERSION="${PROJECT_VERSION}")
+if(BUILD_SHARED_LIBS)
+  target_compile_definitions(envmap_objects PRIVATE envmap_EXPORTS)
+else()
+  target_compile_definitions(envmap_objects PUBLIC ENVMAP_STATIC_DEFINE)
+endif()
+set(ENVMAP_PRIVATE_LIBS OpenImageIO::OpenImageIO)
+
+add_library(envmap $<TARGET_OBJECTS:envmap_objects>)
+add_library(envmap::envmap ALIAS envmap)
+set_target_properties(envmap PROPERTIES LINKER_LANGUAGE CXX VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME envmap)
+generate_export_header(envmap BASE_NAME ENVMAP EXPORT_MACRO_NAME ENVMAP_API
+  EXPORT_FILE_NAME ${ENVMAP_GENERATED_INCLUDE}/envmap/export.h)
+if(BUILD_SHARED_LIBS)
+  add_library(envmap_internal STATIC $<TARGET_OBJECTS:envmap_objects>)
+  set_target_properties(envmap_internal PROPERTIES LINKER_LANGUAGE CXX)
+  set(ENVMAP_LIBRARIES envmap envmap_internal)
+else()
+  add_library(envmap_internal ALIAS envmap)
+  set(ENVMAP_LIBRARIES envmap)
+endif()
+foreach(_lib IN LISTS ENVMAP_LIBRARIES)
+  target_include_directories(${_lib} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${ENVMAP_GENERATED_INCLUDE}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${_lib} PUBLIC glm::glm Threads::Threads)
+  target_compile_definitions(${_lib} PUBLIC GLM_FORCE_XYZW_ONLY $<$<NOT:$<BOOL:${BUILD_SHARED_LIBS}>>:ENVMAP_STATIC_DEFINE>)
+endforeach()
 
 if(ENVMAP_HAS_OCIO)
-  target_link_libraries(envmap PRIVATE OpenColorIO::OpenColorIO)
-  target_compile_definitions(envmap PRIVATE ENVMAP_HAS_OCIO=1)
+  target_link_libraries(envmap_objects PRIVATE OpenColorIO::OpenColorIO)
+  list(APPEND ENVMAP_PRIVATE_LIBS OpenColorIO::OpenColorIO)
+  target_compile_definitions(envmap_objects PRIVATE ENVMAP_HAS_OCIO=1)
   # data/ocio/config.ocio is compiled into the library (cmake/EmbedText.cmake; it names no LUT
   # files); ENVMAP_OCIO_CONFIG still overrides it at run time.
   set(ENVMAP_OCIO_CONFIG_FILE ${PROJECT_SOURCE_DIR}/data/ocio/config.ocio)
@@ -48,15 +89,15 @@ if(ENVMAP_HAS_OCIO)
     DEPENDS ${ENVMAP_OCIO_CONFIG_FILE} ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
     COMMENT "Embedding the OpenColorIO config"
     VERBATIM)
-  target_sources(envmap PRIVATE ${ENVMAP_EMBEDDED_OCIO})
+  target_sources(envmap_objects PRIVATE ${ENVMAP_EMBEDDED_OCIO})
 endif()
 if(ENVMAP_HAS_GL)
-  target_sources(envmap PRIVATE ${ENVMAP_GL_SOURCES})
+  target_sources(envmap_objects PRIVATE ${ENVMAP_GL_SOURCES})
   # GL/EGL are loaded at run time (dlopen) so that a CPU-only run never touches them;
   # the headers come from the system, no link-time dependency on libEGL/libGL.
-  target_link_libraries(envmap PRIVATE ${CMAKE_DL_LIBS})
-  target_include_directories(envmap PRIVATE ${OPENGL_INCLUDE_DIR} ${OPENGL_EGL_INCLUDE_DIRS})
-  target_compile_definitions(envmap PRIVATE ENVMAP_HAS_GL=1)
+  list(APPEND ENVMAP_PRIVATE_LIBS ${CMAKE_DL_LIBS})
+  target_include_directories(envmap_objects PRIVATE ${OPENGL_INCLUDE_DIR} ${OPENGL_EGL_INCLUDE_DIRS})
+  target_compile_definitions(envmap_objects PRIVATE ENVMAP_HAS_GL=1)
   # The GLSL sources are compiled into the library (cmake/EmbedShaders.cmake), regenerated
   # whenever a file under shaders/ changes; ENVMAP_SHADER_DIR still overrides them at run time.
   file(GLOB_RECURSE ENVMAP_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl
@@ -69,10 +110,14 @@ if(ENVMAP_HAS_GL)
     DEPENDS ${ENVMAP_SHADER_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
     COMMENT "Embedding the GLSL shaders"
     VERBATIM)
-  target_sources(envmap PRIVATE ${ENVMAP_EMBEDDED_SHADERS})
+  target_sources(envmap_objects PRIVATE ${ENVMAP_EMBEDDED_SHADERS})
 endif()
 if(ENVMAP_HAS_EMBREE)
-  target_sources(envmap PRIVATE ${ENVMAP_EMBREE_SOURCES})
-  target_link_libraries(envmap PRIVATE embree)
-  target_compile_definitions(envmap PRIVATE ENVMAP_HAS_EMBREE=1)
+  target_sources(envmap_objects PRIVATE ${ENVMAP_EMBREE_SOURCES})
+  target_link_libraries(envmap_objects PRIVATE embree)
+  list(APPEND ENVMAP_PRIVATE_LIBS embree)
+  target_compile_definitions(envmap_objects PRIVATE ENVMAP_HAS_EMBREE=1)
 endif()
+foreach(_lib IN LISTS ENVMAP_LIBRARIES)
+  target_link_libraries(${_lib} PRIVATE ${ENVMAP_PRIVATE_LIBS})
+endforeach()

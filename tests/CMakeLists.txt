@@ -6,7 +6,7 @@ include(GoogleTest)
 
 file(GLOB ENVMAP_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(envmap_tests ${ENVMAP_UNIT_TESTS})
-target_link_libraries(envmap_tests PRIVATE envmap envmap_verify envmap_warnings GTest::gtest GTest::gtest_main)
+target_link_libraries(envmap_tests PRIVATE envmap_internal envmap_verify envmap_warnings GTest::gtest GTest::gtest_main)
 target_include_directories(envmap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libenvmap/src)
 target_compile_definitions(envmap_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ENVMAP_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -24,7 +24,7 @@ endif()
 if(ENVMAP_CLI_TESTS)
   add_executable(envmap_cli_tests ${ENVMAP_CLI_TESTS})
   # test_peers.cpp calls the benchmark's peer runners directly (envmap_bench_peers).
-  target_link_libraries(envmap_cli_tests PRIVATE envmap envmap_verify envmap_bench_peers envmap_warnings GTest::gtest
+  target_link_libraries(envmap_cli_tests PRIVATE envmap_internal envmap_verify envmap_bench_peers envmap_warnings GTest::gtest
     GTest::gtest_main)
   target_include_directories(envmap_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(envmap_cli_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

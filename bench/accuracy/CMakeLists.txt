@@ -9,17 +9,18 @@
 #                       Google Benchmark)
 add_library(envmap_verify STATIC solid_angle_accuracy.cpp)
 target_include_directories(envmap_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(envmap_verify PUBLIC envmap PRIVATE envmap_warnings)
+target_link_libraries(envmap_verify PUBLIC envmap_internal PRIVATE envmap_warnings)
 
 add_library(envmap_bench_peers STATIC bench_peers.cpp)
 target_include_directories(envmap_bench_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(envmap_bench_peers PUBLIC envmap PRIVATE envmap_warnings)
+target_link_libraries(envmap_bench_peers PUBLIC envmap_internal PRIVATE envmap_warnings)
 
 if(ENVMAP_BUILD_BENCH)
   file(GLOB ENVMAP_BENCH_TOOL_SOURCES CONFIGURE_DEPENDS cmd_*.cpp)
   add_executable(envmap_bench_tool main.cpp ${ENVMAP_BENCH_TOOL_SOURCES})
   set_target_properties(envmap_bench_tool PROPERTIES OUTPUT_NAME envmap-bench)
-  target_link_libraries(envmap_bench_tool PRIVATE envmap_verify envmap_bench_peers envmap_cli_common envmap_warnings)
+  target_link_libraries(envmap_bench_tool PRIVATE envmap_verify envmap_bench_peers envmap_cli_common envmap_internal
+    envmap_warnings)
   # stability-report shares the stability tests' cases (tests/support/stability_cases.h), whose
   # GLSL mapping probe uses the GL back-end's internals.
   target_include_directories(envmap_bench_tool PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/libenvmap/src)

@@ -12,7 +12,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 # Coverage instrumentation for the library itself, not only the harness.
-target_compile_options(envmap PRIVATE -fsanitize=fuzzer-no-link)
+target_compile_options(envmap_objects PRIVATE -fsanitize=fuzzer-no-link)
 
 foreach(t read_envmap layout scene_obj scene_gltf)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
