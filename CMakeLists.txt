@@ -8,14 +8,21 @@
 #   ENVMAP_WITH_GL      EGL + OpenGL 4.5  (GPU conversion, raster baking, GPU preview)
 #   ENVMAP_WITH_EMBREE  Embree 3          (ray-traced baking, CPU preview of meshes)
 # `envmap --version` reports which of them this build carries.
-cmake_minimum_required(VERSION 3.20)
+#
+# Installing and using it (README.md, "Install and use from C++"):
+#   BUILD_SHARED_LIBS   a shared libenvmap.so (versioned SONAME) instead of the static libenvmap.a
+#   ENVMAP_INSTALL      install rules: library, headers, envmap, envmap.1, the CMake package
+#                       envmap::envmap (lib/cmake/envmap) and envmap.pc; ON when top level
+# Tests and benchmarks default to ON only when libenvmap is the top-level project, so that
+# add_subdirectory(libenvmap) builds the library and the tool alone.
+cmake_minimum_required(VERSION 3.21)
 project(libenvmap VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -26,8 +33,10 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(ENVMAP_WITH_OCIO "Use OpenColorIO for 8-bit colour transforms (if found)" ON)
 option(ENVMAP_WITH_GL "Build the EGL/OpenGL GPU back-end (if found)" ON)
 option(ENVMAP_WITH_EMBREE "Build the Embree ray-tracing back-end (if found)" ON)
-option(ENVMAP_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(ENVMAP_BUILD_BENCH "Build envmap-bench, and the Google Benchmark programs (if found)" ON)
+option(ENVMAP_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(ENVMAP_BUILD_BENCH "Build envmap-bench, and the Google Benchmark programs (if found)" ${PROJECT_IS_TOP_LEVEL})
+option(ENVMAP_INSTALL "Generate the install rules (library, headers, envmap, CMake package, pkg-config)"
+       ${PROJECT_IS_TOP_LEVEL})
 option(ENVMAP_WERROR "Treat warnings as errors" OFF)
 set(ENVMAP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 option(ENVMAP_FUZZ "Build libFuzzer targets (needs clang)" OFF)
@@ -99,8 +108,12 @@ endif()
 
 message(STATUS "libenvmap back-ends: OCIO=${ENVMAP_HAS_OCIO} GL=${ENVMAP_HAS_GL} Embree=${ENVMAP_HAS_EMBREE}")
 
+include(GNUInstallDirs)
 add_subdirectory(libenvmap)
 add_subdirectory(tools)
+if(ENVMAP_INSTALL)
+  include(cmake/Install.cmake)
+endif()
 # Verification support for the tests, and envmap-bench (bench/accuracy/CMakeLists.txt).
 if(ENVMAP_BUILD_TESTS OR ENVMAP_BUILD_BENCH)
   add_subdirectory(bench/accuracy)

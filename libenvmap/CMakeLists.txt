@@ -39,8 +39,10 @@ endforeach()
 include(GenerateExportHeader)
 set(ENVMAP_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/include)
 add_library(envmap_objects OBJECT ${ENVMAP_CORE_SOURCES})
-set_target_properties(envmap_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-  POSITION_INDEPENDENT_CODE ${BUILD_SHARED_LIBS})
+set_target_properties(envmap_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+if(BUILD_SHARED_LIBS)
+  set_target_properties(envmap_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 target_include_directories(envmap_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${ENVMAP_GENERATED_INCLUDE}
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(envmap_objects PUBLIC glm::glm Threads::Threads PRIVATE envmap_warnings OpenImageIO::OpenImageIO)
