@@ -61,6 +61,7 @@ set_target_properties(envmap PROPERTIES LINKER_LANGUAGE CXX VERSION ${PROJECT_VE
   SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME envmap)
 generate_export_header(envmap BASE_NAME ENVMAP EXPORT_MACRO_NAME ENVMAP_API
   EXPORT_FILE_NAME ${ENVMAP_GENERATED_INCLUDE}/envmap/export.h)
+set(ENVMAP_EXPORT_HEADER ${ENVMAP_GENERATED_INCLUDE}/envmap/export.h PARENT_SCOPE)  # installed by cmake/Install.cmake
 if(BUILD_SHARED_LIBS)
   add_library(envmap_internal STATIC $<TARGET_OBJECTS:envmap_objects>)
   set_target_properties(envmap_internal PROPERTIES LINKER_LANGUAGE CXX)
@@ -74,8 +75,11 @@ foreach(_lib IN LISTS ENVMAP_LIBRARIES)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${ENVMAP_GENERATED_INCLUDE}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${_lib} PUBLIC glm::glm Threads::Threads)
-  target_compile_definitions(${_lib} PUBLIC GLM_FORCE_XYZW_ONLY $<$<NOT:$<BOOL:${BUILD_SHARED_LIBS}>>:ENVMAP_STATIC_DEFINE>)
+  target_compile_definitions(${_lib} PUBLIC GLM_FORCE_XYZW_ONLY)
 endforeach()
+if(NOT BUILD_SHARED_LIBS)
+  target_compile_definitions(envmap PUBLIC ENVMAP_STATIC_DEFINE)  # ENVMAP_API empty (envmap/export.h)
+endif()
 
 if(ENVMAP_HAS_OCIO)
   target_link_libraries(envmap_objects PRIVATE OpenColorIO::OpenColorIO)
