@@ -41,7 +41,7 @@ foreach(f IN LISTS math)
   envmap_includes("${f}" lines)
   foreach(l IN LISTS lines)
     if(l MATCHES "#[ \t]*include[ \t]*\"envmap/mapping/[^\"/]+\"")
-    elseif(l MATCHES "#[ \t]*include[ \t]*\"envmap/export\.h\"")
+    elseif(l MATCHES "#[ \t]*include[ \t]*\"envmap/export\\.h\"")
     elseif(l MATCHES "#[ \t]*include[ \t]*<glm/[^>]+>")
     elseif(l MATCHES "#[ \t]*include[ \t]*<[a-z_]+>")  # the standard library: no extension, no folder
     else()
