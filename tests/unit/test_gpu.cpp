@@ -317,7 +317,7 @@ Agreement compare(const EnvMap& src, const EnvMap& gpu, const EnvMap& cpu, const
                     rel = std::max(rel, std::abs(double(g[k]) - r[k]) / std::max(1e-3, std::abs(double(r[k]))));
                 const double u = gridCentre<double>(o.grid, x, cpu.faceWidth());
                 const double v = gridCentre<double>(o.grid, y, cpu.faceHeight());
-                const bool disk = o.to == Format::Sphere || o.to == Format::Paraboloid;
+                const bool disk = isDisk(o.to);
                 bool sensitive = false;
                 if (disk && o.outside == Outside::Zero) {
                     const Vec2d p(2 * u - 1, 1 - 2 * v);
@@ -481,7 +481,7 @@ AreaK areaK(const EnvMap& src, const ConvertOptions& o, int fw, int fh, int face
     AreaK r;
     r.k = int(std::clamp(std::ceil(ratio), 1.0, 32.0));
     r.fragile = ratio < 33 && std::abs(ratio - std::round(ratio)) < 1e-4 * ratio;
-    if (o.to == Format::Sphere || o.to == Format::Paraboloid) {
+    if (isDisk(o.to)) {
         bool cut = false, any = false, all = true;
         for (int i = 1; i < 5; ++i) {
             const double X = 2 * pu[i] - 1, Y = 1 - 2 * pv[i], q = X * X + Y * Y;

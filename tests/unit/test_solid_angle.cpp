@@ -95,7 +95,7 @@ TEST(SolidAngle, AreaElementsMatchTheMappingsJacobian) {
         for (int i = 0; i < 2000; ++i) {
             const double u = U(rng), v = U(rng);
             const double s = 2 * u - 1, t = 2 * v - 1;
-            if ((f == Format::Sphere || f == Format::Paraboloid) && s * s + t * t > 0.95) continue;
+            if (isDisk(f) && s * s + t * t > 0.95) continue;
             Vec3d du, dv;
             numericJacobian(f, f == Format::Paraboloid ? 1 : 0, u, v, du, dv);
             EXPECT_NEAR(glm::length(glm::cross(du, dv)) / density(f, u, v), 1.0, 1e-6) << toString(f) << " " << u << " " << v;
@@ -247,7 +247,7 @@ TEST(SolidAngle, AgreesWithTheQuadReferenceToAFewUlps) {
                 if (a.allTexels) {
                     EXPECT_LT(a.faceTotalRelError, 1e-14);
                 }
-                if ((f == Format::Sphere || f == Format::Paraboloid) && n >= 3) {
+                if (isDisk(f) && n >= 3) {
                     EXPECT_GT(a.partialChecked, 0);
                 }
             }
@@ -355,7 +355,7 @@ TEST(Distortion, AnisotropyMatchesTheJacobiansSingularValues) {
                 const int x = int(U(rng) * d.width), y = int(U(rng) * d.height);
                 if (f == Format::LatLong && (y == 0 || y == d.height - 1)) continue;  // the poles are singular
                 const double u = gridCentre<double>(g, x, d.width), v = gridCentre<double>(g, y, d.height);
-                if ((f == Format::Sphere || f == Format::Paraboloid) &&
+                if (isDisk(f) &&
                     std::pow(2 * u - 1, 2) + std::pow(1 - 2 * v, 2) > 0.9)
                     continue;
                 Vec3d du, dv;

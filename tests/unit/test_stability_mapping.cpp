@@ -122,7 +122,7 @@ TYPED_TEST(StabilityTyped, ToDirectionOnEveryBoundaryIsAFiniteUnitVector) {
             std::vector<std::pair<T, T>> pts;
             for (T u : edge)
                 for (T v : edge) pts.push_back({u, v});
-            if (f == Format::Sphere || f == Format::Paraboloid)
+            if (isDisk(f))
                 for (T u : outside)
                     for (T v : edge) pts.push_back({u, v});
             for (auto [u, v] : pts) {
