@@ -260,3 +260,23 @@ TEST(Cli, ConvertJsonReportsEveryPhaseAsTheUserWaitsForIt) {
     EXPECT_NEAR(s["total"].get<double>(), sum, 1e-9);
     EXPECT_LT(s["startup"].get<double>(), 60.0);  // seconds since this process started, not since boot
 }
+
+TEST(Cli, JsonCarriesItsSchemaAndErrorsComeAsJsonToo) {
+    TempDir dir;
+    const Result ok = envmapRun("info --json " + q(kSample), dir);
+    ASSERT_EQ(ok.code, 0) << ok.err;
+    EXPECT_EQ(nlohmann::json::parse(ok.out).at("schema"), 1);
+    const Result bad = envmapRun("convert " + q(dir / "missing.exr") + " " + q(dir / "o.exr") + " --to cube --json", dir);
+    EXPECT_EQ(bad.code, 3);
+    EXPECT_NE(bad.err.find("error: "), std::string::npos) << bad.err;  // the text stays on stderr
+    const auto j = nlohmann::json::parse(bad.out);
+    EXPECT_EQ(j.at("schema"), 1);
+    EXPECT_EQ(j.at("error").at("kind"), "input");
+    EXPECT_EQ(j.at("error").at("exit_code"), 3);
+    EXPECT_NE(j.at("error").at("message").get<std::string>().find("missing.exr"), std::string::npos);
+    const Result usage = envmapRun("convert a.exr b.exr --to nowhere --json", dir);
+    EXPECT_EQ(usage.code, 2);
+    EXPECT_EQ(nlohmann::json::parse(usage.out).at("error").at("kind"), "usage");
+    // Without --json nothing goes to stdout on an error.
+    EXPECT_TRUE(envmapRun("convert a.exr b.exr --to nowhere", dir).out.empty());
+}

@@ -249,20 +249,42 @@ std::string commandList(const std::vector<Command>& table) {
     return out;
 }
 
+namespace {
+
+std::string_view kindName(Error::Kind k) {
+    switch (k) {
+        case Error::Kind::Usage: return "usage";
+        case Error::Kind::Input: return "input";
+        case Error::Kind::Output: return "output";
+        case Error::Kind::Unsupported: return "unsupported";
+        case Error::Kind::Numeric: return "numeric";
+        case Error::Kind::Internal: return "internal";
+    }
+    return "internal";
+}
+
+// A failed command: the text on stderr, and with --json also a JSON object on stdout.
+int fail(const char* program, const Command& c, bool json, std::string_view kind, const std::string& message, int code,
+         const char* prefix = "error: ") {
+    std::cerr << program << " " << c.name << ": " << prefix << message << std::endl;
+    if (json) printJson({{"error", {{"kind", kind}, {"message", message}, {"exit_code", code}}}});
+    return code;
+}
+
+}  // namespace
+
 int dispatch(const char* program, const std::vector<Command>& table, const std::vector<std::string>& args) {
     for (const auto& c : table) {
         if (args.empty() || args[0] != c.name) continue;
+        const bool json = std::find(args.begin() + 1, args.end(), "--json") != args.end();
         try {
             return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
         } catch (const Error& e) {
-            std::cerr << program << " " << c.name << ": error: " << e.what() << std::endl;
-            return exitCodeFor(e.kind());
+            return fail(program, c, json, kindName(e.kind()), e.what(), exitCodeFor(e.kind()));
         } catch (const std::bad_alloc&) {
-            std::cerr << program << " " << c.name << ": error: out of memory" << std::endl;
-            return kInternal;
+            return fail(program, c, json, "internal", "out of memory", kInternal);
         } catch (const std::exception& e) {
-            std::cerr << program << " " << c.name << ": internal error: " << e.what() << std::endl;
-            return kInternal;
+            return fail(program, c, json, "internal", e.what(), kInternal, "internal error: ");
         }
     }
     std::cerr << program << ": unknown command '" << (args.empty() ? std::string() : args[0]) << "' (see " << program
@@ -270,7 +292,11 @@ int dispatch(const char* program, const std::vector<Command>& table, const std::
     return kUsage;
 }
 
-void printJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+void printJson(const nlohmann::json& j) {
+    nlohmann::json out = j;
+    if (out.is_object()) out["schema"] = kJsonSchema;
+    std::cout << out.dump(2) << std::endl;
+}
 
 void warn(const std::string& message) { std::cerr << "envmap: warning: " << message << std::endl; }
 

@@ -99,7 +99,11 @@ private:
 double secondsSinceProcessStart();
 
 bool stderrIsTerminal();
-void printJson(const nlohmann::json& j);
+// The version of the shape of every --json output, printed as its "schema" key: raised when a
+// key changes meaning or goes away. A failed command with --json prints
+// {"error": {"kind", "message", "exit_code"}, "schema"} on stdout besides the text on stderr.
+inline constexpr int kJsonSchema = 1;
+void printJson(const nlohmann::json& j);  // adds "schema" to an object
 void warn(const std::string& message);  // "envmap: warning: ..." on stderr
 // The warnings a write can raise: values clamped to half or clipped to 8 bits, alpha left out,
 // stale temporaries of killed runs removed. Nothing when `quiet`.
