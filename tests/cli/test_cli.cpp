@@ -280,3 +280,13 @@ TEST(Cli, JsonCarriesItsSchemaAndErrorsComeAsJsonToo) {
     // Without --json nothing goes to stdout on an error.
     EXPECT_TRUE(envmapRun("convert a.exr b.exr --to nowhere", dir).out.empty());
 }
+
+TEST(Cli, HelpCommandEqualsTheCommandsOwnHelp) {
+    TempDir dir;
+    for (const char* cmd : {"convert", "info", "analyze", "bake", "preview"}) {
+        const Result a = envmapRun(std::string("help ") + cmd, dir), b = envmapRun(std::string(cmd) + " --help", dir);
+        EXPECT_EQ(a.code, 0) << cmd;
+        EXPECT_EQ(a.out, b.out) << cmd;
+    }
+    EXPECT_EQ(envmapRun("help nosuch", dir).code, 2);
+}

@@ -40,7 +40,7 @@ void printVersion() {
 }
 
 void printHelp() {
-    std::cout << "usage: envmap <command> [options]    (envmap <command> --help for details)\n\ncommands:\n";
+    std::cout << "usage: envmap <command> [options]    (envmap help <command> or envmap <command> --help for details)\n\ncommands:\n";
     std::cout << envmap::cli::commandList(envmap::cli::commands()) << "\nexit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 output failed,\n"
                  "            5 unsupported here (back-end missing), 6 numeric policy (--nan error)\n";
 }
@@ -50,6 +50,8 @@ void printHelp() {
 int main(int argc, char** argv) {
     using namespace envmap::cli;
     std::vector<std::string> args(argv + 1, argv + argc);
+    // `envmap help CMD` is `envmap CMD --help`.
+    if (args.size() == 2 && args[0] == "help") return dispatch("envmap", commands(), {args[1], "--help"});
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
         printHelp();
         return args.empty() ? kUsage : kOk;
