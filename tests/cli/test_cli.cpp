@@ -290,3 +290,32 @@ TEST(Cli, HelpCommandEqualsTheCommandsOwnHelp) {
     }
     EXPECT_EQ(envmapRun("help nosuch", dir).code, 2);
 }
+
+TEST(Cli, ExrCompressionIsTheUsersChoiceAndLosslessOnesAgree) {
+    TempDir dir;
+    auto write = [&](const std::string& c, const std::string& name) {
+        return envmapRun("convert " + q(kSample) + " " + q(dir / name) + " --to cube --size 32 --compression " + c, dir);
+    };
+    ASSERT_EQ(write("zip", "zip.exr").code, 0);
+    const EnvMap ref = readEnvMap(dir / "zip.exr");
+    for (const char* c : {"none", "rle", "zips", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"}) {
+        const std::string name = std::string(c) + ".exr";
+        const Result r = write(c, name);
+        ASSERT_EQ(r.code, 0) << c << ": " << r.err;
+        // The header names the method (exrheader prints e.g. "compression (type compression): piz").
+        const Result h = test::runProgram("exrheader", q(dir / name), dir);
+        const std::string upper = [&] { std::string u = c; for (char& ch : u) ch = char(std::toupper(ch)); return u; }();
+        EXPECT_TRUE(h.out.find(std::string(c)) != std::string::npos || h.out.find(upper) != std::string::npos) << c << h.out;
+        const EnvMap m = readEnvMap(dir / name);
+        ASSERT_EQ(m.storage().pixels().size(), ref.storage().pixels().size());
+        const bool lossless = std::string(c) == "none" || std::string(c) == "rle" || std::string(c) == "zips" ||
+                              std::string(c) == "piz";
+        if (lossless) {
+            EXPECT_EQ(m.storage().pixels(), ref.storage().pixels()) << c;
+        }
+    }
+    const Result bad = write("lzma", "x.exr");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("none, rle, zips, zip"), std::string::npos) << bad.err;  // lists the valid names
+    EXPECT_EQ(envmapRun("convert " + q(kSample) + " " + q(dir / "x.png") + " --to cube --size 8 --compression piz", dir).code, 2);
+}

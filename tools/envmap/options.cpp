@@ -69,6 +69,7 @@ std::vector<OptionSpec> outputOptionSpecs() {
         {"layout", true, "output layout (default: exr for cubes in .exr, hcross otherwise; sidebyside)", "L"},
         {"grid", true, "output texel grid: auto|cell|node (auto: node for OpenEXR envmaps)", "G"},
         {"half", false, "write EXR as 16-bit half (values beyond +-65504 are clamped and counted)"},
+        {"compression", true, "EXR compression: none|rle|zips|zip (default)|piz|pxr24|b44|b44a|dwaa|dwab", "C"},
         {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
     };
 }
@@ -77,6 +78,11 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
     OutputTarget t;
     WriteOptions& wo = t.write;
     wo.half = a.has("half");
+    if (a.has("compression")) {
+        wo.compression = parseModeOrThrow<ExrCompression>(a.get("compression"), "--compression");
+        if (extensionOf(path) != ".exr")
+            throw Error(Error::Kind::Usage, "--compression applies to OpenEXR outputs, not " + path);
+    }
     wo.colorspace = a.get("colorspace");
     wo.threads = a.getInt("threads", 0);  // OpenEXR's encoding threads, where the command has --threads
     const Layout layout = a.has("layout") ? parseLayoutOrThrow(a.get("layout"), "--layout") : Layout::Auto;

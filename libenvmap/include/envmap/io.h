@@ -14,6 +14,7 @@
 #include "envmap/envmap.h"
 #include "envmap/export.h"
 #include "envmap/layout.h"
+#include "envmap/modes.h"
 
 #include <cstdint>
 #include <optional>
@@ -42,11 +43,23 @@ struct ReadOptions {
     int threads = 0;               // OpenEXR decoding threads (0 = all cores)
 };
 
+// OpenEXR's compression methods (OpenEXR's Imf::Compression; B44, B44A, DWAA, DWAB and
+// PXR24 are lossy for half or float data, the others lossless).
+enum class ExrCompression : std::uint8_t { None, Rle, Zips, Zip, Piz, Pxr24, B44, B44a, Dwaa, Dwab };
+inline constexpr ModeName<ExrCompression> kExrCompressionNames[] = {
+    {"none", ExrCompression::None}, {"rle", ExrCompression::Rle},     {"zips", ExrCompression::Zips},
+    {"zip", ExrCompression::Zip},   {"piz", ExrCompression::Piz},     {"pxr24", ExrCompression::Pxr24},
+    {"b44", ExrCompression::B44},   {"b44a", ExrCompression::B44a},   {"dwaa", ExrCompression::Dwaa},
+    {"dwab", ExrCompression::Dwab}};
+constexpr std::span<const ModeName<ExrCompression>> modeNames(ExrCompression) { return kExrCompressionNames; }
+constexpr std::string_view modeKind(ExrCompression) { return "EXR compression"; }
+
 struct WriteOptions {
     Layout layout = Layout::Auto;  // Auto: defaultLayout(format, extension)
     bool half = false;             // EXR: 16-bit half floats (values clamped to +-65504)
     std::string colorspace;        // encode to this colour space ("" = sRGB for 8/16-bit files)
     int threads = 0;               // OpenEXR encoding threads (0 = all cores)
+    ExrCompression compression = ExrCompression::Zip;  // EXR outputs
 };
 
 struct WriteReport {

@@ -171,12 +171,17 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
     }
 }
 
-oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, int threads, std::string& error) {
+oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, int threads, ExrCompression compression,
+                          std::string& error) {
     bool created = false;
     try {
         Imf::setGlobalThreadCount(poolSize(threads));
         Imf::Header header(r.width, r.height);
-        header.compression() = Imf::ZIP_COMPRESSION;
+        static constexpr Imf::Compression kCompression[] = {
+            Imf::NO_COMPRESSION,    Imf::RLE_COMPRESSION, Imf::ZIPS_COMPRESSION, Imf::ZIP_COMPRESSION,
+            Imf::PIZ_COMPRESSION,   Imf::PXR24_COMPRESSION, Imf::B44_COMPRESSION, Imf::B44A_COMPRESSION,
+            Imf::DWAA_COMPRESSION,  Imf::DWAB_COMPRESSION};  // in ExrCompression's order
+        header.compression() = kCompression[std::size_t(compression)];
         header.setType(Imf::SCANLINEIMAGE);
         // OpenImageIO's default channel names (ImageSpec::default_channel_names): Y for one
         // channel, else R, G, B, A.

@@ -422,7 +422,7 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : px.data();
 
     const std::string temp = tempPathFor(path);
-    const oiio::WriteStage stage = exr ? writeExr(temp, request, options.threads, error) : module->write(temp, request, error);
+    const oiio::WriteStage stage = exr ? writeExr(temp, request, options.threads, options.compression, error) : module->write(temp, request, error);
     if (stage != oiio::WriteStage::Done) {
         removeQuietly(temp);
         const char* what = stage == oiio::WriteStage::Create   ? "cannot create the file"
