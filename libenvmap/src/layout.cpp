@@ -162,13 +162,8 @@ EnvMap unpackLayout(ConstImageView image, Format format, Layout layout, Grid gri
     switch (layout) {
         case Layout::Single: {
             // The face is the whole image: its size is the width, and the format's shape must fit.
-            const bool fits = visit(format, [&](auto m) {
-                using M = decltype(m);
-                if (!M::validSize(w)) return false;
-                const FaceDims d = M::dims(w);
-                return d.width == w && d.height == h;
-            });
-            if (!fits) throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h, singleShape(format)));
+            if (!layoutFaceSize(format, layout, w, h))
+                throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h, singleShape(format)));
             map = EnvMap(format, w, image.channels, grid);
             copyPixels(image, map.face(0));
             break;

@@ -16,6 +16,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace envmap {
 
@@ -57,12 +58,12 @@ template <class E> constexpr std::string_view modeName(E e) {
 
 // "a, b, c or d": the canonical names, in table order.
 template <class E> std::string modeList() {
-    std::string names[64];
-    int n = 0;
+    std::vector<std::string_view> names;
     for (const ModeName<E>& m : modeNames(E{}))
-        if (modeName(m.value) == m.name && n < 64) names[n++] = std::string(m.name);
+        if (modeName(m.value) == m.name) names.push_back(m.name);
     std::string r;
-    for (int i = 0; i < n; ++i) r += (i == 0 ? "" : i + 1 == n ? " or " : ", ") + names[i];
+    for (std::size_t i = 0; i < names.size(); ++i)
+        r += std::string(i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + std::string(names[i]);
     return r;
 }
 

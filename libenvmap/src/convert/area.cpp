@@ -12,7 +12,6 @@
 // a disk's rim cuts get at least AREA_RIM_MIN^2 sub-samples, and only the inside ones count.
 // shaders/convert.frag mirrors this on the GPU with the same k, sub-samples and weights.
 #include "envmap/formats.h"
-#include "envmap/parallel.h"
 #include "kernels.h"
 #include "shared_constants.h"
 
@@ -110,28 +109,24 @@ void areaTexel(const ConvertJob& job, int face, int x, int y, RowsOf<M>& rows, f
     job.sampler.sample(job.sourceDirection(M::toDirection(face, uc, vc)), out);
 }
 
-template <class M, class S> void areaRows(const ConvertJob& job, const RowsDone& rowsDone, const std::function<bool()>& cancelled) {
-    EnvMap& dst = job.dst;
-    const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
-    parallelFor(
-        std::int64_t(fh) * dst.faceCount(), job.options.threads,
-        [&](std::int64_t begin, std::int64_t end, int worker) {
-            RowsOf<M> rows;
-            for (std::int64_t r = begin; r < end; ++r) {
-                const int face = int(r / fh), y = int(r % fh);
-                float* out = dst.face(face).row(y);
-                for (int x = 0; x < fw; ++x, out += channels) areaTexel<M, S>(job, face, x, y, rows, out);
-            }
-            rowsDone(end - begin, worker);
-        },
-        0, cancelled);
+template <class M, class S> RowRange areaRows(const ConvertJob& job) {
+    return [&job](std::int64_t begin, std::int64_t end) {
+        EnvMap& dst = job.dst;
+        const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
+        RowsOf<M> rows;
+        for (std::int64_t r = begin; r < end; ++r) {
+            const int face = int(r / fh), y = int(r % fh);
+            float* out = dst.face(face).row(y);
+            for (int x = 0; x < fw; ++x, out += channels) areaTexel<M, S>(job, face, x, y, rows, out);
+        }
+    };
 }
 
 }  // namespace
 
-void convertArea(const ConvertJob& job, const RowsDone& rowsDone, const std::function<bool()>& cancelled) {
-    visit(job.options.to, [&](auto m) {
-        visit(job.source.format(), [&](auto s) { areaRows<decltype(m), decltype(s)>(job, rowsDone, cancelled); });
+RowRange areaKernel(const ConvertJob& job) {
+    return visit(job.options.to, [&](auto m) {
+        return visit(job.source.format(), [&](auto s) { return areaRows<decltype(m), decltype(s)>(job); });
     });
 }
 

@@ -4,6 +4,7 @@
 
 #include "envmap/error.h"
 #include "envmap/formats.h"
+#include "envmap/parallel.h"
 #include "kernels.h"
 
 #include <atomic>
@@ -55,17 +56,18 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
     const EnvSampler sampler(src, o.filter == Filter::Area ? Filter::Bilinear : o.filter, o.nan == NanPolicy::Repair);
     const detail::ConvertJob job{src, sampler, dst, o, glm::transpose(o.rotation), o.rotation != Mat3d(1.0)};
 
+    const detail::RowRange kernel = o.filter == Filter::Area ? detail::areaKernel(job) : detail::pointKernel(job);
     const std::int64_t rows = std::int64_t(dst.faceHeight()) * dst.faceCount();
     std::atomic<std::int64_t> done{0};
     std::atomic<bool> cancelled{false};
-    const detail::RowsDone rowsDone = [&](std::int64_t n, int worker) {
-        const std::int64_t total = done.fetch_add(n) + n;
-        if (worker == 0 && o.progress && !o.progress(double(total) / double(rows))) cancelled = true;
-        return !cancelled.load();
-    };
-    const auto isCancelled = [&] { return cancelled.load(); };
-    if (o.filter == Filter::Area) detail::convertArea(job, rowsDone, isCancelled);
-    else detail::convertPoint(job, rowsDone, isCancelled);
+    parallelFor(
+        rows, o.threads,
+        [&](std::int64_t begin, std::int64_t end, int worker) {
+            kernel(begin, end);
+            const std::int64_t total = done.fetch_add(end - begin) + (end - begin);
+            if (worker == 0 && o.progress && !o.progress(double(total) / double(rows))) cancelled = true;
+        },
+        0, [&] { return cancelled.load(); });
     if (cancelled) throw Error(Error::Kind::Output, "convert: cancelled");
     if (o.progress) o.progress(1.0);
 

@@ -6,7 +6,6 @@
 // with the source rows prefetched a few texels ahead, so that lookups into a source larger
 // than the cache wait for memory less (bench/results/throughput.md, scaling checks).
 #include "envmap/formats.h"
-#include "envmap/parallel.h"
 #include "kernels.h"
 
 #include <algorithm>
@@ -18,48 +17,44 @@ namespace {
 
 constexpr int kPrefetchAhead = 8;  // texels between a prefetch and its lookup
 
-template <class M> void pointRows(const ConvertJob& job, const RowsDone& rowsDone, const std::function<bool()>& cancelled) {
-    const ConvertOptions& o = job.options;
-    EnvMap& dst = job.dst;
-    const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
-    const bool zeroOutside = M::disk && o.outside == Outside::Zero;
-    std::vector<double> colU(static_cast<std::size_t>(fw));
-    for (int x = 0; x < fw; ++x) colU[std::size_t(x)] = gridCentre<double>(o.grid, x, fw);
-    const RowsOf<M> rowDirections(colU.data(), fw);
-
-    const std::int64_t rows = std::int64_t(fh) * dst.faceCount();
-    parallelFor(
-        rows, o.threads,
-        [&](std::int64_t begin, std::int64_t end, int worker) {
-            std::vector<Vec3d> dirs(static_cast<std::size_t>(fw));
-            std::vector<FaceUV<double>> where(static_cast<std::size_t>(fw));
-            for (std::int64_t r = begin; r < end; ++r) {
-                const int face = int(r / fh), y = int(r % fh);
-                float* out = dst.face(face).row(y);
-                const double v = gridCentre<double>(o.grid, y, fh);
-                rowDirections.directions(face, v, dirs.data());
-                if (job.rotate)
-                    for (Vec3d& d : dirs) d = job.toSource * d;
-                for (int x = 0; x < fw; ++x) where[x] = job.sampler.locate(dirs[x]);
-                for (int x = 0; x < std::min(fw, kPrefetchAhead); ++x) job.sampler.prefetch(where[x]);
-                for (int x = 0; x < fw; ++x, out += channels) {
-                    if (x + kPrefetchAhead < fw) job.sampler.prefetch(where[x + kPrefetchAhead]);
-                    if (zeroOutside && !M::inDomain(colU[std::size_t(x)], v)) {
-                        std::fill_n(out, channels, 0.0f);
-                        continue;
-                    }
-                    job.sampler.sample(dirs[x], where[x], out);
+template <class M> RowRange pointRows(const ConvertJob& job) {
+    // The columns' u and their per-column terms, once per conversion.
+    const int width = job.dst.faceWidth();
+    std::vector<double> colU(static_cast<std::size_t>(width));
+    for (int x = 0; x < width; ++x) colU[std::size_t(x)] = gridCentre<double>(job.options.grid, x, width);
+    RowsOf<M> rowDirections(colU.data(), width);
+    return [&job, colU = std::move(colU), rowDirections = std::move(rowDirections)](std::int64_t begin, std::int64_t end) {
+        const ConvertOptions& o = job.options;
+        EnvMap& dst = job.dst;
+        const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
+        const bool zeroOutside = M::disk && o.outside == Outside::Zero;
+        std::vector<Vec3d> dirs(static_cast<std::size_t>(fw));
+        std::vector<FaceUV<double>> where(static_cast<std::size_t>(fw));
+        for (std::int64_t r = begin; r < end; ++r) {
+            const int face = int(r / fh), y = int(r % fh);
+            float* out = dst.face(face).row(y);
+            const double v = gridCentre<double>(o.grid, y, fh);
+            rowDirections.directions(face, v, dirs.data());
+            if (job.rotate)
+                for (Vec3d& d : dirs) d = job.toSource * d;
+            for (int x = 0; x < fw; ++x) where[x] = job.sampler.locate(dirs[x]);
+            for (int x = 0; x < std::min(fw, kPrefetchAhead); ++x) job.sampler.prefetch(where[x]);
+            for (int x = 0; x < fw; ++x, out += channels) {
+                if (x + kPrefetchAhead < fw) job.sampler.prefetch(where[x + kPrefetchAhead]);
+                if (zeroOutside && !M::inDomain(colU[std::size_t(x)], v)) {
+                    std::fill_n(out, channels, 0.0f);
+                    continue;
                 }
+                job.sampler.sample(dirs[x], where[x], out);
             }
-            rowsDone(end - begin, worker);
-        },
-        0, cancelled);
+        }
+    };
 }
 
 }  // namespace
 
-void convertPoint(const ConvertJob& job, const RowsDone& rowsDone, const std::function<bool()>& cancelled) {
-    visit(job.options.to, [&](auto m) { pointRows<decltype(m)>(job, rowsDone, cancelled); });
+RowRange pointKernel(const ConvertJob& job) {
+    return visit(job.options.to, [&](auto m) { return pointRows<decltype(m)>(job); });
 }
 
 }  // namespace envmap::detail

@@ -7,7 +7,7 @@
 #include "envmap/convert.h"
 #include "envmap/sampler.h"
 
-#include <atomic>
+#include <functional>
 #include <cstdint>
 
 namespace envmap::detail {
@@ -23,10 +23,11 @@ struct ConvertJob {
     Vec3d sourceDirection(const Vec3d& d) const { return rotate ? toSource * d : d; }
 };
 
-// Fills every row of job.dst in parallel; `rowsDone(n)` is called after each chunk of n rows
-// (from worker threads) and returns false to cancel.
-using RowsDone = std::function<bool(std::int64_t rows, int worker)>;
-void convertPoint(const ConvertJob& job, const RowsDone& rowsDone, const std::function<bool()>& cancelled);
-void convertArea(const ConvertJob& job, const RowsDone& rowsDone, const std::function<bool()>& cancelled);
+// A kernel fills the output rows [begin, end) (faces stacked: row r is face r / height, row
+// r % height). convert() runs it over all rows in parallel and reports progress; a kernel is
+// made once per conversion, so what it precomputes is shared by every chunk.
+using RowRange = std::function<void(std::int64_t begin, std::int64_t end)>;
+RowRange pointKernel(const ConvertJob& job);
+RowRange areaKernel(const ConvertJob& job);
 
 }  // namespace envmap::detail

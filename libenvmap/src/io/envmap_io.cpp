@@ -53,7 +53,7 @@ std::optional<Format> formatOfLayout(Layout l) {
     return n == 1 ? only : std::nullopt;
 }
 
-// Formats stored as one file per face, and the file name of their first face.
+// Whether the format can be stored as one file per face.
 bool hasSeparateFaces(Format f) { return layoutValidFor(f, Layout::Separate); }
 
 EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, FileInfo* info) {
