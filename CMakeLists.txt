@@ -7,6 +7,7 @@
 #   ENVMAP_WITH_OCIO    OpenColorIO 2.x   (8-bit file colour transforms; without it a built-in sRGB curve is used)
 #   ENVMAP_WITH_GL      EGL + OpenGL 4.5  (GPU conversion, raster baking, GPU preview)
 #   ENVMAP_WITH_EMBREE  Embree 3          (ray-traced baking, CPU preview of meshes)
+#   ENVMAP_WITH_HWY     Highway           (SIMD lat-long lookups, dispatched per CPU at run time)
 # `envmap --version` reports which of them this build carries.
 #
 # Installing and using it (README.md, "Install and use from C++"):
@@ -33,6 +34,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(ENVMAP_WITH_OCIO "Use OpenColorIO for 8-bit colour transforms (if found)" ON)
 option(ENVMAP_WITH_GL "Build the EGL/OpenGL GPU back-end (if found)" ON)
 option(ENVMAP_WITH_EMBREE "Build the Embree ray-tracing back-end (if found)" ON)
+option(ENVMAP_WITH_HWY "Use Highway for SIMD lookups (if found)" ON)
 option(ENVMAP_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(ENVMAP_BUILD_BENCH "Build envmap-bench, and the Google Benchmark programs (if found)" ${PROJECT_IS_TOP_LEVEL})
 option(ENVMAP_INSTALL "Generate the install rules (library, headers, envmap, CMake package, pkg-config)"
@@ -107,7 +109,17 @@ if(ENVMAP_WITH_EMBREE)
   endif()
 endif()
 
-message(STATUS "libenvmap back-ends: OCIO=${ENVMAP_HAS_OCIO} GL=${ENVMAP_HAS_GL} Embree=${ENVMAP_HAS_EMBREE}")
+set(ENVMAP_HAS_HWY OFF)
+if(ENVMAP_WITH_HWY)
+  find_package(hwy CONFIG QUIET)
+  if(hwy_FOUND)
+    set(ENVMAP_HAS_HWY ON)
+  else()
+    message(STATUS "Highway not found: lat-long lookups stay scalar")
+  endif()
+endif()
+
+message(STATUS "libenvmap back-ends: OCIO=${ENVMAP_HAS_OCIO} GL=${ENVMAP_HAS_GL} Embree=${ENVMAP_HAS_EMBREE} Highway=${ENVMAP_HAS_HWY}")
 
 include(GNUInstallDirs)
 add_subdirectory(libenvmap)

@@ -8,6 +8,7 @@
 #   src/gl/                  infrastructure: EGL context, GL loader, RAII resources, shaders,
 #                            the padded-source upload
 #   src/embree/              infrastructure: Embree triangle upload (header only)
+#   src/simd/                infrastructure: SIMD row kernels (Highway when found, else scalar)
 #   src/oiio/                the OpenImageIO module libenvmap_oiio.so (module.cpp: every file
 #                            format but OpenEXR, plot and sheet drawing) and its loader (load.cpp)
 # A source's back-end follows from its name, not its folder:
@@ -140,6 +141,13 @@ if(ENVMAP_HAS_EMBREE)
   target_link_libraries(envmap_objects PRIVATE embree)
   list(APPEND ENVMAP_PRIVATE_LIBS embree)
   target_compile_definitions(envmap_objects PRIVATE ENVMAP_HAS_EMBREE=1)
+endif()
+if(ENVMAP_HAS_HWY)
+  # src/simd/: Highway compiles each kernel for several instruction sets and picks one per
+  # CPU at run time (HWY_DYNAMIC_DISPATCH), so the binary stays portable.
+  target_link_libraries(envmap_objects PRIVATE hwy::hwy)
+  list(APPEND ENVMAP_PRIVATE_LIBS hwy::hwy)
+  target_compile_definitions(envmap_objects PRIVATE ENVMAP_HAS_HWY=1)
 endif()
 foreach(_lib IN LISTS ENVMAP_LIBRARIES)
   target_link_libraries(${_lib} PRIVATE ${ENVMAP_PRIVATE_LIBS})

@@ -13,7 +13,7 @@ target_link_libraries(envmap_tests PRIVATE envmap_internal envmap_verify envmap_
 target_include_directories(envmap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libenvmap/src)
 target_compile_definitions(envmap_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ENVMAP_BINARY_DIR="${PROJECT_BINARY_DIR}")
-foreach(def OCIO GL EMBREE)
+foreach(def OCIO GL EMBREE HWY)
   if(ENVMAP_HAS_${def})
     target_compile_definitions(envmap_tests PRIVATE ENVMAP_HAS_${def}=1)
   endif()

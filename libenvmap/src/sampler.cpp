@@ -5,6 +5,8 @@
 #include "envmap/mapping/latlong.h"
 #include "envmap/mapping/paraboloid.h"
 #include "envmap/mapping/sphere.h"
+#include "envmap/formats.h"
+#include "simd/rows.h"
 
 #include <algorithm>
 #include <cmath>
@@ -82,6 +84,7 @@ EnvSampler::EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite)
     stride_ = map.face(0).rowStride;
     if (isDisk(map.format())) buildGuards();
     if (seams_ == Seams::CubeEdges && map.grid() == Grid::Cell) buildCubeBorders();
+    direct_ = (seams_ == Seams::CubeEdges || seams_ == Seams::Wrap) && map.grid() == Grid::Cell && filter != Filter::Bicubic;
 }
 
 std::size_t EnvSampler::borderSlot(int face, int x, int y) const {
@@ -386,6 +389,69 @@ void EnvSampler::prefetch(const FaceUV<double>& p) const {
 }
 
 void EnvSampler::sample(const Vec3d& d, float* out) const { sample(d, locate(d), out); }
+
+namespace {
+constexpr int kPrefetchAhead = 8;  // lookups between a prefetch and its use
+}
+
+void EnvSampler::locateRow(int n, const Vec3d* dirs, FaceUV<double>* where) const {
+    if (map_.format() == Format::LatLong) {
+        detail::locateLatLongRow(n, dirs, where);
+        return;
+    }
+    visit(map_.format(), [&](auto m) {
+        for (int i = 0; i < n; ++i) where[i] = decltype(m)::toFace(dirs[i]);
+    });
+}
+
+// The direct path of sampleRow for C channels (0: any count). A footprint inside the face
+// is read without the border tables, in the arithmetic of footprint() and bilinear(), so
+// the result is the same float; the rest (borders, seams) goes through sample().
+template <int C>
+void EnvSampler::sampleRowDirect(int n, const Vec3d* dirs, const FaceUV<double>* where, float* out) const {
+    const int c = C > 0 ? C : c_;
+    const double wd = w_, hd = h_, xEnd = w_ - 1, yEnd = h_ - 1;
+    const bool nearest = filter_ == Filter::Nearest;
+    for (int i = 0; i < n; ++i, out += c) {
+        if (i + kPrefetchAhead < n) prefetch(where[i + kPrefetchAhead]);
+        const FaceUV<double>& p = where[i];
+        if (nearest) {
+            const float* t = texel(p.face, nearestIndex(Grid::Cell, p.u, w_), nearestIndex(Grid::Cell, p.v, h_));
+            for (int k = 0; k < c; ++k) out[k] = tap(t, k);
+            continue;
+        }
+        const double tx = p.u * wd - 0.5, ty = p.v * hd - 0.5;
+        if (!(tx >= 0 && tx < xEnd && ty >= 0 && ty < yEnd)) {  // also NaN
+            sample(dirs[i], p, out);
+            continue;
+        }
+        const int x0 = int(tx), y0 = int(ty);
+        const double fx = float(tx - x0), fy = float(ty - y0);
+        const double w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
+        const float* a = texel(p.face, x0, y0);
+        const float* b = a + c_;
+        const float* cc = a + stride_;
+        const float* d = cc + c_;
+        for (int k = 0; k < c; ++k)
+            out[k] = float(w00 * tap(a, k) + w10 * tap(b, k) + w01 * tap(cc, k) + w11 * tap(d, k));
+    }
+}
+
+void EnvSampler::sampleRow(int n, const Vec3d* dirs, const FaceUV<double>* where, float* out) const {
+    for (int i = 0; i < std::min(n, kPrefetchAhead); ++i) prefetch(where[i]);
+    if (direct_) {
+        switch (c_) {
+            case 1: return sampleRowDirect<1>(n, dirs, where, out);
+            case 3: return sampleRowDirect<3>(n, dirs, where, out);
+            case 4: return sampleRowDirect<4>(n, dirs, where, out);
+            default: return sampleRowDirect<0>(n, dirs, where, out);
+        }
+    }
+    for (int i = 0; i < n; ++i, out += c_) {
+        if (i + kPrefetchAhead < n) prefetch(where[i + kPrefetchAhead]);
+        sample(dirs[i], where[i], out);
+    }
+}
 
 void EnvSampler::sample(const Vec3d& d, const FaceUV<double>& p, float* out) const {
     if (seams_ == Seams::DiskHalves && filter_ != Filter::Nearest) {

@@ -52,6 +52,13 @@ public:
     FaceUV<double> locate(const Vec3d& d) const;
     void sample(const Vec3d& d, const FaceUV<double>& p, float* out) const;
     void prefetch(const FaceUV<double>& p) const;
+    // locate() and sample() for n directions at once (out receives n * channels floats),
+    // with the results of the one-at-a-time calls. Lat-long places are computed in SIMD
+    // lanes; bilinear and nearest lookups whose texels lie inside one face of a cube or
+    // lat-long map (cell grid) read them directly, and texel rows are prefetched a few
+    // lookups ahead. The point conversion runs on these.
+    void locateRow(int n, const Vec3d* dirs, FaceUV<double>* where) const;
+    void sampleRow(int n, const Vec3d* dirs, const FaceUV<double>* where, float* out) const;
     // Same, at a known (face, u, v) of the map.
     void sampleFace(int face, double u, double v, float* out) const;
 
@@ -74,6 +81,7 @@ private:
     void bicubic(int face, double u, double v, float* out) const;
     void interpolate(int face, double u, double v, float* out) const;
     void sampleHalf(int half, const Vec3d& n, float* out) const;
+    template <int C> void sampleRowDirect(int n, const Vec3d* dirs, const FaceUV<double>* where, float* out) const;
 
     const float* texel(int face, int x, int y) const {
         return base_[face] + std::ptrdiff_t(y) * stride_ + std::ptrdiff_t(x) * c_;
@@ -84,6 +92,7 @@ private:
     Filter filter_;
     Seams seams_;  // the format's continuity rule
     bool repair_ = false;
+    bool direct_ = false;  // sampleRow may read interior footprints directly
     int w_ = 0, h_ = 0, c_ = 0;
     const float* base_[6] = {};
     std::ptrdiff_t stride_ = 0;

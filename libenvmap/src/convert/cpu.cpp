@@ -1,10 +1,12 @@
 // Point filters on the CPU (nearest, bilinear, bicubic): each output texel centre's
 // direction, rotated, looked up in the source through EnvSampler.
 //
-// Per output row, the directions of the whole row are computed first (the output format's
-// RowsOf: per-row and per-column terms once), then located in the source, then looked up
-// with the source rows prefetched a few texels ahead, so that lookups into a source larger
-// than the cache wait for memory less (bench/results/throughput.md, scaling checks).
+// Per output row: the directions of the whole row first (the output format's RowsOf: per-row
+// and per-column terms once), then their places in the source (EnvSampler::locateRow: SIMD
+// lanes for a lat-long source), then the lookups (EnvSampler::sampleRow: interior bilinear
+// footprints read directly, source rows prefetched ahead). A disk output with
+// Outside::Zero looks up only the row's span inside the disk (a disk meets a row in one
+// interval) and zeroes the rest.
 #include "envmap/formats.h"
 #include "kernels.h"
 
@@ -15,7 +17,6 @@ namespace envmap::detail {
 
 namespace {
 
-constexpr int kPrefetchAhead = 8;  // texels between a prefetch and its lookup
 
 template <class M> RowRange pointRows(const ConvertJob& job) {
     // The columns' u and their per-column terms, once per conversion.
@@ -34,19 +35,19 @@ template <class M> RowRange pointRows(const ConvertJob& job) {
             const int face = int(r / fh), y = int(r % fh);
             float* out = dst.face(face).row(y);
             const double v = gridCentre<double>(o.grid, y, fh);
+            int first = 0, last = fw;  // the columns looked up: [first, last)
+            if (zeroOutside) {
+                while (first < fw && !M::inDomain(colU[std::size_t(first)], v)) ++first;
+                while (last > first && !M::inDomain(colU[std::size_t(last - 1)], v)) --last;
+                std::fill(out, out + std::ptrdiff_t(first) * channels, 0.0f);
+                std::fill(out + std::ptrdiff_t(last) * channels, out + std::ptrdiff_t(fw) * channels, 0.0f);
+                if (first == last) continue;
+            }
             rowDirections.directions(face, v, dirs.data());
             if (job.rotate)
-                for (Vec3d& d : dirs) d = job.toSource * d;
-            for (int x = 0; x < fw; ++x) where[x] = job.sampler.locate(dirs[x]);
-            for (int x = 0; x < std::min(fw, kPrefetchAhead); ++x) job.sampler.prefetch(where[x]);
-            for (int x = 0; x < fw; ++x, out += channels) {
-                if (x + kPrefetchAhead < fw) job.sampler.prefetch(where[x + kPrefetchAhead]);
-                if (zeroOutside && !M::inDomain(colU[std::size_t(x)], v)) {
-                    std::fill_n(out, channels, 0.0f);
-                    continue;
-                }
-                job.sampler.sample(dirs[x], where[x], out);
-            }
+                for (int x = first; x < last; ++x) dirs[std::size_t(x)] = job.toSource * dirs[std::size_t(x)];
+            job.sampler.locateRow(last - first, dirs.data() + first, where.data() + first);
+            job.sampler.sampleRow(last - first, dirs.data() + first, where.data() + first, out + std::ptrdiff_t(first) * channels);
         }
     };
 }
