@@ -291,6 +291,73 @@ TEST(Cli, HelpCommandEqualsTheCommandsOwnHelp) {
     EXPECT_EQ(envmapRun("help nosuch", dir).code, 2);
 }
 
+TEST(Cli, ExrPixelTypeFollowsTheInputUnlessAsked) {
+    TempDir dir;
+    const auto p = [&](const char* name) { return q(dir / name); };
+    auto channelType = [&](const std::string& name) {
+        const Result h = test::runProgram("exrheader", q(dir / name), dir);
+        if (h.out.find("16-bit floating-point") != std::string::npos) return std::string("half");
+        if (h.out.find("32-bit floating-point") != std::string::npos) return std::string("float");
+        return "? " + h.out;
+    };
+    ASSERT_EQ(envmapRun("convert " + q(kSample) + " " + p("half.exr") + " --to latlong --size 64 --half", dir).code, 0);
+    ASSERT_EQ(envmapRun("convert " + q(kSample) + " " + p("float.exr") + " --to latlong --size 64", dir).code, 0);
+    EXPECT_EQ(channelType("half.exr"), "half");
+    EXPECT_EQ(channelType("float.exr"), "float");
+    // half in, half out; float in, float out; --pixel-type (or --half) decides otherwise.
+    ASSERT_EQ(envmapRun("convert " + p("half.exr") + " " + p("a.exr") + " --to cube --size 8", dir).code, 0);
+    EXPECT_EQ(channelType("a.exr"), "half");
+    ASSERT_EQ(envmapRun("convert " + p("float.exr") + " " + p("b.exr") + " --to cube --size 8", dir).code, 0);
+    EXPECT_EQ(channelType("b.exr"), "float");
+    ASSERT_EQ(envmapRun("convert " + p("half.exr") + " " + p("c.exr") + " --to cube --size 8 --pixel-type float", dir).code, 0);
+    EXPECT_EQ(channelType("c.exr"), "float");
+    ASSERT_EQ(envmapRun("convert " + p("float.exr") + " " + p("d.exr") + " --to cube --size 8 --pixel-type half", dir).code, 0);
+    EXPECT_EQ(channelType("d.exr"), "half");
+    // --json names the type it wrote.
+    const Result j = envmapRun("convert " + p("half.exr") + " " + p("e.exr") + " --to cube --size 8 --json", dir);
+    ASSERT_EQ(j.code, 0) << j.err;
+    EXPECT_NE(j.out.find("\"pixel_type\": \"half\""), std::string::npos) << j.out;
+    EXPECT_EQ(envmapRun("convert " + p("half.exr") + " " + p("x.exr") + " --to cube --pixel-type int", dir).code, 2);
+    EXPECT_EQ(envmapRun("convert " + p("half.exr") + " " + p("x.exr") + " --to cube --pixel-type float --half", dir).code, 2);
+    EXPECT_EQ(envmapRun("convert " + p("half.exr") + " " + p("x.png") + " --to cube --pixel-type half", dir).code, 2);
+    EXPECT_FALSE(fs::exists(dir / "x.exr"));
+}
+
+TEST(Cli, ExrCompressionLevels) {
+    TempDir dir;
+    auto write = [&](const std::string& c, const std::string& name) {
+        return envmapRun("convert " + q(kSample) + " " + q(dir / name) + " --to cube --size 64 --compression " + c, dir);
+    };
+    ASSERT_EQ(write("zip:1", "z1.exr").code, 0);
+    ASSERT_EQ(write("zip:9", "z9.exr").code, 0);
+    ASSERT_EQ(write("zips:0", "z0.exr").code, 0);
+    // zlib's levels are lossless: the same pixels, and level 9 is no larger than level 1.
+    const EnvMap z1 = readEnvMap(dir / "z1.exr"), z9 = readEnvMap(dir / "z9.exr"), z0 = readEnvMap(dir / "z0.exr");
+    EXPECT_EQ(z1.storage().pixels(), z9.storage().pixels());
+    EXPECT_EQ(z1.storage().pixels(), z0.storage().pixels());
+    EXPECT_LE(fs::file_size(dir / "z9.exr"), fs::file_size(dir / "z1.exr"));
+    EXPECT_LT(fs::file_size(dir / "z1.exr"), fs::file_size(dir / "z0.exr"));  // level 0 stores
+    // DWAA's level trades size for error: a higher level is smaller and further from the float data.
+    ASSERT_EQ(write("dwaa:5", "d5.exr").code, 0);
+    ASSERT_EQ(write("dwaa:500", "d500.exr").code, 0);
+    EXPECT_LT(fs::file_size(dir / "d500.exr"), fs::file_size(dir / "d5.exr"));
+    auto rmsToZip = [&](const std::string& name) {
+        const EnvMap m = readEnvMap(dir / name);
+        double s = 0;
+        for (std::size_t i = 0; i < m.storage().pixels().size(); ++i) {
+            const double d = m.storage().pixels()[i] - z1.storage().pixels()[i];
+            s += d * d;
+        }
+        return std::sqrt(s / double(m.storage().pixels().size()));
+    };
+    EXPECT_LT(rmsToZip("d5.exr"), rmsToZip("d500.exr"));
+    for (const char* bad : {"piz:3", "zip:10", "zip:2.5", "zip:x", "zip:", "dwaa:0", "rle:1"}) {
+        const Result r = write(bad, "bad.exr");
+        EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+        EXPECT_FALSE(fs::exists(dir / "bad.exr")) << bad;
+    }
+}
+
 TEST(Cli, ExrCompressionIsTheUsersChoiceAndLosslessOnesAgree) {
     TempDir dir;
     auto write = [&](const std::string& c, const std::string& name) {

@@ -73,8 +73,11 @@ void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& ds
     nlohmann::json j;
     j["input"] = {{"path", in}, {"format", toString(src.format())}, {"layout", toString(src.layout())},
                   {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()}};
+    const bool exr = !wr.files.empty() && extensionOf(wr.files.front()) == ".exr";
     j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", toString(wo.layout)},
-                   {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()}};
+                   {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()},
+                   {"pixel_type", exr ? nlohmann::json(wo.half ? "half" : "float") : nlohmann::json(nullptr)},
+                   {"compression", exr ? nlohmann::json(std::string(modeName(wo.compression))) : nlohmann::json(nullptr)}};
     j["filter"] = toString(co.filter);
     j["device"] = run.onGpu ? "gpu" : "cpu";
     if (run.onGpu) {
@@ -114,7 +117,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
 
     ConvertOptions co = convertOptionsFrom(a);
     const OutputTarget target = outputTargetFrom(a, co.to, out);
-    const WriteOptions& wo = target.write;
+    WriteOptions wo = target.write;
     co.grid = target.grid;
 
     const bool json = a.has("json"), quiet = a.has("quiet");
@@ -126,6 +129,9 @@ int cmdConvert(const std::vector<std::string>& argv) {
     FileInfo info;
     const EnvMap src = readEnvMap(in, readOptionsFrom(a), &info);
     run.read = clock.lap();
+    // An EXR output keeps the input's pixel type unless asked (as oiiotool does): half in,
+    // half out; float for every other input.
+    if (!target.pixelTypeGiven) wo.half = info.pixelType == "half";
 
     progress.phase("converting");
     co.progress = progress.callback();

@@ -68,8 +68,9 @@ std::vector<OptionSpec> outputOptionSpecs() {
     return {
         {"layout", true, "output layout (default: exr for cubes in .exr, hcross otherwise; sidebyside)", "L"},
         {"grid", true, "output texel grid: auto|cell|node (auto: node for OpenEXR envmaps)", "G"},
-        {"half", false, "write EXR as 16-bit half (values beyond +-65504 are clamped and counted)"},
-        {"compression", true, "EXR compression: none|rle|zips|zip (default)|piz|pxr24|b44|b44a|dwaa|dwab", "C"},
+        {"pixel-type", true, "EXR pixel type: half|float (default: the input's, float without one; half clamps to +-65504 and counts)", "T"},
+        {"half", false, "the same as --pixel-type half"},
+        {"compression", true, "EXR compression: none|rle|zips|zip (default)|piz|pxr24|b44|b44a|dwaa|dwab, with a level as zip:9 (zlib 0-9, default 4) or dwaa:45", "C[:L]"},
         {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
     };
 }
@@ -77,11 +78,31 @@ std::vector<OptionSpec> outputOptionSpecs() {
 OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path) {
     OutputTarget t;
     WriteOptions& wo = t.write;
-    wo.half = a.has("half");
+    const bool exr = extensionOf(path) == ".exr";
+    if (a.has("pixel-type") || a.has("half")) {
+        const std::string type = a.has("pixel-type") ? a.get("pixel-type") : "half";
+        if (a.has("pixel-type") && a.has("half") && type != "half")
+            throw Error(Error::Kind::Usage, "--half and --pixel-type " + type + " contradict each other");
+        if (type != "half" && type != "float")
+            throw Error(Error::Kind::Usage, "--pixel-type must be half or float, not '" + type + "'");
+        if (!exr) throw Error(Error::Kind::Usage, "--pixel-type and --half apply to OpenEXR outputs, not " + path);
+        wo.half = type == "half";
+        t.pixelTypeGiven = true;
+    }
     if (a.has("compression")) {
-        wo.compression = parseModeOrThrow<ExrCompression>(a.get("compression"), "--compression");
-        if (extensionOf(path) != ".exr")
-            throw Error(Error::Kind::Usage, "--compression applies to OpenEXR outputs, not " + path);
+        const std::string c = a.get("compression");
+        const std::size_t colon = c.find(':');
+        wo.compression = parseModeOrThrow<ExrCompression>(c.substr(0, colon), "--compression");
+        if (colon != std::string::npos) {
+            const std::string level = c.substr(colon + 1);
+            char* end = nullptr;
+            wo.compressionLevel = std::strtod(level.c_str(), &end);
+            if (level.empty() || *end != '\0' || wo.compressionLevel < 0)
+                throw Error(Error::Kind::Usage, "--compression " + c + ": the level must be a number >= 0");
+            const std::string problem = exrCompressionLevelProblem(wo.compression, wo.compressionLevel);
+            if (!problem.empty()) throw Error(Error::Kind::Usage, "--compression " + c + ": " + problem);
+        }
+        if (!exr) throw Error(Error::Kind::Usage, "--compression applies to OpenEXR outputs, not " + path);
     }
     wo.colorspace = a.get("colorspace");
     wo.threads = a.getInt("threads", 0);  // OpenEXR's encoding threads, where the command has --threads

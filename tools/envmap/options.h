@@ -22,6 +22,7 @@ Mat3d rotationFrom(const Args& a);
 struct OutputTarget {
     WriteOptions write;
     Grid grid = Grid::Cell;
+    bool pixelTypeGiven = false;  // --pixel-type or --half; else a command may follow its input
 };
 std::vector<OptionSpec> outputOptionSpecs();
 OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path);

@@ -60,7 +60,14 @@ struct WriteOptions {
     std::string colorspace;        // encode to this colour space ("" = sRGB for 8/16-bit files)
     int threads = 0;               // OpenEXR encoding threads (0 = all cores)
     ExrCompression compression = ExrCompression::Zip;  // EXR outputs
+    // The method's level, where it has one; < 0: OpenEXR's default. ZIP, ZIPS: zlib's level
+    // 0-9 (OpenEXR's default 4); DWAA, DWAB: the quantisation level, > 0 (default 45, larger
+    // is smaller and lossier). Error(Usage) from a write for other methods or levels.
+    double compressionLevel = -1;
 };
+
+// Why `level` does not fit `compression` (WriteOptions::compressionLevel), or "" when it does.
+ENVMAP_API std::string exrCompressionLevelProblem(ExrCompression compression, double level);
 
 struct WriteReport {
     std::vector<std::string> files;   // files written

@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -171,17 +172,28 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
     }
 }
 
-oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, int threads, ExrCompression compression,
+oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, const WriteOptions& options,
                           std::string& error) {
     bool created = false;
     try {
-        Imf::setGlobalThreadCount(poolSize(threads));
+        const std::string levelProblem = exrCompressionLevelProblem(options.compression, options.compressionLevel);
+        if (!levelProblem.empty()) {
+            error = "compression level " + std::to_string(options.compressionLevel) + ": " + levelProblem;
+            return oiio::WriteStage::Create;
+        }
+        Imf::setGlobalThreadCount(poolSize(options.threads));
         Imf::Header header(r.width, r.height);
         static constexpr Imf::Compression kCompression[] = {
             Imf::NO_COMPRESSION,    Imf::RLE_COMPRESSION, Imf::ZIPS_COMPRESSION, Imf::ZIP_COMPRESSION,
             Imf::PIZ_COMPRESSION,   Imf::PXR24_COMPRESSION, Imf::B44_COMPRESSION, Imf::B44A_COMPRESSION,
             Imf::DWAA_COMPRESSION,  Imf::DWAB_COMPRESSION};  // in ExrCompression's order
-        header.compression() = kCompression[std::size_t(compression)];
+        header.compression() = kCompression[std::size_t(options.compression)];
+        if (options.compressionLevel >= 0) {
+            if (options.compression == ExrCompression::Zip || options.compression == ExrCompression::Zips)
+                header.zipCompressionLevel() = int(options.compressionLevel);
+            else
+                header.dwaCompressionLevel() = float(options.compressionLevel);
+        }
         header.setType(Imf::SCANLINEIMAGE);
         // OpenImageIO's default channel names (ImageSpec::default_channel_names): Y for one
         // channel, else R, G, B, A.
@@ -228,3 +240,22 @@ oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, 
 }
 
 }  // namespace envmap::io
+
+namespace envmap {
+
+std::string exrCompressionLevelProblem(ExrCompression compression, double level) {
+    if (level < 0) return "";
+    const std::string name(modeName(compression));
+    switch (compression) {
+        case ExrCompression::Zip:
+        case ExrCompression::Zips:
+            return level == std::floor(level) && level <= 9 ? "" : name + " takes zlib's levels 0-9";
+        case ExrCompression::Dwaa:
+        case ExrCompression::Dwab:
+            return level > 0 && std::isfinite(level) ? "" : name + " takes a level above 0 (OpenEXR's default 45)";
+        default:
+            return name + " has no level (only zip, zips, dwaa and dwab do)";
+    }
+}
+
+}  // namespace envmap

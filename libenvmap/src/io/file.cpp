@@ -328,6 +328,10 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
         throw Error(Error::Kind::Output, quoted(path) + ": is a directory");
 
     const bool exr = extensionOf(path) == ".exr";
+    if (exr) {
+        const std::string problem = exrCompressionLevelProblem(options.compression, options.compressionLevel);
+        if (!problem.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": compression level: " + problem);
+    }
     const oiio::Api* module = exr ? nullptr : &oiio::module("writing " + quoted(path) + " (" + formatWord(path) + " file)");
     std::string error;
     const std::string fmt = exr ? "openexr" : module->writerFormat(path, error);
@@ -422,7 +426,7 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : px.data();
 
     const std::string temp = tempPathFor(path);
-    const oiio::WriteStage stage = exr ? writeExr(temp, request, options.threads, options.compression, error) : module->write(temp, request, error);
+    const oiio::WriteStage stage = exr ? writeExr(temp, request, options, error) : module->write(temp, request, error);
     if (stage != oiio::WriteStage::Done) {
         removeQuietly(temp);
         const char* what = stage == oiio::WriteStage::Create   ? "cannot create the file"
