@@ -218,11 +218,15 @@ oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, 
 
         Imf::OutputFile out(path.c_str(), header, Imf::globalThreadCount());
         created = true;
-        // OpenEXR's writer converts no pixel types: halves are made here (round to nearest even).
+        // OpenEXR's writer converts no pixel types: halves are made here (round to nearest even),
+        // finite values beyond the half range clamped to +-65504 rather than made infinite.
         const float* src = static_cast<const float*>(r.pixels);
         const std::size_t count = std::size_t(r.width) * std::size_t(r.height) * std::size_t(r.channels);
         std::vector<half> halves(type == Imf::HALF ? count : 0);
-        for (std::size_t i = 0; i < halves.size(); ++i) halves[i] = half(src[i]);
+        for (std::size_t i = 0; i < halves.size(); ++i) {
+            const float v = src[i];
+            halves[i] = half(std::isfinite(v) && std::abs(v) > 65504.0f ? std::copysign(65504.0f, v) : v);
+        }
         const std::size_t size = type == Imf::HALF ? sizeof(half) : sizeof(float);
         const std::size_t px = size * std::size_t(r.channels), row = px * std::size_t(r.width);
         char* base = type == Imf::HALF ? reinterpret_cast<char*>(halves.data())

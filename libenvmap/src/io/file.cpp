@@ -362,17 +362,25 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
                                   ? std::string(enc == Encoding::Uint8 ? kSrgb : kLinear)
                                   : canonicalColorspace(options.colorspace, "colour space for " + quoted(path));
 
-    // Pixels in the output's channel layout, still float.
-    std::vector<float> px(image.pixelCount() * std::size_t(outChannels));
-    const float* src = image.data();
-    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-        float* d = &px[i * std::size_t(outChannels)];
-        const float* s = src + i * std::size_t(c);
-        if (replicateGrey) std::fill_n(d, 3, s[0]);
-        else
-            for (int k = 0; k < outChannels; ++k) d[k] = s[k];
+    // Pixels in the output's channel layout, still float: the image itself when that is what
+    // the file stores (linear float or half with the same channels: no copy), else a copy.
+    const bool asIs = enc != Encoding::Uint8 && outChannels == c && !replicateGrey && space == kLinear;
+    std::vector<float> px;
+    const float* pixels = image.data();
+    if (!asIs) {
+        px.resize(image.pixelCount() * std::size_t(outChannels));
+        const float* src = image.data();
+        for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+            float* d = &px[i * std::size_t(outChannels)];
+            const float* s = src + i * std::size_t(c);
+            if (replicateGrey) std::fill_n(d, 3, s[0]);
+            else
+                for (int k = 0; k < outChannels; ++k) d[k] = s[k];
+        }
+        transformColor(px.data(), image.pixelCount(), outChannels, kLinear, space);
+        pixels = px.data();
     }
-    transformColor(px.data(), image.pixelCount(), outChannels, kLinear, space);
+    const std::size_t values = image.pixelCount() * std::size_t(outChannels);
 
     oiio::WriteRequest request;
     request.width = image.width();
@@ -382,16 +390,13 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
                    : enc == Encoding::Float ? oiio::PixelType::Float
                                             : oiio::PixelType::Uint8;
     std::vector<unsigned char> bytes;
-    if (enc == Encoding::Half) {
-        for (float& v : px)
-            if (std::isfinite(v) && std::abs(v) > 65504.0f) {
-                v = std::copysign(65504.0f, v);
-                ++report.clampedHalf;
-            }
+    if (enc == Encoding::Half) {  // the writer clamps them (exr.cpp); counted here
+        for (std::size_t i = 0; i < values; ++i)
+            report.clampedHalf += std::isfinite(pixels[i]) && std::abs(pixels[i]) > 65504.0f;
     } else if (enc == Encoding::Uint8) {
-        bytes.resize(px.size());
-        for (std::size_t i = 0; i < px.size(); ++i) {
-            float v = px[i];
+        bytes.resize(values);
+        for (std::size_t i = 0; i < values; ++i) {
+            float v = pixels[i];
             if (!(v >= 0.0f && v <= 1.0f)) {  // also NaN
                 ++report.clampedLdr;
                 v = v > 1.0f ? 1.0f : 0.0f;
@@ -423,7 +428,7 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     if (fmt == "openexr") attribute("compression", "zip");  // exr.cpp writes ZIP as well
     if (fmt == "tiff") attribute("compression", "zip");
     if (fmt == "jpeg") attribute("compression", "jpeg:95");
-    request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : px.data();
+    request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : pixels;
 
     const std::string temp = tempPathFor(path);
     const oiio::WriteStage stage = exr ? writeExr(temp, request, options, error) : module->write(temp, request, error);
