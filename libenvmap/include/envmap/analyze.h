@@ -23,6 +23,7 @@
 #include "envmap/envmap.h"
 #include "envmap/export.h"
 #include "envmap/mapping/solid_angle.h"
+#include "envmap/modes.h"
 
 #include <cstdint>
 #include <vector>
@@ -52,6 +53,12 @@ enum class SamplingQuantity : std::uint8_t {
     AngularSize,      // radians
     Coverage,         // 1 inside, 0.5 cut by the rim, 0 outside
 };
+inline constexpr ModeName<SamplingQuantity> kSamplingQuantityNames[] = {
+    {"solid_angle", SamplingQuantity::SolidAngle},     {"anisotropy", SamplingQuantity::Anisotropy},
+    {"anisotropy_worst", SamplingQuantity::AnisotropyWorst}, {"angular_size", SamplingQuantity::AngularSize},
+    {"coverage", SamplingQuantity::Coverage}};
+constexpr std::span<const ModeName<SamplingQuantity>> modeNames(SamplingQuantity) { return kSamplingQuantityNames; }
+constexpr std::string_view modeKind(SamplingQuantity) { return "sampling quantity"; }
 
 // A one-channel map of the quantity, in the format's own faces (EnvMap's face order and
 // orientation, so that packLayout/writeEnvMap place it in any layout).
