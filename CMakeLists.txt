@@ -7,6 +7,8 @@
 #   ENVMAP_WITH_OCIO    OpenColorIO 2.x   (8-bit file colour transforms; without it a built-in sRGB curve is used)
 #   ENVMAP_WITH_GL      EGL + OpenGL 4.5  (GPU conversion, raster baking, GPU preview)
 #   ENVMAP_WITH_EMBREE  Embree 3          (ray-traced baking, CPU preview of meshes)
+#   ENVMAP_BUILD_PYTHON pybind11 + Python 3 development files (the Python module `envmap`,
+#                       python/ and docs/python.md)
 # `envmap --version` reports which of them this build carries.
 #
 # Installing and using it (README.md, "Install and use from C++"):
@@ -109,9 +111,41 @@ endif()
 
 message(STATUS "libenvmap back-ends: OCIO=${ENVMAP_HAS_OCIO} GL=${ENVMAP_HAS_GL} Embree=${ENVMAP_HAS_EMBREE}")
 
+# The Python module needs an interpreter that imports NumPy at run time (its arrays are NumPy
+# arrays). With several python3 on PATH (pyenv, a venv, the system's) take the first that
+# does, unless Python3_EXECUTABLE is given.
+set(_envmap_python_default OFF)
+if(NOT DEFINED ENVMAP_BUILD_PYTHON OR ENVMAP_BUILD_PYTHON)
+  if(NOT Python3_EXECUTABLE)
+    find_program(_envmap_python3 NAMES python3 NO_CACHE)
+    foreach(_py IN ITEMS ${_envmap_python3} /usr/bin/python3)
+      execute_process(COMMAND ${_py} -c "import numpy" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+      if(_rc EQUAL 0)
+        set(Python3_EXECUTABLE ${_py})
+        break()
+      endif()
+    endforeach()
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(_envmap_python_default ON)
+  endif()
+endif()
+option(ENVMAP_BUILD_PYTHON "Build the Python module envmap (if pybind11 and Python 3 are found)" ${_envmap_python_default})
+if(ENVMAP_BUILD_PYTHON AND NOT (Python3_FOUND AND pybind11_FOUND))
+  message(STATUS "pybind11 or Python 3's development files not found: the Python module is not built")
+  set(ENVMAP_BUILD_PYTHON OFF)
+endif()
+
 include(GNUInstallDirs)
 add_subdirectory(libenvmap)
 add_subdirectory(tools)
+if(ENVMAP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(ENVMAP_INSTALL)
   include(cmake/Install.cmake)
 endif()
