@@ -71,3 +71,20 @@ add_test(NAME readme.library_example COMMAND envmap_readme_example WORKING_DIREC
 add_test(NAME readme.library_example_output COMMAND envmap_cli info cube.exr --json WORKING_DIRECTORY ${_readme_dir})
 set_tests_properties(readme.library_example_output PROPERTIES DEPENDS readme.library_example
   PASS_REGULAR_EXPRESSION "\"exr_envmap\": \"cube\"[^}]*\"grid\": \"node\"[^}]*\"layout\": \"exr\"[^}]*\"size\": 256")
+
+# The Python module (python/, docs/python.md): tests/python with pytest, against the module
+# in build/python and the built envmap tool. Registered when the interpreter the module is
+# built for has pytest.
+if(TARGET envmap_python)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest" RESULT_VARIABLE _pytest_missing
+    OUTPUT_QUIET ERROR_QUIET)
+  if(_pytest_missing)
+    message(STATUS "${Python3_EXECUTABLE} lacks NumPy or pytest: the Python tests are not registered")
+  else()
+    # -p no:cacheprovider and PYTHONDONTWRITEBYTECODE: nothing is written into the source tree.
+    add_test(NAME python.pytest
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.pytest PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;ENVMAP_CLI=$<TARGET_FILE:envmap_cli>;ENVMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR};EGL_PLATFORM=surfaceless")
+  endif()
+endif()

@@ -1,0 +1,66 @@
+# The module computes what the CLI computes: the same files read the same, converted with the
+# same options, give bit-identical pixels.
+import numpy as np
+import pytest
+
+import envmap
+
+
+def same_bits(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+
+
+@pytest.mark.parametrize("to, size, extra, py", [
+    ("cube", 32, [], {}),
+    ("sphere", 48, ["--filter", "area", "--rotate", "90,10,0"], {"filter": "area", "rotate": (90, 10, 0)}),
+    ("paraboloid", 24, ["--filter", "bicubic", "--outside", "zero"], {"filter": "bicubic", "outside": "zero"}),
+    ("latlong", 64, ["--filter", "nearest", "--layout", "single"], {"filter": "nearest"}),
+])
+def test_convert_matches_cli(tmp_path, forest, cli, to, size, extra, py):
+    out_cli = tmp_path / f"cli_{to}.exr"
+    cli("convert", forest, out_cli, "--to", to, "--size", size, "--quiet", *extra)
+    layout = extra[extra.index("--layout") + 1] if "--layout" in extra else "auto"
+    layout, grid = envmap.output_target(to, str(out_cli), layout)
+    m = envmap.convert(envmap.read(forest), to=to, size=size, grid=grid, **py)
+    out_py = tmp_path / f"py_{to}.exr"
+    report = envmap.write(m, str(out_py), layout=layout)
+    assert report["files"] == [str(out_py)]
+    from_cli = envmap.read(str(out_cli))
+    assert (from_cli.format, from_cli.grid, from_cli.size) == (to, grid, size)
+    assert same_bits(from_cli, m), "convert() differs from envmap convert"
+    assert same_bits(from_cli, envmap.read(str(out_py))), "write() + read() changed the pixels"
+
+
+def test_written_file_reads_back_tagged(tmp_path, forest):
+    m = envmap.convert(envmap.read(forest), to="cube", size=16, grid="node")
+    path = str(tmp_path / "c.exr")
+    envmap.write(m, path)
+    info = envmap.info(path)
+    assert info["exr_envmap"] == "cube"
+    assert (info["format"], info["layout"], info["grid"]) == ("cube", "exr", "node")
+    back = envmap.read(path)
+    assert back.layout == "exr" and same_bits(back, m)
+
+
+def test_separate_faces_round_trip(tmp_path, forest):
+    m = envmap.convert(envmap.read(forest), to="cube", size=8)
+    envmap.write(m, str(tmp_path / "face_%.exr"), layout="separate")
+    assert len(list(tmp_path.glob("face_*.exr"))) == 6
+    assert same_bits(envmap.read(str(tmp_path / "face_%.exr")), m)
+
+
+def test_names_are_the_clis(forest):
+    # Case, '-' and '_' are ignored and aliases parse, as on the command line.
+    src = envmap.read(forest)
+    a = envmap.convert(src, to="Lat-Long", size=16, filter="LINEAR")
+    b = envmap.convert(src, to="equirect", size=16, filter="bilinear")
+    assert a.format == "latlong" and same_bits(a, b)
+    assert envmap.mode_names("filter") == ["nearest", "bilinear", "bicubic", "area"]
+
+
+def test_threads_do_not_change_the_output(forest):
+    src = envmap.read(forest)
+    one = envmap.convert(src, to="sphere", size=32, filter="area", threads=1)
+    all_ = envmap.convert(src, to="sphere", size=32, filter="area", threads=0)
+    assert same_bits(one, all_)
