@@ -74,11 +74,14 @@ set_tests_properties(readme.library_example_output PROPERTIES DEPENDS readme.lib
 
 # The Python module (python/, docs/python.md): tests/python with pytest, against the module
 # in build/python and the built envmap tool. Registered when the interpreter the module is
-# built for has pytest.
+# built for has pytest, and not in a sanitizer build: an instrumented module cannot be loaded
+# into an uninstrumented python3 (the sanitizer runtime has to be loaded first).
 if(TARGET envmap_python)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest" RESULT_VARIABLE _pytest_missing
     OUTPUT_QUIET ERROR_QUIET)
-  if(_pytest_missing)
+  if(ENVMAP_SANITIZE)
+    message(STATUS "ENVMAP_SANITIZE: the Python tests are not registered")
+  elseif(_pytest_missing)
     message(STATUS "${Python3_EXECUTABLE} lacks NumPy or pytest: the Python tests are not registered")
   else()
     # -p no:cacheprovider and PYTHONDONTWRITEBYTECODE: nothing is written into the source tree.
