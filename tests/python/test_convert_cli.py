@@ -64,3 +64,14 @@ def test_threads_do_not_change_the_output(forest):
     one = envmap.convert(src, to="sphere", size=32, filter="area", threads=1)
     all_ = envmap.convert(src, to="sphere", size=32, filter="area", threads=0)
     assert same_bits(one, all_)
+
+
+def test_gpu_device_agrees_with_cpu(forest):
+    if not envmap.gpu_available():
+        pytest.skip("no headless OpenGL 4.5 context")
+    src = envmap.read(forest)
+    gpu = envmap.convert(src, to="cube", size=32, device="gpu")
+    cpu = envmap.convert(src, to="cube", size=32, device="cpu")
+    assert gpu.shape == cpu.shape
+    # docs/gpu.md: the GPU and CPU agree to ~1e-4 relative; a loose bound on the whole map.
+    assert np.abs(gpu.pixels - cpu.pixels).max() <= 1e-3 * np.abs(cpu.pixels).max()
