@@ -8,6 +8,8 @@
 #   ENVMAP_WITH_GL      EGL + OpenGL 4.5  (GPU conversion, raster baking, GPU preview)
 #   ENVMAP_WITH_EMBREE  Embree 3          (ray-traced baking, CPU preview of meshes)
 #   ENVMAP_WITH_HWY     Highway           (SIMD lat-long lookups, dispatched per CPU at run time)
+#   ENVMAP_BUILD_PYTHON pybind11 + Python 3 development files (the Python module `envmap`,
+#                       python/ and docs/python.md)
 # `envmap --version` reports which of them this build carries.
 #
 # Installing and using it (README.md, "Install and use from C++"):
@@ -35,6 +37,7 @@ option(ENVMAP_WITH_OCIO "Use OpenColorIO for 8-bit colour transforms (if found)"
 option(ENVMAP_WITH_GL "Build the EGL/OpenGL GPU back-end (if found)" ON)
 option(ENVMAP_WITH_EMBREE "Build the Embree ray-tracing back-end (if found)" ON)
 option(ENVMAP_WITH_HWY "Use Highway for SIMD lookups (if found)" ON)
+option(ENVMAP_BUILD_PYTHON "Build the Python module envmap (if pybind11 and Python 3 are found)" ON)
 option(ENVMAP_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(ENVMAP_BUILD_BENCH "Build envmap-bench, and the Google Benchmark programs (if found)" ${PROJECT_IS_TOP_LEVEL})
 option(ENVMAP_INSTALL "Generate the install rules (library, headers, envmap, CMake package, pkg-config)"
@@ -119,11 +122,40 @@ if(ENVMAP_WITH_HWY)
   endif()
 endif()
 
-message(STATUS "libenvmap back-ends: OCIO=${ENVMAP_HAS_OCIO} GL=${ENVMAP_HAS_GL} Embree=${ENVMAP_HAS_EMBREE} Highway=${ENVMAP_HAS_HWY}")
+# The Python module needs an interpreter that imports NumPy at run time (its arrays are NumPy
+# arrays). With several python3 on PATH (pyenv, a venv, the system's) take the first that
+# does, unless Python3_EXECUTABLE is given.
+set(ENVMAP_HAS_PYTHON OFF)
+if(ENVMAP_BUILD_PYTHON)
+  if(NOT Python3_EXECUTABLE)
+    find_program(_envmap_python3 NAMES python3 NO_CACHE)
+    foreach(_py IN ITEMS ${_envmap_python3} /usr/bin/python3)
+      execute_process(COMMAND ${_py} -c "import numpy" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+      if(_rc EQUAL 0)
+        set(Python3_EXECUTABLE ${_py})
+        break()
+      endif()
+    endforeach()
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(ENVMAP_HAS_PYTHON ON)
+  else()
+    message(STATUS "pybind11 or Python 3's development files not found: the Python module is not built")
+  endif()
+endif()
+
+message(STATUS "libenvmap back-ends: OCIO=${ENVMAP_HAS_OCIO} GL=${ENVMAP_HAS_GL} Embree=${ENVMAP_HAS_EMBREE} Highway=${ENVMAP_HAS_HWY} Python=${ENVMAP_HAS_PYTHON}")
 
 include(GNUInstallDirs)
 add_subdirectory(libenvmap)
 add_subdirectory(tools)
+if(ENVMAP_HAS_PYTHON)
+  add_subdirectory(python)
+endif()
 if(ENVMAP_INSTALL)
   include(cmake/Install.cmake)
 endif()
