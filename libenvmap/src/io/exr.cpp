@@ -21,8 +21,14 @@
 #include <ImfThreading.h>
 #include <Imath/half.h>
 
+#include <ImfIO.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+#include <unistd.h>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -78,6 +84,39 @@ void sortLikeOiio(std::vector<Channel>& ch) {
         begin = end;
     }
 }
+
+// OpenEXR's output stream on a descriptor the library opened: every write(2) checked. The
+// first error is also kept, because OutputFile's destructor writes the line-offset table and
+// swallows what that throws (ImfOutputFile.cpp).
+class FdOStream final : public Imf::OStream {
+public:
+    FdOStream(int fd, const std::string& name) : Imf::OStream(name.c_str()), fd_(fd) {}
+    void write(const char c[], int n) override {
+        if (errno_) fail();
+        for (int done = 0; done < n;) {
+            const ssize_t w = ::write(fd_, c + done, std::size_t(n - done));
+            if (w > 0) done += int(w);
+            else if (w < 0 && errno == EINTR) continue;
+            else {
+                errno_ = w < 0 ? errno : ENOSPC;
+                fail();
+            }
+        }
+    }
+    uint64_t tellp() override { return uint64_t(::lseek(fd_, 0, SEEK_CUR)); }
+    void seekp(uint64_t pos) override {
+        if (::lseek(fd_, off_t(pos), SEEK_SET) < 0) {
+            errno_ = errno;
+            fail();
+        }
+    }
+    int error() const { return errno_; }
+
+private:
+    [[noreturn]] void fail() const { throw std::runtime_error(std::strerror(errno_)); }
+    int fd_;
+    int errno_ = 0;
+};
 
 int poolSize(int threads) {
     const int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
@@ -171,9 +210,9 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
     }
 }
 
-oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, int threads, ExrCompression compression,
-                          std::string& error) {
+oiio::WriteStage writeExr(const oiio::WriteRequest& r, int threads, ExrCompression compression, std::string& error) {
     bool created = false;
+    FdOStream stream(r.fd, r.name);
     try {
         Imf::setGlobalThreadCount(poolSize(threads));
         Imf::Header header(r.width, r.height);
@@ -204,7 +243,7 @@ oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, 
         std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
         Imf::addCapDate(header, date);
 
-        Imf::OutputFile out(path.c_str(), header, Imf::globalThreadCount());
+        Imf::OutputFile out(stream, header, Imf::globalThreadCount());
         created = true;
         // OpenEXR's writer converts no pixel types: halves are made here (round to nearest even).
         const float* src = static_cast<const float*>(r.pixels);
@@ -220,11 +259,16 @@ oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, 
             fb.insert(name(c), Imf::Slice(type, base + size * std::size_t(c), px, row));
         out.setFrameBuffer(fb);
         out.writePixels(r.height);
-        return oiio::WriteStage::Done;
     } catch (const std::exception& e) {
         error = e.what();
         return created ? oiio::WriteStage::Pixels : oiio::WriteStage::Create;
     }
+    // The destructor has written the line-offset table by now.
+    if (stream.error()) {
+        error = std::strerror(stream.error());
+        return oiio::WriteStage::Finish;
+    }
+    return oiio::WriteStage::Done;
 }
 
 }  // namespace envmap::io

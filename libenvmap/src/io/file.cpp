@@ -32,6 +32,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <filesystem>
 #include <sstream>
 #include <unistd.h>
@@ -267,12 +268,17 @@ void removeQuietly(const std::string& path) noexcept {
     fs::remove(path, ec);
 }
 
-// Flushes the temporary to disk so that the rename publishes complete data.
-void syncFile(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return;
-    (void)::fsync(fd);
-    ::close(fd);
+// Finishes a written temporary: its data on disk (fsync), a non-empty size, and a clean
+// close(2), each checked (on NFS a write error may surface only at fsync or close). Returns ""
+// or the reason.
+std::string finishFile(int fd) {
+    std::string why;
+    struct stat st {};
+    if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) why = errnoText(errno);  // EINVAL: cannot sync (a pipe)
+    else if (::fstat(fd, &st) != 0) why = errnoText(errno);
+    else if (st.st_size == 0) why = "nothing was written";
+    if (::close(fd) != 0 && why.empty() && errno != EINTR) why = errnoText(errno);
+    return why;
 }
 
 enum class Encoding { Float, Half, Uint8 };
@@ -422,7 +428,39 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : px.data();
 
     const std::string temp = tempPathFor(path);
-    const oiio::WriteStage stage = exr ? writeExr(temp, request, options.threads, options.compression, error) : module->write(temp, request, error);
+    const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0)
+        throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
+    request.fd = fd;
+    request.name = path;
+    bool wroteFd = exr;
+    request.wroteFd = &wroteFd;
+    oiio::WriteStage stage = oiio::WriteStage::Done;
+    try {
+        stage = exr ? writeExr(request, options.threads, options.compression, error) : module->write(temp, request, error);
+        // A writer without an I/O proxy wrote the file by its name, unchecked: it must read back.
+        if (stage == oiio::WriteStage::Done && !wroteFd) {
+            std::vector<float> scratch;
+            oiio::Header back;
+            bool opened = false;
+            const oiio::Allocate all = [&](const oiio::Header& h, int& channels) -> float* {
+                channels = int(h.channelNames.size());
+                scratch.resize(std::size_t(h.width) * std::size_t(h.height) * std::size_t(std::max(channels, 1)));
+                return scratch.data();
+            };
+            if (!module->read(temp, back, all, opened, error))
+                stage = oiio::WriteStage::Finish;
+        }
+    } catch (...) {
+        ::close(fd);
+        removeQuietly(temp);
+        throw;
+    }
+    std::string why = finishFile(fd);
+    if (stage == oiio::WriteStage::Done && !why.empty()) {
+        stage = oiio::WriteStage::Finish;
+        error = why;
+    }
     if (stage != oiio::WriteStage::Done) {
         removeQuietly(temp);
         const char* what = stage == oiio::WriteStage::Create   ? "cannot create the file"
@@ -430,7 +468,6 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
                                                                : "cannot finish the file";
         throw Error(Error::Kind::Output, quoted(path) + ": " + what + " (" + trimMessage(error) + ")");
     }
-    syncFile(temp);
     return {temp, path};
 }
 

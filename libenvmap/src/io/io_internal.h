@@ -34,8 +34,9 @@ using Attributes = std::vector<std::pair<std::string, std::string>>;
 bool isOpenExr(const std::string& path);
 bool readExr(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, int threads, bool& opened,
              std::string& error);
-oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& request, int threads,
-                          ExrCompression compression, std::string& error);
+// writeExr writes to request.fd (request.name in messages).
+oiio::WriteStage writeExr(const oiio::WriteRequest& request, int threads, ExrCompression compression,
+                          std::string& error);
 
 // readImage with OpenEXR's thread count (ReadOptions::threads).
 Image readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info);

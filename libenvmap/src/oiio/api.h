@@ -11,7 +11,7 @@
 
 namespace envmap::oiio {
 
-inline constexpr int kAbi = 1;
+inline constexpr int kAbi = 2;
 inline constexpr const char* kEntryPoint = "envmap_oiio_api";  // extern "C" const Api* ()
 inline constexpr const char* kModuleName = "libenvmap_oiio.so";
 
@@ -47,6 +47,12 @@ struct WriteRequest {
     PixelType type = PixelType::Float;
     const void* pixels = nullptr;  // interleaved: uint8 for Uint8, float otherwise
     Strings attributes;            // string attributes, in order (OpenImageIO names)
+    // The open temporary to write into (the library created it). A writer that takes an
+    // OpenImageIO I/O proxy writes through this descriptor, every byte checked; one that does
+    // not writes the file by its path and `wroteFd` stays false (the caller then verifies it).
+    int fd = -1;
+    bool* wroteFd = nullptr;
+    std::string name;  // the final file's path: the only name a message may give
 };
 
 // Where a write failed.
@@ -65,6 +71,9 @@ struct Api {
     bool (*read)(const std::string& path, Header& header, const Allocate& allocate, bool& opened, std::string& error);
     // The writer's format name for `path`'s extension, or "" with `error` set.
     std::string (*writerFormat)(const std::string& path, std::string& error);
+    // Writes the temporary `path` (through request.fd where the writer can). Write errors of
+    // the file system are never left to the codec (libjpeg exits on them): the descriptor's
+    // writer records the first one and the write fails at WriteStage::Finish.
     WriteStage (*write)(const std::string& path, const WriteRequest& request, std::string& error);
     // Drawing on an interleaved RGB float image of w x h (OpenImageIO's ImageBufAlgo).
     TextBox (*textSize)(const std::string& text, int size, const std::string& font);

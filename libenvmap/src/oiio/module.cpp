@@ -3,12 +3,17 @@
 // It links OpenImageIO and nothing of the library; errors are returned, never thrown.
 #include "oiio/api.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/oiioversion.h>
 
+#include <cerrno>
+#include <cstring>
 #include <memory>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace envmap::oiio {
 
@@ -52,6 +57,49 @@ bool read(const std::string& path, Header& h, const Allocate& allocate, bool& op
     return true;
 }
 
+// Writes to a descriptor the library opened, every byte or the first error. It reports every
+// write as complete to the codec: libjpeg's default error handler calls exit() on a short
+// write, and OpenImageIO's PNG writer ignores the count. The error is read back after close().
+class FdOutput final : public OIIO::Filesystem::IOProxy {
+public:
+    FdOutput(const std::string& name, int fd) : IOProxy(name, Write), fd_(fd) {}
+    const char* proxytype() const override { return "envmap-fd"; }
+    size_t write(const void* buf, size_t size) override {
+        const size_t n = pwrite(buf, size, m_pos);
+        m_pos += int64_t(n);
+        return n;
+    }
+    size_t pwrite(const void* buf, size_t size, int64_t offset) override {
+        const char* p = static_cast<const char*>(buf);
+        size_t done = 0;
+        while (done < size && !errno_) {
+            const ssize_t n = ::pwrite(fd_, p + done, size - done, off_t(offset) + off_t(done));
+            if (n > 0) done += size_t(n);
+            else if (n < 0 && errno == EINTR) continue;
+            else errno_ = n < 0 ? errno : ENOSPC;  // 0 bytes written for a non-empty request
+        }
+        return size;
+    }
+    size_t read(void* buf, size_t size) override {
+        const size_t n = pread(buf, size, m_pos);
+        m_pos += int64_t(n);
+        return n;
+    }
+    size_t pread(void* buf, size_t size, int64_t offset) override {
+        const ssize_t n = ::pread(fd_, buf, size, off_t(offset));
+        return n > 0 ? size_t(n) : 0;
+    }
+    size_t size() const override {
+        struct stat st {};
+        return ::fstat(fd_, &st) == 0 ? size_t(st.st_size) : 0;
+    }
+    int error() const { return errno_; }
+
+private:
+    int fd_;
+    int errno_ = 0;
+};
+
 std::string writerFormat(const std::string& path, std::string& error) {
     auto out = OIIO::ImageOutput::create(path);
     if (!out) {
@@ -77,10 +125,24 @@ WriteStage write(const std::string& path, const WriteRequest& r, std::string& er
         error = out->geterror();
         return stage;
     };
-    if (!out->open(path, spec)) return fail(WriteStage::Create);
+    std::unique_ptr<FdOutput> proxy;
+    if (r.fd >= 0 && out->supports("ioproxy")) {
+        proxy = std::make_unique<FdOutput>(r.name, r.fd);
+        if (!out->set_ioproxy(proxy.get())) proxy.reset();
+    }
+    if (proxy) {  // open() takes the proxy from the spec as well (ioproxy_retrieve_from_config)
+        OIIO::Filesystem::IOProxy* p = proxy.get();
+        spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &p);
+    }
+    if (r.wroteFd) *r.wroteFd = bool(proxy);
+    if (!out->open(proxy ? r.name : path, spec)) return fail(WriteStage::Create);
     if (!out->write_image(r.type == PixelType::Uint8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT, r.pixels))
         return fail(WriteStage::Pixels);
     if (!out->close()) return fail(WriteStage::Finish);
+    if (proxy && proxy->error()) {
+        error = std::strerror(proxy->error());
+        return WriteStage::Finish;
+    }
     return WriteStage::Done;
 }
 

@@ -1,0 +1,100 @@
+// The `envmap` tool against hostile inputs and environments: a full disk, far-away probes and
+// scenes, existing outputs that are links or carry a mode, lying headers, unbounded options,
+// special files, signals. Each failure is one error line with the documented exit code, and
+// leaves neither a temporary nor a damaged earlier output behind.
+#include "support/cli_run.h"
+
+#include <envmap/io.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+using namespace envmap;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSample = ENVMAP_SOURCE_DIR "/data/forest.exr";
+
+using test::q;
+using test::readText;
+using test::Result;
+using test::TempDir;
+constexpr auto run = test::runEnvmap;
+
+std::vector<std::string> tempsIn(const fs::path& dir) {
+    std::vector<std::string> t;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename().string().find(".tmp") != std::string::npos) t.push_back(e.path().filename().string());
+    return t;
+}
+
+// One error line "envmap CMD: error: ..." with `code`, naming what it must, no internals.
+void expectCleanError(const Result& r, int code, const std::vector<std::string>& mentions, const std::string& what) {
+    EXPECT_EQ(r.code, code) << what << "\n" << r.err;
+    for (const char* bad : {"internal error", "terminate called", "what():", "Assertion", "Aborted", "std::", ".tmp"})
+        EXPECT_EQ(r.err.find(bad), std::string::npos) << what << ": '" << bad << "' in\n" << r.err;
+    int ours = 0, lines = 0;
+    std::istringstream in(r.err);
+    for (std::string line; std::getline(in, line); ++lines)
+        if (line.rfind("envmap ", 0) == 0 && line.find(": error: ") != std::string::npos) ++ours;
+    EXPECT_EQ(ours, 1) << what << "\n" << r.err;
+    EXPECT_EQ(lines, 1) << what << ": expected one line\n" << r.err;
+    for (const std::string& m : mentions) EXPECT_NE(r.err.find(m), std::string::npos) << what << ": no '" << m << "' in\n" << r.err;
+}
+
+// A small tmpfs (needs root, or CAP_SYS_ADMIN); the test is skipped where mounting is refused.
+class SmallFileSystem {
+public:
+    SmallFileSystem(const fs::path& at, const char* size) : at_(at) {
+        fs::create_directories(at);
+        mounted_ = ::mount("tmpfs", at.c_str(), "tmpfs", 0, (std::string("size=") + size).c_str()) == 0;
+    }
+    ~SmallFileSystem() {
+        if (mounted_) ::umount2(at_.c_str(), MNT_DETACH);
+    }
+    bool mounted() const { return mounted_; }
+    // Fills the file system but for `leave` bytes.
+    void fill(std::uintmax_t leave) {
+        const fs::space_info s = fs::space(at_);
+        std::ofstream f(at_ / "filler", std::ios::binary);
+        const std::string block(4096, 'x');
+        for (std::uintmax_t n = 0; n + leave + block.size() <= s.available; n += block.size()) f << block;
+    }
+
+private:
+    fs::path at_;
+    bool mounted_ = false;
+};
+
+}  // namespace
+
+// A full disk fails the write with exit 4 for every encoder: OpenImageIO's PNG writer ignored
+// the short write (exit 0, a truncated file), libjpeg exited the process from its error handler.
+// The earlier output stays as it was and no temporary is left.
+TEST(FullDisk, EveryWriterFailsWithExitFourAndLeavesTheOldOutput) {
+    TempDir dir;
+    SmallFileSystem small(dir.path() / "small", "2m");
+    if (!small.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+    const fs::path at = dir.path() / "small";
+    for (const char* ext : {".png", ".jpg", ".exr", ".hdr", ".tif"}) {
+        const std::string out = (at / (std::string("o") + ext)).string();
+        ASSERT_EQ(run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 8 --quiet", dir).code, 0) << ext;
+    }
+    small.fill(16 * 1024);
+    for (const char* ext : {".png", ".jpg", ".exr", ".hdr", ".tif"}) {
+        const std::string out = (at / (std::string("o") + ext)).string();
+        const std::string before = readText(out);
+        const Result r = run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 256 --quiet", dir);
+        expectCleanError(r, 4, {out}, ext);
+        EXPECT_EQ(readText(out), before) << ext << ": the earlier output changed";
+        EXPECT_TRUE(tempsIn(at).empty()) << ext;
+    }
+}
+
