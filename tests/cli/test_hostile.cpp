@@ -98,3 +98,19 @@ TEST(FullDisk, EveryWriterFailsWithExitFourAndLeavesTheOldOutput) {
     }
 }
 
+// A probe or scene beyond what single-precision rays can start from (kMaxSceneCoordinate,
+// 1e18) is refused before Embree sees it: Embree asserted ray.valid() and aborted.
+TEST(FarAway, ProbesAndScenesBeyondFloatRaysAreRefused) {
+    TempDir dir;
+    const std::string room = ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj";
+    const std::string out = dir / "o.exr";
+    expectCleanError(run("bake " + q(room) + " " + q(out) + " --at 1e19,0,0 --size 8", dir), 2,
+                     {"probe", "1e+19", "1e18"}, "probe at 1e19");
+    std::ofstream(dir / "far.obj") << "v 1e20 0 0\nv 1e20 1 0\nv 1e20 0 1\nf 1 2 3\n";
+    expectCleanError(run("bake " + q(dir / "far.obj") + " " + q(out) + " --at 0,0,0 --size 8", dir), 3,
+                     {"far.obj", "1e+20", "1e18"}, "vertex at 1e20");
+    EXPECT_FALSE(fs::exists(out));
+    // Within the bound, a bake runs.
+    const Result r = run("bake " + q(room) + " " + q(out) + " --at 1e17,0,0 --size 4 --quiet", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+}

@@ -94,6 +94,16 @@ struct ENVMAP_API Scene {
     Vec3d boundsMax() const;
 };
 
+// The largest coordinate (absolute, world units) of a probe, a vertex or a point light that a
+// bake accepts. Embree's rays must start within FLT_LARGE = 1.844e18 of the origin (its
+// RayK::valid() asserts it and aborts the process); a ray from the probe may start a shadow ray
+// at any vertex, so both are bounded, with a margin, by 1e18.
+inline constexpr double kMaxSceneCoordinate = 1e18;
+
+// Throws Error(Input) naming `what` (the scene's file) and the first vertex or point light of
+// `scene` beyond kMaxSceneCoordinate.
+ENVMAP_API void checkSceneExtent(const Scene& scene, const std::string& what);
+
 struct SceneOptions {
     std::string background;         // environment map file; overrides the scene's own
     ReadOptions backgroundRead;     // how to read it (format/layout hints)
@@ -113,7 +123,8 @@ struct SceneReport {
 };
 
 // Loads a scene by extension (.gltf, .glb, .obj). Throws Error(Input) for unreadable or
-// malformed files, Error(Usage) for an unknown extension.
+// malformed files (a coordinate beyond kMaxSceneCoordinate included), Error(Usage) for an
+// unknown extension.
 ENVMAP_API Scene loadScene(const std::string& path, const SceneOptions& options = {}, SceneReport* report = nullptr);
 
 // The position of the named node; Error(Usage) listing the names when there is none.

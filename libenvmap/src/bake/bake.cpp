@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <memory>
+#include <sstream>
 
 namespace envmap {
 
@@ -97,6 +98,15 @@ EnvMap bake(const Scene& scene, const BakeOptions& o, BakeReport* reportOut) {
         throw Error(Error::Kind::Usage, "bake: the near plane must be a positive distance");
     if (!(std::isfinite(o.position.x) && std::isfinite(o.position.y) && std::isfinite(o.position.z)))
         throw Error(Error::Kind::Usage, "bake: the probe position must be finite");
+    for (int i = 0; i < 3; ++i)
+        if (std::abs(o.position[i]) > kMaxSceneCoordinate) {
+            std::ostringstream os;
+            os << o.position[i];
+            throw Error(Error::Kind::Usage, "bake: the probe position has the coordinate " + os.str() +
+                                                "; coordinates must lie within +-1e18 (what single-precision rays can "
+                                                "start from)");
+        }
+    checkSceneExtent(scene, scene.path.empty() ? std::string("scene") : scene.path);
     if (o.threads < 0) throw Error(Error::Kind::Usage, "bake: --threads must be 0 (all cores) or positive");
     if (o.method == BakeMethod::Raster && (o.shadows || o.jitter))
         throw Error(Error::Kind::Usage, std::string("bake: ") + (o.shadows ? "--shadows" : "jitter") +

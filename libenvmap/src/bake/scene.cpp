@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 #include <unordered_map>
 
 namespace envmap {
@@ -237,6 +238,27 @@ std::string lowerExtension(const std::string& path) {
 
 }  // namespace
 
+void checkSceneExtent(const Scene& scene, const std::string& what) {
+    const auto far = [](const Vec3f& p) {
+        return !(std::abs(double(p.x)) <= kMaxSceneCoordinate && std::abs(double(p.y)) <= kMaxSceneCoordinate &&
+                 std::abs(double(p.z)) <= kMaxSceneCoordinate);
+    };
+    const auto text = [](const Vec3f& p) {
+        std::ostringstream os;
+        os << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+        return os.str();
+    };
+    const std::string limit = "; coordinates must lie within +-1e18 (what single-precision rays can start from)";
+    for (const SceneMesh& m : scene.meshes)
+        for (const Vec3f& p : m.positions)
+            if (baking::finite3(p) && far(p))
+                throw Error(Error::Kind::Input, what + ": " + (m.name.empty() ? std::string("a mesh") : "mesh '" + m.name + "'") +
+                                                    " has a vertex at " + text(p) + limit);
+    for (const SceneLight& l : scene.lights)
+        if (l.type == LightType::Point && far(l.position))
+            throw Error(Error::Kind::Input, what + ": light '" + l.name + "' is at " + text(l.position) + limit);
+}
+
 Scene loadScene(const std::string& path, const SceneOptions& options, SceneReport* reportOut) {
     SceneReport local;
     SceneReport& report = reportOut ? *reportOut : local;
@@ -251,6 +273,7 @@ Scene loadScene(const std::string& path, const SceneOptions& options, SceneRepor
     else
         throw Error(Error::Kind::Usage, path + ": unknown scene type '" + ext + "' (expected .gltf, .glb or .obj)");
 
+    checkSceneExtent(scene, path);
     if (!options.sceneBackground) scene.backgroundPath.clear();
     if (!options.background.empty()) scene.backgroundPath = options.background;
     if (!scene.backgroundPath.empty()) {
