@@ -114,3 +114,35 @@ TEST(FarAway, ProbesAndScenesBeyondFloatRaysAreRefused) {
     const Result r = run("bake " + q(room) + " " + q(out) + " --at 1e17,0,0 --size 4 --quiet", dir);
     EXPECT_EQ(r.code, 0) << r.err;
 }
+
+// Replacing an output keeps what the old file was: a symbolic link stays a link (the target is
+// replaced), the mode stays (600 here, not the umask's 644); a hard link cannot be kept by an
+// atomic replace, and the tool says that the other name keeps the earlier contents.
+TEST(Replace, SymlinksAndModesOfExistingOutputsAreKept) {
+    TempDir dir;
+    const std::string target = dir / "target.png", link = dir / "link.png";
+    ASSERT_EQ(run("convert " + q(kSample) + " " + q(target) + " --to latlong --size 8 --quiet", dir).code, 0);
+    ASSERT_EQ(::chmod(target.c_str(), 0600), 0);
+    fs::create_directories(dir / "sub");
+    fs::create_symlink("../target.png", dir.path() / "sub" / "link.png");  // relative, from another folder
+    fs::create_symlink("sub/link.png", link);                        // a chain of two links
+    Result r = run("convert " + q(kSample) + " " + q(link) + " --to latlong --size 16 --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_TRUE(fs::is_symlink(dir.path() / "sub" / "link.png"));
+    struct stat st {};
+    ASSERT_EQ(::stat(target.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISREG(st.st_mode));
+    EXPECT_EQ(st.st_mode & 0777, 0600u);
+    EXPECT_EQ(readImage(target).width(), 16) << "the link's target was not replaced";
+    EXPECT_TRUE(tempsIn(dir.path()).empty());
+    EXPECT_TRUE(tempsIn(dir.path() / "sub").empty());
+
+    const std::string other = dir / "other.png";
+    fs::create_hard_link(target, other);
+    r = run("convert " + q(kSample) + " " + q(target) + " --to latlong --size 32", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("hard links"), std::string::npos) << r.err;
+    EXPECT_EQ(readImage(target).width(), 32);
+    EXPECT_EQ(readImage(other).width(), 16);
+}

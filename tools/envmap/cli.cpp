@@ -307,6 +307,8 @@ void warnWriteReport(const WriteReport& wr, bool quiet) {
     if (wr.clampedLdr > 0) warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode");
     if (wr.alphaDropped) warn("the output format holds no alpha channel: alpha was left out");
     for (const auto& t : wr.staleTempsRemoved) warn("removed " + t + ", left behind by an earlier run that was killed");
+    for (const auto& f : wr.hardLinksDetached)
+        warn(f + " had other hard links: they keep the earlier contents (outputs are replaced, not rewritten)");
 }
 
 }  // namespace envmap::cli

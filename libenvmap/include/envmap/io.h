@@ -71,6 +71,9 @@ struct WriteReport {
     // (".NAME.tmpPID-N.ext" whose process is gone and that nothing touched for 10 minutes),
     // removed after this write was published.
     std::vector<std::string> staleTempsRemoved;
+    // Outputs that replaced a file with other hard links: those names keep the earlier contents
+    // (a write replaces the file by rename(2), it never rewrites it in place).
+    std::vector<std::string> hardLinksDetached;
 };
 
 // Reads an image file as linear float. Throws Error(Input) naming the file and the problem.

@@ -268,7 +268,7 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
         throw;
     }
     io::commit(pending, &report);
-    for (const auto& p : pending) report.files.push_back(p.final);
+    for (const auto& p : pending) report.files.push_back(p.name);
     return report;
 }
 

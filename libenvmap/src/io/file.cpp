@@ -12,6 +12,11 @@
 // (JPEG, Radiance HDR) get the colour channels only (WriteReport::alphaDropped); HDR, which
 // is RGB only, gets grey replicated into R, G, B.
 //
+// Replacing a file: the temporary takes the mode of the file it replaces (and its owner and
+// group where this process may set them), and a symbolic link is followed: the temporary is
+// written beside the link's final target and renamed onto it, so the link stays a link. Other
+// hard links of a replaced file keep the earlier contents (WriteReport::hardLinksDetached).
+//
 // Tags: string attributes envmap:format/layout/grid/colorspace. PNG and EXR keep arbitrary
 // string attributes; JPEG and TIFF do not, so there the same "key=value" list also goes into
 // ImageDescription, which is parsed on read. Radiance HDR keeps neither: its layout comes
@@ -220,6 +225,20 @@ FileInfo infoFrom(const std::string& path, const oiio::Header& spec) {
 
 std::string errnoText(int e) { return std::strerror(e); }
 
+// The file a write of `path` replaces: `path`, or the final target of its chain of symbolic
+// links (a dangling link's target included: it will be created there).
+std::string resolveLinks(const std::string& path) {
+    fs::path p = path;
+    for (int hops = 0; hops < 40; ++hops) {  // Linux's MAXSYMLINKS
+        std::error_code ec;
+        if (!fs::is_symlink(fs::symlink_status(p, ec)) || ec) return p.string();
+        const fs::path target = fs::read_symlink(p, ec);
+        if (ec) return p.string();
+        p = target.is_absolute() ? target : p.parent_path() / target;
+    }
+    throw Error(Error::Kind::Output, quoted(path) + ": too many levels of symbolic links");
+}
+
 std::string tempPathFor(const std::string& path) {
     static std::atomic<unsigned> counter{0};
     const fs::path p(path);
@@ -326,11 +345,12 @@ namespace io {
 PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
                       const Attributes& attributes, WriteReport& report) {
     if (image.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": nothing to write (empty image)");
-    const fs::path parent = fs::path(path).parent_path();
+    const std::string target = resolveLinks(path);
+    const fs::path parent = fs::path(target).parent_path();
     std::error_code ec;
     if (!parent.empty() && !fs::is_directory(parent, ec))
         throw Error(Error::Kind::Output, quoted(path) + ": the folder " + quoted(parent.string()) + " does not exist");
-    if (fs::is_directory(path, ec))
+    if (fs::is_directory(target, ec))
         throw Error(Error::Kind::Output, quoted(path) + ": is a directory");
 
     const bool exr = extensionOf(path) == ".exr";
@@ -427,10 +447,23 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     if (fmt == "jpeg") attribute("compression", "jpeg:95");
     request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : px.data();
 
-    const std::string temp = tempPathFor(path);
+    const std::string temp = tempPathFor(target);
     const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0)
         throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
+    // The replaced file's mode, owner and group (the last two only where permitted).
+    struct stat old {};
+    if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
+        if (old.st_uid != ::geteuid() || old.st_gid != ::getegid()) (void)::fchown(fd, old.st_uid, old.st_gid);
+        if (::fchmod(fd, old.st_mode & 07777) != 0) {
+            const int e = errno;
+            ::close(fd);
+            removeQuietly(temp);
+            throw Error(Error::Kind::Output, quoted(path) + ": cannot give the new file the mode of the old (" +
+                                                 errnoText(e) + ")");
+        }
+        if (old.st_nlink > 1) report.hardLinksDetached.push_back(path);
+    }
     request.fd = fd;
     request.name = path;
     bool wroteFd = exr;
@@ -468,7 +501,7 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
                                                                : "cannot finish the file";
         throw Error(Error::Kind::Output, quoted(path) + ": " + what + " (" + trimMessage(error) + ")");
     }
-    return {temp, path};
+    return {temp, target, path};
 }
 
 void commit(const std::vector<PendingFile>& files, WriteReport* report) {
@@ -477,7 +510,7 @@ void commit(const std::vector<PendingFile>& files, WriteReport* report) {
             const int e = errno;
             std::vector<PendingFile> rest(files.begin() + std::ptrdiff_t(i), files.end());
             discard(rest);
-            throw Error(Error::Kind::Output, quoted(files[i].final) + ": cannot move the written file into place (" +
+            throw Error(Error::Kind::Output, quoted(files[i].name) + ": cannot move the written file into place (" +
                                                  errnoText(e) + ")");
         }
     }

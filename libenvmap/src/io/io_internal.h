@@ -42,8 +42,9 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& request, int threads, ExrCom
 Image readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info);
 
 // A file written under a temporary name next to its final path, waiting for rename(2).
+// `final` is where it goes (symbolic links resolved), `name` the path as the caller gave it.
 struct PendingFile {
-    std::string temp, final;
+    std::string temp, final, name;
 };
 
 // Encodes and writes `image` to a temporary sibling of `path` (format from the extension).
