@@ -8,7 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <unistd.h>
 
 namespace envmap {
 namespace {
@@ -325,6 +328,48 @@ TEST(SceneObj, SmoothingGroupsAverageNormalsFlatOtherwise) {
         const Vec3f n0 = s.meshes[0].normals[s.meshes[0].indices[3 * t]];
         for (int c = 1; c < 3; ++c) expectNear3(s.meshes[0].normals[s.meshes[0].indices[3 * t + std::size_t(c)]], n0, 0);
     }
+}
+
+
+// An image embedded in a glTF (a data URI) is decoded without a predictable temporary name:
+// a link planted at any name the old decoder would have used (temp folder, envmap-gltf-PID-N)
+// must not be followed, and the texture still decodes.
+TEST(SceneGltf, EmbeddedImagesDoNotFollowPlantedLinks) {
+    namespace fs = std::filesystem;
+    std::ifstream png(kData + "sphere/checker.png", std::ios::binary);
+    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
+    std::ifstream in(kData + "sphere/sphere.gltf");
+    std::string gltf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string from = "\"uri\": \"checker.png\"";
+    ASSERT_NE(gltf.find(from), std::string::npos);
+    gltf.replace(gltf.find(from), from.size(), "\"uri\": \"data:image/png;base64," + test::base64(bytes) + "\"");
+    const std::string path = writeText("embedded.gltf", gltf);
+    fs::copy_file(kData + "sphere/sphere.bin", fs::path(path).parent_path() / "sphere.bin",
+                  fs::copy_options::overwrite_existing);
+
+    const std::string victim = test::tempPath("victim.txt");
+    std::ofstream(victim) << "precious";
+    std::vector<fs::path> planted;
+    for (int n = 0; n < 256; ++n) {
+        const fs::path p = fs::temp_directory_path() / ("envmap-gltf-" + std::to_string(::getpid()) + "-" + std::to_string(n) + ".png");
+        std::error_code ec;
+        fs::remove(p, ec);
+        fs::create_symlink(victim, p, ec);
+        if (!ec) planted.push_back(p);
+    }
+    SceneReport r;
+    const Scene s = loadScene(path, {}, &r);
+    for (const auto& p : planted) {
+        std::error_code ec;
+        fs::remove(p, ec);
+    }
+    std::ifstream v(victim);
+    std::string text((std::istreambuf_iterator<char>(v)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text, "precious") << "a planted link was followed";
+    ASSERT_EQ(s.textures.size(), 1u);
+    ASSERT_TRUE(s.textures[0].image);
+    EXPECT_EQ(s.textures[0].image->width(), 64);
+    EXPECT_EQ(r.texturesDecoded, 1);
 }
 
 }  // namespace

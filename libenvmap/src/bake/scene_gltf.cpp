@@ -36,6 +36,8 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -354,32 +356,46 @@ private:
             const std::string file = (std::filesystem::path(dir_) / percentDecode(im.uri)).string();
             return textures_.get(file, u, v, context);
         }
-        // Embedded: decoded through a temporary file so that the same readImage colour path applies.
+        // Embedded: decoded through a temporary file so that the same readImage colour path
+        // applies. mkstemps creates it with O_EXCL and mode 0600 under a random name, so a name
+        // planted in the shared temporary folder (a link, a FIFO) is never opened.
         const std::string source = path_ + "#image" + std::to_string(t.source);
         auto key = embedded_.find(t.source);
         std::shared_ptr<const Image> image;
         if (key != embedded_.end()) {
             image = key->second;
         } else if (options_.textures) {
-            static std::atomic<int> counter{0};
-            const auto tmp = std::filesystem::temp_directory_path() /
-                             ("envmap-gltf-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
-                              mimeExtension(im.mimeType));
+            const std::string ext = mimeExtension(im.mimeType);
+            std::string name = (std::filesystem::temp_directory_path() / ("envmap-gltf-XXXXXX" + ext)).string();
+            std::string tmp;
             try {
-                {
-                    std::ofstream f(tmp, std::ios::binary);
-                    f.write(reinterpret_cast<const char*>(im.image.data()), std::streamsize(im.image.size()));
-                    if (!f) throw Error(Error::Kind::Input, "cannot write a temporary file " + tmp.string());
+                const int fd = ::mkstemps(name.data(), int(ext.size()));
+                if (fd < 0)
+                    throw Error(Error::Kind::Input, std::string("cannot create a temporary file (") + std::strerror(errno) + ")");
+                tmp = name;
+                const unsigned char* p = im.image.data();
+                std::size_t left = im.image.size();
+                int e = 0;
+                while (left > 0) {
+                    const ssize_t n = ::write(fd, p, left);
+                    if (n < 0 && errno == EINTR) continue;
+                    if (n <= 0) {
+                        e = n < 0 ? errno : ENOSPC;
+                        break;
+                    }
+                    p += n;
+                    left -= std::size_t(n);
                 }
-                image = toRgba(readImage(tmp.string()));
+                if (::close(fd) != 0 && !e) e = errno;
+                if (e) throw Error(Error::Kind::Input, std::string("cannot write a temporary file (") + std::strerror(e) + ")");
+                image = toRgba(readImage(tmp));
                 ++report_.texturesDecoded;
             } catch (const Error& e) {
                 ++report_.texturesMissing;
                 report_.warnings.push_back(context + ": embedded image " + std::to_string(t.source) +
                                            " cannot be decoded (" + e.what() + "); using white (the factor alone)");
             }
-            std::error_code ec;
-            std::filesystem::remove(tmp, ec);
+            if (!tmp.empty()) ::unlink(tmp.c_str());
             embedded_[t.source] = image;
         }
         return textures_.add(source, image, u, v);
