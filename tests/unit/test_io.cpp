@@ -1,6 +1,8 @@
 // File access (envmap/io.h): round trips for every file type with stated bounds, tags and the
 // OpenEXR envmap attribute, half clamping, 8-bit colour through OpenColorIO, atomic writes,
 // and bad inputs (missing, truncated, corrupt, wrong shape, absurd size, unsupported channels).
+#include "io/io_internal.h"
+
 #include <envmap/error.h>
 #include <envmap/io.h>
 #include <envmap/layout.h>
@@ -545,4 +547,25 @@ TEST(Io, OcioConfigIsBuiltInAndEnvironmentOverridesIt) {
     fs::current_path(savedCwd);
     if (saved) ::setenv("ENVMAP_OCIO_CONFIG", savedValue.c_str(), 1);
     else ::unsetenv("ENVMAP_OCIO_CONFIG");
+}
+
+// A set of files (one per face) is replaced as a whole: when a rename in the middle fails, the
+// faces renamed before it get their earlier contents back and no temporary or backup is left.
+TEST(WriteSet, AFailedRenameRestoresTheFilesRenamedBeforeIt) {
+    TempDir dir;
+    std::vector<std::string> names, before;
+    for (int i = 0; i < 6; ++i) {
+        names.push_back(dir / ("face" + std::to_string(i) + ".exr"));
+        if (i != 2) writeImage(Image(4, 4, 3, 0.25f), names.back());  // face 2 did not exist
+        before.push_back(readBytes(names.back()));
+    }
+    WriteReport report;
+    std::vector<io::PendingFile> pending;
+    for (const auto& n : names) pending.push_back(io::writeTemp(Image(8, 8, 3, 0.75f), n, {}, {}, report));
+    fs::remove(pending[4].temp);  // the fifth rename fails
+    EXPECT_THROW(io::commit(pending), Error);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(readBytes(names[std::size_t(i)]), before[std::size_t(i)]) << names[std::size_t(i)];
+    EXPECT_FALSE(fs::exists(names[2]));
+    for (const auto& e : fs::directory_iterator(dir.path()))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }

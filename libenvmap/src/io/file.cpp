@@ -505,15 +505,43 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
 }
 
 void commit(const std::vector<PendingFile>& files, WriteReport* report) {
+    // A set (one file per face) is replaced as a whole: every file it replaces is first linked
+    // to a backup name; if a rename fails, the files renamed before it get their backups back
+    // (or are removed where there was no file), and the set is the earlier one again.
+    std::vector<std::string> backups(files.size());
+    const auto dropBackups = [&] {
+        for (const auto& b : backups)
+            if (!b.empty()) removeQuietly(b);
+    };
+    struct stat st {};
+    for (std::size_t i = 0; files.size() > 1 && i < files.size(); ++i) {
+        if (::lstat(files[i].final.c_str(), &st) != 0) continue;
+        backups[i] = tempPathFor(files[i].final);
+        if (::link(files[i].final.c_str(), backups[i].c_str()) != 0) {
+            const int e = errno;
+            backups[i].clear();
+            dropBackups();
+            discard(files);
+            throw Error(Error::Kind::Output, quoted(files[i].name) + ": cannot keep the earlier file while the set is "
+                                                 "replaced (" + errnoText(e) + "); nothing was changed");
+        }
+    }
     for (std::size_t i = 0; i < files.size(); ++i) {
         if (std::rename(files[i].temp.c_str(), files[i].final.c_str()) != 0) {
             const int e = errno;
+            for (std::size_t j = 0; j < i; ++j) {
+                if (backups[j].empty()) removeQuietly(files[j].final);
+                else (void)std::rename(backups[j].c_str(), files[j].final.c_str());
+            }
             std::vector<PendingFile> rest(files.begin() + std::ptrdiff_t(i), files.end());
             discard(rest);
+            dropBackups();
             throw Error(Error::Kind::Output, quoted(files[i].name) + ": cannot move the written file into place (" +
-                                                 errnoText(e) + ")");
+                                                 errnoText(e) + ")" +
+                                                 (i > 0 ? "; the files of the set written before it were restored" : ""));
         }
     }
+    dropBackups();
     for (const auto& f : files)
         for (auto& stale : removeStaleTemps(f.final))
             if (report) report->staleTempsRemoved.push_back(std::move(stale));

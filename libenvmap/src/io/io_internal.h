@@ -52,7 +52,8 @@ struct PendingFile {
 PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
                       const Attributes& attributes, WriteReport& report);
 // Renames every pending file into place, in order. If a rename fails, the temporaries not
-// yet renamed are removed and Error(Output) is thrown.
+// yet renamed are removed, the files of a set (more than one) renamed before it are restored
+// from backup links made beforehand, and Error(Output) is thrown.
 // Then removes the stale temporaries of earlier, killed writes of each file (see
 // WriteReport::staleTempsRemoved), listing them in `report`.
 void commit(const std::vector<PendingFile>& files, WriteReport* report = nullptr);
