@@ -8,11 +8,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <sys/mount.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 using namespace envmap;
@@ -145,4 +149,83 @@ TEST(Replace, SymlinksAndModesOfExistingOutputsAreKept) {
     EXPECT_NE(r.err.find("hard links"), std::string::npos) << r.err;
     EXPECT_EQ(readImage(target).width(), 32);
     EXPECT_EQ(readImage(other).width(), 16);
+}
+
+namespace {
+
+std::uint32_t crc32(const std::string& s) {  // PNG's CRC (ISO 3309), bitwise
+    std::uint32_t c = 0xffffffffu;
+    for (unsigned char b : s) {
+        c ^= b;
+        for (int k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
+    }
+    return ~c;
+}
+
+void putBigEndian(std::string& s, std::size_t at, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) s[at + std::size_t(i)] = char(v >> (24 - 8 * i) & 0xff);
+}
+
+// `envmap ARGS` with its address space limited to 4 GB, so that a lying header's allocation
+// fails (bad_alloc) instead of succeeding on a large machine.
+Result runLimited(const std::string& args, const TempDir& dir) {
+    const std::string o = dir / "stdout.txt", e = dir / "stderr.txt";
+    const int status = std::system(("ulimit -v 4000000; '" ENVMAP_CLI "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readText(o);
+    r.err = readText(e);
+    return r;
+}
+
+}  // namespace
+
+// Tiny files whose headers claim 40000 x 20000 pixels (9.6 GB as float) are refused from the
+// file size and what the codec can compress (exit 3, naming the claim) before the pixels are
+// allocated: a zero-filled allocation of the claim was made first, then the decoder failed.
+TEST(LyingHeaders, TinyFilesClaimingHugeImagesAreRefusedBeforeAllocating) {
+    TempDir dir;
+    writeImage(Image(4, 2, 3, 0.5f), dir / "small.exr");
+    std::string exr = readText(dir / "small.exr");
+    // OpenEXR header attribute: name\0 type\0 int32 size, then box2i xMin yMin xMax yMax (LE).
+    const std::string key = std::string("dataWindow\0box2i\0", 17);
+    const std::size_t at = exr.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const std::int32_t box[4] = {0, 0, 39999, 19999};
+    exr.replace(at + key.size() + 4, 16, reinterpret_cast<const char*>(box), 16);
+    // The line-offset table follows the header: one entry here (ZIP: 16 lines a chunk), holding
+    // its own end. A 20000-line image has 1250 entries; all of them point at the one chunk.
+    std::size_t table = 0;
+    for (std::size_t i = 0; i + 8 <= exr.size() && !table; ++i) {
+        std::uint64_t v = 0;
+        std::memcpy(&v, exr.data() + i, 8);
+        if (v == i + 8) table = i;
+    }
+    ASSERT_GT(table, 0u);
+    const std::uint64_t chunk = table + 1250 * 8;
+    std::string offsets;
+    for (int i = 0; i < 1250; ++i) offsets.append(reinterpret_cast<const char*>(&chunk), 8);
+    exr = exr.substr(0, table) + offsets + exr.substr(table + 8);
+    std::ofstream(dir / "liar.exr", std::ios::binary) << exr;
+
+    writeImage(Image(4, 2, 3, 0.5f), dir / "small.png");
+    std::string png = readText(dir / "small.png");
+    // IHDR: length, "IHDR", width, height (big-endian), ..., CRC over type and data.
+    const std::size_t ihdr = png.find("IHDR");
+    ASSERT_NE(ihdr, std::string::npos);
+    putBigEndian(png, ihdr + 4, 40000);
+    putBigEndian(png, ihdr + 8, 20000);
+    putBigEndian(png, ihdr + 17, crc32(png.substr(ihdr, 17)));
+    std::ofstream(dir / "liar.png", std::ios::binary) << png;
+
+    std::ofstream(dir / "liar.hdr", std::ios::binary) << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 20000 +X 40000\n"
+                                                      << std::string(64, '\x01');
+    for (const char* name : {"liar.exr", "liar.png", "liar.hdr"}) {
+        const Result r = runLimited("convert " + q(dir / name) + " " + q(dir / "o.exr") + " --to cube --size 8", dir);
+        expectCleanError(r, 3, {name, "40000x20000", "claims", "corrupt"}, name);
+        EXPECT_EQ(r.err.find("cannot read the pixels"), std::string::npos) << r.err;
+    }
+    // A genuine constant image compresses far, and is still read.
+    writeImage(Image(2048, 1024, 3, 0.0f), dir / "flat.exr");
+    EXPECT_EQ(run("convert " + q(dir / "flat.exr") + " " + q(dir / "o.exr") + " --to cube --size 8 --quiet", dir).code, 0);
 }

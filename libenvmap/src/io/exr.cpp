@@ -8,6 +8,8 @@
 // OpenEXR's global thread pool, sized per call from the caller's thread count.
 #include "io/io_internal.h"
 
+#include "envmap/error.h"
+
 #include <ImfChannelList.h>
 #include <ImfEnvmapAttribute.h>
 #include <ImfFrameBuffer.h>
@@ -146,6 +148,10 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
         h.width = dw.max.x - dw.min.x + 1;
         h.height = dw.max.y - dw.min.y + 1;
         h.deep = header.hasType() && Imf::isDeepData(header.type());
+        static constexpr const char* kCompressionNames[] = {"none", "rle",  "zips", "zip",  "piz",
+                                                            "pxr24", "b44", "b44a", "dwaa", "dwab"};
+        const int method = int(header.compression());
+        h.compression = method >= 0 && method < int(std::size(kCompressionNames)) ? kCompressionNames[method] : "other";
         std::vector<Channel> channels;
         for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
             Channel c{it.name(), "", it.name(), it.channel().type};
@@ -204,6 +210,8 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
             for (std::size_t i = 0; i < uints[std::size_t(u)].size(); ++i)
                 data[i * std::size_t(n) + std::size_t(c)] = float(double(uints[std::size_t(u)][i]) / 4294967295.0);
         return true;
+    } catch (const Error&) {
+        throw;  // from `allocate`: the header's own checks
     } catch (const std::exception& e) {
         error = e.what();
         return false;

@@ -147,8 +147,45 @@ int channelsToRead(const std::string& path, const oiio::Header& spec) {
                                         "); expected 1 to 4 channels, or R,G,B[,A] first");
 }
 
-// Refuses shapes that cannot be held before anything is allocated.
-void checkHeader(const std::string& path, const oiio::Header& spec, int channels) {
+// How many times its size a file's pixels can be, stored at the header's pixel type, at most:
+// what each codec can reach on a constant image, with a margin. OpenEXR: none 1; RLE 64 (a run
+// of up to 128 bytes in 2); ZIP, ZIPS, PXR24 and PIZ end in deflate or Huffman coding, and
+// deflate cannot exceed 1032:1 (RFC 1951: 258 bytes per match of at least 2 bits); B44A 32
+// bytes in 3; DWAA/DWAB run-length code their DCT coefficients before deflate: a constant float
+// image of 4096 x 2048 measured 21873:1. Other formats: PNG and TIFF deflate (1032:1, times 8
+// for 1-bit samples), JPEG, Radiance RLE and others stay below the generic bound.
+double compressionBound(const oiio::Header& spec) {
+    const std::string& c = spec.compression;
+    if (c == "none") return 2;
+    if (c == "rle") return 128;
+    if (c == "zip" || c == "zips" || c == "pxr24" || c == "piz") return 2048;
+    if (c == "b44" || c == "b44a") return 32;
+    if (c == "dwaa" || c == "dwab") return 1 << 17;
+    if (!c.empty()) return 1 << 17;  // a codec added to OpenEXR later
+    return 16384;
+}
+
+double storedBytesPerChannel(const oiio::Header& spec) {
+    if (spec.bitsPerSample > 0 && spec.bitsPerSample < 8) return spec.bitsPerSample / 8.0;
+    const std::string& t = spec.pixelType;
+    if (t == "uint8" || t == "int8") return 1;
+    if (t == "half" || t == "uint16" || t == "int16") return 2;
+    if (t == "double") return 8;
+    return 4;
+}
+
+std::string byteCount(double bytes) {
+    char b[32];
+    if (bytes >= 1e9) std::snprintf(b, sizeof b, "%.1f GB", bytes / 1e9);
+    else if (bytes >= 1e6) std::snprintf(b, sizeof b, "%.1f MB", bytes / 1e6);
+    else if (bytes >= 1e3) std::snprintf(b, sizeof b, "%.1f KB", bytes / 1e3);
+    else std::snprintf(b, sizeof b, "%.0f bytes", bytes);
+    return b;
+}
+
+// Refuses shapes that cannot be held, and headers that claim more pixels than the file can
+// hold (compressionBound), before anything is allocated.
+void checkHeader(const std::string& path, const oiio::Header& spec, int channels, std::uintmax_t fileSize) {
     if (spec.deep) throw Error(Error::Kind::Input, quoted(path) + ": deep images are not supported");
     if (spec.depth > 1) throw Error(Error::Kind::Input, quoted(path) + ": volume images are not supported");
     if (spec.width <= 0 || spec.height <= 0)
@@ -159,6 +196,17 @@ void checkHeader(const std::string& path, const oiio::Header& spec, int channels
     } catch (const Error& e) {
         throw Error(Error::Kind::Input, quoted(path) + ": " + e.what());
     }
+    const double stored = double(spec.width) * double(spec.height) * double(spec.channelNames.size()) *
+                          storedBytesPerChannel(spec);
+    const double bound = compressionBound(spec);
+    if (fileSize > 0 && stored > double(fileSize) * bound)
+        throw Error(Error::Kind::Input, quoted(path) + ": the header claims " + std::to_string(spec.width) + "x" +
+                                            std::to_string(spec.height) + " pixels (" + byteCount(stored) +
+                                            " of data) but the file has " + byteCount(double(fileSize)) +
+                                            ", more than " + (spec.compression.empty() ? std::string("its format")
+                                                                                       : spec.compression + " compression") +
+                                            " can hold (at most " + std::to_string(std::llround(bound)) +
+                                            ":1); the file is corrupt");
     // The float copy must fit in memory next to the decoder's own buffer.
     const double bytes = double(spec.width) * double(spec.height) * double(channels) * sizeof(float);
     const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGE_SIZE);
@@ -324,7 +372,9 @@ Image io::readImageFile(const std::string& path, const std::string& colorspace, 
     std::string space;
     const auto allocate = [&](const oiio::Header& spec, int& channels) -> float* {
         channels = channelsToRead(path, spec);
-        checkHeader(path, spec, channels);
+        std::error_code ec;
+        const std::uintmax_t size = fs::file_size(path, ec);
+        checkHeader(path, spec, channels, ec ? 0 : size);
         fi = infoFrom(path, spec);
         space = decodeSpace(spec, readTags(spec), colorspace, path);
         fi.colorspace = space;

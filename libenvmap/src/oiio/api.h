@@ -27,6 +27,8 @@ struct Header {
     std::string pixelType;  // "half", "float", "uint8", ...
     bool integer = false;   // pixelType is an integer type (decoded as normalised values)
     std::string exrEnvmap;  // OpenEXR's envmap attribute: "latlong", "cube" or ""
+    std::string compression;  // OpenEXR's compression ("zip", "dwaa", ...); "" for other formats
+    int bitsPerSample = 0;    // oiio:BitsPerSample where the format stores fewer bits than pixelType
     Strings strings;        // string attributes (envmap:*, ImageDescription, oiio:ColorSpace, ...)
 
     std::string get(const std::string& key) const {

@@ -41,6 +41,7 @@ bool read(const std::string& path, Header& h, const Allocate& allocate, bool& op
     for (int c = 0; c < spec.nchannels; ++c)
         h.channelNames.push_back(c < int(spec.channelnames.size()) ? spec.channelnames[std::size_t(c)] : "");
     h.pixelType = spec.format.c_str();
+    h.bitsPerSample = spec.get_int_attribute("oiio:BitsPerSample", 0);
     const auto b = spec.format.basetype;
     h.integer = b != OIIO::TypeDesc::FLOAT && b != OIIO::TypeDesc::HALF && b != OIIO::TypeDesc::DOUBLE;
     for (const OIIO::ParamValue& p : spec.extra_attribs)
