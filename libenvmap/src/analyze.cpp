@@ -133,7 +133,7 @@ struct ClassTexel {
 struct Fundamental {
     bool rowsAlike;  // Mapping::rowsAlike: all texels of a row are alike, else square symmetry
     int w, h, faces;
-    int rows() const { return (h + 1) / 2; }
+    int rows() const { return int((std::int64_t(h) + 1) / 2); }
     static std::int64_t mirrorMult(int i, int n) { return 2 * i == n - 1 ? 1 : 2; }
     template <class F> void forRow(int r, Grid g, F&& fn) const {
         const std::int64_t my = mirrorMult(r, h) * faces;
@@ -376,6 +376,11 @@ SamplingStats describeMap(Format f, int size, Grid g) {
     st.faceWidth = dims.width;
     st.faceHeight = dims.height;
     st.faces = faceCount(f);
+    const double texels = double(dims.width) * double(dims.height) * double(st.faces);
+    if (texels > double(kMaxPixels))
+        throw Error(Error::Kind::Usage, "analyze: a " + std::string(toString(f)) + " map of size " + std::to_string(size) +
+                                            " has " + std::to_string(std::llround(texels)) + " texels; at most " +
+                                            std::to_string(kMaxPixels) + " (kMaxPixels) can be analysed");
     st.texels = std::int64_t(dims.width) * dims.height * st.faces;
     return st;
 }

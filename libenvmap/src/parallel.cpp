@@ -10,9 +10,10 @@
 namespace envmap {
 
 int resolveThreads(int threads) {
-    if (threads > 0) return threads;
-    unsigned hw = std::thread::hardware_concurrency();
-    return hw ? int(hw) : 1;
+    const unsigned hw = std::thread::hardware_concurrency();
+    const int cores = hw ? int(std::min(hw, 1u << 20)) : 1;
+    if (threads > 0) return std::min(threads, kMaxThreadsPerCore * cores);
+    return cores;
 }
 
 void parallelFor(std::int64_t count, int threads,

@@ -17,6 +17,7 @@
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 
 using namespace envmap;
@@ -228,4 +229,25 @@ TEST(LyingHeaders, TinyFilesClaimingHugeImagesAreRefusedBeforeAllocating) {
     // A genuine constant image compresses far, and is still read.
     writeImage(Image(2048, 1024, 3, 0.0f), dir / "flat.exr");
     EXPECT_EQ(run("convert " + q(dir / "flat.exr") + " " + q(dir / "o.exr") + " --to cube --size 8 --quiet", dir).code, 0);
+}
+
+// Thread counts are clamped (kMaxThreadsPerCore x the hardware threads: per-worker state made
+// --threads 10000 take 10 GB, a bake with --threads 2147483647 ran out of memory), and an
+// analysis whose map cannot be held is refused before it starts (the row count overflowed).
+TEST(Unbounded, ThreadCountsAreClampedAndHugeAnalysesRefused) {
+    TempDir dir;
+    Result r = runLimited("analyze --format cube --size 16 --threads 10000 --json", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    r = runLimited("bake " + q(ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj") + " " + q(dir / "b.exr") +
+                       " --at 0,1,0 --size 4 --threads 2147483647 --quiet",
+                   dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    r = runLimited("convert " + q(kSample) + " " + q(dir / "c.exr") + " --to cube --size 8 --threads 100000 --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto at = r.out.find("\"threads\": ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    EXPECT_LE(std::stol(r.out.substr(at + 11)), 4L * long(std::max(1u, std::thread::hardware_concurrency())));
+    for (const char* f : {"cube", "latlong", "sphere", "paraboloid"})
+        expectCleanError(run(std::string("analyze --format ") + f + " --size 2147483646", dir), 2,
+                         {"2147483646", "texels", "at most"}, f);
 }

@@ -10,6 +10,10 @@
 
 namespace envmap {
 
+// The number of workers a thread count gives: `threads`, or the hardware threads for 0; at
+// most kMaxThreadsPerCore times the hardware threads (and at least that many, 4, on any
+// machine), since more workers only cost memory (per-worker state) and start-up time.
+inline constexpr int kMaxThreadsPerCore = 4;
 ENVMAP_API int resolveThreads(int threads);
 
 // Calls body(begin, end, worker) for disjoint chunks covering [0, count). Chunks are

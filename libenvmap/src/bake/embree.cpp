@@ -272,7 +272,7 @@ EnvMap bakeEmbree(const BakeJob& job) {
     const BakeOptions& o = job.options;
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    Embree rt(o.threads);
+    Embree rt(o.threads > 0 ? resolveThreads(o.threads) : 0);
     rt.build(job.scene);
     const Background background(job.scene);
     const auto t1 = clock::now();

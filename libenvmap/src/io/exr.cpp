@@ -9,6 +9,7 @@
 #include "io/io_internal.h"
 
 #include "envmap/error.h"
+#include "envmap/parallel.h"
 
 #include <ImfChannelList.h>
 #include <ImfEnvmapAttribute.h>
@@ -121,7 +122,7 @@ private:
 };
 
 int poolSize(int threads) {
-    const int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int n = resolveThreads(threads);
     return n > 1 ? n : 0;  // 0: OpenEXR works in the calling thread
 }
 
