@@ -169,9 +169,9 @@ void putBigEndian(std::string& s, std::size_t at, std::uint32_t v) {
 
 // `envmap ARGS` with its address space limited to 4 GB, so that a lying header's allocation
 // fails (bad_alloc) instead of succeeding on a large machine.
-Result runLimited(const std::string& args, const TempDir& dir) {
+Result runLimited(const std::string& args, const TempDir& dir, const std::string& limit = "ulimit -v 4000000;") {
     const std::string o = dir / "stdout.txt", e = dir / "stderr.txt";
-    const int status = std::system(("ulimit -v 4000000; '" ENVMAP_CLI "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
+    const int status = std::system((limit + " '" ENVMAP_CLI "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
     Result r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.out = readText(o);
@@ -250,4 +250,32 @@ TEST(Unbounded, ThreadCountsAreClampedAndHugeAnalysesRefused) {
     for (const char* f : {"cube", "latlong", "sphere", "paraboloid"})
         expectCleanError(run(std::string("analyze --format ") + f + " --size 2147483646", dir), 2,
                          {"2147483646", "texels", "at most"}, f);
+}
+
+// Special files are refused by their type (exit 3) instead of being read: a FIFO blocked the
+// tool for ever, /dev/zero fed the decoder without end. A texture that is one is reported like
+// an unreadable texture (the factor alone), without waiting.
+TEST(SpecialFiles, FifosAndDevicesAreRefusedWithoutReading) {
+    TempDir dir;
+    const std::string fifo = dir / "fifo.exr";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string timed = "timeout 60";  // a hang fails the test instead of blocking it
+    const std::string out = dir / "o.exr";
+    for (const std::string& in : {fifo, std::string("/dev/zero")})
+        expectCleanError(runLimited("convert " + q(in) + " " + q(out) + " --to cube --size 8", dir, timed), 3,
+                         {in, "not a regular file"}, in);
+    expectCleanError(runLimited("info " + q(fifo), dir, timed), 3, {fifo, "not a regular file"}, "info");
+    const std::string room = ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj";
+    expectCleanError(runLimited("bake " + q(room) + " " + q(out) + " --at 0,1,0 --size 4 --background " + q(fifo), dir, timed),
+                     3, {fifo, "not a regular file"}, "--background");
+    const std::string fifoScene = dir / "scene.obj";
+    ASSERT_EQ(::mkfifo(fifoScene.c_str(), 0600), 0);
+    expectCleanError(runLimited("bake " + q(fifoScene) + " " + q(out) + " --at 0,1,0 --size 4", dir, timed), 3,
+                     {fifoScene, "not a regular file"}, "scene");
+    // A glTF whose buffer is a FIFO.
+    ASSERT_EQ(::mkfifo((dir / "buffer.bin").c_str(), 0600), 0);
+    std::ofstream(dir / "fifo.gltf") << R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":36,"uri":"buffer.bin"}]})";
+    expectCleanError(runLimited("bake " + q(dir / "fifo.gltf") + " " + q(out) + " --at 0,1,0 --size 4", dir, timed), 3,
+                     {"buffer.bin", "not a regular file"}, "glTF buffer");
+    EXPECT_FALSE(fs::exists(out));
 }

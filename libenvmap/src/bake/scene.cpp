@@ -265,8 +265,10 @@ Scene loadScene(const std::string& path, const SceneOptions& options, SceneRepor
     Scene scene;
     scene.path = path;
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw Error(Error::Kind::Input, path + ": no such scene file");
+    const auto status = std::filesystem::status(path, ec);
+    if (!std::filesystem::exists(status)) throw Error(Error::Kind::Input, path + ": no such scene file");
+    if (!std::filesystem::is_regular_file(status))
+        throw Error(Error::Kind::Input, path + ": is not a regular file (a folder, FIFO, device or socket), not a scene file");
     const std::string ext = lowerExtension(path);
     if (ext == ".gltf" || ext == ".glb") baking::loadGltf(scene, path, options, report);
     else if (ext == ".obj") baking::loadObj(scene, path, options, report);

@@ -177,9 +177,24 @@ public:
     }
 
 private:
+    static bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+        std::error_code ec;
+        const auto status = std::filesystem::status(path, ec);
+        if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+            if (err) *err += "File " + path + " is not a regular file (a folder, FIFO, device or socket)\n";
+            return false;
+        }
+        return tinygltf::ReadWholeFile(out, err, path, user);
+    }
+
     void load() {
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(keepImageBytes, nullptr);
+        // Buffers and images named by URI are read only when they are regular files: a FIFO
+        // would block the read for ever, a device never end.
+        tinygltf::FsCallbacks fs{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &readRegularFile,
+                                 &tinygltf::WriteWholeFile, nullptr};
+        loader.SetFsCallbacks(fs);
         std::string err;
         const bool binary = std::filesystem::path(path_).extension() == ".glb" ||
                             std::filesystem::path(path_).extension() == ".GLB";

@@ -113,6 +113,9 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
     const fs::file_status st = fs::status(path, ec);
     if (ec || !fs::exists(st)) throw Error(Error::Kind::Input, quoted(path) + ": no such file");
     if (fs::is_directory(st)) throw Error(Error::Kind::Input, quoted(path) + ": is a directory, not an image file");
+    // A FIFO, device or socket is never opened: reading one may block for ever or never end.
+    if (!fs::is_regular_file(st))
+        throw Error(Error::Kind::Input, quoted(path) + ": is not a regular file (a FIFO, device or socket), not an image file");
     if (fs::is_regular_file(st) && fs::file_size(path, ec) == 0)
         throw Error(Error::Kind::Input, quoted(path) + ": the file is empty");
     oiio::Header h;
