@@ -36,6 +36,8 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -175,9 +177,30 @@ public:
     }
 
 private:
+    // tinygltf's own FileExists opens the file, which blocks on a FIFO until a writer comes.
+    static bool fileExists(const std::string& path, void*) {
+        std::error_code ec;
+        return std::filesystem::exists(path, ec);
+    }
+
+    static bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+        std::error_code ec;
+        const auto status = std::filesystem::status(path, ec);
+        if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+            if (err) *err += "File " + path + " is not a regular file (a folder, FIFO, device or socket)\n";
+            return false;
+        }
+        return tinygltf::ReadWholeFile(out, err, path, user);
+    }
+
     void load() {
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(keepImageBytes, nullptr);
+        // Buffers and images named by URI are read only when they are regular files: a FIFO
+        // would block the read for ever, a device never end.
+        tinygltf::FsCallbacks fs{&fileExists, &tinygltf::ExpandFilePath, &readRegularFile,
+                                 &tinygltf::WriteWholeFile, nullptr};
+        loader.SetFsCallbacks(fs);
         std::string err;
         const bool binary = std::filesystem::path(path_).extension() == ".glb" ||
                             std::filesystem::path(path_).extension() == ".GLB";
@@ -354,32 +377,46 @@ private:
             const std::string file = (std::filesystem::path(dir_) / percentDecode(im.uri)).string();
             return textures_.get(file, u, v, context);
         }
-        // Embedded: decoded through a temporary file so that the same readImage colour path applies.
+        // Embedded: decoded through a temporary file so that the same readImage colour path
+        // applies. mkstemps creates it with O_EXCL and mode 0600 under a random name, so a name
+        // planted in the shared temporary folder (a link, a FIFO) is never opened.
         const std::string source = path_ + "#image" + std::to_string(t.source);
         auto key = embedded_.find(t.source);
         std::shared_ptr<const Image> image;
         if (key != embedded_.end()) {
             image = key->second;
         } else if (options_.textures) {
-            static std::atomic<int> counter{0};
-            const auto tmp = std::filesystem::temp_directory_path() /
-                             ("envmap-gltf-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
-                              mimeExtension(im.mimeType));
+            const std::string ext = mimeExtension(im.mimeType);
+            std::string name = (std::filesystem::temp_directory_path() / ("envmap-gltf-XXXXXX" + ext)).string();
+            std::string tmp;
             try {
-                {
-                    std::ofstream f(tmp, std::ios::binary);
-                    f.write(reinterpret_cast<const char*>(im.image.data()), std::streamsize(im.image.size()));
-                    if (!f) throw Error(Error::Kind::Input, "cannot write a temporary file " + tmp.string());
+                const int fd = ::mkstemps(name.data(), int(ext.size()));
+                if (fd < 0)
+                    throw Error(Error::Kind::Input, std::string("cannot create a temporary file (") + std::strerror(errno) + ")");
+                tmp = name;
+                const unsigned char* p = im.image.data();
+                std::size_t left = im.image.size();
+                int e = 0;
+                while (left > 0) {
+                    const ssize_t n = ::write(fd, p, left);
+                    if (n < 0 && errno == EINTR) continue;
+                    if (n <= 0) {
+                        e = n < 0 ? errno : ENOSPC;
+                        break;
+                    }
+                    p += n;
+                    left -= std::size_t(n);
                 }
-                image = toRgba(readImage(tmp.string()));
+                if (::close(fd) != 0 && !e) e = errno;
+                if (e) throw Error(Error::Kind::Input, std::string("cannot write a temporary file (") + std::strerror(e) + ")");
+                image = toRgba(readImage(tmp));
                 ++report_.texturesDecoded;
             } catch (const Error& e) {
                 ++report_.texturesMissing;
                 report_.warnings.push_back(context + ": embedded image " + std::to_string(t.source) +
                                            " cannot be decoded (" + e.what() + "); using white (the factor alone)");
             }
-            std::error_code ec;
-            std::filesystem::remove(tmp, ec);
+            if (!tmp.empty()) ::unlink(tmp.c_str());
             embedded_[t.source] = image;
         }
         return textures_.add(source, image, u, v);

@@ -8,6 +8,9 @@
 // OpenEXR's global thread pool, sized per call from the caller's thread count.
 #include "io/io_internal.h"
 
+#include "envmap/error.h"
+#include "envmap/parallel.h"
+
 #include <ImfChannelList.h>
 #include <ImfEnvmapAttribute.h>
 #include <ImfFrameBuffer.h>
@@ -21,9 +24,15 @@
 #include <ImfThreading.h>
 #include <Imath/half.h>
 
+#include <ImfIO.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <unistd.h>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -80,8 +89,41 @@ void sortLikeOiio(std::vector<Channel>& ch) {
     }
 }
 
+// OpenEXR's output stream on a descriptor the library opened: every write(2) checked. The
+// first error is also kept, because OutputFile's destructor writes the line-offset table and
+// swallows what that throws (ImfOutputFile.cpp).
+class FdOStream final : public Imf::OStream {
+public:
+    FdOStream(int fd, const std::string& name) : Imf::OStream(name.c_str()), fd_(fd) {}
+    void write(const char c[], int n) override {
+        if (errno_) fail();
+        for (int done = 0; done < n;) {
+            const ssize_t w = ::write(fd_, c + done, std::size_t(n - done));
+            if (w > 0) done += int(w);
+            else if (w < 0 && errno == EINTR) continue;
+            else {
+                errno_ = w < 0 ? errno : ENOSPC;
+                fail();
+            }
+        }
+    }
+    uint64_t tellp() override { return uint64_t(::lseek(fd_, 0, SEEK_CUR)); }
+    void seekp(uint64_t pos) override {
+        if (::lseek(fd_, off_t(pos), SEEK_SET) < 0) {
+            errno_ = errno;
+            fail();
+        }
+    }
+    int error() const { return errno_; }
+
+private:
+    [[noreturn]] void fail() const { throw std::runtime_error(std::strerror(errno_)); }
+    int fd_;
+    int errno_ = 0;
+};
+
 int poolSize(int threads) {
-    const int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int n = resolveThreads(threads);
     return n > 1 ? n : 0;  // 0: OpenEXR works in the calling thread
 }
 
@@ -108,6 +150,10 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
         h.width = dw.max.x - dw.min.x + 1;
         h.height = dw.max.y - dw.min.y + 1;
         h.deep = header.hasType() && Imf::isDeepData(header.type());
+        static constexpr const char* kCompressionNames[] = {"none", "rle",  "zips", "zip",  "piz",
+                                                            "pxr24", "b44", "b44a", "dwaa", "dwab"};
+        const int method = int(header.compression());
+        h.compression = method >= 0 && method < int(std::size(kCompressionNames)) ? kCompressionNames[method] : "other";
         std::vector<Channel> channels;
         for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
             Channel c{it.name(), "", it.name(), it.channel().type};
@@ -166,15 +212,17 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
             for (std::size_t i = 0; i < uints[std::size_t(u)].size(); ++i)
                 data[i * std::size_t(n) + std::size_t(c)] = float(double(uints[std::size_t(u)][i]) / 4294967295.0);
         return true;
+    } catch (const Error&) {
+        throw;  // from `allocate`: the header's own checks
     } catch (const std::exception& e) {
         error = e.what();
         return false;
     }
 }
 
-oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, const WriteOptions& options,
-                          std::string& error) {
+oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& options, std::string& error) {
     bool created = false;
+    FdOStream stream(r.fd, r.name);
     try {
         const std::string levelProblem = exrCompressionLevelProblem(options.compression, options.compressionLevel);
         if (!levelProblem.empty()) {
@@ -216,7 +264,7 @@ oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, 
         std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
         Imf::addCapDate(header, date);
 
-        Imf::OutputFile out(path.c_str(), header, Imf::globalThreadCount());
+        Imf::OutputFile out(stream, header, Imf::globalThreadCount());
         created = true;
         // OpenEXR's writer converts no pixel types: halves are made here (round to nearest even),
         // finite values beyond the half range clamped to +-65504 rather than made infinite.
@@ -236,11 +284,16 @@ oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& r, 
             fb.insert(name(c), Imf::Slice(type, base + size * std::size_t(c), px, row));
         out.setFrameBuffer(fb);
         out.writePixels(r.height);
-        return oiio::WriteStage::Done;
     } catch (const std::exception& e) {
         error = e.what();
         return created ? oiio::WriteStage::Pixels : oiio::WriteStage::Create;
     }
+    // The destructor has written the line-offset table by now.
+    if (stream.error()) {
+        error = std::strerror(stream.error());
+        return oiio::WriteStage::Finish;
+    }
+    return oiio::WriteStage::Done;
 }
 
 }  // namespace envmap::io

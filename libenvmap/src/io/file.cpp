@@ -12,6 +12,11 @@
 // (JPEG, Radiance HDR) get the colour channels only (WriteReport::alphaDropped); HDR, which
 // is RGB only, gets grey replicated into R, G, B.
 //
+// Replacing a file: the temporary takes the mode of the file it replaces (and its owner and
+// group where this process may set them), and a symbolic link is followed: the temporary is
+// written beside the link's final target and renamed onto it, so the link stays a link. Other
+// hard links of a replaced file keep the earlier contents (WriteReport::hardLinksDetached).
+//
 // Tags: string attributes envmap:format/layout/grid/colorspace. PNG and EXR keep arbitrary
 // string attributes; JPEG and TIFF do not, so there the same "key=value" list also goes into
 // ImageDescription, which is parsed on read. Radiance HDR keeps neither: its layout comes
@@ -32,6 +37,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <filesystem>
 #include <sstream>
 #include <unistd.h>
@@ -107,6 +113,9 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
     const fs::file_status st = fs::status(path, ec);
     if (ec || !fs::exists(st)) throw Error(Error::Kind::Input, quoted(path) + ": no such file");
     if (fs::is_directory(st)) throw Error(Error::Kind::Input, quoted(path) + ": is a directory, not an image file");
+    // A FIFO, device or socket is never opened: reading one may block for ever or never end.
+    if (!fs::is_regular_file(st))
+        throw Error(Error::Kind::Input, quoted(path) + ": is not a regular file (a FIFO, device or socket), not an image file");
     if (fs::is_regular_file(st) && fs::file_size(path, ec) == 0)
         throw Error(Error::Kind::Input, quoted(path) + ": the file is empty");
     oiio::Header h;
@@ -141,8 +150,45 @@ int channelsToRead(const std::string& path, const oiio::Header& spec) {
                                         "); expected 1 to 4 channels, or R,G,B[,A] first");
 }
 
-// Refuses shapes that cannot be held before anything is allocated.
-void checkHeader(const std::string& path, const oiio::Header& spec, int channels) {
+// How many times its size a file's pixels can be, stored at the header's pixel type, at most:
+// what each codec can reach on a constant image, with a margin. OpenEXR: none 1; RLE 64 (a run
+// of up to 128 bytes in 2); ZIP, ZIPS, PXR24 and PIZ end in deflate or Huffman coding, and
+// deflate cannot exceed 1032:1 (RFC 1951: 258 bytes per match of at least 2 bits); B44A 32
+// bytes in 3; DWAA/DWAB run-length code their DCT coefficients before deflate: a constant float
+// image of 4096 x 2048 measured 21873:1. Other formats: PNG and TIFF deflate (1032:1, times 8
+// for 1-bit samples), JPEG, Radiance RLE and others stay below the generic bound.
+double compressionBound(const oiio::Header& spec) {
+    const std::string& c = spec.compression;
+    if (c == "none") return 2;
+    if (c == "rle") return 128;
+    if (c == "zip" || c == "zips" || c == "pxr24" || c == "piz") return 2048;
+    if (c == "b44" || c == "b44a") return 32;
+    if (c == "dwaa" || c == "dwab") return 1 << 17;
+    if (!c.empty()) return 1 << 17;  // a codec added to OpenEXR later
+    return 16384;
+}
+
+double storedBytesPerChannel(const oiio::Header& spec) {
+    if (spec.bitsPerSample > 0 && spec.bitsPerSample < 8) return spec.bitsPerSample / 8.0;
+    const std::string& t = spec.pixelType;
+    if (t == "uint8" || t == "int8") return 1;
+    if (t == "half" || t == "uint16" || t == "int16") return 2;
+    if (t == "double") return 8;
+    return 4;
+}
+
+std::string byteCount(double bytes) {
+    char b[32];
+    if (bytes >= 1e9) std::snprintf(b, sizeof b, "%.1f GB", bytes / 1e9);
+    else if (bytes >= 1e6) std::snprintf(b, sizeof b, "%.1f MB", bytes / 1e6);
+    else if (bytes >= 1e3) std::snprintf(b, sizeof b, "%.1f KB", bytes / 1e3);
+    else std::snprintf(b, sizeof b, "%.0f bytes", bytes);
+    return b;
+}
+
+// Refuses shapes that cannot be held, and headers that claim more pixels than the file can
+// hold (compressionBound), before anything is allocated.
+void checkHeader(const std::string& path, const oiio::Header& spec, int channels, std::uintmax_t fileSize) {
     if (spec.deep) throw Error(Error::Kind::Input, quoted(path) + ": deep images are not supported");
     if (spec.depth > 1) throw Error(Error::Kind::Input, quoted(path) + ": volume images are not supported");
     if (spec.width <= 0 || spec.height <= 0)
@@ -153,6 +199,17 @@ void checkHeader(const std::string& path, const oiio::Header& spec, int channels
     } catch (const Error& e) {
         throw Error(Error::Kind::Input, quoted(path) + ": " + e.what());
     }
+    const double stored = double(spec.width) * double(spec.height) * double(spec.channelNames.size()) *
+                          storedBytesPerChannel(spec);
+    const double bound = compressionBound(spec);
+    if (fileSize > 0 && stored > double(fileSize) * bound)
+        throw Error(Error::Kind::Input, quoted(path) + ": the header claims " + std::to_string(spec.width) + "x" +
+                                            std::to_string(spec.height) + " pixels (" + byteCount(stored) +
+                                            " of data) but the file has " + byteCount(double(fileSize)) +
+                                            ", more than " + (spec.compression.empty() ? std::string("its format")
+                                                                                       : spec.compression + " compression") +
+                                            " can hold (at most " + std::to_string(std::llround(bound)) +
+                                            ":1); the file is corrupt");
     // The float copy must fit in memory next to the decoder's own buffer.
     const double bytes = double(spec.width) * double(spec.height) * double(channels) * sizeof(float);
     const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGE_SIZE);
@@ -219,6 +276,20 @@ FileInfo infoFrom(const std::string& path, const oiio::Header& spec) {
 
 std::string errnoText(int e) { return std::strerror(e); }
 
+// The file a write of `path` replaces: `path`, or the final target of its chain of symbolic
+// links (a dangling link's target included: it will be created there).
+std::string resolveLinks(const std::string& path) {
+    fs::path p = path;
+    for (int hops = 0; hops < 40; ++hops) {  // Linux's MAXSYMLINKS
+        std::error_code ec;
+        if (!fs::is_symlink(fs::symlink_status(p, ec)) || ec) return p.string();
+        const fs::path target = fs::read_symlink(p, ec);
+        if (ec) return p.string();
+        p = target.is_absolute() ? target : p.parent_path() / target;
+    }
+    throw Error(Error::Kind::Output, quoted(path) + ": too many levels of symbolic links");
+}
+
 std::string tempPathFor(const std::string& path) {
     static std::atomic<unsigned> counter{0};
     const fs::path p(path);
@@ -267,12 +338,17 @@ void removeQuietly(const std::string& path) noexcept {
     fs::remove(path, ec);
 }
 
-// Flushes the temporary to disk so that the rename publishes complete data.
-void syncFile(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return;
-    (void)::fsync(fd);
-    ::close(fd);
+// Finishes a written temporary: its data on disk (fsync), a non-empty size, and a clean
+// close(2), each checked (on NFS a write error may surface only at fsync or close). Returns ""
+// or the reason.
+std::string finishFile(int fd) {
+    std::string why;
+    struct stat st {};
+    if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) why = errnoText(errno);  // EINVAL: cannot sync (a pipe)
+    else if (::fstat(fd, &st) != 0) why = errnoText(errno);
+    else if (st.st_size == 0) why = "nothing was written";
+    if (::close(fd) != 0 && why.empty() && errno != EINTR) why = errnoText(errno);
+    return why;
 }
 
 enum class Encoding { Float, Half, Uint8 };
@@ -299,7 +375,9 @@ Image io::readImageFile(const std::string& path, const std::string& colorspace, 
     std::string space;
     const auto allocate = [&](const oiio::Header& spec, int& channels) -> float* {
         channels = channelsToRead(path, spec);
-        checkHeader(path, spec, channels);
+        std::error_code ec;
+        const std::uintmax_t size = fs::file_size(path, ec);
+        checkHeader(path, spec, channels, ec ? 0 : size);
         fi = infoFrom(path, spec);
         space = decodeSpace(spec, readTags(spec), colorspace, path);
         fi.colorspace = space;
@@ -320,11 +398,12 @@ namespace io {
 PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
                       const Attributes& attributes, WriteReport& report) {
     if (image.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": nothing to write (empty image)");
-    const fs::path parent = fs::path(path).parent_path();
+    const std::string target = resolveLinks(path);
+    const fs::path parent = fs::path(target).parent_path();
     std::error_code ec;
     if (!parent.empty() && !fs::is_directory(parent, ec))
         throw Error(Error::Kind::Output, quoted(path) + ": the folder " + quoted(parent.string()) + " does not exist");
-    if (fs::is_directory(path, ec))
+    if (fs::is_directory(target, ec))
         throw Error(Error::Kind::Output, quoted(path) + ": is a directory");
 
     const bool exr = extensionOf(path) == ".exr";
@@ -430,8 +509,53 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     if (fmt == "jpeg") attribute("compression", "jpeg:95");
     request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : pixels;
 
-    const std::string temp = tempPathFor(path);
-    const oiio::WriteStage stage = exr ? writeExr(temp, request, options, error) : module->write(temp, request, error);
+    const std::string temp = tempPathFor(target);
+    const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0)
+        throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
+    // The replaced file's mode, owner and group (the last two only where permitted).
+    struct stat old {};
+    if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
+        if (old.st_uid != ::geteuid() || old.st_gid != ::getegid()) (void)::fchown(fd, old.st_uid, old.st_gid);
+        if (::fchmod(fd, old.st_mode & 07777) != 0) {
+            const int e = errno;
+            ::close(fd);
+            removeQuietly(temp);
+            throw Error(Error::Kind::Output, quoted(path) + ": cannot give the new file the mode of the old (" +
+                                                 errnoText(e) + ")");
+        }
+        if (old.st_nlink > 1) report.hardLinksDetached.push_back(path);
+    }
+    request.fd = fd;
+    request.name = path;
+    bool wroteFd = exr;
+    request.wroteFd = &wroteFd;
+    oiio::WriteStage stage = oiio::WriteStage::Done;
+    try {
+        stage = exr ? writeExr(request, options, error) : module->write(temp, request, error);
+        // A writer without an I/O proxy wrote the file by its name, unchecked: it must read back.
+        if (stage == oiio::WriteStage::Done && !wroteFd) {
+            std::vector<float> scratch;
+            oiio::Header back;
+            bool opened = false;
+            const oiio::Allocate all = [&](const oiio::Header& h, int& channels) -> float* {
+                channels = int(h.channelNames.size());
+                scratch.resize(std::size_t(h.width) * std::size_t(h.height) * std::size_t(std::max(channels, 1)));
+                return scratch.data();
+            };
+            if (!module->read(temp, back, all, opened, error))
+                stage = oiio::WriteStage::Finish;
+        }
+    } catch (...) {
+        ::close(fd);
+        removeQuietly(temp);
+        throw;
+    }
+    std::string why = finishFile(fd);
+    if (stage == oiio::WriteStage::Done && !why.empty()) {
+        stage = oiio::WriteStage::Finish;
+        error = why;
+    }
     if (stage != oiio::WriteStage::Done) {
         removeQuietly(temp);
         const char* what = stage == oiio::WriteStage::Create   ? "cannot create the file"
@@ -439,20 +563,47 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
                                                                : "cannot finish the file";
         throw Error(Error::Kind::Output, quoted(path) + ": " + what + " (" + trimMessage(error) + ")");
     }
-    syncFile(temp);
-    return {temp, path};
+    return {temp, target, path};
 }
 
 void commit(const std::vector<PendingFile>& files, WriteReport* report) {
+    // A set (one file per face) is replaced as a whole: every file it replaces is first linked
+    // to a backup name; if a rename fails, the files renamed before it get their backups back
+    // (or are removed where there was no file), and the set is the earlier one again.
+    std::vector<std::string> backups(files.size());
+    const auto dropBackups = [&] {
+        for (const auto& b : backups)
+            if (!b.empty()) removeQuietly(b);
+    };
+    struct stat st {};
+    for (std::size_t i = 0; files.size() > 1 && i < files.size(); ++i) {
+        if (::lstat(files[i].final.c_str(), &st) != 0) continue;
+        backups[i] = tempPathFor(files[i].final);
+        if (::link(files[i].final.c_str(), backups[i].c_str()) != 0) {
+            const int e = errno;
+            backups[i].clear();
+            dropBackups();
+            discard(files);
+            throw Error(Error::Kind::Output, quoted(files[i].name) + ": cannot keep the earlier file while the set is "
+                                                 "replaced (" + errnoText(e) + "); nothing was changed");
+        }
+    }
     for (std::size_t i = 0; i < files.size(); ++i) {
         if (std::rename(files[i].temp.c_str(), files[i].final.c_str()) != 0) {
             const int e = errno;
+            for (std::size_t j = 0; j < i; ++j) {
+                if (backups[j].empty()) removeQuietly(files[j].final);
+                else (void)std::rename(backups[j].c_str(), files[j].final.c_str());
+            }
             std::vector<PendingFile> rest(files.begin() + std::ptrdiff_t(i), files.end());
             discard(rest);
-            throw Error(Error::Kind::Output, quoted(files[i].final) + ": cannot move the written file into place (" +
-                                                 errnoText(e) + ")");
+            dropBackups();
+            throw Error(Error::Kind::Output, quoted(files[i].name) + ": cannot move the written file into place (" +
+                                                 errnoText(e) + ")" +
+                                                 (i > 0 ? "; the files of the set written before it were restored" : ""));
         }
     }
+    dropBackups();
     for (const auto& f : files)
         for (auto& stale : removeStaleTemps(f.final))
             if (report) report->staleTempsRemoved.push_back(std::move(stale));

@@ -34,16 +34,18 @@ using Attributes = std::vector<std::pair<std::string, std::string>>;
 bool isOpenExr(const std::string& path);
 bool readExr(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, int threads, bool& opened,
              std::string& error);
-// `options` give the thread count, compression and its level (WriteOptions).
-oiio::WriteStage writeExr(const std::string& path, const oiio::WriteRequest& request, const WriteOptions& options,
+// writeExr writes to request.fd (request.name in messages); `options` give the thread count,
+// compression and its level (WriteOptions).
+oiio::WriteStage writeExr(const oiio::WriteRequest& request, const WriteOptions& options,
                           std::string& error);
 
 // readImage with OpenEXR's thread count (ReadOptions::threads).
 Image readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info);
 
 // A file written under a temporary name next to its final path, waiting for rename(2).
+// `final` is where it goes (symbolic links resolved), `name` the path as the caller gave it.
 struct PendingFile {
-    std::string temp, final;
+    std::string temp, final, name;
 };
 
 // Encodes and writes `image` to a temporary sibling of `path` (format from the extension).
@@ -51,7 +53,8 @@ struct PendingFile {
 PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
                       const Attributes& attributes, WriteReport& report);
 // Renames every pending file into place, in order. If a rename fails, the temporaries not
-// yet renamed are removed and Error(Output) is thrown.
+// yet renamed are removed, the files of a set (more than one) renamed before it are restored
+// from backup links made beforehand, and Error(Output) is thrown.
 // Then removes the stale temporaries of earlier, killed writes of each file (see
 // WriteReport::staleTempsRemoved), listing them in `report`.
 void commit(const std::vector<PendingFile>& files, WriteReport* report = nullptr);

@@ -1,0 +1,281 @@
+// The `envmap` tool against hostile inputs and environments: a full disk, far-away probes and
+// scenes, existing outputs that are links or carry a mode, lying headers, unbounded options,
+// special files, signals. Each failure is one error line with the documented exit code, and
+// leaves neither a temporary nor a damaged earlier output behind.
+#include "support/cli_run.h"
+
+#include <envmap/io.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+using namespace envmap;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSample = ENVMAP_SOURCE_DIR "/data/forest.exr";
+
+using test::q;
+using test::readText;
+using test::Result;
+using test::TempDir;
+constexpr auto run = test::runEnvmap;
+
+std::vector<std::string> tempsIn(const fs::path& dir) {
+    std::vector<std::string> t;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename().string().find(".tmp") != std::string::npos) t.push_back(e.path().filename().string());
+    return t;
+}
+
+// One error line "envmap CMD: error: ..." with `code`, naming what it must, no internals.
+void expectCleanError(const Result& r, int code, const std::vector<std::string>& mentions, const std::string& what) {
+    EXPECT_EQ(r.code, code) << what << "\n" << r.err;
+    for (const char* bad : {"internal error", "terminate called", "what():", "Assertion", "Aborted", "std::", ".tmp"})
+        EXPECT_EQ(r.err.find(bad), std::string::npos) << what << ": '" << bad << "' in\n" << r.err;
+    int ours = 0, lines = 0;
+    std::istringstream in(r.err);
+    for (std::string line; std::getline(in, line); ++lines)
+        if (line.rfind("envmap ", 0) == 0 && line.find(": error: ") != std::string::npos) ++ours;
+    EXPECT_EQ(ours, 1) << what << "\n" << r.err;
+    EXPECT_EQ(lines, 1) << what << ": expected one line\n" << r.err;
+    for (const std::string& m : mentions) EXPECT_NE(r.err.find(m), std::string::npos) << what << ": no '" << m << "' in\n" << r.err;
+}
+
+// A small tmpfs (needs root, or CAP_SYS_ADMIN); the test is skipped where mounting is refused.
+class SmallFileSystem {
+public:
+    SmallFileSystem(const fs::path& at, const char* size) : at_(at) {
+        fs::create_directories(at);
+        mounted_ = ::mount("tmpfs", at.c_str(), "tmpfs", 0, (std::string("size=") + size).c_str()) == 0;
+    }
+    ~SmallFileSystem() {
+        if (mounted_) ::umount2(at_.c_str(), MNT_DETACH);
+    }
+    bool mounted() const { return mounted_; }
+    // Fills the file system but for `leave` bytes.
+    void fill(std::uintmax_t leave) {
+        const fs::space_info s = fs::space(at_);
+        std::ofstream f(at_ / "filler", std::ios::binary);
+        const std::string block(4096, 'x');
+        for (std::uintmax_t n = 0; n + leave + block.size() <= s.available; n += block.size()) f << block;
+    }
+
+private:
+    fs::path at_;
+    bool mounted_ = false;
+};
+
+}  // namespace
+
+// A full disk fails the write with exit 4 for every encoder: OpenImageIO's PNG writer ignored
+// the short write (exit 0, a truncated file), libjpeg exited the process from its error handler.
+// The earlier output stays as it was and no temporary is left.
+TEST(FullDisk, EveryWriterFailsWithExitFourAndLeavesTheOldOutput) {
+    TempDir dir;
+    SmallFileSystem small(dir.path() / "small", "2m");
+    if (!small.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+    const fs::path at = dir.path() / "small";
+    for (const char* ext : {".png", ".jpg", ".exr", ".hdr", ".tif"}) {
+        const std::string out = (at / (std::string("o") + ext)).string();
+        ASSERT_EQ(run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 8 --quiet", dir).code, 0) << ext;
+    }
+    small.fill(16 * 1024);
+    for (const char* ext : {".png", ".jpg", ".exr", ".hdr", ".tif"}) {
+        const std::string out = (at / (std::string("o") + ext)).string();
+        const std::string before = readText(out);
+        const Result r = run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 256 --quiet", dir);
+        expectCleanError(r, 4, {out}, ext);
+        EXPECT_EQ(readText(out), before) << ext << ": the earlier output changed";
+        EXPECT_TRUE(tempsIn(at).empty()) << ext;
+    }
+}
+
+// A probe or scene beyond what single-precision rays can start from (kMaxSceneCoordinate,
+// 1e18) is refused before Embree sees it: Embree asserted ray.valid() and aborted.
+TEST(FarAway, ProbesAndScenesBeyondFloatRaysAreRefused) {
+    TempDir dir;
+    const std::string room = ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj";
+    const std::string out = dir / "o.exr";
+    expectCleanError(run("bake " + q(room) + " " + q(out) + " --at 1e19,0,0 --size 8", dir), 2,
+                     {"probe", "1e+19", "1e18"}, "probe at 1e19");
+    std::ofstream(dir / "far.obj") << "v 1e20 0 0\nv 1e20 1 0\nv 1e20 0 1\nf 1 2 3\n";
+    expectCleanError(run("bake " + q(dir / "far.obj") + " " + q(out) + " --at 0,0,0 --size 8", dir), 3,
+                     {"far.obj", "1e+20", "1e18"}, "vertex at 1e20");
+    EXPECT_FALSE(fs::exists(out));
+    // Within the bound, a bake runs.
+    const Result r = run("bake " + q(room) + " " + q(out) + " --at 1e17,0,0 --size 4 --quiet", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+}
+
+// Replacing an output keeps what the old file was: a symbolic link stays a link (the target is
+// replaced), the mode stays (600 here, not the umask's 644); a hard link cannot be kept by an
+// atomic replace, and the tool says that the other name keeps the earlier contents.
+TEST(Replace, SymlinksAndModesOfExistingOutputsAreKept) {
+    TempDir dir;
+    const std::string target = dir / "target.png", link = dir / "link.png";
+    ASSERT_EQ(run("convert " + q(kSample) + " " + q(target) + " --to latlong --size 8 --quiet", dir).code, 0);
+    ASSERT_EQ(::chmod(target.c_str(), 0600), 0);
+    fs::create_directories(dir / "sub");
+    fs::create_symlink("../target.png", dir.path() / "sub" / "link.png");  // relative, from another folder
+    fs::create_symlink("sub/link.png", link);                        // a chain of two links
+    Result r = run("convert " + q(kSample) + " " + q(link) + " --to latlong --size 16 --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_TRUE(fs::is_symlink(dir.path() / "sub" / "link.png"));
+    struct stat st {};
+    ASSERT_EQ(::stat(target.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISREG(st.st_mode));
+    EXPECT_EQ(st.st_mode & 0777, 0600u);
+    EXPECT_EQ(readImage(target).width(), 16) << "the link's target was not replaced";
+    EXPECT_TRUE(tempsIn(dir.path()).empty());
+    EXPECT_TRUE(tempsIn(dir.path() / "sub").empty());
+
+    const std::string other = dir / "other.png";
+    fs::create_hard_link(target, other);
+    r = run("convert " + q(kSample) + " " + q(target) + " --to latlong --size 32", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("hard links"), std::string::npos) << r.err;
+    EXPECT_EQ(readImage(target).width(), 32);
+    EXPECT_EQ(readImage(other).width(), 16);
+}
+
+namespace {
+
+std::uint32_t crc32(const std::string& s) {  // PNG's CRC (ISO 3309), bitwise
+    std::uint32_t c = 0xffffffffu;
+    for (unsigned char b : s) {
+        c ^= b;
+        for (int k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
+    }
+    return ~c;
+}
+
+void putBigEndian(std::string& s, std::size_t at, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) s[at + std::size_t(i)] = char(v >> (24 - 8 * i) & 0xff);
+}
+
+// `envmap ARGS` with its address space limited to 4 GB, so that a lying header's allocation
+// fails (bad_alloc) instead of succeeding on a large machine.
+Result runLimited(const std::string& args, const TempDir& dir, const std::string& limit = "ulimit -v 4000000;") {
+    const std::string o = dir / "stdout.txt", e = dir / "stderr.txt";
+    const int status = std::system((limit + " '" ENVMAP_CLI "' " + args + " > '" + o + "' 2> '" + e + "'").c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readText(o);
+    r.err = readText(e);
+    return r;
+}
+
+}  // namespace
+
+// Tiny files whose headers claim 40000 x 20000 pixels (9.6 GB as float) are refused from the
+// file size and what the codec can compress (exit 3, naming the claim) before the pixels are
+// allocated: a zero-filled allocation of the claim was made first, then the decoder failed.
+TEST(LyingHeaders, TinyFilesClaimingHugeImagesAreRefusedBeforeAllocating) {
+    TempDir dir;
+    writeImage(Image(4, 2, 3, 0.5f), dir / "small.exr");
+    std::string exr = readText(dir / "small.exr");
+    // OpenEXR header attribute: name\0 type\0 int32 size, then box2i xMin yMin xMax yMax (LE).
+    const std::string key = std::string("dataWindow\0box2i\0", 17);
+    const std::size_t at = exr.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const std::int32_t box[4] = {0, 0, 39999, 19999};
+    exr.replace(at + key.size() + 4, 16, reinterpret_cast<const char*>(box), 16);
+    // The line-offset table follows the header: one entry here (ZIP: 16 lines a chunk), holding
+    // its own end. A 20000-line image has 1250 entries; all of them point at the one chunk.
+    std::size_t table = 0;
+    for (std::size_t i = 0; i + 8 <= exr.size() && !table; ++i) {
+        std::uint64_t v = 0;
+        std::memcpy(&v, exr.data() + i, 8);
+        if (v == i + 8) table = i;
+    }
+    ASSERT_GT(table, 0u);
+    const std::uint64_t chunk = table + 1250 * 8;
+    std::string offsets;
+    for (int i = 0; i < 1250; ++i) offsets.append(reinterpret_cast<const char*>(&chunk), 8);
+    exr = exr.substr(0, table) + offsets + exr.substr(table + 8);
+    std::ofstream(dir / "liar.exr", std::ios::binary) << exr;
+
+    writeImage(Image(4, 2, 3, 0.5f), dir / "small.png");
+    std::string png = readText(dir / "small.png");
+    // IHDR: length, "IHDR", width, height (big-endian), ..., CRC over type and data.
+    const std::size_t ihdr = png.find("IHDR");
+    ASSERT_NE(ihdr, std::string::npos);
+    putBigEndian(png, ihdr + 4, 40000);
+    putBigEndian(png, ihdr + 8, 20000);
+    putBigEndian(png, ihdr + 17, crc32(png.substr(ihdr, 17)));
+    std::ofstream(dir / "liar.png", std::ios::binary) << png;
+
+    std::ofstream(dir / "liar.hdr", std::ios::binary) << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 20000 +X 40000\n"
+                                                      << std::string(64, '\x01');
+    for (const char* name : {"liar.exr", "liar.png", "liar.hdr"}) {
+        const Result r = runLimited("convert " + q(dir / name) + " " + q(dir / "o.exr") + " --to cube --size 8", dir);
+        expectCleanError(r, 3, {name, "40000x20000", "claims", "corrupt"}, name);
+        EXPECT_EQ(r.err.find("cannot read the pixels"), std::string::npos) << r.err;
+    }
+    // A genuine constant image compresses far, and is still read.
+    writeImage(Image(2048, 1024, 3, 0.0f), dir / "flat.exr");
+    EXPECT_EQ(run("convert " + q(dir / "flat.exr") + " " + q(dir / "o.exr") + " --to cube --size 8 --quiet", dir).code, 0);
+}
+
+// Thread counts are clamped (kMaxThreadsPerCore x the hardware threads: per-worker state made
+// --threads 10000 take 10 GB, a bake with --threads 2147483647 ran out of memory), and an
+// analysis whose map cannot be held is refused before it starts (the row count overflowed).
+TEST(Unbounded, ThreadCountsAreClampedAndHugeAnalysesRefused) {
+    TempDir dir;
+    Result r = runLimited("analyze --format cube --size 16 --threads 10000 --json", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    r = runLimited("bake " + q(ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj") + " " + q(dir / "b.exr") +
+                       " --at 0,1,0 --size 4 --threads 2147483647 --quiet",
+                   dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    r = runLimited("convert " + q(kSample) + " " + q(dir / "c.exr") + " --to cube --size 8 --threads 100000 --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto at = r.out.find("\"threads\": ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    EXPECT_LE(std::stol(r.out.substr(at + 11)), 4L * long(std::max(1u, std::thread::hardware_concurrency())));
+    for (const char* f : {"cube", "latlong", "sphere", "paraboloid"})
+        expectCleanError(run(std::string("analyze --format ") + f + " --size 2147483646", dir), 2,
+                         {"2147483646", "texels", "at most"}, f);
+}
+
+// Special files are refused by their type (exit 3) instead of being read: a FIFO blocked the
+// tool for ever, /dev/zero fed the decoder without end. A texture that is one is reported like
+// an unreadable texture (the factor alone), without waiting.
+TEST(SpecialFiles, FifosAndDevicesAreRefusedWithoutReading) {
+    TempDir dir;
+    const std::string fifo = dir / "fifo.exr";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string timed = "timeout 60";  // a hang fails the test instead of blocking it
+    const std::string out = dir / "o.exr";
+    for (const std::string& in : {fifo, std::string("/dev/zero")})
+        expectCleanError(runLimited("convert " + q(in) + " " + q(out) + " --to cube --size 8", dir, timed), 3,
+                         {in, "not a regular file"}, in);
+    expectCleanError(runLimited("info " + q(fifo), dir, timed), 3, {fifo, "not a regular file"}, "info");
+    const std::string room = ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj";
+    expectCleanError(runLimited("bake " + q(room) + " " + q(out) + " --at 0,1,0 --size 4 --background " + q(fifo), dir, timed),
+                     3, {fifo, "not a regular file"}, "--background");
+    const std::string fifoScene = dir / "scene.obj";
+    ASSERT_EQ(::mkfifo(fifoScene.c_str(), 0600), 0);
+    expectCleanError(runLimited("bake " + q(fifoScene) + " " + q(out) + " --at 0,1,0 --size 4", dir, timed), 3,
+                     {fifoScene, "not a regular file"}, "scene");
+    // A glTF whose buffer is a FIFO.
+    ASSERT_EQ(::mkfifo((dir / "buffer.bin").c_str(), 0600), 0);
+    std::ofstream(dir / "fifo.gltf") << R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":36,"uri":"buffer.bin"}]})";
+    expectCleanError(runLimited("bake " + q(dir / "fifo.gltf") + " " + q(out) + " --at 0,1,0 --size 4", dir, timed), 3,
+                     {"buffer.bin", "not a regular file"}, "glTF buffer");
+    EXPECT_FALSE(fs::exists(out));
+}
