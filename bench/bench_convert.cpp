@@ -90,6 +90,13 @@ void convertArgs(benchmark::internal::Benchmark* b) {
         }
     // Bilinear cost must not grow with the source size: the same output from 4x larger sources.
     for (int srcSize : {512, 2048, 8192}) b->Args({L, C, srcSize, 256, int(Filter::Bilinear), 1});
+    // The area filter's conservative remapping (convert/area.cpp) on one and two threads: a
+    // 2048 lat-long to cubes of 128, 256 and 1024, and cubes to lat-long.
+    for (int threads : {1, 2}) {
+        for (int outSize : {128, 256, 1024}) b->Args({L, C, 2048, outSize, int(Filter::Area), threads});
+        b->Args({C, L, 512, 512, int(Filter::Area), threads});
+        b->Args({C, L, 1024, 512, int(Filter::Area), threads});
+    }
     // Cost grows linearly with the output texels: 16x the texels per step, same source.
     for (int filter : {int(Filter::Bilinear), int(Filter::Area)})
         for (int outSize : {64, 256, 1024}) b->Args({L, C, 4096, outSize, filter, 1});

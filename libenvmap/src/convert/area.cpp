@@ -1,9 +1,11 @@
 // The area filter on the CPU: each output texel is the solid-angle-weighted mean of the
-// source's bilinear reconstruction over the texel's footprint on the sphere.
+// source over the texel's footprint on the sphere. Two ways to integrate it, chosen per
+// output texel:
 //
-// The footprint is integrated with a k x k midpoint rule in the output texel's (u, v).
-// k follows how many source texels the footprint spans along its longest side: sub-samples
-// are at most 1/kOversample of the source's smallest texel extent apart,
+// Footprint integral (mild ratios, enlargements): the source's bilinear reconstruction is
+// integrated with a k x k midpoint rule in the output texel's (u, v). k follows how many
+// source texels the footprint spans along its longest side: sub-samples are at most
+// 1/kOversample of the source's smallest texel extent apart,
 //     k = ceil(kOversample * (source texels per radian, densest direction)
 //                          / (output texels per radian, sparsest direction)),
 // with the source density taken at the footprint's centre and corners, up to kMaxArea.
@@ -11,12 +13,42 @@
 // O(1/k^2)); normalising by their sum keeps a constant map constant to rounding. Texels that
 // a disk's rim cuts get at least AREA_RIM_MIN^2 sub-samples, and only the inside ones count.
 // shaders/convert.frag mirrors this on the GPU with the same k, sub-samples and weights.
+// Its cost is O(output * k^2): it grows with the source at large reductions (k^2 ~ 4 x the
+// source texels per output texel, and up to kMaxArea^2 near a lat-long source's poles).
+//
+// Conservative remapping (reductions): where every source texel is at most 1/kSplatRatio of
+// the output texel's extent (the source's sparsest density over the output's densest) and the
+// output texel is at most kMaxAnisotropy times longer than wide (disks' rims aside), the
+// texel is instead the mean of the source texels (box reconstruction: texel values are texel
+// averages) weighted by their overlap with it. One pass over the source distributes each
+// texel's exact solid angle (Mapping::texelSolidAngle) over the output texels its footprint
+// covers: the footprint's four corners, mapped to the output's texel coordinates, make a
+// quadrilateral, and each output texel receives the texel's solid angle times the share of
+// the quadrilateral's area clipped to it. Texels whose corners fall on different faces or
+// across a seam, a pole or a disk's rim, or whose box spans more than kMaxSpan output
+// texels per axis, are cut into kHardSplit^2 sub-cells instead, each given whole to the
+// output texel holding its centre. Every source texel's solid angle is handed out exactly
+// once, so the energy sum(Omega * value) is kept, and the output value sum(w * value) / sum(w) keeps a constant map constant to rounding.
+// This is first-order conservative remapping (P. W. Jones, "First- and Second-Order
+// Conservative Remapping Schemes for Grids in Spherical Coordinates", Monthly Weather Review
+// 127, 1999), with the footprints' edges straightened in the output's (u, v). Its cost is
+// O(source + output). The sums are kept per fixed chunk of source rows (kSplatChunks, or
+// fewer so that they fit kSplatBudget) and added in chunk order, so the result does not
+// depend on the thread count.
+//
+// Where the two meet (kSplatRatio) their results agree to the bounds of
+// tests/unit/test_area_splat.cpp; docs/performance.md has the measurements behind the choice.
+// The GPU (shaders/convert.frag) runs the footprint integral everywhere.
 #include "envmap/formats.h"
 #include "kernels.h"
 #include "shared_constants.h"
 
+#include "envmap/parallel.h"
+
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <vector>
 
 namespace envmap::detail {
 
@@ -24,6 +56,12 @@ namespace {
 
 constexpr int kMaxArea = shared::AREA_MAX;              // at most 32 x 32 sub-samples per output texel
 constexpr double kOversample = shared::AREA_OVERSAMPLE;  // sub-samples per source texel, per axis
+constexpr double kSplatRatio = 4.0;       // remap where source texels are <= 1/4 of the output texel
+constexpr double kMaxAnisotropy = 4.0;  // ... and the output texel is at most 4:1 (disks aside)
+constexpr int kMaxSpan = 4;               // output texels per axis a source texel's box may split over
+constexpr int kHardSplit = 4;             // sub-cells per axis of a texel that is not clipped
+constexpr int kSplatChunks = 8;           // fixed chunks of source rows, each with its own sums...
+constexpr std::size_t kSplatBudget = std::size_t(128) << 20;  // ... fewer when they would pass 128 MiB
 
 // Sub-samples per axis for output texel [bu] x [bv] of format M read from source format S.
 template <class M, class S>
@@ -109,24 +147,271 @@ void areaTexel(const ConvertJob& job, int face, int x, int y, RowsOf<M>& rows, f
     job.sampler.sample(job.sourceDirection(M::toDirection(face, uc, vc)), out);
 }
 
-template <class M, class S> RowRange areaRows(const ConvertJob& job) {
-    return [&job](std::int64_t begin, std::int64_t end) {
+// Texel coordinate where texel i covers [i, i + 1) for either grid (clipped at a node
+// grid's ends).
+inline double texelCoord(Grid g, double u, int n) { return gridToTexel<double>(g, u, n) + 0.5; }
+
+// Signed area of a polygon (shoelace formula).
+inline double polygonArea(const Vec2d* p, int n) {
+    double a = 0;
+    for (int i = 0; i < n; ++i) {
+        const Vec2d& q = p[i];
+        const Vec2d& r = p[(i + 1) % n];
+        a += q.x * r.y - r.x * q.y;
+    }
+    return 0.5 * a;
+}
+
+// Area and centroid of a polygon.
+inline double polygonCentroid(const Vec2d* p, int n, Vec2d& centroid) {
+    double a = 0;
+    Vec2d c(0.0);
+    for (int i = 0; i < n; ++i) {
+        const Vec2d& q = p[i];
+        const Vec2d& r = p[(i + 1) % n];
+        const double cross = q.x * r.y - r.x * q.y;
+        a += cross;
+        c += (q + r) * cross;
+    }
+    centroid = std::abs(a) > 0 ? c / (3.0 * a) : p[0];
+    return std::abs(0.5 * a);
+}
+
+// Area of quadrilateral `quad` inside the unit square [i, i + 1] x [j, j + 1], and the
+// centroid of that part: Sutherland and Hodgman's clipping ("Reentrant Polygon Clipping",
+// CACM 17(1), 1974) against its four sides.
+inline double clippedArea(const Vec2d (&quad)[4], int i, int j, Vec2d& centroid) {
+    Vec2d a[12], b[12];
+    int n = 4;
+    std::copy(quad, quad + 4, a);
+    auto clip = [&](int axis, double bound, bool keepBelow) {
+        int m = 0;
+        for (int k = 0; k < n; ++k) {
+            const Vec2d& p = a[k];
+            const Vec2d& q = a[(k + 1) % n];
+            const double dp = keepBelow ? bound - p[axis] : p[axis] - bound, dq = keepBelow ? bound - q[axis] : q[axis] - bound;
+            if (dp >= 0) b[m++] = p;
+            if ((dp >= 0) != (dq >= 0)) b[m++] = p + (q - p) * (dp / (dp - dq));
+        }
+        n = m;
+        std::copy(b, b + m, a);
+    };
+    clip(0, i, false);
+    clip(0, i + 1, true);
+    clip(1, j, false);
+    clip(1, j + 1, true);
+    return n >= 3 ? polygonCentroid(a, n, centroid) : 0.0;
+}
+
+// Inverse of texelCoord.
+inline double texelToUv(Grid g, double t, int n) { return g == Grid::Cell ? t / n : n > 1 ? (t - 0.5) / (n - 1) : 0.5; }
+
+// The conservative remapping's sums: per output texel, sum(w * value) per channel, then sum(w).
+struct SplatSums {
+    int stride = 0;
+    std::vector<double> sums;
+    const double* at(std::size_t texel) const { return sums.data() + texel * std::size_t(stride); }
+};
+
+// Whether output texel (face, x, y) of format M takes the remapped value: the source's
+// sparsest density, where the texel centre falls in it, at least kSplatRatio times the
+// output's densest.
+template <class M, class S> bool remapHere(const ConvertJob& job, int face, double uc, double vc) {
+    const FaceUV<double> sp = S::toFace(job.sourceDirection(M::toDirection(face, uc, vc)));
+    const double src = S::texelDensity(job.source.faceWidth(), job.source.faceHeight(), sp.u, sp.v).minPerRad;
+    const TexelDensity out = M::texelDensity(job.dst.faceWidth(), job.dst.faceHeight(), uc, vc);
+    // Next to a lat-long output's poles (texels up to 20:1) the remapping's straightened edges
+    // cost more than the footprint integral's quadrature (3x its error at the pole rows); at a
+    // disk's rim it is the other way round (the integral loses 1e-2 of a sun's energy there).
+    return src >= kSplatRatio * out.maxPerRad && (M::disk || out.maxPerRad <= kMaxAnisotropy * out.minPerRad);
+}
+
+// One chunk of source rows [begin, end) distributed into `acc`.
+template <class M, class S>
+void remapChunk(const ConvertJob& job, const std::vector<double>& omega, std::int64_t begin, std::int64_t end, double* acc) {
+    const EnvMap& src = job.source;
+    const Grid sg = src.grid(), og = job.options.grid;
+    const int sw = src.faceWidth(), sh = src.faceHeight(), channels = src.channels(), stride = channels + 1;
+    const int fw = job.dst.faceWidth(), fh = job.dst.faceHeight();
+    const bool repair = job.options.nan == NanPolicy::Repair;
+    const Mat3d toOutput = glm::transpose(job.toSource);
+    auto target = [&](int face, double u, double v) {
+        const Vec3d d = S::toDirection(face, u, v);
+        return M::toFace(job.rotate ? toOutput * d : d);
+    };
+    std::vector<FaceUV<double>> top(std::size_t(sw) + 1), bottom(std::size_t(sw) + 1);
+    std::vector<double> ub(std::size_t(sw) + 1);
+    for (int x = 0; x <= sw; ++x) ub[std::size_t(x)] = x < sw ? gridTexelBounds<double>(sg, x, sw).x : gridTexelBounds<double>(sg, sw - 1, sw).y;
+    float value[4];
+    for (std::int64_t r = begin; r < end; ++r) {
+        const int face = int(r / sh), y = int(r % sh);
+        const Vec2d bv = gridTexelBounds<double>(sg, y, sh);
+        const double vc = gridCentre<double>(sg, y, sh);
+        // The corners of the row's top edge are the previous row's bottom edge.
+        if (r > begin && y > 0) std::swap(top, bottom);
+        for (int x = 0; x <= sw; ++x) {
+            if (!(r > begin && y > 0)) top[std::size_t(x)] = target(face, ub[std::size_t(x)], bv.x);
+            bottom[std::size_t(x)] = target(face, ub[std::size_t(x)], bv.y);
+        }
+        const ConstImageView in = src.face(face);
+        const double* om = omega.data() + std::size_t(y) * sw;
+        for (int x = 0; x < sw; ++x) {
+            const double w = om[x];
+            if (!(w > 0)) continue;  // wholly outside a disk
+            const float* texel = in.at(x, y);
+            for (int c = 0; c < channels; ++c) value[c] = repair && !std::isfinite(texel[c]) ? 0.0f : texel[c];
+            auto add = [&](int tf, int tx, int ty, double wt) {
+                double* a = acc + (std::size_t(tf * fh + ty) * fw + std::size_t(tx)) * std::size_t(stride);
+                for (int c = 0; c < channels; ++c) a[c] += wt * value[c];
+                a[channels] += wt;
+            };
+            const FaceUV<double> c[4] = {top[std::size_t(x)], top[std::size_t(x) + 1], bottom[std::size_t(x)], bottom[std::size_t(x) + 1]};
+            const FaceUV<double> centre = target(face, gridCentre<double>(sg, x, sw), vc);
+            double u0 = centre.u, u1 = centre.u, v0 = centre.v, v1 = centre.v;
+            bool split = true;
+            for (const FaceUV<double>& q : c) {
+                split &= q.face == centre.face;
+                u0 = std::min(u0, q.u), u1 = std::max(u1, q.u), v0 = std::min(v0, q.v), v1 = std::max(v1, q.v);
+            }
+            // A box across a seam or a pole is not the footprint: it wraps (u spans most of [0, 1]).
+            split &= u1 - u0 < 0.5 && v1 - v0 < 0.5;
+            if constexpr (M::disk) split &= M::inDomain(u0, v0) && M::inDomain(u1, v0) && M::inDomain(u0, v1) && M::inDomain(u1, v1);
+            const double tu0 = std::clamp(texelCoord(og, u0, fw), 0.0, double(fw)), tu1 = std::clamp(texelCoord(og, u1, fw), 0.0, double(fw));
+            const double tv0 = std::clamp(texelCoord(og, v0, fh), 0.0, double(fh)), tv1 = std::clamp(texelCoord(og, v1, fh), 0.0, double(fh));
+            const int x0 = std::min(fw - 1, int(tu0)), x1 = std::min(fw - 1, int(tu1));
+            const int y0 = std::min(fh - 1, int(tv0)), y1 = std::min(fh - 1, int(tv1));
+            if (!split || x1 - x0 >= kMaxSpan || y1 - y0 >= kMaxSpan) {
+                // Whole sub-cells (kHardSplit^2 of them) to the texels holding their centres.
+                const double su = (ub[std::size_t(x) + 1] - ub[std::size_t(x)]) / kHardSplit, sv = (bv.y - bv.x) / kHardSplit;
+                for (int j = 0; j < kHardSplit; ++j)
+                    for (int i = 0; i < kHardSplit; ++i) {
+                        const FaceUV<double> q = target(face, ub[std::size_t(x)] + (i + 0.5) * su, bv.x + (j + 0.5) * sv);
+                        add(q.face, std::clamp(int(texelCoord(og, q.u, fw)), 0, fw - 1),
+                            std::clamp(int(texelCoord(og, q.v, fh)), 0, fh - 1), w / (kHardSplit * kHardSplit));
+                    }
+                continue;
+            }
+            if (x0 == x1 && y0 == y1) {
+                add(centre.face, x0, y0, w);
+                continue;
+            }
+            // The footprint as the quadrilateral of its corners in output texel coordinates,
+            // clipped to each output texel it reaches: its share is the clipped area's.
+            const Vec2d quad[4] = {{texelCoord(og, c[0].u, fw), texelCoord(og, c[0].v, fh)},
+                                   {texelCoord(og, c[1].u, fw), texelCoord(og, c[1].v, fh)},
+                                   {texelCoord(og, c[3].u, fw), texelCoord(og, c[3].v, fh)},
+                                   {texelCoord(og, c[2].u, fw), texelCoord(og, c[2].v, fh)}};
+            // Each part weighted by the output's dOmega/(du dv) at its centroid: where that
+            // varies fast (next to a lat-long output's poles) area alone would misplace the
+            // solid angle.
+            double area[kMaxSpan * kMaxSpan], total = 0, weighted = 0;
+            for (int j = y0; j <= y1; ++j)
+                for (int i = x0; i <= x1; ++i) {
+                    Vec2d g;
+                    double& a = area[(j - y0) * kMaxSpan + (i - x0)];
+                    a = clippedArea(quad, i, j, g);
+                    total += a;
+                    if (a > 0) a *= M::solidAngleDensity(texelToUv(og, g.x, fw), texelToUv(og, g.y, fh));
+                    weighted += a;
+                }
+            const double whole = std::abs(polygonArea(quad, 4));
+            if (total > 0.999 * whole && weighted > 0) {
+                total = weighted;
+                for (int j = y0; j <= y1; ++j)
+                    for (int i = x0; i <= x1; ++i)
+                        if (const double a = area[(j - y0) * kMaxSpan + (i - x0)]; a > 0) add(centre.face, i, j, w * (a / total));
+                continue;
+            }
+            // A folded quadrilateral (next to a singular point of the output mapping): the box.
+            double fu[kMaxSpan], fv[kMaxSpan];
+            auto fractions = [](double t0, double t1, int i0, int i1, double* f) {
+                if (i0 == i1 || !(t1 > t0)) {
+                    f[0] = 1;
+                    for (int i = 1; i <= i1 - i0; ++i) f[i] = 0;
+                    return;
+                }
+                for (int i = i0; i <= i1; ++i) f[i - i0] = (std::min(t1, double(i + 1)) - std::max(t0, double(i))) / (t1 - t0);
+            };
+            fractions(tu0, tu1, x0, x1, fu);
+            fractions(tv0, tv1, y0, y1, fv);
+            for (int j = y0; j <= y1; ++j)
+                for (int i = x0; i <= x1; ++i)
+                    if (const double f = fu[i - x0] * fv[j - y0]; f > 0) add(centre.face, i, j, w * f);
+        }
+    }
+}
+
+// The remapping's sums over the whole source, or null where no output texel takes them
+// (the source is not kSplatRatio times denser than the output anywhere).
+template <class M, class S> std::shared_ptr<const SplatSums> remapSums(const ConvertJob& job) {
+    const EnvMap& src = job.source;
+    const double ratio = S::cubeEquivalent(src.size()) / M::cubeEquivalent(job.dst.size());
+    if (ratio < kSplatRatio) return nullptr;
+    const int sw = src.faceWidth(), sh = src.faceHeight(), stride = src.channels() + 1;
+    // Exact solid angles of one face's texels (every face has the same ones).
+    std::vector<double> omega(std::size_t(sw) * sh);
+    parallelFor(sh, job.options.threads, [&](std::int64_t b, std::int64_t e, int) {
+        for (std::int64_t y = b; y < e; ++y) {
+            double* row = omega.data() + std::size_t(y) * sw;
+            if constexpr (S::rowsAlike) std::fill_n(row, sw, S::texelSolidAngle(src.grid(), src.size(), 0, int(y)));
+            else
+                for (int x = 0; x < sw; ++x) row[x] = S::texelSolidAngle(src.grid(), src.size(), x, int(y));
+        }
+    });
+    auto out = std::make_shared<SplatSums>();
+    out->stride = stride;
+    const std::size_t size = job.dst.texelCount() * std::size_t(stride);
+    const std::int64_t rows = std::int64_t(sh) * src.faceCount();
+    const int chunks = int(std::clamp<std::int64_t>(std::int64_t(kSplatBudget / (size * sizeof(double))), 1,
+                                                    std::min<std::int64_t>(kSplatChunks, rows)));
+    std::vector<std::vector<double>> partial(static_cast<std::size_t>(chunks));
+    parallelFor(
+        chunks, job.options.threads,
+        [&](std::int64_t b, std::int64_t e, int) {
+            for (std::int64_t i = b; i < e; ++i) {
+                std::vector<double>& acc = partial[std::size_t(i)];
+                acc.assign(size, 0.0);
+                remapChunk<M, S>(job, omega, rows * i / chunks, rows * (i + 1) / chunks, acc.data());
+            }
+        },
+        1);
+    out->sums = std::move(partial[0]);
+    parallelFor(std::int64_t(size), job.options.threads, [&](std::int64_t b, std::int64_t e, int) {
+        for (std::size_t i = 1; i < partial.size(); ++i)
+            for (std::int64_t j = b; j < e; ++j) out->sums[std::size_t(j)] += partial[i][std::size_t(j)];
+    });
+    return out;
+}
+
+template <class M, class S> RowRange areaRows(const ConvertJob& job, bool allowRemap) {
+    std::shared_ptr<const SplatSums> remap = allowRemap ? remapSums<M, S>(job) : nullptr;
+    return [&job, remap](std::int64_t begin, std::int64_t end) {
         EnvMap& dst = job.dst;
         const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
         RowsOf<M> rows;
         for (std::int64_t r = begin; r < end; ++r) {
             const int face = int(r / fh), y = int(r % fh);
             float* out = dst.face(face).row(y);
-            for (int x = 0; x < fw; ++x, out += channels) areaTexel<M, S>(job, face, x, y, rows, out);
+            const double vc = gridCentre<double>(job.options.grid, y, fh);
+            for (int x = 0; x < fw; ++x, out += channels) {
+                if (remap) {
+                    const double* s = remap->at(std::size_t(r) * fw + std::size_t(x));
+                    if (s[channels] > 0 && remapHere<M, S>(job, face, gridCentre<double>(job.options.grid, x, fw), vc)) {
+                        for (int c = 0; c < channels; ++c) out[c] = float(s[c] / s[channels]);
+                        continue;
+                    }
+                }
+                areaTexel<M, S>(job, face, x, y, rows, out);
+            }
         }
     };
 }
 
 }  // namespace
 
-RowRange areaKernel(const ConvertJob& job) {
+RowRange areaKernel(const ConvertJob& job, bool remap) {
     return visit(job.options.to, [&](auto m) {
-        return visit(job.source.format(), [&](auto s) { return areaRows<decltype(m), decltype(s)>(job); });
+        return visit(job.source.format(), [&](auto s) { return areaRows<decltype(m), decltype(s)>(job, remap); });
     });
 }
 

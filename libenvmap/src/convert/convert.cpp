@@ -38,6 +38,10 @@ Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg) {
 }
 
 EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) {
+    return detail::convertArea(src, o, true, stats);
+}
+
+EnvMap detail::convertArea(const EnvMap& src, const ConvertOptions& o, bool remap, ConvertStats* stats) {
     const auto t0 = std::chrono::steady_clock::now();
     if (src.empty()) throw Error(Error::Kind::Usage, "convert: the source map is empty");
     const int size = o.size > 0 ? o.size : defaultSize(src.format(), src.size(), o.to);
@@ -56,7 +60,7 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
     const EnvSampler sampler(src, o.filter == Filter::Area ? Filter::Bilinear : o.filter, o.nan == NanPolicy::Repair);
     const detail::ConvertJob job{src, sampler, dst, o, glm::transpose(o.rotation), o.rotation != Mat3d(1.0)};
 
-    const detail::RowRange kernel = o.filter == Filter::Area ? detail::areaKernel(job) : detail::pointKernel(job);
+    const detail::RowRange kernel = o.filter == Filter::Area ? detail::areaKernel(job, remap) : detail::pointKernel(job);
     const std::int64_t rows = std::int64_t(dst.faceHeight()) * dst.faceCount();
     std::atomic<std::int64_t> done{0};
     std::atomic<bool> cancelled{false};

@@ -2,6 +2,7 @@
 // kernels themselves, one per family of filters.
 //   cpu.cpp   nearest, bilinear and bicubic: a point lookup per output texel centre
 //   area.cpp  area: the solid-angle-weighted mean over each output texel's footprint
+//             (footprint integral, or conservative remapping for reductions)
 #pragma once
 
 #include "envmap/convert.h"
@@ -28,6 +29,11 @@ struct ConvertJob {
 // made once per conversion, so what it precomputes is shared by every chunk.
 using RowRange = std::function<void(std::int64_t begin, std::int64_t end)>;
 RowRange pointKernel(const ConvertJob& job);
-RowRange areaKernel(const ConvertJob& job);
+// `remap` false: the footprint integral for every texel (area.cpp), as the GPU computes it.
+RowRange areaKernel(const ConvertJob& job, bool remap = true);
+
+// convert() with the area filter's choice between its two methods made by `remap` (true: as
+// convert() does), so that the tests can compare them.
+EnvMap convertArea(const EnvMap& src, const ConvertOptions& o, bool remap, ConvertStats* stats = nullptr);
 
 }  // namespace envmap::detail
