@@ -170,7 +170,7 @@ TEST(Cli, InfoJsonReportsTheFileAndItsStatistics) {
     EXPECT_EQ(j["channels"], 3);
     EXPECT_EQ(j["grid"], "cell");
     EXPECT_EQ(j["file_format"], "openexr");
-    EXPECT_EQ(j["exr_envmap"], "");
+    EXPECT_TRUE(j["exr_envmap"].is_null());  // absent: null, not ""
     EXPECT_EQ(j["nan"], 0);
     // Statistics against the pixels read here.
     const Image img = readImage(kSample);
@@ -265,12 +265,12 @@ TEST(Cli, JsonCarriesItsSchemaAndErrorsComeAsJsonToo) {
     TempDir dir;
     const Result ok = envmapRun("info --json " + q(kSample), dir);
     ASSERT_EQ(ok.code, 0) << ok.err;
-    EXPECT_EQ(nlohmann::json::parse(ok.out).at("schema"), 1);
+    EXPECT_EQ(nlohmann::json::parse(ok.out).at("schema"), 2);
     const Result bad = envmapRun("convert " + q(dir / "missing.exr") + " " + q(dir / "o.exr") + " --to cube --json", dir);
     EXPECT_EQ(bad.code, 3);
     EXPECT_NE(bad.err.find("error: "), std::string::npos) << bad.err;  // the text stays on stderr
     const auto j = nlohmann::json::parse(bad.out);
-    EXPECT_EQ(j.at("schema"), 1);
+    EXPECT_EQ(j.at("schema"), 2);
     EXPECT_EQ(j.at("error").at("kind"), "input");
     EXPECT_EQ(j.at("error").at("exit_code"), 3);
     EXPECT_NE(j.at("error").at("message").get<std::string>().find("missing.exr"), std::string::npos);
@@ -279,6 +279,58 @@ TEST(Cli, JsonCarriesItsSchemaAndErrorsComeAsJsonToo) {
     EXPECT_EQ(nlohmann::json::parse(usage.out).at("error").at("kind"), "usage");
     // Without --json nothing goes to stdout on an error.
     EXPECT_TRUE(envmapRun("convert a.exr b.exr --to nowhere", dir).out.empty());
+}
+
+// Every command takes --quiet (and -q); every --json object has "warnings", also those that
+// --quiet kept off stderr, and null where a value is absent; options that would have no
+// effect are refused.
+TEST(Cli, QuietWarningsNullsAndOptionsWithoutEffect) {
+    TempDir dir;
+    for (const char* cmd : {"convert", "info", "analyze", "bake", "preview"})
+        EXPECT_NE(envmapRun(std::string(cmd) + " --help", dir).out.find("--quiet"), std::string::npos) << cmd;
+    // A half output of values beyond 65504 warns; --quiet keeps stderr clean, --json still has it.
+    const std::string hot = dir / "hot.exr";
+    {
+        EnvMap m(Format::LatLong, 16, 3);
+        for (float& v : m.storage().pixels()) v = 1e6f;
+        writeEnvMap(m, hot);
+    }
+    const Result loud = envmapRun("convert " + q(hot) + " " + q(dir / "h.exr") + " --to cube --size 4 --half --json", dir);
+    ASSERT_EQ(loud.code, 0) << loud.err;
+    EXPECT_NE(loud.err.find("warning: "), std::string::npos);
+    const Result quiet = envmapRun("convert " + q(hot) + " " + q(dir / "h.exr") + " --to cube --size 4 --half --json -q", dir);
+    ASSERT_EQ(quiet.code, 0) << quiet.err;
+    EXPECT_EQ(quiet.err, "");
+    const auto w = nlohmann::json::parse(quiet.out).at("warnings");
+    ASSERT_EQ(w.size(), 1u) << quiet.out;
+    EXPECT_NE(w[0].get<std::string>().find("clamped to the half-float range"), std::string::npos);
+    // No warning: an empty list, in every command's object.
+    for (const std::string& cmd : {"info " + q(kSample), std::string("analyze --format cube --size 8"),
+                                   "convert " + q(kSample) + " " + q(dir / "c.exr") + " --to cube --size 8"}) {
+        const Result r = envmapRun(cmd + " --json", dir);
+        ASSERT_EQ(r.code, 0) << cmd << r.err;
+        const auto j = nlohmann::json::parse(r.out);
+        EXPECT_TRUE(j.at("warnings").is_array() && j.at("warnings").empty()) << cmd;
+        EXPECT_EQ(j.at("schema"), 2);
+    }
+    // Options without effect in the combination given: usage errors naming the option.
+    struct Case {
+        std::string args, option;
+    };
+    for (const Case& c : std::vector<Case>{{"analyze --format cube --size 8 --plot " + q(dir / "p.png"), "--plot"},
+                                           {"analyze --format cube --size 8 --budget 100", "--budget"},
+                                           {"analyze --compare --budget 1000 --size 8", "--size"},
+                                           {"analyze --format cube --size 8 --layout vcross", "--layout"},
+                                           {"analyze --format cube --size 8 --in-grid node", "--in-grid"}}) {
+        const Result r = envmapRun(c.args, dir);
+        EXPECT_EQ(r.code, 2) << c.args;
+        EXPECT_NE(r.err.find(c.option + " has no effect"), std::string::npos) << c.args << ": " << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir / "p.png"));
+    // Short options other than -h and -q are unknown options, not file names.
+    const Result x = envmapRun("convert -x " + q(kSample) + " " + q(dir / "x.exr") + " --to cube", dir);
+    EXPECT_EQ(x.code, 2);
+    EXPECT_NE(x.err.find("unknown option -x"), std::string::npos) << x.err;
 }
 
 TEST(Cli, HelpCommandEqualsTheCommandsOwnHelp) {

@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -55,6 +56,10 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& 
             values_[name] = value;
         } else if (a == "-h") {
             values_["help"] = "";
+        } else if (a == "-q" && find("quiet")) {
+            values_["quiet"] = "";
+        } else if (a.size() > 1 && a[0] == '-' && !(std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.')) {
+            throw Error(Error::Kind::Usage, "unknown option " + a + " (see --help)");
         } else {
             positional_.push_back(a);
         }
@@ -292,23 +297,52 @@ int dispatch(const char* program, const std::vector<Command>& table, const std::
     return kUsage;
 }
 
+namespace {
+
+std::vector<std::string>& runWarnings() {
+    static std::vector<std::string> w;
+    return w;
+}
+
+void emptyStringsToNull(nlohmann::json& j) {
+    if (j.is_string() && j.get_ref<const std::string&>().empty()) j = nullptr;
+    else if (j.is_structured())
+        for (auto& v : j) emptyStringsToNull(v);
+}
+
+}  // namespace
+
 void printJson(const nlohmann::json& j) {
     nlohmann::json out = j;
-    if (out.is_object()) out["schema"] = kJsonSchema;
+    emptyStringsToNull(out);
+    if (out.is_object()) {
+        out["schema"] = kJsonSchema;
+        if (!out.contains("warnings")) out["warnings"] = runWarnings();
+    }
     std::cout << out.dump(2) << std::endl;
 }
 
-void warn(const std::string& message) { std::cerr << "envmap: warning: " << message << std::endl; }
+void refuseUnless(const Args& a, bool applies, std::initializer_list<const char*> options, const std::string& why) {
+    if (applies) return;
+    for (const char* o : options)
+        if (a.has(o)) throw Error(Error::Kind::Usage, std::string("--") + o + " has no effect " + why);
+}
+
+void warn(const std::string& message, bool silent) {
+    runWarnings().push_back(message);
+    if (!silent) std::cerr << "envmap: warning: " << message << std::endl;
+}
 
 void warnWriteReport(const WriteReport& wr, bool quiet) {
-    if (quiet) return;
     if (wr.clampedHalf > 0)
-        warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)");
-    if (wr.clampedLdr > 0) warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode");
-    if (wr.alphaDropped) warn("the output format holds no alpha channel: alpha was left out");
-    for (const auto& t : wr.staleTempsRemoved) warn("removed " + t + ", left behind by an earlier run that was killed");
+        warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)", quiet);
+    if (wr.clampedLdr > 0)
+        warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode", quiet);
+    if (wr.alphaDropped) warn("the output format holds no alpha channel: alpha was left out", quiet);
+    for (const auto& t : wr.staleTempsRemoved)
+        warn("removed " + t + ", left behind by an earlier run that was killed", quiet);
     for (const auto& f : wr.hardLinksDetached)
-        warn(f + " had other hard links: they keep the earlier contents (outputs are replaced, not rewritten)");
+        warn(f + " had other hard links: they keep the earlier contents (outputs are replaced, not rewritten)", quiet);
 }
 
 }  // namespace envmap::cli

@@ -102,11 +102,20 @@ bool stderrIsTerminal();
 // The version of the shape of every --json output, printed as its "schema" key: raised when a
 // key changes meaning or goes away. A failed command with --json prints
 // {"error": {"kind", "message", "exit_code"}, "schema"} on stdout besides the text on stderr.
-inline constexpr int kJsonSchema = 1;
-void printJson(const nlohmann::json& j);  // adds "schema" to an object
-void warn(const std::string& message);  // "envmap: warning: ..." on stderr
+// 2: "warnings" in every object, null for absent values (was "").
+inline constexpr int kJsonSchema = 2;
+// Prints an object with "schema" and "warnings" (every warning of this run, also those --quiet
+// kept off stderr) added, and empty strings made null: a value that is absent reads as null
+// in every command's output.
+void printJson(const nlohmann::json& j);
+// A usage error naming the first of `options` given on the command line, when `applies` is
+// false: an option that would have no effect is refused, not ignored ("--plot has no effect
+// without --compare").
+void refuseUnless(const Args& a, bool applies, std::initializer_list<const char*> options, const std::string& why);
+// "envmap: warning: ..." on stderr unless `silent` (--quiet); kept for --json's "warnings".
+void warn(const std::string& message, bool silent = false);
 // The warnings a write can raise: values clamped to half or clipped to 8 bits, alpha left out,
-// stale temporaries of killed runs removed. Nothing when `quiet`.
+// stale temporaries of killed runs removed. Not printed when `quiet`.
 void warnWriteReport(const WriteReport& report, bool quiet);
 
 // Subcommands: name, one-line summary, entry point.

@@ -36,6 +36,7 @@ std::vector<OptionSpec> spec() {
         {"plot", true, "--compare: write the distributions as a PNG plot", "FILE"},
         {"threads", true, "worker threads (0 = all; results do not depend on it)", "N"},
         {"json", false, "print one JSON object"},
+        {"quiet", false, "no 'wrote' lines or warnings on the terminal"},
         {"help", false, "this text"},
     };
     for (auto& o : readOptionSpecs()) s.push_back(o);
@@ -171,7 +172,7 @@ void writeMaps(Format f, int size, Grid g, Layout requested, const std::string& 
         written.push_back(f2);
     if (!quiet)
         for (const auto& w : written) std::cout << "wrote " << w << "\n";
-    if (plot::fontPath().empty()) warn("no TrueType font found (install fonts-dejavu-core): the PNGs carry no labels");
+    if (plot::fontPath().empty()) warn("no TrueType font found (install fonts-dejavu-core): the PNGs carry no labels", quiet);
 }
 
 int runCompare(const Args& a) {
@@ -212,7 +213,7 @@ int runCompare(const Args& a) {
                                          "every format at a budget of " + std::to_string(budget) + " texels (" +
                                              std::string(toString(g)) + " grid); bins are log-spaced");
         const auto rep = writeImage(img, a.get("plot"));
-        if (!a.has("json"))
+        if (!a.has("json") && !a.has("quiet"))
             for (const auto& f : rep.files) std::cout << "wrote " << f << "\n";
     }
     if (a.has("json")) {
@@ -256,7 +257,13 @@ int cmdAnalyze(const std::vector<std::string>& argv) {
             sp);
         return kOk;
     }
-    if (a.has("compare")) return runCompare(a);
+    const bool compare = a.has("compare"), file = !a.positional().empty();
+    refuseUnless(a, !compare, {"format", "size", "layout", "maps"}, "with --compare (it sets every format's size from --budget)");
+    if (compare && file) throw Error(Error::Kind::Usage, "--compare takes no FILE");
+    refuseUnless(a, compare, {"budget", "plot"}, "without --compare");
+    refuseUnless(a, file, {"from", "in-layout", "in-grid", "in-colorspace"}, "without a FILE to read");
+    refuseUnless(a, a.has("maps"), {"layout"}, "without --maps (it is the layout of the maps' files)");
+    if (compare) return runCompare(a);
 
     Format f;
     int size;
@@ -285,7 +292,7 @@ int cmdAnalyze(const std::vector<std::string>& argv) {
     AnalyzeOptions o;
     o.threads = a.getInt("threads", 0);
     const SamplingStats s = analyzeSampling(f, size, g, o);
-    if (a.has("maps")) writeMaps(f, size, g, layout, a.get("maps"), o.threads, a.has("json"));
+    if (a.has("maps")) writeMaps(f, size, g, layout, a.get("maps"), o.threads, a.has("json") || a.has("quiet"));
     if (a.has("json")) printJson(statsJson(s, layout));
     else printStats(s, layout);
     return kOk;

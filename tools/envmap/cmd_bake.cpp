@@ -188,16 +188,14 @@ int cmdBake(const std::vector<std::string>& argv) {
     const Scene scene = loadBakeScene(a, scenePath, sr);
     if (a.has("at")) bo.position = Vec3d(parseTriple(a.get("at"), "--at"));
     else bo.position = findNode(scene, a.get("probe"));
-    if (!quiet && !json)
-        for (const auto& w : sr.warnings) warn(w);
+    for (const auto& w : sr.warnings) warn(w, quiet || json);
 
     Progress progress("baking", !json && !quiet);
     bo.progress = progress.callback();
     BakeReport br;
     EnvMap cube = bake(scene, bo, &br);
     progress.finish();
-    if (!quiet && !json)
-        for (const auto& w : br.warnings) warn(w);
+    for (const auto& w : br.warnings) warn(w, quiet || json);
 
     EnvMap result;
     ConvertStats cs;

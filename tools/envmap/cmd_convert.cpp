@@ -54,7 +54,7 @@ bool useGpu(const Args& a, bool quiet) {
     const Device device = parseModeOrThrow<Device>(a.get("device", "cpu"), "--device");
     if (device != Device::Auto) return device == Device::Gpu;
     const GpuInfo gi = gpuInfo();
-    if (!gi.available && !quiet) warn("--device auto: using the CPU (" + gi.reason + ")");
+    if (!gi.available) warn("--device auto: using the CPU (" + gi.reason + ")", quiet);
     return gi.available;
 }
 
@@ -148,9 +148,10 @@ int cmdConvert(const std::vector<std::string>& argv) {
     // The CLI counts what the library's per-tap repair does not need to.
     ConvertStats& stats = run.stats;
     if (stats.nonFiniteSource < 0) stats.nonFiniteSource = countNonFinite(src.storage());
-    if (stats.nonFiniteSource > 0 && !quiet)
+    if (stats.nonFiniteSource > 0)
         warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in +
-             (co.nan == NanPolicy::Repair ? " were set to 0" : " were kept"));
+                 (co.nan == NanPolicy::Repair ? " were set to 0" : " were kept"),
+             quiet);
 
     progress.phase("writing");
     const WriteReport wr = writeEnvMap(dst, out, wo);

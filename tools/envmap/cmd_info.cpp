@@ -17,6 +17,7 @@ namespace {
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
         {"json", false, "print as JSON"},
+        {"quiet", false, "no warnings on the terminal"},
         {"gpu", false, "describe the GPU back-end instead of a file (EGL vendor, GL renderer and version)"},
         {"help", false, "this text"},
     };

@@ -172,7 +172,7 @@ PreviewDevice deviceFrom(const Args& a, bool quiet, bool json) {
     const std::string device = a.get("device", "auto");
     if (device == "auto") {
         const GpuInfo gi = gpuInfo();
-        if (!gi.available && !quiet && !json) warn("--device auto: rendering on the CPU (" + gi.reason + ")");
+        if (!gi.available) warn("--device auto: rendering on the CPU (" + gi.reason + ")", quiet || json);
         return gi.available ? PreviewDevice::Gpu : PreviewDevice::Cpu;
     }
     if (auto d = parsePreviewDevice(device)) return *d;
@@ -202,7 +202,7 @@ Request requestFrom(const Args& a) {
 
 void warnStaleTemps(const WriteReport& wr, bool quiet) {
     for (const auto& t : wr.staleTempsRemoved)
-        if (!quiet) warn("removed " + t + ", left behind by an earlier run that was killed");
+        warn("removed " + t + ", left behind by an earlier run that was killed", quiet);
 }
 
 nlohmann::json envJson(const Request& r, const EnvMap& env) {
@@ -227,7 +227,7 @@ int runCompare(const Args& a, const Request& r, const EnvMap& env) {
     progress(0.0);
     const CompareResult c = previewCompare(env, co);
     progress.finish();
-    if (c.font.empty() && !r.quiet) warn("no TrueType font found (install fonts-dejavu-core): the sheet has no labels");
+    if (c.font.empty()) warn("no TrueType font found (install fonts-dejavu-core): the sheet has no labels", r.quiet);
     const WriteReport wr = writeImage(c.sheet, r.out);
     warnStaleTemps(wr, r.quiet);
     if (r.json) {
@@ -288,8 +288,7 @@ int runFrames(const Args& a, const Request& r, const EnvMap& env, const ReadOpti
     if (a.has("blend")) env2 = std::make_unique<EnvMap>(readEnvMap(a.get("blend"), ro));
     PreviewRenderer renderer(env, o, r.device, env2.get());
     const PreviewInfo& info = renderer.info();
-    if (!r.quiet && !r.json)
-        for (const auto& n : info.notes) warn(n);
+    for (const auto& n : info.notes) warn(n, r.quiet || r.json);
 
     const bool turntable = r.frames > 1 && !a.has("no-turntable");
     Progress progress("rendering", !r.json && !r.quiet);
@@ -315,8 +314,8 @@ int runFrames(const Args& a, const Request& r, const EnvMap& env, const ReadOpti
         progress(double(i + 1) / r.frames);
     }
     progress.finish();
-    if (clipped > 0 && !r.quiet && !r.json && r.tone == ToneCurve::Clamp && !r.exr)
-        warn(std::to_string(clipped) + " values outside [0,1] were clipped (--tone clamp)");
+    if (clipped > 0 && r.tone == ToneCurve::Clamp && !r.exr)
+        warn(std::to_string(clipped) + " values outside [0,1] were clipped (--tone clamp)", r.quiet || r.json);
     if (r.json) printRenderJson(r, env, info, total, jf);
     else if (!r.quiet)
         for (const auto& f : files) std::cout << f << "\n";
