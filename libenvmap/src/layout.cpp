@@ -14,6 +14,7 @@
 // Against the GL table (mapping/cube.h): ±X and ±Z are the GL faces mirrored left-right,
 // ±Y the GL faces mirrored top-bottom, and the grid is Grid::Node (divides by N-1).
 #include "envmap/layout.h"
+#include "layout_internal.h"
 
 #include "envmap/error.h"
 #include "envmap/formats.h"
@@ -232,3 +233,34 @@ std::vector<std::string> separateFaceNames(Format format) {
 }
 
 }  // namespace envmap
+
+namespace envmap::detail {
+
+bool rowsInOneFace(Format format, Layout layout) {
+    if (!layoutValidFor(format, layout)) return false;
+    if (layout == Layout::Single) return true;
+    const CubeLayoutDesc* d = cubeLayout(layout);
+    return d && d->cellsX == 1;
+}
+
+const float* packedRow(const EnvMap& map, Layout layout, int y, std::ptrdiff_t& step) {
+    const int n = map.faceWidth(), c = map.channels();
+    step = c;
+    if (layout == Layout::Single) return map.face(0).row(y);
+    const CubeLayoutDesc* d = cubeLayout(layout);
+    const int cy = y / n, fy = y % n;
+    for (int i = 0; i < 6; ++i) {
+        const Cell& cell = d->cells[std::size_t(i)];
+        if (cell.cy != cy) continue;
+        int sx = 0, sy = 0;
+        sourceTexel(cell.orient, n, 0, fy, sx, sy);  // where the stored row's first texel comes from
+        int ex = 0, ey = 0;
+        sourceTexel(cell.orient, n, n - 1, fy, ex, ey);
+        step = ex >= sx ? c : -c;
+        return map.face(i).at(sx, sy);
+    }
+    return nullptr;  // an unused cell: packLayout's layouts with one column have none
+}
+
+}  // namespace envmap::detail
+

@@ -9,6 +9,7 @@
 
 #include <envmap/error.h>
 #include <envmap/io.h>
+#include <envmap/layout.h>
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -21,6 +22,7 @@
 #include <Imath/half.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -341,4 +343,40 @@ TEST(Exr, PngGoesThroughTheOpenImageIOModule) {
     EXPECT_EQ(fi.pixelType, "uint8");
     ASSERT_EQ(back.channels(), 3);
     for (std::size_t i = 0; i < img.pixelCount() * 3; ++i) EXPECT_NEAR(back.data()[i], img.data()[i], 5e-3f);
+}
+
+// Maps whose layout keeps every row in one face (single, vstrip, OpenEXR's cube, its faces
+// mirrored) are written from the faces' own rows, a block of rows at a time, without a packed
+// copy: the file holds packLayout's pixels exactly (float) or their halves (half, values beyond
+// 65504 clamped), for one and for several blocks (OpenEXR threads 1 and 3) and every
+// channel count; the crosses, packed first, agree too.
+TEST(Exr, LayoutsWrittenByRowsHoldThePackedPixels) {
+    TempDir dir;
+    for (int channels : {1, 3, 4})
+        for (Layout layout : {Layout::ExrCube, Layout::VStrip, Layout::HCross, Layout::Single})
+            for (bool useHalf : {false, true})
+                for (int threads : {1, 3}) {
+                    const Format f = layout == Layout::Single ? Format::LatLong : Format::Cube;
+                    EnvMap m(f, f == Format::Cube ? 70 : 280, channels, layout == Layout::ExrCube ? Grid::Node : Grid::Cell);
+                    auto& px = m.storage().pixels();
+                    for (std::size_t i = 0; i < px.size(); ++i) px[i] = float(i % 9973) * 0.37f - 900.0f;
+                    px[5] = 1e6f;  // beyond half's range
+                    WriteOptions o;
+                    o.layout = layout;
+                    o.half = useHalf;
+                    o.threads = threads;
+                    const std::string path = dir / "rows.exr";
+                    const WriteReport rep = writeEnvMap(m, path, o);
+                    EXPECT_EQ(rep.clampedHalf, useHalf ? 1 : 0);
+                    const Image packed = packLayout(m, layout), back = readImage(path);
+                    ASSERT_EQ(back.width(), packed.width());
+                    ASSERT_EQ(back.height(), packed.height());
+                    ASSERT_EQ(back.channels(), packed.channels());
+                    for (std::size_t i = 0; i < packed.pixels().size(); ++i) {
+                        const float v = packed.pixels()[i];
+                        const float want = useHalf ? float(half(std::min(v, 65504.0f))) : v;
+                        ASSERT_EQ(back.pixels()[i], want) << toString(layout) << " channels " << channels << " half "
+                                                          << useHalf << " threads " << threads << " at " << i;
+                    }
+                }
 }

@@ -11,6 +11,7 @@
 // cell-grid lat-long EXR carries only our tags, so that OpenEXR tools do not read it half a
 // texel off.
 #include "io/io_internal.h"
+#include "layout_internal.h"
 
 #include "envmap/error.h"
 #include "envmap/io.h"
@@ -247,8 +248,19 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
                 else if (map.format() == Format::LatLong && map.grid() == Grid::Node)
                     attrs.emplace_back("textureformat", "LatLong Environment");
             }
-            const Image packed = packLayout(map, layout);
-            pending.push_back(io::writeTemp(packed, path, options, attrs, report));
+            if (ext == ".exr" && detail::rowsInOneFace(map.format(), layout)) {
+                // OpenEXR takes the faces' rows where they are: no packed copy of the map.
+                io::RowSource rows;
+                rows.width = map.faceWidth();
+                rows.height = map.faceHeight() * (layout == Layout::Single ? 1 : 6);
+                rows.channels = map.channels();
+                rows.row = [&map, layout](int y, std::ptrdiff_t& step) { return detail::packedRow(map, layout, y, step); };
+                if (layout == Layout::Single || layout == Layout::VStrip) rows.contiguous = map.storage().data();
+                pending.push_back(io::writeTemp(rows, path, options, attrs, report));
+            } else {
+                const Image packed = packLayout(map, layout);
+                pending.push_back(io::writeTemp(packed, path, options, attrs, report));
+            }
         } else {
             const std::vector<std::string> names = separateFaceNames(map.format());
             const int n = map.faceWidth(), c = map.channels();

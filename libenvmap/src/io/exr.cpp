@@ -30,6 +30,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <unistd.h>
@@ -220,7 +221,8 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
     }
 }
 
-oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& options, std::string& error) {
+oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& options, std::string& error,
+                          const RowSource* rows) {
     bool created = false;
     FdOStream stream(r.fd, r.name);
     try {
@@ -268,22 +270,50 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
         created = true;
         // OpenEXR's writer converts no pixel types: halves are made here (round to nearest even),
         // finite values beyond the half range clamped to +-65504 rather than made infinite.
-        const float* src = static_cast<const float*>(r.pixels);
-        const std::size_t count = std::size_t(r.width) * std::size_t(r.height) * std::size_t(r.channels);
-        std::vector<half> halves(type == Imf::HALF ? count : 0);
-        for (std::size_t i = 0; i < halves.size(); ++i) {
-            const float v = src[i];
-            halves[i] = half(std::isfinite(v) && std::abs(v) > 65504.0f ? std::copysign(65504.0f, v) : v);
-        }
         const std::size_t size = type == Imf::HALF ? sizeof(half) : sizeof(float);
         const std::size_t px = size * std::size_t(r.channels), row = px * std::size_t(r.width);
-        char* base = type == Imf::HALF ? reinterpret_cast<char*>(halves.data())
-                                       : const_cast<char*>(reinterpret_cast<const char*>(src));
-        Imf::FrameBuffer fb;
-        for (int c = 0; c < r.channels; ++c)
-            fb.insert(name(c), Imf::Slice(type, base + size * std::size_t(c), px, row));
-        out.setFrameBuffer(fb);
-        out.writePixels(r.height);
+        auto insertSlices = [&](char* base) {
+            Imf::FrameBuffer fb;
+            for (int c = 0; c < r.channels; ++c)
+                fb.insert(name(c), Imf::Slice(type, base + size * std::size_t(c), px, row));
+            out.setFrameBuffer(fb);
+        };
+        if (r.pixels && type == Imf::FLOAT) {  // the caller's floats as they are
+            insertSlices(const_cast<char*>(static_cast<const char*>(r.pixels)));
+            out.writePixels(r.height);
+        } else {
+            // Blocks of rows converted into one buffer, each written before the next is made:
+            // enough rows per block for every thread of OpenEXR's pool to compress its own
+            // chunks (ZIP's are 16 rows, PIZ's and DWAB's 32, DWAA's 32; 64 per thread covers
+            // them all).
+            const int block = std::min(r.height, 64 * std::max(1, Imf::globalThreadCount()));
+            std::vector<char> buffer(row * std::size_t(block));
+            const float* whole = static_cast<const float*>(r.pixels);
+            const std::ptrdiff_t rowFloats = std::ptrdiff_t(r.width) * r.channels;
+            for (int y0 = 0; y0 < r.height; y0 += block) {
+                const int n = std::min(block, r.height - y0);
+                for (int j = 0; j < n; ++j) {
+                    std::ptrdiff_t step = r.channels;
+                    const float* s = whole ? whole + std::ptrdiff_t(y0 + j) * rowFloats : rows->row(y0 + j, step);
+                    char* d = buffer.data() + row * std::size_t(j);
+                    if (type == Imf::HALF) {
+                        half* h = reinterpret_cast<half*>(d);
+                        for (int x = 0; x < r.width; ++x, s += step)
+                            for (int c = 0; c < r.channels; ++c) {
+                                const float v = s[c];
+                                *h++ = half(std::isfinite(v) && std::abs(v) > 65504.0f ? std::copysign(65504.0f, v) : v);
+                            }
+                    } else {
+                        float* f = reinterpret_cast<float*>(d);
+                        for (int x = 0; x < r.width; ++x, s += step)
+                            for (int c = 0; c < r.channels; ++c) *f++ = s[c];
+                    }
+                }
+                // OpenEXR addresses row y at base + y * yStride: the block's rows start at y0.
+                insertSlices(reinterpret_cast<char*>(reinterpret_cast<std::uintptr_t>(buffer.data()) - row * std::size_t(y0)));
+                out.writePixels(n);
+            }
+        }
     } catch (const std::exception& e) {
         error = e.what();
         return created ? oiio::WriteStage::Pixels : oiio::WriteStage::Create;

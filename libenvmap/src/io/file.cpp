@@ -395,9 +395,24 @@ Image io::readImageFile(const std::string& path, const std::string& colorspace, 
 
 namespace io {
 
-PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
+RowSource rowsOf(const Image& image) {
+    RowSource r;
+    r.width = image.width();
+    r.height = image.height();
+    r.channels = image.channels();
+    const float* base = image.data();
+    const std::ptrdiff_t rowFloats = std::ptrdiff_t(image.width()) * image.channels(), c = image.channels();
+    r.row = [base, rowFloats, c](int y, std::ptrdiff_t& step) {
+        step = c;
+        return base + std::ptrdiff_t(y) * rowFloats;
+    };
+    r.contiguous = base;
+    return r;
+}
+
+PendingFile writeTemp(const RowSource& image, const std::string& path, const WriteOptions& options,
                       const Attributes& attributes, WriteReport& report) {
-    if (image.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": nothing to write (empty image)");
+    if (image.width <= 0 || image.height <= 0 || image.channels <= 0) throw Error(Error::Kind::Usage, quoted(path) + ": nothing to write (empty image)");
     const std::string target = resolveLinks(path);
     const fs::path parent = fs::path(target).parent_path();
     std::error_code ec;
@@ -420,7 +435,8 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
                                              "); expected .exr, .hdr, .png, .jpg, .tif or another OpenImageIO format");
 
     // Channels the format can hold.
-    const int c = image.channels();
+    const int c = image.channels;
+    const std::size_t pixelCount = std::size_t(image.width) * std::size_t(image.height);
     int outChannels = c;
     bool replicateGrey = false;
     if (fmt == "hdr") {
@@ -441,37 +457,50 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
                                   ? std::string(enc == Encoding::Uint8 ? kSrgb : kLinear)
                                   : canonicalColorspace(options.colorspace, "colour space for " + quoted(path));
 
-    // Pixels in the output's channel layout, still float: the image itself when that is what
-    // the file stores (linear float or half with the same channels: no copy), else a copy.
+    // Pixels in the output's channel layout, still float: the image's own rows when that is
+    // what the file stores (linear float or half with the same channels: no copy; OpenEXR
+    // takes them row by row, other writers one block), else a copy.
     const bool asIs = enc != Encoding::Uint8 && outChannels == c && !replicateGrey && space == kLinear;
+    const bool byRows = asIs && exr && (enc == Encoding::Half || !image.contiguous);
     std::vector<float> px;
-    const float* pixels = image.data();
-    if (!asIs) {
-        px.resize(image.pixelCount() * std::size_t(outChannels));
-        const float* src = image.data();
-        for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-            float* d = &px[i * std::size_t(outChannels)];
-            const float* s = src + i * std::size_t(c);
-            if (replicateGrey) std::fill_n(d, 3, s[0]);
-            else
-                for (int k = 0; k < outChannels; ++k) d[k] = s[k];
+    const float* pixels = asIs ? image.contiguous : nullptr;
+    if (!byRows && !pixels) {
+        px.resize(pixelCount * std::size_t(outChannels));
+        for (int y = 0; y < image.height; ++y) {
+            std::ptrdiff_t step = 0;
+            const float* s = image.row(y, step);
+            float* d = px.data() + std::size_t(y) * std::size_t(image.width) * std::size_t(outChannels);
+            for (int x = 0; x < image.width; ++x, s += step, d += outChannels) {
+                if (replicateGrey) std::fill_n(d, 3, s[0]);
+                else
+                    for (int k = 0; k < outChannels; ++k) d[k] = s[k];
+            }
         }
-        transformColor(px.data(), image.pixelCount(), outChannels, kLinear, space);
+        if (!asIs) transformColor(px.data(), pixelCount, outChannels, kLinear, space);
         pixels = px.data();
     }
-    const std::size_t values = image.pixelCount() * std::size_t(outChannels);
+    const std::size_t values = pixelCount * std::size_t(outChannels);
 
     oiio::WriteRequest request;
-    request.width = image.width();
-    request.height = image.height();
+    request.width = image.width;
+    request.height = image.height;
     request.channels = outChannels;
     request.type = enc == Encoding::Half    ? oiio::PixelType::Half
                    : enc == Encoding::Float ? oiio::PixelType::Float
                                             : oiio::PixelType::Uint8;
     std::vector<unsigned char> bytes;
     if (enc == Encoding::Half) {  // the writer clamps them (exr.cpp); counted here
-        for (std::size_t i = 0; i < values; ++i)
-            report.clampedHalf += std::isfinite(pixels[i]) && std::abs(pixels[i]) > 65504.0f;
+        auto count = [&](const float* v, std::ptrdiff_t step, int n) {
+            for (int x = 0; x < n; ++x, v += step)
+                for (int k = 0; k < outChannels; ++k) report.clampedHalf += std::isfinite(v[k]) && std::abs(v[k]) > 65504.0f;
+        };
+        if (pixels) count(pixels, outChannels, int(pixelCount));
+        else
+            for (int y = 0; y < image.height; ++y) {
+                std::ptrdiff_t step = 0;
+                const float* r = image.row(y, step);
+                count(r, step, image.width);
+            }
     } else if (enc == Encoding::Uint8) {
         bytes.resize(values);
         for (std::size_t i = 0; i < values; ++i) {
@@ -507,7 +536,7 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     if (fmt == "openexr") attribute("compression", "zip");  // exr.cpp writes ZIP as well
     if (fmt == "tiff") attribute("compression", "zip");
     if (fmt == "jpeg") attribute("compression", "jpeg:95");
-    request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : pixels;
+    request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : byRows ? nullptr : pixels;
 
     const std::string temp = tempPathFor(target);
     const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
@@ -532,7 +561,7 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     request.wroteFd = &wroteFd;
     oiio::WriteStage stage = oiio::WriteStage::Done;
     try {
-        stage = exr ? writeExr(request, options, error) : module->write(temp, request, error);
+        stage = exr ? writeExr(request, options, error, byRows ? &image : nullptr) : module->write(temp, request, error);
         // A writer without an I/O proxy wrote the file by its name, unchecked: it must read back.
         if (stage == oiio::WriteStage::Done && !wroteFd) {
             std::vector<float> scratch;

@@ -6,6 +6,7 @@
 #include "oiio/api.h"
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,9 +36,11 @@ bool isOpenExr(const std::string& path);
 bool readExr(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, int threads, bool& opened,
              std::string& error);
 // writeExr writes to request.fd (request.name in messages); `options` give the thread count,
-// compression and its level (WriteOptions).
-oiio::WriteStage writeExr(const oiio::WriteRequest& request, const WriteOptions& options,
-                          std::string& error);
+// compression and its level (WriteOptions). The pixels are request.pixels, or where that is
+// null `rows` (converted to the file's pixel type a block of rows at a time).
+struct RowSource;
+oiio::WriteStage writeExr(const oiio::WriteRequest& request, const WriteOptions& options, std::string& error,
+                          const RowSource* rows = nullptr);
 
 // readImage with OpenEXR's thread count (ReadOptions::threads).
 Image readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info);
@@ -48,10 +51,26 @@ struct PendingFile {
     std::string temp, final, name;
 };
 
-// Encodes and writes `image` to a temporary sibling of `path` (format from the extension).
+// The rows of an image to write, so that a layout whose rows each lie in one face (single,
+// vstrip, OpenEXR's cube) is written from the map's faces without packing a copy: row(y, step)
+// is the first of `width` texels of `channels` floats, `step` the floats from one texel to
+// the next (negative where the row runs backwards). `contiguous` is the whole image in the
+// usual order where it is one block (step = channels), else null.
+struct RowSource {
+    int width = 0, height = 0, channels = 0;
+    std::function<const float*(int y, std::ptrdiff_t& step)> row;
+    const float* contiguous = nullptr;
+};
+RowSource rowsOf(const Image& image);
+
+// Encodes and writes `rows` to a temporary sibling of `path` (format from the extension).
 // Adds counts to `report`. On failure the temporary is removed and Error(Output) thrown.
-PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
+PendingFile writeTemp(const RowSource& rows, const std::string& path, const WriteOptions& options,
                       const Attributes& attributes, WriteReport& report);
+inline PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
+                             const Attributes& attributes, WriteReport& report) {
+    return writeTemp(rowsOf(image), path, options, attributes, report);
+}
 // Renames every pending file into place, in order. If a rename fails, the temporaries not
 // yet renamed are removed, the files of a set (more than one) renamed before it are restored
 // from backup links made beforehand, and Error(Output) is thrown.
