@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -331,6 +332,38 @@ TEST(Cli, QuietWarningsNullsAndOptionsWithoutEffect) {
     const Result x = envmapRun("convert -x " + q(kSample) + " " + q(dir / "x.exr") + " --to cube", dir);
     EXPECT_EQ(x.code, 2);
     EXPECT_NE(x.err.find("unknown option -x"), std::string::npos) << x.err;
+}
+
+// Every command that writes files says so in one form: each path on a line of its own (for
+// convert, bake and preview nothing else; analyze prints its report besides).
+TEST(Cli, EveryCommandPrintsWhatItWroteInOneForm) {
+    TempDir dir;
+    struct Case {
+        std::string args;
+        std::vector<std::string> files;
+        bool only;
+    };
+    const std::string room = ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj";
+    for (const Case& c : std::vector<Case>{
+             {"convert " + q(kSample) + " " + q(dir / "c.exr") + " --to cube --size 8", {dir / "c.exr"}, true},
+             {"bake " + q(room) + " " + q(dir / "b.exr") + " --at 0,1,0 --size 4 --method embree", {dir / "b.exr"}, true},
+             {"preview " + q(kSample) + " " + q(dir / "v.png") + " --size 16x16 --device cpu", {dir / "v.png"}, true},
+             {"analyze --format cube --size 4 --maps " + q(dir / "m"),
+              {dir / "m_solid_angle.exr", dir / "m_solid_angle.png", dir / "m_anisotropy.exr", dir / "m_anisotropy.png"},
+              false},
+             {"analyze --compare --budget 1000 --plot " + q(dir / "p.png"), {dir / "p.png"}, false}}) {
+        const Result r = envmapRun(c.args, dir);
+        ASSERT_EQ(r.code, 0) << c.args << r.err;
+        std::vector<std::string> lines;
+        std::istringstream in(r.out);
+        for (std::string l; std::getline(in, l);) {
+            EXPECT_NE(l.rfind("wrote ", 0), 0u) << c.args << ": " << l;
+            lines.push_back(l);
+        }
+        for (const std::string& f : c.files)
+            EXPECT_NE(std::find(lines.begin(), lines.end(), f), lines.end()) << c.args << ": no line " << f << "\n" << r.out;
+        if (c.only) EXPECT_EQ(lines.size(), c.files.size()) << c.args << "\n" << r.out;
+    }
 }
 
 TEST(Cli, HelpCommandEqualsTheCommandsOwnHelp) {

@@ -322,6 +322,11 @@ void printJson(const nlohmann::json& j) {
     std::cout << out.dump(2) << std::endl;
 }
 
+void printWritten(const std::vector<std::string>& files) {
+    for (const auto& f : files) std::cout << f << "\n";
+    std::cout.flush();
+}
+
 void refuseUnless(const Args& a, bool applies, std::initializer_list<const char*> options, const std::string& why) {
     if (applies) return;
     for (const char* o : options)

@@ -108,6 +108,9 @@ inline constexpr int kJsonSchema = 2;
 // kept off stderr) added, and empty strings made null: a value that is absent reads as null
 // in every command's output.
 void printJson(const nlohmann::json& j);
+// What a command wrote, in one form for every command: each file's path on its own line on
+// stdout (so that `out=$(envmap convert ...)` holds the paths).
+void printWritten(const std::vector<std::string>& files);
 // A usage error naming the first of `options` given on the command line, when `applies` is
 // false: an option that would have no effect is refused, not ignored ("--plot has no effect
 // without --compare").

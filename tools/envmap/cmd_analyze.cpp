@@ -171,7 +171,7 @@ void writeMaps(Format f, int size, Grid g, Layout requested, const std::string& 
     for (const auto& f2 : writeImage(plot::falseColour(an.view(), anMask.view(), o), prefix + "_anisotropy.png").files)
         written.push_back(f2);
     if (!quiet)
-        for (const auto& w : written) std::cout << "wrote " << w << "\n";
+        printWritten(written);
     if (plot::fontPath().empty()) warn("no TrueType font found (install fonts-dejavu-core): the PNGs carry no labels", quiet);
 }
 
@@ -214,7 +214,7 @@ int runCompare(const Args& a) {
                                              std::string(toString(g)) + " grid); bins are log-spaced");
         const auto rep = writeImage(img, a.get("plot"));
         if (!a.has("json") && !a.has("quiet"))
-            for (const auto& f : rep.files) std::cout << "wrote " << f << "\n";
+            printWritten(rep.files);
     }
     if (a.has("json")) {
         nlohmann::json j;

@@ -213,7 +213,7 @@ int cmdBake(const std::vector<std::string>& argv) {
 
     if (json) printBakeJson(scenePath, scene, sr, bo, br, wr, written, wo, cs);
     else if (!quiet)
-        for (const auto& f : wr.files) std::cout << f << "\n";
+        printWritten(wr.files);
     return kOk;
 }
 

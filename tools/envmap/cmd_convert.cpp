@@ -162,7 +162,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
 
     if (json) printConvertJson(in, src, dst, co, wo, wr, run);
     else if (!quiet)
-        for (const auto& f : wr.files) std::cout << f << "\n";
+        printWritten(wr.files);
     return kOk;
 }
 

@@ -242,7 +242,7 @@ int runCompare(const Args& a, const Request& r, const EnvMap& env) {
         j["output"] = wr.files;
         printJson(j);
     } else if (!r.quiet) {
-        for (const auto& f : wr.files) std::cout << f << "\n";
+        printWritten(wr.files);
     }
     return kOk;
 }
@@ -318,7 +318,7 @@ int runFrames(const Args& a, const Request& r, const EnvMap& env, const ReadOpti
         warn(std::to_string(clipped) + " values outside [0,1] were clipped (--tone clamp)", r.quiet || r.json);
     if (r.json) printRenderJson(r, env, info, total, jf);
     else if (!r.quiet)
-        for (const auto& f : files) std::cout << f << "\n";
+        printWritten(files);
     return kOk;
 }
 
