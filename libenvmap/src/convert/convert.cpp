@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 
 namespace envmap {
 
@@ -64,12 +65,20 @@ EnvMap detail::convertArea(const EnvMap& src, const ConvertOptions& o, bool rema
     const std::int64_t rows = std::int64_t(dst.faceHeight()) * dst.faceCount();
     std::atomic<std::int64_t> done{0};
     std::atomic<bool> cancelled{false};
+    // Progress from whichever worker finishes a chunk, one call at a time and never going back
+    // (a worker that finds the callback busy skips its report); the first `false` cancels.
+    std::mutex reporting;
+    std::int64_t reported = 0;
     parallelFor(
         rows, o.threads,
-        [&](std::int64_t begin, std::int64_t end, int worker) {
+        [&](std::int64_t begin, std::int64_t end, int) {
             kernel(begin, end);
             const std::int64_t total = done.fetch_add(end - begin) + (end - begin);
-            if (worker == 0 && o.progress && !o.progress(double(total) / double(rows))) cancelled = true;
+            if (!o.progress) return;
+            std::unique_lock<std::mutex> lock(reporting, std::try_to_lock);
+            if (!lock.owns_lock() || cancelled || total <= reported) return;
+            reported = total;
+            if (!o.progress(double(total) / double(rows))) cancelled = true;
         },
         0, [&] { return cancelled.load(); });
     if (cancelled) throw Error(Error::Kind::Output, "convert: cancelled");
