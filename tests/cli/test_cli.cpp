@@ -362,7 +362,9 @@ TEST(Cli, EveryCommandPrintsWhatItWroteInOneForm) {
         }
         for (const std::string& f : c.files)
             EXPECT_NE(std::find(lines.begin(), lines.end(), f), lines.end()) << c.args << ": no line " << f << "\n" << r.out;
-        if (c.only) EXPECT_EQ(lines.size(), c.files.size()) << c.args << "\n" << r.out;
+        if (c.only) {
+            EXPECT_EQ(lines.size(), c.files.size()) << c.args << "\n" << r.out;
+        }
     }
 }
 
