@@ -3,8 +3,13 @@
 #include "envmap/error.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <string>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 namespace envmap {
 
@@ -22,12 +27,35 @@ void checkImageSize(std::int64_t width, std::int64_t height, int channels, const
                                             std::to_string(kMaxPixels) + " pixels");
 }
 
+namespace {
+
+// Large images ask for transparent huge pages before their first touch: a 75 MB cube is then
+// about 40 page faults instead of 18,000, which on a virtual machine cost more than the
+// conversion that fills it (Linux's THP in "madvise" mode, Debian's default; elsewhere a no-op).
+void adviseHugePages(void* data, std::size_t bytes) {
+#ifdef __linux__
+    constexpr std::size_t kHuge = std::size_t(2) << 20;
+    if (bytes < 2 * kHuge) return;
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+    if (end > begin) (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+    (void)data;
+    (void)bytes;
+#endif
+}
+
+}  // namespace
+
 Image::Image(int width, int height, int channels, float fill) {
     checkImageSize(width, height, channels);
     width_ = width;
     height_ = height;
     channels_ = channels;
-    pixels_.assign(std::size_t(width) * std::size_t(height) * std::size_t(channels), fill);
+    const std::size_t count = std::size_t(width) * std::size_t(height) * std::size_t(channels);
+    pixels_.reserve(count);
+    adviseHugePages(pixels_.data(), count * sizeof(float));
+    pixels_.assign(count, fill);
 }
 
 void copyPixels(ConstImageView src, ImageView dst) {
