@@ -86,37 +86,55 @@ int subSamples(const ConvertJob& job, int face, Vec2d bu, Vec2d bv, double uc, d
     return k;
 }
 
-// Weighted sum over the k x k sub-samples at su[i] x sv[j]; returns the total weight.
+// Weighted sum over the k x k sub-samples at su[i] x sv[j]; returns the total weight. Each
+// row of sub-samples is looked up as one batch (EnvSampler::locateRow and sampleRow: SIMD
+// places for a lat-long source, the same values as sample()'s to 1 ulp of the place).
 // `rows` is the worker's scratch for formats with RowsOf.
 template <class M>
 double integrate(const ConvertJob& job, int face, int k, const double* su, const double* sv, RowsOf<M>& rows,
                  double* acc) {
     const int channels = job.dst.channels();
     double total = 0;
-    float val[4];
-    auto add = [&](const Vec3d& d, double wt) {
-        job.sampler.sample(job.sourceDirection(d), val);
-        for (int c = 0; c < channels; ++c) acc[c] += wt * val[c];
-        total += wt;
+    Vec3d dirs[kMaxArea];
+    double wts[kMaxArea];
+    FaceUV<double> where[kMaxArea];
+    float vals[kMaxArea * 4];
+    // The n directions in dirs with weights wts, looked up and accumulated.
+    auto addRow = [&](int n) {
+        if (n == 0) return;
+        if (job.rotate)
+            for (int i = 0; i < n; ++i) dirs[i] = job.toSource * dirs[i];
+        job.sampler.locateRow(n, dirs, where);
+        job.sampler.sampleRow(n, dirs, where, vals);
+        for (int i = 0; i < n; ++i) {
+            for (int c = 0; c < channels; ++c) acc[c] += wts[i] * vals[i * channels + c];
+            total += wts[i];
+        }
     };
     if constexpr (requires { typename M::Rows; }) {
         // Separable formats (lat-long): the trigonometry of each column and row once (2k, not
         // 2k^2), and a weight that depends on the row alone (its constant factor cancels in
         // the normalisation).
         rows.assign(su, k);
-        Vec3d dirs[kMaxArea];
         for (int j = 0; j < k; ++j) {
             const double wt = M::Rows::rowWeight(sv[j]);
             if (wt <= 0) continue;
             rows.directions(face, sv[j], dirs);
-            for (int i = 0; i < k; ++i) add(dirs[i], wt);
+            std::fill_n(wts, k, wt);
+            addRow(k);
         }
     } else {
-        for (int j = 0; j < k; ++j)
+        for (int j = 0; j < k; ++j) {
+            int n = 0;
             for (int i = 0; i < k; ++i) {
                 const double wt = M::solidAngleDensity(su[i], sv[j]);
-                if (wt > 0) add(M::toDirection(face, su[i], sv[j]), wt);
+                if (wt > 0) {
+                    dirs[n] = M::toDirection(face, su[i], sv[j]);
+                    wts[n++] = wt;
+                }
             }
+            addRow(n);
+        }
     }
     return total;
 }
