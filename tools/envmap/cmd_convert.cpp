@@ -14,6 +14,15 @@
 namespace envmap::cli {
 
 namespace {
+// Levels of a full mip chain of n x n faces down to 1 x 1.
+int mipLevels(int n) {
+    int l = 1;
+    while (n > 1) n /= 2, ++l;
+    return l;
+}
+}  // namespace
+
+namespace {
 
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
@@ -74,9 +83,11 @@ void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& ds
     j["input"] = {{"path", in}, {"format", toString(src.format())}, {"layout", toString(src.layout())},
                   {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()}};
     const bool exr = !wr.files.empty() && extensionOf(wr.files.front()) == ".exr";
-    j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", toString(wo.layout)},
+    const bool ktx2 = !wr.files.empty() && extensionOf(wr.files.front()) == ".ktx2";
+    j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", ktx2 ? nlohmann::json(nullptr) : nlohmann::json(toString(wo.layout))},
                    {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()},
-                   {"pixel_type", exr ? nlohmann::json(wo.half ? "half" : "float") : nlohmann::json(nullptr)},
+                   {"pixel_type", exr || ktx2 ? nlohmann::json(wo.half ? "half" : "float") : nlohmann::json(nullptr)},
+                   {"mip_levels", ktx2 ? nlohmann::json(wo.mips ? mipLevels(dst.faceWidth()) : 1) : nlohmann::json(nullptr)},
                    {"compression", exr ? nlohmann::json(std::string(modeName(wo.compression))) : nlohmann::json(nullptr)}};
     j["filter"] = toString(co.filter);
     j["device"] = run.onGpu ? "gpu" : "cpu";

@@ -55,7 +55,7 @@ constexpr std::span<const ModeName<ExrCompression>> modeNames(ExrCompression) { 
 constexpr std::string_view modeKind(ExrCompression) { return "EXR compression"; }
 
 struct WriteOptions {
-    Layout layout = Layout::Auto;  // Auto: defaultLayout(format, extension)
+    Layout layout = Layout::Auto;  // Auto: defaultLayout(format, extension); .ktx2 stores faces, no layout
     bool half = false;             // EXR: 16-bit half floats (values clamped to +-65504)
     std::string colorspace;        // encode to this colour space ("" = sRGB for 8/16-bit files)
     int threads = 0;               // OpenEXR encoding threads (0 = all cores)
@@ -64,6 +64,11 @@ struct WriteOptions {
     // 0-9 (OpenEXR's default 4); DWAA, DWAB: the quantisation level, > 0 (default 45, larger
     // is smaller and lossier). Error(Usage) from a write for other methods or levels.
     double compressionLevel = -1;
+    // KTX2 outputs: the full mip chain (face size a power of two), each level's texel the mean
+    // of its 2 x 2 children weighted by their exact solid angles; else level 0 alone. KTX2
+    // stores half (VK_FORMAT_R16G16B16A16_SFLOAT) unless `half` is false and the caller asked
+    // for float (R32G32B32A32_SFLOAT).
+    bool mips = false;
 };
 
 // Why `level` does not fit `compression` (WriteOptions::compressionLevel), or "" when it does.

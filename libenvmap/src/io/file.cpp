@@ -595,6 +595,39 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
     return {temp, target, path};
 }
 
+PendingFile writeBytesTemp(const std::vector<unsigned char>& bytes, const std::string& path, WriteReport& report) {
+    const std::string target = resolveLinks(path);
+    const fs::path parent = fs::path(target).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec))
+        throw Error(Error::Kind::Output, quoted(path) + ": the folder " + quoted(parent.string()) + " does not exist");
+    if (fs::is_directory(target, ec)) throw Error(Error::Kind::Output, quoted(path) + ": is a directory");
+    const std::string temp = tempPathFor(target);
+    const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0)
+        throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
+    struct stat old {};
+    if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
+        if (old.st_uid != ::geteuid() || old.st_gid != ::getegid()) (void)::fchown(fd, old.st_uid, old.st_gid);
+        (void)::fchmod(fd, old.st_mode & 07777);
+        if (old.st_nlink > 1) report.hardLinksDetached.push_back(path);
+    }
+    std::string why;
+    for (std::size_t done = 0; done < bytes.size() && why.empty();) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) why = n < 0 ? errnoText(errno) : "nothing was written";
+        else done += std::size_t(n);
+    }
+    const std::string finished = finishFile(fd);
+    if (why.empty()) why = finished;
+    if (!why.empty()) {
+        removeQuietly(temp);
+        throw Error(Error::Kind::Output, quoted(path) + ": cannot write the file (" + why + ")");
+    }
+    return {temp, target, path};
+}
+
 void commit(const std::vector<PendingFile>& files, WriteReport* report) {
     // A set (one file per face) is replaced as a whole: every file it replaces is first linked
     // to a backup name; if a rename fails, the files renamed before it get their backups back

@@ -1,6 +1,7 @@
 // Private pieces of the file layer shared by src/io/*.cpp (no OIIO/OCIO types here either).
 #pragma once
 
+#include "envmap/envmap.h"
 #include "envmap/image.h"
 #include "envmap/io.h"
 #include "oiio/api.h"
@@ -71,6 +72,14 @@ inline PendingFile writeTemp(const Image& image, const std::string& path, const 
                              const Attributes& attributes, WriteReport& report) {
     return writeTemp(rowsOf(image), path, options, attributes, report);
 }
+// Writes `bytes` (an encoded file) to a temporary sibling of `path`, every write checked; on
+// failure the temporary is removed and Error(Output) thrown.
+PendingFile writeBytesTemp(const std::vector<unsigned char>& bytes, const std::string& path, WriteReport& report);
+
+// The KTX 2.0 file of a cube map (io/ktx2.cpp); Error(Usage) for other maps.
+std::vector<unsigned char> encodeKtx2(const EnvMap& map, const std::string& path, const WriteOptions& options,
+                                      WriteReport& report);
+
 // Renames every pending file into place, in order. If a rename fails, the temporaries not
 // yet renamed are removed, the files of a set (more than one) renamed before it are restored
 // from backup links made beforehand, and Error(Output) is thrown.

@@ -1,0 +1,291 @@
+// KTX 2.0 cube maps (libenvmap/src/io/ktx2.cpp), read back two ways: by a reader written here
+// from the KTX 2.0 specification (header, level index, alignment, Data Format Descriptor,
+// key/value data, texels) and by ktx-parse, an independent reader (tests/ktx/, installed by
+// scripts/test; skipped where it is not installed unless ENVMAP_REQUIRE_KTX_PARSE=1).
+#include "support/cli_run.h"
+
+#include <envmap/formats.h>
+#include <envmap/io.h>
+
+#include <Imath/half.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+using namespace envmap;
+namespace fs = std::filesystem;
+using test::q;
+using test::Result;
+using test::TempDir;
+
+namespace {
+
+Result envmapRun(const std::string& args, const TempDir& dir) { return test::runProgram(ENVMAP_CLI, args, dir); }
+
+std::vector<unsigned char> readBytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::uint32_t u32(const std::vector<unsigned char>& b, std::size_t at) {
+    return std::uint32_t(b.at(at)) | std::uint32_t(b.at(at + 1)) << 8 | std::uint32_t(b.at(at + 2)) << 16 |
+           std::uint32_t(b.at(at + 3)) << 24;
+}
+std::uint64_t u64(const std::vector<unsigned char>& b, std::size_t at) {
+    return std::uint64_t(u32(b, at)) | std::uint64_t(u32(b, at + 4)) << 32;
+}
+
+struct Ktx2 {
+    std::uint32_t vkFormat = 0, typeSize = 0, width = 0, height = 0, depth = 0, layers = 0, faces = 0, levelCount = 0;
+    struct Level {
+        std::uint64_t offset, length;
+    };
+    std::vector<Level> levels;
+    std::vector<unsigned char> bytes;
+    // Texel channel k of (face, x, y) at level l, as float.
+    float texel(int l, int face, int x, int y, int k) const {
+        const int n = int(width >> l);
+        const std::size_t i = ((std::size_t(face) * n + std::size_t(y)) * n + std::size_t(x)) * 4 + std::size_t(k);
+        const std::size_t at = levels[std::size_t(l)].offset + i * typeSize;
+        if (typeSize == 2) {
+            half h;
+            h.setBits(std::uint16_t(bytes.at(at) | bytes.at(at + 1) << 8));
+            return float(h);
+        }
+        const std::uint32_t bits = u32(bytes, at);
+        float f;
+        std::memcpy(&f, &bits, 4);
+        return f;
+    }
+};
+
+// The file read by the KTX 2.0 specification, every structural rule checked on the way.
+Ktx2 parse(const std::string& path) {
+    Ktx2 k;
+    k.bytes = readBytes(path);
+    const auto& b = k.bytes;
+    static const unsigned char id[12] = {0xAB, 0x4B, 0x54, 0x58, 0x20, 0x32, 0x30, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A};
+    EXPECT_EQ(std::memcmp(b.data(), id, 12), 0) << "identifier";
+    k.vkFormat = u32(b, 12), k.typeSize = u32(b, 16), k.width = u32(b, 20), k.height = u32(b, 24);
+    k.depth = u32(b, 28), k.layers = u32(b, 32), k.faces = u32(b, 36), k.levelCount = u32(b, 40);
+    EXPECT_EQ(u32(b, 44), 0u) << "supercompression";
+    const std::uint32_t dfdOffset = u32(b, 48), dfdLength = u32(b, 52), kvdOffset = u32(b, 56), kvdLength = u32(b, 60);
+    EXPECT_EQ(u64(b, 64), 0u);
+    EXPECT_EQ(u64(b, 72), 0u);
+    const std::size_t texelBytes = 4 * std::size_t(k.typeSize);
+    std::uint64_t previousOffset = b.size();
+    for (std::uint32_t l = 0; l < k.levelCount; ++l) {
+        const std::size_t at = 80 + 24 * std::size_t(l);
+        const Ktx2::Level lv{u64(b, at), u64(b, at + 8)};
+        EXPECT_EQ(u64(b, at + 16), lv.length) << "uncompressedByteLength, level " << l;
+        const std::uint64_t n = k.width >> l;
+        EXPECT_EQ(lv.length, n * n * k.faces * texelBytes) << "level " << l;
+        EXPECT_EQ(lv.offset % texelBytes, 0u) << "alignment, level " << l;
+        EXPECT_LT(lv.offset, previousOffset) << "levels are stored from the smallest, level " << l;
+        EXPECT_LE(lv.offset + lv.length, b.size());
+        previousOffset = lv.offset;
+        k.levels.push_back(lv);
+    }
+    // Data Format Descriptor: one basic block, RGBSDA, BT.709, linear, four float samples.
+    EXPECT_EQ(dfdOffset, 80 + 24 * k.levelCount);
+    EXPECT_EQ(u32(b, dfdOffset), dfdLength);
+    const std::size_t blk = dfdOffset + 4;
+    EXPECT_EQ(u32(b, blk), 0u);                           // Khronos, basic
+    EXPECT_EQ(u32(b, blk + 4) & 0xffff, 2u);              // KDF 1.3
+    EXPECT_EQ(u32(b, blk + 4) >> 16, 24u + 16u * 4u);     // block size, four samples
+    EXPECT_EQ(b.at(blk + 8), 1);                          // KHR_DF_MODEL_RGBSDA
+    EXPECT_EQ(b.at(blk + 9), 1);                          // BT.709
+    EXPECT_EQ(b.at(blk + 10), 1);                         // linear
+    EXPECT_EQ(b.at(blk + 16), texelBytes);                // bytesPlane0
+    const unsigned ids[4] = {0, 1, 2, 15};
+    for (int s = 0; s < 4; ++s) {
+        const std::size_t at = blk + 24 + 16 * std::size_t(s);
+        EXPECT_EQ(u32(b, at) & 0xffff, unsigned(s) * 8 * k.typeSize) << "bitOffset " << s;
+        EXPECT_EQ(b.at(at + 2), 8 * k.typeSize - 1) << "bitLength " << s;
+        EXPECT_EQ(b.at(at + 3), ids[s] | 0xC0u) << "channel " << s << " float, signed";
+    }
+    // Key/value data: NUL-terminated keys in byte order, each entry padded to 4 bytes.
+    EXPECT_EQ(kvdOffset, dfdOffset + dfdLength);
+    std::vector<std::string> keys;
+    for (std::size_t at = kvdOffset; at < kvdOffset + kvdLength;) {
+        const std::uint32_t len = u32(b, at);
+        const std::string entry(reinterpret_cast<const char*>(&b.at(at + 4)), len);
+        keys.push_back(entry.substr(0, entry.find('\0')));
+        if (keys.back() == "KTXorientation") {
+            EXPECT_EQ(entry.substr(entry.find('\0') + 1), std::string("rd") + '\0');
+        }
+        at += 4 + (len + 3) / 4 * 4;
+    }
+    EXPECT_TRUE(std::is_sorted(keys.begin(), keys.end()));
+    EXPECT_NE(std::find(keys.begin(), keys.end(), "KTXorientation"), keys.end());
+    return k;
+}
+
+// A cube whose texels differ, with values past half's range at a few places.
+EnvMap patternCube(int n, int channels) {
+    EnvMap m(Format::Cube, n, channels);
+    auto& px = m.storage().pixels();
+    for (std::size_t i = 0; i < px.size(); ++i) px[i] = float((i * 2654435761u) % 1000) / 37.0f;
+    return m;
+}
+
+}  // namespace
+
+// Level 0 holds the faces as stored (half or float), each further level is the solid-angle
+// weighted mean of its children (recomputed here in double from level 0), a constant map is
+// constant at every level, and the header, index, descriptor and key/value data follow the
+// specification.
+TEST(Ktx2, CubeMapsWithMipChainsFollowTheSpecification) {
+    TempDir dir;
+    for (const bool useHalf : {true, false})
+        for (const int channels : {1, 3, 4}) {
+            SCOPED_TRACE(std::string(useHalf ? "half" : "float") + ", channels " + std::to_string(channels));
+            const int n = 32;
+            const EnvMap m = patternCube(n, channels);
+            const std::string src = dir / "src.exr", out = dir / "cube.ktx2";
+            writeEnvMap(m, src);
+            const Result r = envmapRun("convert " + q(src) + " " + q(out) + " --to cube --size 32 --filter nearest --mips --json" +
+                                           (useHalf ? "" : " --pixel-type float"),
+                                       dir);
+            ASSERT_EQ(r.code, 0) << r.err;
+            const auto j = nlohmann::json::parse(r.out);
+            EXPECT_EQ(j["output"]["pixel_type"], useHalf ? "half" : "float");
+            EXPECT_EQ(j["output"]["mip_levels"], 6);
+            const Ktx2 k = parse(out);
+            EXPECT_EQ(k.vkFormat, useHalf ? 97u : 109u);
+            EXPECT_EQ(k.typeSize, useHalf ? 2u : 4u);
+            EXPECT_EQ(k.width, unsigned(n));
+            EXPECT_EQ(k.height, unsigned(n));
+            EXPECT_EQ(k.depth, 0u);
+            EXPECT_EQ(k.layers, 0u);
+            EXPECT_EQ(k.faces, 6u);
+            ASSERT_EQ(k.levelCount, 6u);  // 32, 16, 8, 4, 2, 1
+            // The reference chain in double, RGBA (grey replicated, alpha 1 where absent).
+            std::vector<std::vector<double>> ref(6);
+            ref[0].resize(std::size_t(6) * n * n * 4);
+            for (int f = 0; f < 6; ++f)
+                for (int y = 0; y < n; ++y)
+                    for (int x = 0; x < n; ++x)
+                        for (int c = 0; c < 4; ++c) {
+                            const float* t = m.face(f).at(x, y);
+                            const double v = channels <= 2 ? (c < 3 ? t[0] : channels == 2 ? t[1] : 1.0)
+                                                           : (c < 3 ? t[c] : channels == 4 ? t[3] : 1.0);
+                            ref[0][((std::size_t(f) * n + y) * n + x) * 4 + c] = v;
+                        }
+            for (int l = 1; l < 6; ++l) {
+                const int fine = n >> (l - 1), m2 = fine / 2;
+                ref[std::size_t(l)].resize(std::size_t(6) * m2 * m2 * 4);
+                for (int f = 0; f < 6; ++f)
+                    for (int y = 0; y < m2; ++y)
+                        for (int x = 0; x < m2; ++x)
+                            for (int c = 0; c < 4; ++c) {
+                                double s = 0, w = 0;
+                                for (int dy = 0; dy < 2; ++dy)
+                                    for (int dx = 0; dx < 2; ++dx) {
+                                        const double o = cube::Mapping::texelSolidAngle(Grid::Cell, fine, 2 * x + dx, 2 * y + dy);
+                                        s += o * ref[std::size_t(l - 1)][((std::size_t(f) * fine + 2 * y + dy) * fine + 2 * x + dx) * 4 + c];
+                                        w += o;
+                                    }
+                                ref[std::size_t(l)][((std::size_t(f) * m2 + y) * m2 + x) * 4 + c] = s / w;
+                            }
+            }
+            double worst = 0;
+            for (int l = 0; l < 6; ++l) {
+                const int s = n >> l;
+                for (int f = 0; f < 6; ++f)
+                    for (int y = 0; y < s; ++y)
+                        for (int x = 0; x < s; ++x)
+                            for (int c = 0; c < 4; ++c) {
+                                const double want = ref[std::size_t(l)][((std::size_t(f) * s + y) * s + x) * 4 + c];
+                                const double got = k.texel(l, f, x, y, c);
+                                worst = std::max(worst, std::abs(got - want) / std::max(1.0, std::abs(want)));
+                            }
+            }
+            // Level 0 is the map itself; the means agree to the file's rounding.
+            EXPECT_LT(worst, useHalf ? 4.9e-4 : 4e-7);
+        }
+    // The white furnace: a constant map is that constant at every level, exactly.
+    EnvMap white(Format::Cube, 16, 3);
+    for (float& v : white.storage().pixels()) v = 0.75f;
+    WriteOptions o;
+    o.mips = true;
+    const std::string path = dir / "white.ktx2";
+    writeEnvMap(white, path, o);
+    const Ktx2 k = parse(path);
+    ASSERT_EQ(k.levelCount, 5u);
+    for (int l = 0; l < 5; ++l)
+        for (int f = 0; f < 6; ++f)
+            for (int y = 0; y < (16 >> l); ++y)
+                for (int x = 0; x < (16 >> l); ++x) ASSERT_EQ(k.texel(l, f, x, y, 1), 0.75f) << "level " << l;
+}
+
+// Maps a KTX2 cube cannot hold and options without effect are usage errors, and nothing is written.
+TEST(Ktx2, WhatAKtx2CubeCannotHoldIsRefused) {
+    TempDir dir;
+    const std::string sample = ENVMAP_SOURCE_DIR "/data/forest.exr", out = dir / "o.ktx2";
+    for (const char* args : {"--to latlong --size 64", "--to cube --size 24 --mips", "--to cube --size 16 --layout vcross",
+                                    "--to cube --size 16 --grid node"}) {
+        const Result r = envmapRun("convert " + q(sample) + " " + q(out) + " " + std::string(args), dir);
+        EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+        EXPECT_FALSE(fs::exists(out)) << args;
+    }
+    const Result exr = envmapRun("convert " + q(sample) + " " + q(dir / "o.exr") + " --to cube --size 16 --mips", dir);
+    EXPECT_EQ(exr.code, 2);
+    EXPECT_NE(exr.err.find("--mips"), std::string::npos) << exr.err;
+}
+
+// ktx-parse reads the same structure: format, faces, levels and their sizes, the descriptor,
+// the orientation.
+TEST(Ktx2, KtxParseReadsTheFiles) {
+    const std::string reader = ENVMAP_SOURCE_DIR "/tests/ktx/read_ktx2.mjs";
+    const bool installed = fs::exists(ENVMAP_SOURCE_DIR "/tests/ktx/node_modules/ktx-parse/package.json") &&
+                           std::system("node --version > /dev/null 2>&1") == 0;
+    if (!installed) {
+        if (const char* req = std::getenv("ENVMAP_REQUIRE_KTX_PARSE"); req && std::string(req) == "1")
+            FAIL() << "ktx-parse is not installed in tests/ktx (npm ci --prefix tests/ktx)";
+        GTEST_SKIP() << "ktx-parse is not installed in tests/ktx (npm ci --prefix tests/ktx)";
+    }
+    TempDir dir;
+    const std::string sample = ENVMAP_SOURCE_DIR "/data/forest.exr";
+    for (const bool useHalf : {true, false}) {
+        const std::string out = dir / "f.ktx2";
+        ASSERT_EQ(envmapRun("convert " + q(sample) + " " + q(out) + " --to cube --size 64 --mips" +
+                                (useHalf ? "" : " --pixel-type float"),
+                            dir)
+                      .code,
+                  0);
+        const Result r = test::runProgram("node", q(reader) + " " + q(out), dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        const auto j = nlohmann::json::parse(r.out);
+        EXPECT_EQ(j["vkFormat"], useHalf ? 97 : 109);
+        EXPECT_EQ(j["typeSize"], useHalf ? 2 : 4);
+        EXPECT_EQ(j["pixelWidth"], 64);
+        EXPECT_EQ(j["pixelHeight"], 64);
+        EXPECT_EQ(j["faceCount"], 6);
+        EXPECT_EQ(j["layerCount"], 0);
+        ASSERT_EQ(j["levelCount"], 7);
+        for (int l = 0; l < 7; ++l) {
+            const int s = 64 >> l;
+            EXPECT_EQ(j["levels"][l]["bytes"], 6 * s * s * 4 * (useHalf ? 2 : 4)) << "level " << l;
+        }
+        const auto& d = j["dfd"][0];
+        EXPECT_EQ(d["colorModel"], 1);
+        EXPECT_EQ(d["transferFunction"], 1);
+        ASSERT_EQ(d["samples"].size(), 4u);
+        EXPECT_EQ(d["samples"][3]["channelType"], 15 | 0xC0);
+        // ktx-parse keeps a string value with its terminating NUL as given.
+        const std::string orientation = j["keyValue"]["KTXorientation"].is_string()
+                                            ? j["keyValue"]["KTXorientation"].get<std::string>()
+                                            : std::string();
+        EXPECT_EQ(orientation.substr(0, 2), "rd") << r.out;
+    }
+}
