@@ -1,7 +1,8 @@
-// KTX 2.0 cube maps (libenvmap/src/io/ktx2.cpp), read back two ways: by a reader written here
+// Texture-container cube maps. KTX 2.0 (libenvmap/src/io/ktx2.cpp), read back two ways: by a reader written here
 // from the KTX 2.0 specification (header, level index, alignment, Data Format Descriptor,
 // key/value data, texels) and by ktx-parse, an independent reader (tests/ktx/, installed by
-// scripts/test; skipped where it is not installed unless ENVMAP_REQUIRE_KTX_PARSE=1).
+// scripts/test; skipped where it is not installed unless ENVMAP_REQUIRE_KTX_PARSE=1). DDS
+// (libenvmap/src/io/dds.cpp) by the layout of Microsoft's reference, against the KTX2 texels.
 #include "support/cli_run.h"
 
 #include <envmap/formats.h>
@@ -287,5 +288,57 @@ TEST(Ktx2, KtxParseReadsTheFiles) {
                                             ? j["keyValue"]["KTXorientation"].get<std::string>()
                                             : std::string();
         EXPECT_EQ(orientation.substr(0, 2), "rd") << r.out;
+    }
+}
+
+// DDS (DX10 header) cube maps, read by the layout of Microsoft's DDS reference: magic, header
+// and pixel-format sizes, the cube caps and the DX10 header's format, dimension, cube flag
+// and array size; faces each followed by their mip chain, holding the texels of the KTX2
+// file written from the same map (its levels were checked above). OpenImageIO 2.4's DDS
+// reader takes none of the float formats ("Unsupported compression type"), so it cannot serve.
+TEST(Dds, CubeMapsWithMipChainsHoldTheKtx2Texels) {
+    TempDir dir;
+    const std::string sample = ENVMAP_SOURCE_DIR "/data/forest.exr";
+    for (const bool useHalf : {true, false}) {
+        SCOPED_TRACE(useHalf ? "half" : "float");
+        const std::string type = useHalf ? "" : " --pixel-type float";
+        const std::string dds = dir / "c.dds", ktx = dir / "c.ktx2";
+        for (const std::string& out : {dds, ktx})
+            ASSERT_EQ(envmapRun("convert " + q(sample) + " " + q(out) + " --to cube --size 32 --mips" + type, dir).code, 0);
+        const Ktx2 k = parse(ktx);
+        const std::vector<unsigned char> b = readBytes(dds);
+        ASSERT_GE(b.size(), 148u);
+        EXPECT_EQ(u32(b, 0), 0x20534444u);  // "DDS "
+        EXPECT_EQ(u32(b, 4), 124u);         // dwSize
+        EXPECT_EQ(u32(b, 8) & 0x1007u, 0x1007u);  // caps, height, width, pixel format
+        EXPECT_NE(u32(b, 8) & 0x20000u, 0u);      // mip-map count
+        EXPECT_EQ(u32(b, 12), 32u);               // height
+        EXPECT_EQ(u32(b, 16), 32u);               // width
+        EXPECT_EQ(u32(b, 28), 6u);                // dwMipMapCount
+        EXPECT_EQ(u32(b, 76), 32u);               // DDS_PIXELFORMAT.dwSize
+        EXPECT_EQ(u32(b, 80), 0x4u);              // DDPF_FOURCC
+        EXPECT_EQ(u32(b, 84), 0x30315844u);       // "DX10"
+        EXPECT_EQ(u32(b, 108) & 0x401008u, 0x401008u);  // texture, complex, mip-map
+        EXPECT_EQ(u32(b, 112), 0xFE00u);          // cube map, all six faces
+        EXPECT_EQ(u32(b, 128), useHalf ? 10u : 2u);  // DXGI_FORMAT_R16G16B16A16_FLOAT / R32G32B32A32_FLOAT
+        EXPECT_EQ(u32(b, 132), 3u);               // TEXTURE2D
+        EXPECT_EQ(u32(b, 136), 0x4u);             // TEXTURECUBE
+        EXPECT_EQ(u32(b, 140), 1u);               // one cube
+        const std::size_t texel = useHalf ? 8 : 16;
+        std::size_t at = 148, chainBytes = 0;
+        for (int l = 0; l < 6; ++l) chainBytes += std::size_t(32 >> l) * std::size_t(32 >> l) * texel;
+        ASSERT_EQ(b.size(), at + 6 * chainBytes);
+        for (int f = 0; f < 6; ++f)
+            for (int l = 0; l < 6; ++l) {
+                const int s = 32 >> l;
+                for (int y = 0; y < s; ++y)
+                    for (int x = 0; x < s; ++x, at += texel)
+                        for (int c = 0; c < 4; ++c) {
+                            const std::size_t ki = k.levels[std::size_t(l)].offset +
+                                                   (((std::size_t(f) * s + y) * s + x) * 4 + c) * k.typeSize;
+                            ASSERT_EQ(0, std::memcmp(&b[at + std::size_t(c) * k.typeSize], &k.bytes[ki], k.typeSize))
+                                << "face " << f << " level " << l << " texel " << x << "," << y;
+                        }
+            }
     }
 }

@@ -83,7 +83,7 @@ void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& ds
     j["input"] = {{"path", in}, {"format", toString(src.format())}, {"layout", toString(src.layout())},
                   {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()}};
     const bool exr = !wr.files.empty() && extensionOf(wr.files.front()) == ".exr";
-    const bool ktx2 = !wr.files.empty() && extensionOf(wr.files.front()) == ".ktx2";
+    const bool ktx2 = !wr.files.empty() && (extensionOf(wr.files.front()) == ".ktx2" || extensionOf(wr.files.front()) == ".dds");
     j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", ktx2 ? nlohmann::json(nullptr) : nlohmann::json(toString(wo.layout))},
                    {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()},
                    {"pixel_type", exr || ktx2 ? nlohmann::json(wo.half ? "half" : "float") : nlohmann::json(nullptr)},

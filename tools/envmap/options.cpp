@@ -72,14 +72,14 @@ std::vector<OptionSpec> outputOptionSpecs() {
         {"half", false, "the same as --pixel-type half"},
         {"compression", true, "EXR compression: none|rle|zips|zip (default)|piz|pxr24|b44|b44a|dwaa|dwab, with a level as zip:9 (zlib 0-9, default 4) or dwaa:45", "C[:L]"},
         {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
-        {"mips", false, "KTX2 outputs: the full mip chain, each texel the solid-angle-weighted mean of its 2x2 children"},
+        {"mips", false, "KTX2 and DDS outputs: the full mip chain, each texel the solid-angle-weighted mean of its 2x2 children"},
     };
 }
 
 OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path) {
     OutputTarget t;
     WriteOptions& wo = t.write;
-    const bool exr = extensionOf(path) == ".exr", ktx2 = extensionOf(path) == ".ktx2";
+    const bool exr = extensionOf(path) == ".exr", ktx2 = extensionOf(path) == ".ktx2" || extensionOf(path) == ".dds";
     if (a.has("pixel-type") || a.has("half")) {
         const std::string type = a.has("pixel-type") ? a.get("pixel-type") : "half";
         if (a.has("pixel-type") && a.has("half") && type != "half")
@@ -87,7 +87,7 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
         if (type != "half" && type != "float")
             throw Error(Error::Kind::Usage, "--pixel-type must be half or float, not '" + type + "'");
         if (!exr && !ktx2)
-            throw Error(Error::Kind::Usage, "--pixel-type and --half apply to OpenEXR and KTX2 outputs, not " + path);
+            throw Error(Error::Kind::Usage, "--pixel-type and --half apply to OpenEXR, KTX2 and DDS outputs, not " + path);
         wo.half = type == "half";
         t.pixelTypeGiven = true;
     }
@@ -107,14 +107,15 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
         if (!exr) throw Error(Error::Kind::Usage, "--compression applies to OpenEXR outputs, not " + path);
     }
     if (ktx2) {
-        // KTX2 stores half (VK_FORMAT_R16G16B16A16_SFLOAT) unless --pixel-type float says.
+        // KTX2 and DDS store half (R16G16B16A16 float) unless --pixel-type float says.
         if (!t.pixelTypeGiven) wo.half = true;
         t.pixelTypeGiven = true;
         if (a.has("layout"))
-            throw Error(Error::Kind::Usage, "--layout has no effect on a KTX2 output (its cube faces are stored as faces)");
+            throw Error(Error::Kind::Usage, "--layout has no effect on a KTX2 or DDS output (its cube faces are stored as faces)");
     }
     if (a.has("mips")) {
-        if (!ktx2) throw Error(Error::Kind::Usage, "--mips has no effect on " + path + " (mip chains are written to .ktx2 outputs)");
+        if (!ktx2)
+            throw Error(Error::Kind::Usage, "--mips has no effect on " + path + " (mip chains are written to .ktx2 and .dds outputs)");
         wo.mips = true;
     }
     wo.colorspace = a.get("colorspace");

@@ -220,14 +220,16 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
     if (map.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": the map to write is empty");
     const bool pattern = path.find('%') != std::string::npos;
     const std::string ext = extension(path);
-    if (ext == ".ktx2" && !pattern) {  // a container of its own: six faces (and their mips), no layout
+    if ((ext == ".ktx2" || ext == ".dds") && !pattern) {  // containers of their own: six faces and their mips
         WriteReport report;
-        std::vector<io::PendingFile> pending{io::writeBytesTemp(io::encodeKtx2(map, path, options, report), path, report)};
+        std::vector<io::PendingFile> pending{io::writeBytesTemp(
+            ext == ".ktx2" ? io::encodeKtx2(map, path, options, report) : io::encodeDds(map, path, options, report), path,
+            report)};
         io::commit(pending, &report);
         report.files.push_back(pending[0].name);
         return report;
     }
-    if (options.mips) throw Error(Error::Kind::Usage, quoted(path) + ": mip levels are written to KTX2 outputs only");
+    if (options.mips) throw Error(Error::Kind::Usage, quoted(path) + ": mip levels are written to KTX2 and DDS outputs only");
     Layout layout = options.layout;
     if (layout == Layout::Auto) layout = outputTarget(map.format(), path, Layout::Auto, map.grid()).layout;
     if (!layoutValidFor(map.format(), layout))

@@ -76,6 +76,18 @@ inline PendingFile writeTemp(const Image& image, const std::string& path, const 
 // failure the temporary is removed and Error(Output) thrown.
 PendingFile writeBytesTemp(const std::vector<unsigned char>& bytes, const std::string& path, WriteReport& report);
 
+// One level of a cube map for the texture containers: [face][(y * n + x) * 4 + channel], RGBA
+// (grey replicated, alpha 1 where the map has none).
+using CubeLevel = std::vector<std::vector<float>>;
+// The levels to write: 1, or with `mips` the full chain (Error(Usage) unless the face size is
+// a power of two); Error(Usage) for maps other than cell-grid cubes (io/cube_mips.cpp).
+int cubeMipLevels(const EnvMap& map, const std::string& path, bool mips);
+// Levels 0 .. levels - 1, each the solid-angle-weighted 2 x 2 reduction of the one before.
+std::vector<CubeLevel> cubeMipChain(const EnvMap& map, int levels);
+
+// The DDS file (DX10 header) of a cube map (io/dds.cpp); Error(Usage) for other maps.
+std::vector<unsigned char> encodeDds(const EnvMap& map, const std::string& path, const WriteOptions& options,
+                                     WriteReport& report);
 // The KTX 2.0 file of a cube map (io/ktx2.cpp); Error(Usage) for other maps.
 std::vector<unsigned char> encodeKtx2(const EnvMap& map, const std::string& path, const WriteOptions& options,
                                       WriteReport& report);

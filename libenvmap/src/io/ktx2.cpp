@@ -8,10 +8,7 @@
 // Vulkan "Cube Map Face Selection"), which is what a loader that uploads the rows as they
 // come expects ("KTXorientation" "rd": s to the right, t down).
 //
-// Mip levels (WriteOptions::mips) are reduced in solid angle: each texel of level l + 1 is the
-// mean of its 2 x 2 children at level l weighted by their exact solid angles
-// (cube::Mapping::texelSolidAngle), so every level keeps the map's integral over each texel
-// (a constant map stays constant; the white furnace holds at every level).
+// Mip levels (WriteOptions::mips) come from cubeMipChain (io/cube_mips.cpp).
 #include "io/io_internal.h"
 
 #include "envmap/error.h"
@@ -29,8 +26,6 @@
 namespace envmap::io {
 
 namespace {
-
-std::string quoted(const std::string& path) { return "'" + path + "'"; }
 
 constexpr std::uint32_t kVkR16G16B16A16Sfloat = 97;   // VkFormat (Vulkan 1.0)
 constexpr std::uint32_t kVkR32G32B32A32Sfloat = 109;
@@ -56,50 +51,6 @@ struct Bytes {
     }
 };
 
-// One face of one level: n x n texels of 4 channels.
-using Level = std::vector<std::vector<float>>;  // [face][(y * n + x) * 4 + c]
-
-// Level 0 as RGBA: grey replicated, alpha 1 where the map has none.
-Level rgbaOf(const EnvMap& map) {
-    const int n = map.faceWidth(), c = map.channels();
-    Level out(6, std::vector<float>(std::size_t(n) * std::size_t(n) * 4));
-    for (int f = 0; f < 6; ++f)
-        for (int y = 0; y < n; ++y)
-            for (int x = 0; x < n; ++x) {
-                const float* s = map.face(f).at(x, y);
-                float* d = &out[std::size_t(f)][(std::size_t(y) * std::size_t(n) + std::size_t(x)) * 4];
-                if (c <= 2) d[0] = d[1] = d[2] = s[0];
-                else d[0] = s[0], d[1] = s[1], d[2] = s[2];
-                d[3] = c == 2 ? s[1] : c == 4 ? s[3] : 1.0f;
-            }
-    return out;
-}
-
-// Level l + 1 from level l (size n, even): solid-angle-weighted means of 2 x 2 children.
-Level reduce(const Level& fine, int n) {
-    const int m = n / 2;
-    std::vector<double> omega(std::size_t(n) * std::size_t(n));
-    for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x) omega[std::size_t(y) * n + x] = cube::Mapping::texelSolidAngle(Grid::Cell, n, x, y);
-    Level out(6, std::vector<float>(std::size_t(m) * std::size_t(m) * 4));
-    for (int f = 0; f < 6; ++f)
-        for (int y = 0; y < m; ++y)
-            for (int x = 0; x < m; ++x) {
-                double acc[4] = {0, 0, 0, 0}, w = 0;
-                for (int j = 0; j < 2; ++j)
-                    for (int i = 0; i < 2; ++i) {
-                        const int cx = 2 * x + i, cy = 2 * y + j;
-                        const double o = omega[std::size_t(cy) * n + cx];
-                        const float* s = &fine[std::size_t(f)][(std::size_t(cy) * std::size_t(n) + std::size_t(cx)) * 4];
-                        for (int k = 0; k < 4; ++k) acc[k] += o * s[k];
-                        w += o;
-                    }
-                float* d = &out[std::size_t(f)][(std::size_t(y) * std::size_t(m) + std::size_t(x)) * 4];
-                for (int k = 0; k < 4; ++k) d[k] = float(acc[k] / w);
-            }
-    return out;
-}
-
 void keyValue(Bytes& b, const std::string& key, const std::string& value) {
     b.u32(std::uint32_t(key.size() + 1 + value.size() + 1));
     for (char ch : key) b.u8(static_cast<unsigned char>(ch));
@@ -113,26 +64,12 @@ void keyValue(Bytes& b, const std::string& key, const std::string& value) {
 
 std::vector<unsigned char> encodeKtx2(const EnvMap& map, const std::string& path, const WriteOptions& options,
                                       WriteReport& report) {
-    if (map.format() != Format::Cube)
-        throw Error(Error::Kind::Usage, quoted(path) + ": a KTX2 output holds a cube map; this map is " +
-                                            std::string(toString(map.format())) + " (convert it --to cube)");
-    if (map.grid() != Grid::Cell)
-        throw Error(Error::Kind::Usage, quoted(path) + ": KTX2 cube maps sample on OpenGL's texel grid (cell); this map "
-                                                       "has grid node (convert it with --grid cell)");
     const int n0 = map.faceWidth();
-    int levels = 1;
-    if (options.mips) {
-        if (n0 & (n0 - 1))
-            throw Error(Error::Kind::Usage, quoted(path) + ": --mips needs a power-of-two face size (each level half the "
-                                                           "one above); this cube's faces are " + std::to_string(n0));
-        while ((n0 >> (levels - 1)) > 1) ++levels;
-    }
+    const int levels = cubeMipLevels(map, path, options.mips);
     const bool half = options.half;
     const std::uint32_t typeSize = half ? 2 : 4, texelBytes = 4 * typeSize;
 
-    std::vector<Level> chain;
-    chain.push_back(rgbaOf(map));
-    for (int l = 1; l < levels; ++l) chain.push_back(reduce(chain.back(), n0 >> (l - 1)));
+    const std::vector<CubeLevel> chain = cubeMipChain(map, levels);
 
     Bytes b;
     static const unsigned char kIdentifier[12] = {0xAB, 0x4B, 0x54, 0x58, 0x20, 0x32, 0x30, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A};
