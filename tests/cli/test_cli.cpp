@@ -368,6 +368,37 @@ TEST(Cli, EveryCommandPrintsWhatItWroteInOneForm) {
     }
 }
 
+// 8-bit outputs of HDR maps: clipping is counted and the warning names what avoids it;
+// --tone reinhard|aces and --exposure (as preview applies them) keep the values in range, so
+// nothing clips; on outputs that store HDR values the two options are usage errors.
+TEST(Cli, ExposureAndToneForEightBitOutputs) {
+    TempDir dir;
+    const std::string hdr = dir / "hdr.exr";
+    {
+        EnvMap m(Format::LatLong, 64, 3);
+        auto& px = m.storage().pixels();
+        for (std::size_t i = 0; i < px.size(); ++i) px[i] = float(i % 97) / 12.0f;  // 0 .. 8
+        writeEnvMap(m, hdr);
+    }
+    auto clipped = [&](const std::string& extra, Result* out = nullptr) {
+        const Result r = envmapRun("convert " + q(hdr) + " " + q(dir / "o.png") + " --to cube --size 16 --json" + extra, dir);
+        EXPECT_EQ(r.code, 0) << extra << r.err;
+        if (out) *out = r;
+        return nlohmann::json::parse(r.out).at("clipped_ldr").get<long>();
+    };
+    Result plain;
+    EXPECT_GT(clipped("", &plain), 1000);
+    EXPECT_NE(plain.err.find("--exposure or --tone"), std::string::npos) << plain.err;
+    EXPECT_EQ(clipped(" --tone aces"), 0);
+    EXPECT_EQ(clipped(" --tone reinhard"), 0);
+    EXPECT_EQ(clipped(" --exposure -3"), 0);  // 8 / 2^3 = 1
+    for (const char* opt : {" --tone aces", " --exposure 1"}) {
+        const Result r = envmapRun("convert " + q(hdr) + " " + q(dir / "o.exr") + " --to cube --size 16" + opt, dir);
+        EXPECT_EQ(r.code, 2) << opt;
+        EXPECT_NE(r.err.find("has no effect"), std::string::npos) << r.err;
+    }
+}
+
 TEST(Cli, HelpCommandEqualsTheCommandsOwnHelp) {
     TempDir dir;
     for (const char* cmd : {"convert", "info", "analyze", "bake", "preview"}) {

@@ -338,11 +338,13 @@ void warn(const std::string& message, bool silent) {
     if (!silent) std::cerr << "envmap: warning: " << message << std::endl;
 }
 
-void warnWriteReport(const WriteReport& wr, bool quiet) {
+void warnWriteReport(const WriteReport& wr, bool quiet, const char* clipHint) {
     if (wr.clampedHalf > 0)
         warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)", quiet);
     if (wr.clampedLdr > 0)
-        warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode", quiet);
+        warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode" +
+                 (clipHint ? std::string(" (") + clipHint + ")" : std::string()),
+             quiet);
     if (wr.alphaDropped) warn("the output format holds no alpha channel: alpha was left out", quiet);
     for (const auto& t : wr.staleTempsRemoved)
         warn("removed " + t + ", left behind by an earlier run that was killed", quiet);

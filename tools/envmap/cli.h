@@ -119,7 +119,8 @@ void refuseUnless(const Args& a, bool applies, std::initializer_list<const char*
 void warn(const std::string& message, bool silent = false);
 // The warnings a write can raise: values clamped to half or clipped to 8 bits, alpha left out,
 // stale temporaries of killed runs removed. Not printed when `quiet`.
-void warnWriteReport(const WriteReport& report, bool quiet);
+// `clipHint` names what avoids the 8-bit clipping, where the command has it.
+void warnWriteReport(const WriteReport& report, bool quiet, const char* clipHint = nullptr);
 
 // Subcommands: name, one-line summary, entry point.
 struct Command {

@@ -7,8 +7,10 @@
 #include <envmap/convert.h>
 #include <envmap/gpu.h>
 #include <envmap/io.h>
+#include <envmap/preview.h>
 #include <envmap/parallel.h>
 
+#include <cmath>
 #include <iostream>
 
 namespace envmap::cli {
@@ -33,6 +35,8 @@ std::vector<OptionSpec> spec() {
         {"nan", true, "NaN/Inf source texels: repair (default, counted and set to 0) | keep | error", "P"},
         {"device", true, "cpu (default) | gpu (headless OpenGL 4.5) | auto (gpu if a context can be made, else cpu)", "D"},
         {"threads", true, "worker threads (default 0 = all cores); output is identical for any count", "N"},
+        {"exposure", true, "8-bit outputs (PNG, JPEG...): exposure in stops before the encode (default 0)", "EV"},
+        {"tone", true, "8-bit outputs: tone curve clamp (default: the values as they are) | reinhard | aces", "T"},
         {"json", false, "print the result as JSON on stdout"},
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
@@ -128,6 +132,14 @@ int cmdConvert(const std::vector<std::string>& argv) {
 
     ConvertOptions co = convertOptionsFrom(a);
     const OutputTarget target = outputTargetFrom(a, co.to, out);
+    // Exposure and tone curve, as preview applies them, for outputs that clip to [0, 1].
+    const std::string outExt = extensionOf(out);
+    const bool clipsToUnit = !(outExt == ".exr" || outExt == ".hdr" || outExt == ".tif" || outExt == ".tiff" ||
+                               outExt == ".ktx2" || outExt == ".dds" || outExt == ".fits");
+    refuseUnless(a, clipsToUnit, {"exposure", "tone"}, "on " + out + " (it stores HDR values as they are)");
+    const double exposure = a.getDouble("exposure", 0.0);
+    if (!std::isfinite(exposure)) throw Error(Error::Kind::Usage, "--exposure must be a finite number of stops");
+    const ToneCurve tone = a.has("tone") ? parseModeOrThrow<ToneCurve>(a.get("tone"), "--tone") : ToneCurve::Clamp;
     WriteOptions wo = target.write;
     co.grid = target.grid;
 
@@ -155,6 +167,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     } else {
         dst = convert(src, co, &run.stats);
     }
+    if (exposure != 0.0 || tone != ToneCurve::Clamp) toneMap(dst.storage(), exposure, tone);
     run.convert = clock.lap();
     // The CLI counts what the library's per-tap repair does not need to.
     ConvertStats& stats = run.stats;
@@ -169,7 +182,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     run.write = clock.lap();
     progress(1.0);
     progress.finish();
-    warnWriteReport(wr, quiet);
+    warnWriteReport(wr, quiet, "--exposure or --tone reinhard|aces keeps them");
 
     if (json) printConvertJson(in, src, dst, co, wo, wr, run);
     else if (!quiet)
