@@ -89,11 +89,7 @@ EnvMap averagedTruth(Format f, int size, Grid g, const AnalyticEnv& env, int k) 
                         // Solid-angle weight of the sub-sample: the texel's measure is uniform
                         // enough inside one texel that the direction's density suffices.
                         const Vec3d d = faceToDirection(f, face, u, v);
-                        const double su = 2 * u - 1, sv = 2 * v - 1, q = 1 + su * su + sv * sv;
-                        const double w = f == Format::LatLong ? std::cos(kPi<double> * (0.5 - v))
-                                         : f == Format::Cube       ? 1.0 / (q * std::sqrt(q))
-                                         : f == Format::Paraboloid ? 1.0 / (q * q)
-                                                                   : 1.0;
+                        const double w = solidAngleDensity(f, u, v);
                         const double lobe = env.lobe(d);  // shared by the channels
                         for (int c = 0; c < 3; ++c) acc[c] += w * (AnalyticEnv::smooth(d, c) + lobe);
                         wsum += w;

@@ -19,6 +19,7 @@
 #include "envmap/envmap.h"
 #include "envmap/mapping/solid_angle.h"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -183,6 +184,71 @@ template <class T> T textbook(sphere::Mapping, Grid g, int size, int x, int y) {
 }
 template <class T> T textbook(paraboloid::Mapping, Grid g, int size, int x, int y) {
     return diskGreen<T>(texelSpan(g, x, size), texelSpan(g, y, size).mirrored(), true);
+}
+
+// The equal-area map: 4 pi x the texel's area in (u, v), by definition (Clarberg 2008).
+template <class T> T textbook(octahedral_equal_area::Mapping, Grid g, int size, int x, int y) {
+    const TexelSpan sx = texelSpan(g, x, size), sy = texelSpan(g, y, size);
+    return Math<T>::pi() * ratio<T>(sx.a1 - sx.a0, sx.d) * ratio<T>(sy.a1 - sy.a0, sy.d);
+}
+// The octahedral map: the texel cut by the axes and the diamond |s| + |t| = 1 into pieces
+// that each lie on one octahedron face, every piece a fan of spherical triangles between its
+// normalised corners (van Oosterom and Strackee with the textbook triple product), in
+// precision T: independent of the library's integer clipping, and cancelling for small
+// texels like the cube's four-corner sum.
+template <class T> T octahedralFan(TexelSpan sx, TexelSpan sy) {
+    using M = Math<T>;
+    auto dir = [](T s, T t) {
+        const T as = s < 0 ? -s : s, at = t < 0 ? -t : t;
+        T p[3];
+        if (as + at <= 1) { p[0] = as; p[1] = at; p[2] = 1 - as - at; }
+        else { p[0] = 1 - at; p[1] = 1 - as; p[2] = 1 - as - at; }
+        if (s < 0) p[0] = -p[0];
+        if (t < 0) p[1] = -p[1];
+        const T l = M::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        return std::array<T, 3>{p[0] / l, p[1] / l, p[2] / l};
+    };
+    auto tri = [](const std::array<T, 3>& a, const std::array<T, 3>& b, const std::array<T, 3>& c) {
+        const T det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+        const T ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2], ac = a[0] * c[0] + a[1] * c[1] + a[2] * c[2],
+                bc = b[0] * c[0] + b[1] * c[1] + b[2] * c[2];
+        const T den = 1 + ab + ac + bc;
+        return 2 * M::atan2(det < 0 ? -det : det, den);
+    };
+    std::vector<T> xs{ratio<T>(sx.a0, sx.d), ratio<T>(sx.a1, sx.d)}, ys{ratio<T>(sy.a0, sy.d), ratio<T>(sy.a1, sy.d)};
+    if (sx.a0 < 0 && sx.a1 > 0) xs.insert(xs.begin() + 1, T(0));
+    if (sy.a0 < 0 && sy.a1 > 0) ys.insert(ys.begin() + 1, T(0));
+    T total = 0;
+    for (std::size_t i = 0; i + 1 < xs.size(); ++i)
+        for (std::size_t j = 0; j + 1 < ys.size(); ++j) {
+            // One quadrant's rectangle, cut by the diamond |s| + |t| = 1 into at most two
+            // convex pieces: corners with |s| + |t| on each side, and the crossings.
+            const T x0 = xs[i], x1 = xs[i + 1], y0 = ys[j], y1 = ys[j + 1];
+            const T cs[4][2] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+            for (int side = 0; side < 2; ++side) {
+                std::vector<std::array<T, 2>> poly;
+                auto level = [&](const T* c) {
+                    const T l = (c[0] < 0 ? -c[0] : c[0]) + (c[1] < 0 ? -c[1] : c[1]) - 1;
+                    return side == 0 ? -l : l;
+                };
+                for (int k = 0; k < 4; ++k) {
+                    const T* p = cs[k];
+                    const T* q = cs[(k + 1) % 4];
+                    const T lp = level(p), lq = level(q);
+                    if (lp >= 0) poly.push_back({p[0], p[1]});
+                    if ((lp > 0 && lq < 0) || (lp < 0 && lq > 0)) {
+                        const T f = lp / (lp - lq);
+                        poly.push_back({p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1])});
+                    }
+                }
+                for (std::size_t k = 1; k + 1 < poly.size(); ++k)
+                    total += tri(dir(poly[0][0], poly[0][1]), dir(poly[k][0], poly[k][1]), dir(poly[k + 1][0], poly[k + 1][1]));
+            }
+        }
+    return total;
+}
+template <class T> T textbook(octahedral::Mapping, Grid g, int size, int x, int y) {
+    return octahedralFan<T>(texelSpan(g, x, size), texelSpan(g, y, size));
 }
 
 // Texel (x, y) of any face of a map of the given format and --size, in precision T.

@@ -215,6 +215,23 @@ void anisotropyOf(latlong::Mapping, Grid g, int w, int h, int, int y, TexelDisto
         std::max(latlong::anisotropy(g, w, cosAt(minAbs, sv.d)), latlong::anisotropy(g, w, cosAt(maxAbs, sv.d)));
 }
 
+// Other square formats (the octahedral maps): the ratio of the Jacobian's singular values
+// (Mapping::texelDensity) at the centre, and its largest value over the texel's corners,
+// edge mid-points and centre (the maximum over a texel is not always at one of them; within
+// the texel the ratio varies by O(1/N)).
+template <class M> void anisotropyOf(M, Grid g, int w, int h, int x, int y, TexelDistortion& r) {
+    auto ratio = [&](double u, double v) {
+        const TexelDensity d = M::texelDensity(w, h, u, v);
+        return d.maxPerRad / d.minPerRad;
+    };
+    r.anisotropyCentre = ratio(gridCentre<double>(g, x, w), gridCentre<double>(g, y, h));
+    const Vec2d bu = gridTexelBounds<double>(g, x, w), bv = gridTexelBounds<double>(g, y, h);
+    double worst = r.anisotropyCentre;
+    for (double u : {bu.x, 0.5 * (bu.x + bu.y), bu.y})
+        for (double v : {bv.x, 0.5 * (bv.x + bv.y), bv.y}) worst = std::max(worst, ratio(u, v));
+    r.anisotropyWorst = worst;
+}
+
 // Disk formats: the anisotropy is a function of 1 - rho^2, evaluated from integers at the
 // centre and at the texel's corner farthest from the disk centre (infinite where the rim cuts
 // a sphere map's texel); the angular size spans the texel's part inside the disk.

@@ -84,7 +84,8 @@ EnvSampler::EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite)
     stride_ = map.face(0).rowStride;
     if (isDisk(map.format())) buildGuards();
     if (seams_ == Seams::CubeEdges && map.grid() == Grid::Cell) buildCubeBorders();
-    direct_ = (seams_ == Seams::CubeEdges || seams_ == Seams::Wrap) && map.grid() == Grid::Cell && filter != Filter::Bicubic;
+    direct_ = (seams_ == Seams::CubeEdges || seams_ == Seams::Wrap || seams_ == Seams::OctahedralFold) &&
+              map.grid() == Grid::Cell && filter != Filter::Bicubic;
 }
 
 std::size_t EnvSampler::borderSlot(int face, int x, int y) const {
@@ -277,6 +278,16 @@ const float* EnvSampler::border(int face, int x, int y) const {
         else if (y >= h_) { y = std::max(2 * h_ - 1 - y, 0); x += w_ / 2; }
         x = ((x % w_) + w_) % w_;
         return texel(0, x, y);
+    }
+    if (seams_ == Seams::OctahedralFold && g == Grid::Cell) {
+        // The square folded across each edge (foldOctahedralSquare): row -1 - k is row k read
+        // backwards, column -1 - k is column k read upside down, and likewise past the far
+        // edges; past a corner both folds apply, so the four corner texels meet there.
+        if (x < 0) { x = -1 - x; y = h_ - 1 - y; }
+        else if (x >= w_) { x = 2 * w_ - 1 - x; y = h_ - 1 - y; }
+        if (y < 0) { y = -1 - y; x = w_ - 1 - x; }
+        else if (y >= h_) { y = 2 * h_ - 1 - y; x = w_ - 1 - x; }
+        return texel(0, std::clamp(x, 0, w_ - 1), std::clamp(y, 0, h_ - 1));
     }
     // Node grids keep their boundary texels on the boundary: clamp.
     return texel(face, std::clamp(x, 0, w_ - 1), std::clamp(y, 0, h_ - 1));

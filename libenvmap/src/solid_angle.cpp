@@ -311,6 +311,97 @@ double texelSolidAngle(Grid g, int n, int x, int y) {
 
 }  // namespace paraboloid
 
+namespace octahedral {
+
+namespace {
+
+struct IPoint {
+    std::int64_t x, y;
+};
+
+// Solid angle of the convex polygon pts[0..n) of the first quadrant of the square (integer
+// coordinates over d) lying on one side of the diamond x + y = d: `upper` puts it on the
+// octahedron face (x, y, d - x - y), else on (d - y, d - x, d - x - y).
+double polygonSolidAngle(const IPoint* pts, int n, std::int64_t d, bool upper) {
+    if (n < 3) return 0.0;
+    auto lift = [&](IPoint p) -> std::array<std::int64_t, 3> {
+        if (upper) return {p.x, p.y, d - p.x - p.y};
+        return {d - p.y, d - p.x, d - p.x - p.y};
+    };
+    auto len = [](const std::array<std::int64_t, 3>& a) {
+        return std::sqrt(double(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]));
+    };
+    auto dot = [](const std::array<std::int64_t, 3>& a, const std::array<std::int64_t, 3>& b) {
+        return double(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+    };
+    const auto a = lift(pts[0]);
+    const double la = len(a);
+    double total = 0.0;
+    for (int i = 1; i + 1 < n; ++i) {
+        // Triple product = d x twice the triangle's area in (x, y) (header comment).
+        const std::int64_t area2 = (pts[i].x - pts[0].x) * (pts[i + 1].y - pts[0].y) -
+                                   (pts[i].y - pts[0].y) * (pts[i + 1].x - pts[0].x);
+        if (area2 == 0) continue;
+        const auto b = lift(pts[i]), c = lift(pts[i + 1]);
+        const double lb = len(b), lc = len(c);
+        const double det = double(d) * double(area2 < 0 ? -area2 : area2);
+        const double den = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+        total += 2.0 * std::atan2(det, den);
+    }
+    return total;
+}
+
+// Clips the convex polygon in[0..n) to x + y <= d (keepBelow) or >= d; vertices stay integer
+// because the polygon's edges are axis-parallel or on the diamond.
+int clipDiamond(const IPoint* in, int n, std::int64_t d, bool keepBelow, IPoint* out) {
+    int m = 0;
+    auto side = [&](IPoint p) { return keepBelow ? d - p.x - p.y : p.x + p.y - d; };  // >= 0: kept
+    for (int i = 0; i < n; ++i) {
+        const IPoint p = in[i], q = in[(i + 1) % n];
+        const std::int64_t sp = side(p), sq = side(q);
+        if (sp >= 0) out[m++] = p;
+        if ((sp > 0 && sq < 0) || (sp < 0 && sq > 0)) {
+            // The crossing of an axis-parallel edge with x + y = d.
+            if (p.x == q.x) out[m++] = {p.x, d - p.x};
+            else out[m++] = {d - p.y, p.y};
+        }
+    }
+    return m;
+}
+
+// The rectangle [x0, x1] x [y0, y1] of the first quadrant (0 <= x0 < x1, 0 <= y0 < y1).
+double quadrantSolidAngle(std::int64_t x0, std::int64_t x1, std::int64_t y0, std::int64_t y1, std::int64_t d) {
+    const IPoint rect[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    IPoint piece[8];
+    double total = 0.0;
+    if (x0 + y0 < d) total += polygonSolidAngle(piece, clipDiamond(rect, 4, d, true, piece), d, true);
+    if (x1 + y1 > d) total += polygonSolidAngle(piece, clipDiamond(rect, 4, d, false, piece), d, false);
+    return total;
+}
+
+}  // namespace
+
+double spanSolidAngle(TexelSpan sx, TexelSpan sy) {
+    // The parts of each axis' span on either side of 0, reflected into the first quadrant.
+    std::int64_t xs[2][2], ys[2][2];
+    int nx = 0, ny = 0;
+    if (sx.a1 > 0) { xs[nx][0] = std::max<std::int64_t>(sx.a0, 0); xs[nx++][1] = sx.a1; }
+    if (sx.a0 < 0) { xs[nx][0] = std::max<std::int64_t>(-sx.a1, 0); xs[nx++][1] = -sx.a0; }
+    if (sy.a1 > 0) { ys[ny][0] = std::max<std::int64_t>(sy.a0, 0); ys[ny++][1] = sy.a1; }
+    if (sy.a0 < 0) { ys[ny][0] = std::max<std::int64_t>(-sy.a1, 0); ys[ny++][1] = -sy.a0; }
+    double total = 0.0;
+    for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j) total += quadrantSolidAngle(xs[i][0], xs[i][1], ys[j][0], ys[j][1], sx.d);
+    return total;
+}
+
+double texelSolidAngle(Grid g, int n, int x, int y) {
+    canonicalSquare(n, x, y);
+    return spanSolidAngle(texelSpan(g, x, n), texelSpan(g, y, n));
+}
+
+}  // namespace octahedral
+
 namespace detail {
 
 double paraboloidSpanSolidAngle(TexelSpan sx, TexelSpan sy, int nodes) {

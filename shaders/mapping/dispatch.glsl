@@ -6,11 +6,16 @@
 #include "mapping/latlong.glsl"
 #include "mapping/sphere.glsl"
 #include "mapping/paraboloid.glsl"
+#include "mapping/octahedral_common.glsl"
+#include "mapping/octahedral_equal_area.glsl"
+#include "mapping/octahedral.glsl"
 
 FaceUV envToFace(const int format, vec3 d) {
     if (format == FORMAT_CUBE) return cubeToFace(d);
     if (format == FORMAT_LATLONG) return latlongToFace(d);
     if (format == FORMAT_SPHERE) return sphereToFace(d);
+    if (format == FORMAT_OCTAHEDRAL_EQUAL_AREA) return octahedralEqualAreaToFace(d);
+    if (format == FORMAT_OCTAHEDRAL) return octahedralToFace(d);
     return paraboloidToFace(d);
 }
 
@@ -18,6 +23,8 @@ vec3 envToDirection(const int format, int face, float u, float v) {
     if (format == FORMAT_CUBE) return cubeToDirection(face, u, v);
     if (format == FORMAT_LATLONG) return latlongToDirection(u, v);
     if (format == FORMAT_SPHERE) return sphereToDirection(u, v);
+    if (format == FORMAT_OCTAHEDRAL_EQUAL_AREA) return octahedralEqualAreaToDirection(u, v);
+    if (format == FORMAT_OCTAHEDRAL) return octahedralToDirection(u, v);
     return paraboloidToDirection(face, u, v);
 }
 

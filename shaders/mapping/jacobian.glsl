@@ -9,6 +9,8 @@ float solidAngleDensity(const int format, float u, float v) {
     if (format == FORMAT_CUBE) return cubeSolidAngleDensity(u, v);
     if (format == FORMAT_LATLONG) return latlongSolidAngleDensity(u, v);
     if (format == FORMAT_SPHERE) return sphereSolidAngleDensity(u, v);
+    if (format == FORMAT_OCTAHEDRAL_EQUAL_AREA) return octahedralEqualAreaSolidAngleDensity(u, v);
+    if (format == FORMAT_OCTAHEDRAL) return octahedralSolidAngleDensity(u, v);
     return paraboloidSolidAngleDensity(u, v);
 }
 
@@ -16,5 +18,7 @@ vec2 texelDensity(const int format, int w, int h, float u, float v) {
     if (format == FORMAT_CUBE) return cubeTexelDensity(w, h, u, v);
     if (format == FORMAT_LATLONG) return latlongTexelDensity(w, h, u, v);
     if (format == FORMAT_SPHERE) return sphereTexelDensity(w, h, u, v);
+    if (format == FORMAT_OCTAHEDRAL_EQUAL_AREA) return octahedralEqualAreaTexelDensity(w, h, u, v);
+    if (format == FORMAT_OCTAHEDRAL) return octahedralTexelDensity(w, h, u, v);
     return paraboloidTexelDensity(w, h, u, v);
 }

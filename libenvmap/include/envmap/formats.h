@@ -20,13 +20,16 @@
 //   cubeEquivalent, sizeForCubeEquivalent              the default size rule
 //   shapeLayouts, otherLayouts, detectedByShape,
 //   defaultLayout(exr), faceNames, shapes              file layouts (layout.h)
-// Optional: Rows (directions of whole rows at once, see latlong.h) and, for disk formats,
-// anisotropyFromOneMinusRho2.
+// Optional: Rows (directions of whole rows at once, see latlong.h), smoothPiece (for formats
+// with kinks inside a face: which smooth piece (u, v) is in, see octahedral.h) and, for disk
+// formats, anisotropyFromOneMinusRho2.
 #pragma once
 
 #include "envmap/error.h"
 #include "envmap/mapping/cube.h"
 #include "envmap/mapping/latlong.h"
+#include "envmap/mapping/octahedral.h"
+#include "envmap/mapping/octahedral_equal_area.h"
 #include "envmap/mapping/paraboloid.h"
 #include "envmap/mapping/sphere.h"
 #include "envmap/modes.h"
@@ -43,7 +46,8 @@ template <class... M> struct FormatList {
 };
 
 // The registry, in Format's order.
-using Formats = FormatList<cube::Mapping, latlong::Mapping, sphere::Mapping, paraboloid::Mapping>;
+using Formats = FormatList<cube::Mapping, latlong::Mapping, sphere::Mapping, paraboloid::Mapping,
+                           octahedral_equal_area::Mapping, octahedral::Mapping>;
 
 namespace detail {
 

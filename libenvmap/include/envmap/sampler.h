@@ -16,6 +16,11 @@
 //              within the outermost texel ring the result blends linearly (in radius) to the
 //              mean of that ring, the value at the singular direction -Z, so it is continuous
 //              there too. That ring covers a cone of about 4/sqrt(N) radians around -Z.
+//   octahedral the square folded onto itself (mapping/common.h, foldOctahedralSquare): the
+//              texels beyond an edge are the edge's own texels mirrored about its middle, and
+//              beyond a corner the opposite corner's, so the reconstruction is the same from
+//              both sides of every fold and at the point where the four corners meet. The
+//              node grid puts texel centres on the folds: its footprints stay inside.
 // Nearest lookups use the same tables but no blends. Bicubic is Catmull-Rom over 4x4 texels
 // (tables two texels deep), with its result clamped to the range of the central 2x2 texels
 // so that HDR edges (a sun) do not ring into negative or overshooting values.

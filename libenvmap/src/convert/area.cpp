@@ -25,7 +25,7 @@
 // covers: the footprint's four corners, mapped to the output's texel coordinates, make a
 // quadrilateral, and each output texel receives the texel's solid angle times the share of
 // the quadrilateral's area clipped to it. Texels whose corners fall on different faces or
-// across a seam, a pole or a disk's rim, or whose box spans more than kMaxSpan output
+// across a seam, a pole, a disk's rim or a kink of the output (Mapping::smoothPiece), or whose box spans more than kMaxSpan output
 // texels per axis, are cut into kHardSplit^2 sub-cells instead, each given whole to the
 // output texel holding its centre. Every source texel's solid angle is handed out exactly
 // once, so the energy sum(Omega * value) is kept, and the output value sum(w * value) / sum(w) keeps a constant map constant to rounding.
@@ -275,6 +275,11 @@ void remapChunk(const ConvertJob& job, const std::vector<double>& omega, std::in
             }
             // A box across a seam or a pole is not the footprint: it wraps (u spans most of [0, 1]).
             split &= u1 - u0 < 0.5 && v1 - v0 < 0.5;
+            // Nor is a quadrilateral across a kink or a fold of the output (the octahedral maps).
+            if constexpr (requires { M::smoothPiece(0.0, 0.0); }) {
+                const int piece = M::smoothPiece(centre.u, centre.v);
+                for (const FaceUV<double>& q : c) split &= M::smoothPiece(q.u, q.v) == piece;
+            }
             if constexpr (M::disk) split &= M::inDomain(u0, v0) && M::inDomain(u1, v0) && M::inDomain(u0, v1) && M::inDomain(u1, v1);
             const double tu0 = std::clamp(texelCoord(og, u0, fw), 0.0, double(fw)), tu1 = std::clamp(texelCoord(og, u1, fw), 0.0, double(fw));
             const double tv0 = std::clamp(texelCoord(og, v0, fh), 0.0, double(fh)), tv1 = std::clamp(texelCoord(og, v1, fh), 0.0, double(fh));

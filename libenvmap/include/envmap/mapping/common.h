@@ -23,6 +23,7 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -46,7 +47,7 @@ enum class Grid : std::uint8_t { Cell, Node };
 
 // The formats: each is one header of this folder whose `Mapping` struct holds every fact of
 // the format (envmap/formats.h lists them and turns a runtime Format into that type).
-enum class Format : std::uint8_t { Cube, LatLong, Sphere, Paraboloid };
+enum class Format : std::uint8_t { Cube, LatLong, Sphere, Paraboloid, OctahedralEqualArea, Octahedral };
 
 // How the faces of a map sit in one or more files (layout.h packs and unpacks them). Which
 // layouts suit a format is one of the format's facts (Mapping::layouts).
@@ -70,6 +71,8 @@ enum class Seams : std::uint8_t {
     Wrap,          // columns wrap around; a row continues over the pole half a turn on
     DiskRimPoint,  // one disk whose whole rim is one direction: guards, and a blend to the rim's mean
     DiskHalves,    // two disks sharing their rim: guards from the other half, and a blend across it
+    OctahedralFold,  // one square folded onto itself: each half edge continues on the other half
+                     // of the same edge, mirrored; the four corners are one point
 };
 
 // Width and height of one face.
@@ -89,6 +92,16 @@ struct SquareFaces {
 struct TexelDensity {
     double maxPerRad, minPerRad;
 };
+
+// The densities of a face w texels across whose direction moves by the singular values
+// sigma_max >= sigma_min radians per unit of s = 2u - 1, given through the Jacobian's squared
+// Frobenius norm f = sigma_max^2 + sigma_min^2 and its determinant det = sigma_max sigma_min
+// (one texel is 2 / w of s).
+inline TexelDensity densityFromJacobian(double f, double det, int w) {
+    const double disc = std::sqrt(std::max(0.0, f * f - 4.0 * det * det));
+    const double big = std::sqrt(0.5 * (f + disc)), small = det / std::max(big, 1e-300);
+    return {0.5 * w / std::max(small, 1e-300), 0.5 * w / std::max(big, 1e-300)};
+}
 
 ENVMAP_API std::string_view toString(Grid g);
 ENVMAP_API std::optional<Grid> parseGrid(std::string_view s);
@@ -122,6 +135,37 @@ template <class T> std::optional<Vec3<T>> safeNormalize(Vec3<T> v) {
     v /= m;  // rescale first so that tiny (denormal) and huge inputs normalise exactly
     return v / std::sqrt(glm::dot(v, v));
 }
+
+// The octahedral maps (mapping/octahedral.h, mapping/octahedral_equal_area.h) fold the
+// square [0,1]^2 onto itself across every edge: (u, -e) is (1 - u, e), (-e, v) is (e, 1 - v),
+// and likewise at u = 1 and v = 1 (pbrt-v4's WrapEqualAreaSquare), so a texel row or column
+// beyond an edge is the first row or column read backwards, and the four corners are the
+// same point. This brings (u, v) within one square width of the domain back into it.
+template <class T> constexpr Vec2<T> foldOctahedralSquare(T u, T v) {
+    if (u < T(0)) { u = -u; v = T(1) - v; }
+    else if (u > T(1)) { u = T(2) - u; v = T(1) - v; }
+    if (v < T(0)) { u = T(1) - u; v = -v; }
+    else if (v > T(1)) { u = T(1) - u; v = T(2) - v; }
+    return {u, v};
+}
+
+// The eight triangles of the octahedral square (s = 2u - 1, t = 2v - 1: the quadrant and the
+// side of the diamond |s| + |t| = 1), on each of which the octahedral maps are smooth; they
+// have kinks along the axes and the diamond.
+template <class T> constexpr int octahedralPiece(T u, T v) {
+    const T s = T(2) * u - T(1), t = T(2) * v - T(1);
+    return (s < T(0) ? 1 : 0) + (t < T(0) ? 2 : 0) + ((s < T(0) ? -s : s) + (t < T(0) ? -t : t) > T(1) ? 4 : 0);
+}
+
+// The octahedral maps' frame (X, Y, Z) is pbrt-v4's light space, Z up: an `imagemap`
+// infinite light reads our output as pbrt's `imgtool makeequiarea` writes it from the same
+// lat-long file. pbrt's lat-long is (u, v) = (phi / 2 pi, theta / pi) about Z with
+// phi = atan2(Y, X) (pbrt-v4 src/pbrt/cmd/imgtool.cpp, makeequiarea); ours is OpenEXR's
+// (latlong.h). Equating the two gives (X, Y, Z) = (-z, x, y): our +Y (up) is Z, the centre of
+// the square; our -Y is its four corners. (It is a reflection: pbrt's lat-long reads the
+// other way round from OpenEXR's.)
+template <class T> constexpr Vec3<T> toOctahedralFrame(Vec3<T> d) { return {-d.z, d.x, d.y}; }
+template <class T> constexpr Vec3<T> fromOctahedralFrame(Vec3<T> p) { return {p.y, p.z, -p.x}; }
 
 }  // namespace envmap
 

@@ -29,6 +29,15 @@
 //                               + y / sqrt(1+y^2) atan(x / sqrt(1+y^2)) ]
 //             (d^2 G / dx dy = 1 / (1 + x^2 + y^2)^2), whose four-corner difference is
 //             rewritten with the atan and sine subtraction formulas so that it does not cancel.
+//   octahedral-equal-area  Clarberg's map has the constant Jacobian 4 pi: a texel is 4 pi x
+//             its area in (u, v), exactly 4 pi / N^2 on the cell grid.
+//   octahedral each of the square's eight triangles maps affinely onto a face of the
+//             octahedron |X| + |Y| + |Z| = 1, so a texel is a planar polygon on it (the texel
+//             clipped to the triangles, vertices with integer coordinates d (s, t)); its solid
+//             angle is a sum of van Oosterom-Strackee triangles as for the cube. On a face
+//             P . (1, 1, +-1) = d, so the triple product of three vertices is d times twice
+//             their area in (s, t), exact in integers, and every vertex has the signs of its
+//             octant: the denominator's dot products are non-negative. No cancellation.
 //   Disk texels that the rim cuts are split into quadrant pieces and each piece into a
 //   rectangle, a trapezoid under the chord of the rim and the circular segment over it. The
 //   sphere map's pieces are closed forms; the paraboloid's trapezoid and segment are
@@ -102,6 +111,23 @@ ENVMAP_API double texelSolidAngle(Grid g, int n, int x, int y);  // the same for
 // The map is conformal: the Jacobian's singular values are equal everywhere.
 inline constexpr double anisotropy() { return 1.0; }
 }  // namespace paraboloid
+
+namespace octahedral_equal_area {
+// 4 pi x the texel's area in (u, v) = pi x its area in (s, t): the map is equal-area
+// (mapping/octahedral_equal_area.h). For Grid::Cell every texel is 4 pi / n^2.
+inline double spanSolidAngle(TexelSpan sx, TexelSpan sy) {
+    return kPi<double> * (double((sx.a1 - sx.a0) * (sy.a1 - sy.a0)) / (double(sx.d) * double(sy.d)));
+}
+inline double texelSolidAngle(Grid g, int n, int x, int y) {
+    return spanSolidAngle(texelSpan(g, x, n), texelSpan(g, y, n));
+}
+}  // namespace octahedral_equal_area
+
+namespace octahedral {
+// Solid angle of the rectangle sx x sy of the square (face coordinates in [-1, 1]).
+ENVMAP_API double spanSolidAngle(TexelSpan sx, TexelSpan sy);
+ENVMAP_API double texelSolidAngle(Grid g, int n, int x, int y);
+}  // namespace octahedral
 
 // Whether texel sx x sy of a disk format lies wholly inside, partly inside (the rim cuts it:
 // positive area on both sides) or wholly outside the unit disk. Exact (integer arithmetic).
