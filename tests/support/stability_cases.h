@@ -36,7 +36,7 @@
 namespace envmap::stability {
 
 using LD = long double;
-inline constexpr Format kFormats[] = {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid};
+inline constexpr auto kFormats = kAllFormats;  // every format of the registry
 
 // ---------------------------------------------------------------------------------------------
 // The stiff directions. Each is built per scalar type (denormal and huge values differ), with
@@ -132,6 +132,10 @@ template <class T> LD errorBound(Format f, const Vec3<T>& in) {
         const auto n = safeNormalize(Vec3<LD>(in));
         if (n) k = 2 / std::max(std::sqrt(std::max(LD(0), (1 + n->z) / 2)), std::sqrt(eps));
     }
+    // The equal-area map's inverse chains a square root, two atan2 and a product; on the GPU,
+    // whose atan the GLSL specification leaves to the implementation, the direction
+    // (-1, 0, -1) came out 8.6e-6 (18 eps) from the exact (u, v) on llvmpipe.
+    if (f == Format::OctahedralEqualArea) k = 2;
     return 16 * eps * k;
 }
 

@@ -17,7 +17,7 @@ using namespace envmap;
 namespace {
 
 constexpr double kPiD = kPi<double>;
-const Format kFormats[] = {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid};
+constexpr auto kFormats = kAllFormats;  // every format of the registry
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

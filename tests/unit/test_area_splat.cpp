@@ -24,7 +24,7 @@ using envmap::test::makeAnalytic;
 
 namespace {
 
-constexpr Format kFormats[] = {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid};
+constexpr auto kFormats = kAllFormats;  // every format of the registry
 
 // Integral of channel c over the map, with the exact texel solid angles.
 double exactEnergy(const EnvMap& m, int c = 0) {

@@ -20,7 +20,7 @@ using envmap::test::makeAnalytic;
 
 namespace {
 
-constexpr Format kFormats[] = {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid};
+constexpr auto kFormats = kAllFormats;  // every format of the registry
 
 // Source and output sizes of about the same angular resolution (defaultSize's rule).
 int sourceSize(Format f) { return defaultSize(Format::Cube, 128, f); }
@@ -79,7 +79,14 @@ TEST(Convert, EveryPairMatchesAnalyticEnvironment) {
                 const EnvMap out = convert(src, o);
                 const ErrorStats e = compare(out, env, Mat3d(1.0), from == Format::Sphere);
                 const double bound = filter == Filter::Bilinear ? 1.5e-3 : 4e-2;
-                EXPECT_LT(e.maxRel, bound) << toString(from) << " -> " << toString(to) << " " << toString(filter);
+                // An octahedral source at this size rule (N = 256, 2/3 of the cube's texels) has
+                // texels up to 1.5x coarser than the cube's along their long side (anisotropy
+                // ~3 at the diamond's vertices) and kinks on its axes and diamond: measured
+                // 3.8e-3 (equal-area -> sphere), 2.5e-3 (octahedral -> sphere); the mean stays
+                // within the common bound. Tests/unit/test_octahedral.cpp compares the formats
+                // at an equal texel budget.
+                const double maxBound = filter == Filter::Bilinear && seamsOf(from) == Seams::OctahedralFold ? 8e-3 : bound;
+                EXPECT_LT(e.maxRel, maxBound) << toString(from) << " -> " << toString(to) << " " << toString(filter);
                 EXPECT_LT(e.meanRel, bound / 4) << toString(from) << " -> " << toString(to) << " " << toString(filter);
                 EXPECT_GT(e.count, 0);
             }
@@ -194,7 +201,7 @@ TEST(Convert, BilinearIsContinuousAcrossSeams) {
     std::mt19937_64 rng(5);
     std::normal_distribution<double> n(0, 1);
     const double step = 5e-5;
-    for (Format f : {Format::Cube, Format::LatLong, Format::Paraboloid, Format::Sphere})
+    for (Format f : kFormats)
         for (Grid g : {Grid::Cell, Grid::Node}) {
             const EnvMap m = makeAnalytic(f, f == Format::LatLong ? 64 : 16, env, 3, g);
             const EnvSampler s(m, Filter::Bilinear);

@@ -20,7 +20,7 @@ using envmap::test::makeAnalytic;
 
 namespace {
 
-constexpr Format kFormats[] = {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid};
+constexpr auto kFormats = kAllFormats;  // every format of the registry
 
 // Solid angle of texel (x, y) by a 12 x 12 midpoint rule on dOmega/(du dv): relative error
 // ~1e-7 at these sizes, far below the 1e-4 being tested.

@@ -45,7 +45,7 @@ namespace {
         if (!gpuAvailable()) { GTEST_SKIP() << "no GPU context: " << gpuInfo().reason; } \
     } while (0)
 
-const Format kFormats[] = {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid};
+constexpr auto kFormats = kAllFormats;  // every format of the registry
 
 // Shared objects of any GL driver stack. libGLX and libGLdispatch are not listed: Debian's
 // OpenImageIO links them (through OpenCV), so every process using the library maps them.
@@ -285,7 +285,11 @@ TEST_P(GpuMapping, ToDirectionMatchesCpp) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, GpuMapping, testing::ValuesIn(kFormats),
-                         [](const testing::TestParamInfo<Format>& i) { return std::string(toString(i.param)); });
+                         [](const testing::TestParamInfo<Format>& i) {
+                             std::string name(toString(i.param));  // gtest names: letters, digits, '_'
+                             std::replace(name.begin(), name.end(), '-', '_');
+                             return name;
+                         });
 
 // --- Conversion against the CPU.
 
@@ -370,7 +374,12 @@ TEST(GpuConvert, MatchesCpuForEveryFormatPairAndFilter) {
                 EXPECT_EQ(a.unexplained, 0) << a.mismatched << " texels differ";
                 // Mostly exact ties: output texel centres on a source texel edge (the centre row
                 // of an odd-sized output), where float and double round either way.
-                EXPECT_LE(a.mismatched, a.texels * (filter == Filter::Nearest ? 3 : 1) / 100)
+                // Nearest into an octahedral map has more exact ties: its diagonals |s| = |t| are
+                // the planes x = +-z, on which the cube's face edges and the lat-long's 45-degree
+                // meridians (texel edges at width 128) lie (measured 3.3 % from the cube, 6.8 %
+                // from the lat-long; every one of them sensitive).
+                const int percent = filter != Filter::Nearest ? 1 : seamsOf(to) == Seams::OctahedralFold ? 10 : 3;
+                EXPECT_LE(a.mismatched, a.texels * percent / 100)
                     << "more texels at a rounding-dependent choice than expected";
                 EXPECT_LE(a.maxRelUnflagged, 1e-4);
                 EXPECT_EQ(t.passes, faceCount(to));
@@ -392,6 +401,8 @@ TEST(GpuConvert, NodeGridsRotationAndChannelsMatchCpu) {
         {Format::Cube, Grid::Cell, Format::Cube, Grid::Cell, 3, true, Filter::Bilinear},
         {Format::LatLong, Grid::Node, Format::Sphere, Grid::Cell, 3, true, Filter::Bicubic},
         {Format::Paraboloid, Grid::Node, Format::LatLong, Grid::Cell, 1, false, Filter::Bicubic},
+        {Format::OctahedralEqualArea, Grid::Cell, Format::Octahedral, Grid::Node, 3, true, Filter::Bicubic},
+        {Format::Octahedral, Grid::Node, Format::OctahedralEqualArea, Grid::Cell, 1, true, Filter::Bilinear},
     };
     for (const Case& k : cases) {
         SCOPED_TRACE(std::string(toString(k.from)) + "/" + std::string(toString(k.gin)) + " -> " +

@@ -52,7 +52,7 @@ std::vector<Layout> layoutsFor(Format f) {
 }  // namespace
 
 TEST(Layout, PackUnpackRoundTripIsExactForEveryFormatAndLayout) {
-    for (Format f : {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid})
+    for (Format f : kAllFormats)
         for (Layout l : layoutsFor(f))
             for (int channels : {1, 3, 4}) {
                 const int size = f == Format::LatLong ? 24 : 8;

@@ -275,7 +275,7 @@ TEST(Mapping, DegenerateInputsGiveDefinedResults) {
     const double nan = std::nan(""), inf = INFINITY;
     for (const Vec3d d : {Vec3d(0.0), Vec3d(nan, 0, 0), Vec3d(0, inf, 0), Vec3d(-inf, nan, 1), Vec3d(1e-310, 0, 0),
                           Vec3d(1e300, 1e300, -1e300), Vec3d(4.9e-324, -4.9e-324, 4.9e-324)}) {
-        for (Format f : {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid}) {
+        for (Format f : kAllFormats) {
             const auto p = directionToFace(f, d);
             EXPECT_TRUE(std::isfinite(p.u) && std::isfinite(p.v)) << toString(f);
             EXPECT_GE(p.u, 0.0);

@@ -87,7 +87,7 @@ Vec3d pixel(const Image& img, int x, int y) {
 
 TEST(PreviewCpu, MirrorInConstantEnvironmentIsThatConstantEverywhere) {
     const Vec3d c(0.25, 0.5, 0.75);
-    for (Format f : {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid}) {
+    for (Format f : kAllFormats) {
         const EnvMap env = makeEnv(f, 32, [&](const Vec3d&) { return c; });
         for (PreviewObject ob : {PreviewObject::Sphere, PreviewObject::Torus}) {
             PreviewOptions o;
@@ -270,7 +270,7 @@ void checkSkyboxes(PreviewDevice device) {
         ASSERT_GT(red.x, green.x);  // the premise: red to the right of green, and higher
         ASSERT_LT(red.y, green.y);
         Image first;
-        for (Format f : {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid}) {
+        for (Format f : kAllFormats) {
             // The spots are 8 degrees wide: several texels in every format at these sizes.
             const EnvMap env = makeEnv(f, f == Format::Cube ? 256 : f == Format::LatLong ? 1024 : 512, spots);
             const Image img = renderPreview(env, o, device);
@@ -347,8 +347,8 @@ TEST(PreviewGpu, AgreesWithTheCpuAwayFromSilhouettes) {
     // geometry and the texture unit's bilinear weights (8 fractional bits on NVIDIA: 1/512 of
     // a neighbour difference, ~3e-5 here). docs/preview.md has the table.
     constexpr double kBound = 1e-3;
-    double worst[4][4] = {};
-    for (Format f : {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid}) {
+    double worst[kAllFormats.size()][4] = {};
+    for (Format f : kAllFormats) {
         const EnvMap env = makeEnv(f, sizeFor(f), smoothEnv);
         for (PreviewObject ob : {PreviewObject::Sphere, PreviewObject::Torus, PreviewObject::Teapot}) {
             if (ob == PreviewObject::Teapot && !buildFeatures().embree) continue;
@@ -370,7 +370,7 @@ TEST(PreviewGpu, AgreesWithTheCpuAwayFromSilhouettes) {
     }
     // The measured table (docs/preview.md), on whatever GL implementation ran the test.
     std::cout << "[ preview ] largest |gpu - cpu| away from silhouettes (" << gpuInfo().glRenderer << "):\n";
-    for (Format f : {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid})
+    for (Format f : kAllFormats)
         std::cout << "[ preview ]   " << toString(f) << ": mirror " << worst[int(f)][0] << ", fresnel " << worst[int(f)][1]
                   << ", glossy " << worst[int(f)][2] << "\n";
 }

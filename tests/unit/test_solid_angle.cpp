@@ -21,7 +21,7 @@ using namespace envmap;
 namespace {
 
 constexpr double kPiD = kPi<double>;
-const Format kFormats[] = {Format::Cube, Format::LatLong, Format::Sphere, Format::Paraboloid};
+constexpr auto kFormats = kAllFormats;  // every format of the registry
 const Grid kGrids[] = {Grid::Cell, Grid::Node};
 
 bool validSize(Format f, int n) { return f != Format::LatLong || (n >= 2 && n % 2 == 0); }
@@ -230,7 +230,12 @@ TEST(SolidAngle, AgreesWithBruteForceIntegration) {
                         const double exact = texelSolidAngle(f, g, n, 0, x, y);
                         EXPECT_NEAR(exact, i2, tol) << toString(f) << " " << toString(g) << " n=" << n << " " << x << "," << y;
                         if (!cut) {
-                            EXPECT_LT(tol, 2e-4 * exact + 1e-15);  // the comparison has teeth
+                            // The comparison has teeth. The octahedral map's density has a kink
+                            // along the diamond |s| + |t| = 1, which crosses the sub-cells
+                            // diagonally: the midpoint rule converges with a larger constant
+                            // there (measured 2.1e-4 relative at n = 3).
+                            const double teeth = f == Format::Octahedral ? 4e-4 : 2e-4;
+                            EXPECT_LT(tol, teeth * exact + 1e-15) << toString(f) << " n=" << n << " " << x << "," << y;
                         }
                     }
             }
@@ -357,6 +362,11 @@ TEST(Distortion, AnisotropyMatchesTheJacobiansSingularValues) {
                 const double u = gridCentre<double>(g, x, d.width), v = gridCentre<double>(g, y, d.height);
                 if (isDisk(f) &&
                     std::pow(2 * u - 1, 2) + std::pow(1 - 2 * v, 2) > 0.9)
+                    continue;
+                // The octahedral maps have kinks on the axes and the diamond |s| + |t| = 1:
+                // central differences there straddle two pieces (the library takes one side).
+                if (seamsOf(f) == Seams::OctahedralFold &&
+                    (u == 0.5 || v == 0.5 || std::abs(2 * u - 1) + std::abs(2 * v - 1) == 1.0))
                     continue;
                 Vec3d du, dv;
                 numericJacobian(f, 0, u, v, du, dv);
