@@ -564,7 +564,7 @@ float32.)")
             "pixels", [](py::object self) { return pixelsOf(self.cast<EnvMap&>(), self); },
             "The pixels as a float32 array (faces, height, width, channels) sharing the map's memory.")
         .def_property_readonly("format", [](const EnvMap& e) { return name(e.format()); },
-                               "cube, latlong, sphere or paraboloid.")
+                               "cube, latlong, sphere, paraboloid, octahedral-equal-area or octahedral.")
         .def_property(
             "grid", [](const EnvMap& e) { return name(e.grid()); },
             [](EnvMap& e, const std::string& g) { e.setGrid(mode<Grid>(g, "grid")); },
@@ -629,7 +629,7 @@ grid=that grid and write with layout=that layout to get the CLI's file.)");
           "progress"_a = py::none(),
           R"(Resamples a map into another format, as `envmap convert`.
 
-to: cube, latlong, sphere or paraboloid. size: the output --size (0: matched to the source).
+to: cube, latlong, sphere, paraboloid, octahedral-equal-area or octahedral. size: the output --size (0: matched to the source).
 filter: nearest, bilinear, bicubic or area. outside: extend or zero (texels outside a disk).
 nan: repair, keep or error (NumericError). device: cpu, gpu or auto. threads: 0 = all cores (the
 output is identical for any count). rotate=(yaw, pitch, roll) in degrees or matrix (9 numbers

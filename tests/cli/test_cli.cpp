@@ -91,6 +91,8 @@ TEST(Cli, SampleConvertsToEveryFormatAndLayoutAndBack) {
         {"sphere", "single", "s.exr", "384", 0.05, 0.25},
         {"paraboloid", "sidebyside", "p.exr", "192", 0.05, 0.25},
         {"paraboloid", "separate", "p_%.tif", "192", 0.05, 0.25},
+        {"octahedral-equal-area", "single", "o.exr", "256", 0.05, 0.25},  // read back by its tag
+        {"octahedral", "single", "oct.exr", "256", 0.05, 0.25},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(std::string(c.to) + "/" + c.layout + " " + c.file);

@@ -13,6 +13,7 @@
 #include <envmap/layout.h>
 #include <envmap/plot.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -26,7 +27,7 @@ constexpr double kDeg = 180.0 / kPi<double>;
 
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
-        {"format", true, "format to analyse: cube|latlong|sphere|paraboloid", "F"},
+        {"format", true, "format to analyse: cube|latlong|sphere|paraboloid|octahedral-equal-area|octahedral", "F"},
         {"size", true, "--size of the map (cube face edge; lat-long width; disk diameter)", "N"},
         {"layout", true, "layout of the maps written by --maps (default: hcross / sidebyside / single)", "L"},
         {"grid", true, "texel grid: cell (GL, default) | node (OpenEXR envmap)", "G"},
@@ -227,10 +228,12 @@ int runCompare(const Args& a) {
     }
     std::cout << "texel budget " << budget << ", grid " << toString(g)
               << " (solid angles over texels wholly inside; angular size over all used texels)\n\n";
-    std::printf("%-11s %6s %11s %7s %11s %11s %8s %7s %9s %9s %9s %8s %8s\n", "format", "size", "texels", "used%",
+    int nameWidth = 11;  // the longest format name ("octahedral-equal-area")
+    for (const auto& s : all) nameWidth = std::max(nameWidth, int(toString(s.format).size()));
+    std::printf("%-*s %6s %11s %7s %11s %11s %8s %7s %9s %9s %9s %8s %8s\n", nameWidth, "format", "size", "texels", "used%",
                 "min sr", "max sr", "max/min", "cv", "aniso max", "aniso med", "max deg", "eff(sr)", "eff(deg)");
     for (const auto& s : all)
-        std::printf("%-11s %6d %11lld %7.2f %11.4g %11.4g %8.4g %7.4f %9s %9.4g %9.4g %8.4f %8.4f\n",
+        std::printf("%-*s %6d %11lld %7.2f %11.4g %11.4g %8.4g %7.4f %9s %9.4g %9.4g %8.4f %8.4f\n", nameWidth,
                     std::string(toString(s.format)).c_str(), s.size, static_cast<long long>(s.texels),
                     100.0 * double(s.usedTexels) / double(s.texels), s.minSolidAngle, s.maxSolidAngle, s.ratioMaxMin, s.cv,
                     num(s.anisotropyMax, 4).c_str(), s.anisotropyMedian, s.maxAngularSize * kDeg, s.efficiencySolidAngle,

@@ -33,7 +33,7 @@ std::vector<OptionSpec> spec() {
         {"light", true, "add lights: dir:X,Y,Z:R,G,B (X,Y,Z = direction the light travels, RGB in lux) or "
                         "point:X,Y,Z:R,G,B (position, candela); several separated by ';'", "SPEC"},
         {"no-textures", false, "ignore textures (factors only)"},
-        {"to", true, "convert the baked cube to this format: cube|latlong|sphere|paraboloid", "F"},
+        {"to", true, "convert the baked cube to this format: cube|latlong|sphere|paraboloid|octahedral-equal-area|octahedral", "F"},
         {"to-size", true, "size of the converted map (default: matched to the cube)", "N"},
         {"threads", true, "embree: worker threads (default 0 = all cores); output identical for any count", "N"},
         {"json", false, "print the result as JSON on stdout"},
