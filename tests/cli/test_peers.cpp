@@ -5,13 +5,17 @@
 #include "bench_peers.h"
 
 #include <envmap/convert.h>
+#include <envmap/io.h>
 #include <envmap/mapping/sphere.h>
+#include "support/cli_run.h"
 #include "synthetic.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -181,5 +185,61 @@ void checkAgreement(const std::string& peer) {
 TEST(PeerAgreement, ExrenvmapSmoothMap) { checkAgreement("exrenvmap"); }
 TEST(PeerAgreement, FfmpegV360SmoothMap) { checkAgreement("ffmpeg-v360"); }
 TEST(PeerAgreement, CmgenSmoothMap) { checkAgreement("cmgen"); }
+
+
+// The octahedral maps of ffmpeg's v360 and cmgen, texel for texel: a direction-encoded
+// lat-long ((d + 1) / 2: v360 clips to [0, 1]) converted by each peer shows at every texel a
+// fixed relabelling of our `octahedral` texel direction (docs/conventions.md): ffmpeg
+// (z, -x, y), cmgen --no-mirror (z, y, x). Both are reflections of our pbrt-v4 frame.
+TEST(PeerOctahedral, PeersShowFixedRelabellingsOfOurTexelDirections) {
+    struct Case {
+        const char* peer;
+        Vec3d (*relabel)(const Vec3d&);
+        double median;  // degrees, measured 0.10 (ffmpeg, bilinear), 0.26 (cmgen's filtered skybox)
+    };
+    const Case cases[] = {{"ffmpeg-v360", [](const Vec3d& d) { return Vec3d(d.z, -d.x, d.y); }, 0.2},
+                          {"cmgen", [](const Vec3d& d) { return Vec3d(d.z, d.y, d.x); }, 0.4}};
+    for (const Case& c : cases) {
+        if (!installed(c.peer)) {
+            std::cout << "[ skipped  ] " << c.peer << " is not installed\n";
+            continue;
+        }
+        SCOPED_TRACE(c.peer);
+        test::TempDir dir;
+        EnvMap src = directions(Format::LatLong, 1024);
+        for (float& v : src.storage().pixels()) v = 0.5f * (v + 1.0f);
+        writeEnvMap(src, dir / "dirs.exr");
+        const int n = 256;
+        std::string cmd, out;
+        if (std::string(c.peer) == "ffmpeg-v360") {
+            out = dir / "oct.exr";
+            cmd = "ffmpeg -hide_banner -nostdin -loglevel error -y -i '" + (dir / "dirs.exr") +
+                  "' -vf v360=input=e:output=octahedron:interp=line:w=256:h=256 -pix_fmt gbrpf32le -frames:v 1 -update 1 '" +
+                  out + "'";
+        } else {
+            out = dir / "cm/dirs/skybox.exr";
+            cmd = "cmgen -q --format=exr --type=octahedron --size=256 --no-mirror --extract='" + (dir / "cm") + "' '" +
+                  (dir / "dirs.exr") + "' > /dev/null 2>&1";
+        }
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        ReadOptions ro;
+        ro.format = Format::Octahedral;
+        const EnvMap got = readEnvMap(out, ro);
+        ASSERT_EQ(got.faceWidth(), n);
+        std::vector<double> err;
+        for (int y = 0; y < n; y += 2)
+            for (int x = 0; x < n; x += 2) {
+                const float* t = got.face(0).at(x, y);
+                const Vec3d peer = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
+                const Vec3d ours = faceToDirection(Format::Octahedral, 0, (x + 0.5) / n, (y + 0.5) / n);
+                err.push_back(std::acos(std::clamp(glm::dot(peer, c.relabel(ours)), -1.0, 1.0)) * 180 / kPi<double>);
+            }
+        std::sort(err.begin(), err.end());
+        const double median = err[err.size() / 2], p99 = err[err.size() * 99 / 100];
+        std::cout << "[ octahedral ] " << c.peer << ": median " << median << " deg, 99th percentile " << p99 << " deg\n";
+        EXPECT_LT(median, c.median);
+        EXPECT_LT(p99, 4 * c.median);
+    }
+}
 
 }  // namespace
