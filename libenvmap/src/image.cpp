@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <new>
 #include <string>
 
 namespace envmap {
@@ -27,7 +28,13 @@ Image::Image(int width, int height, int channels, float fill) {
     width_ = width;
     height_ = height;
     channels_ = channels;
-    pixels_.assign(std::size_t(width) * std::size_t(height) * std::size_t(channels), fill);
+    const std::size_t values = std::size_t(width) * std::size_t(height) * std::size_t(channels);
+    try {
+        pixels_.assign(values, fill);
+    } catch (const std::bad_alloc&) {
+        throw OutOfMemory(values * sizeof(float), "a " + std::to_string(width) + "x" + std::to_string(height) + "x" +
+                                                      std::to_string(channels) + " float image");
+    }
 }
 
 void copyPixels(ConstImageView src, ImageView dst) {

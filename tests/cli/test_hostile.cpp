@@ -279,3 +279,23 @@ TEST(SpecialFiles, FifosAndDevicesAreRefusedWithoutReading) {
                      {"buffer.bin", "not a regular file"}, "glTF buffer");
     EXPECT_FALSE(fs::exists(out));
 }
+
+// A failed allocation is charged to what asked for it: the options (exit 2) or the input being
+// read (exit 3), and the message names the request and the bytes it needed. It was "out of
+// memory" with exit 1, the code of a bug.
+TEST(OutOfMemory, FailedAllocationsNameTheRequestAndTheBytes) {
+    TempDir dir;
+    // 6 x 12000^2 RGB floats: 10.4 GB, beyond a 4 GB address space.
+    Result r = runLimited("convert " + q(kSample) + " " + q(dir / "o.exr") + " --to cube --size 12000", dir);
+    expectCleanError(r, 2, {"--size 12000", "10.4 GB"}, "convert --size 12000");
+    // An input that holds what it claims but does not fit: 8192 x 4096 RGB floats (400 MB) in
+    // a 400 MB address space. A constant map compresses to a few hundred KB.
+    writeImage(Image(8192, 4096, 3, 0.25f), dir / "big.exr");
+    for (const std::string& cmd : {"convert " + q(dir / "big.exr") + " " + q(dir / "o.exr") + " --to cube --size 8",
+                                   "info " + q(dir / "big.exr")}) {
+        r = runLimited(cmd, dir, "ulimit -v 400000;");
+        expectCleanError(r, 3, {"big.exr", "MB"}, cmd);
+    }
+    EXPECT_FALSE(fs::exists(dir / "o.exr"));
+    EXPECT_TRUE(tempsIn(dir.path()).empty());
+}

@@ -263,6 +263,15 @@ std::string_view kindName(Error::Kind k) {
     return "internal";
 }
 
+struct MemoryCharge {
+    Exit code = kInternal;
+    std::string request;
+};
+MemoryCharge& memoryCharge() {
+    static MemoryCharge charge;
+    return charge;
+}
+
 // A failed command: the text on stderr, and with --json also a JSON object on stdout.
 int fail(const char* program, const Command& c, bool json, std::string_view kind, const std::string& message, int code,
          const char* prefix = "error: ") {
@@ -281,8 +290,17 @@ int dispatch(const char* program, const std::vector<Command>& table, const std::
             return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
         } catch (const Error& e) {
             return fail(program, c, json, kindName(e.kind()), e.what(), exitCodeFor(e.kind()));
-        } catch (const std::bad_alloc&) {
-            return fail(program, c, json, "internal", "out of memory", kInternal);
+        } catch (const std::bad_alloc& e) {
+            const MemoryCharge& charge = memoryCharge();
+            std::string message = "out of memory";
+            if (!charge.request.empty()) message += ": " + charge.request;
+            if (const auto* oom = dynamic_cast<const OutOfMemory*>(&e))
+                message += (charge.request.empty() ? ": " : " needs ") + byteText(double(oom->bytes())) + " for " +
+                           oom->purpose();
+            const Error::Kind kind = charge.code == kInput   ? Error::Kind::Input
+                                     : charge.code == kUsage ? Error::Kind::Usage
+                                                             : Error::Kind::Internal;
+            return fail(program, c, json, kindName(kind), message, charge.code);
         } catch (const std::exception& e) {
             return fail(program, c, json, "internal", e.what(), kInternal, "internal error: ");
         }
@@ -290,6 +308,17 @@ int dispatch(const char* program, const std::vector<Command>& table, const std::
     std::cerr << program << ": unknown command '" << (args.empty() ? std::string() : args[0]) << "' (see " << program
               << " --help)" << std::endl;
     return kUsage;
+}
+
+void chargeMemory(Exit code, std::string request) { memoryCharge() = {code, std::move(request)}; }
+
+std::string byteText(double bytes) {
+    char b[32];
+    if (bytes >= 1e9) std::snprintf(b, sizeof b, "%.1f GB", bytes / 1e9);
+    else if (bytes >= 1e6) std::snprintf(b, sizeof b, "%.1f MB", bytes / 1e6);
+    else if (bytes >= 1e3) std::snprintf(b, sizeof b, "%.1f KB", bytes / 1e3);
+    else std::snprintf(b, sizeof b, "%.0f bytes", bytes);
+    return b;
 }
 
 void printJson(const nlohmann::json& j) {

@@ -109,6 +109,15 @@ void warn(const std::string& message);  // "envmap: warning: ..." on stderr
 // stale temporaries of killed runs removed. Nothing when `quiet`.
 void warnWriteReport(const WriteReport& report, bool quiet);
 
+// What a failed allocation (std::bad_alloc) is charged to until the next call: the input
+// being read (kInput, "reading 'in.exr'") or the size the options ask for (kUsage, "the
+// output of --to cube --size 12000"). dispatch() turns the failure into that exit code and a
+// message naming the request and, for envmap::OutOfMemory, the bytes that were needed; with
+// no charge made (or kInternal) it is an internal error.
+void chargeMemory(Exit code, std::string request);
+// "9.6 GB", "512.0 KB", "100 bytes" (decimal units).
+std::string byteText(double bytes);
+
 // Subcommands: name, one-line summary, entry point.
 struct Command {
     const char* name;

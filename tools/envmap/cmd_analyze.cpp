@@ -180,6 +180,7 @@ int runCompare(const Args& a) {
     if (!(b >= 1 && b <= 4e12)) throw Error(Error::Kind::Usage, "--budget must be between 1 and 4e12 texels");
     const std::int64_t budget = std::int64_t(b);
     const Grid g = gridFrom(a);
+    chargeMemory(kUsage, "a comparison at --budget " + std::to_string(budget) + " texels");
     AnalyzeOptions o;
     o.threads = a.getInt("threads", 0);
     o.histogramBins = 60;
@@ -266,6 +267,7 @@ int cmdAnalyze(const std::vector<std::string>& argv) {
         if (a.positional().size() != 1) throw Error(Error::Kind::Usage, "analyze takes at most one FILE");
         if (a.has("format") || a.has("size"))
             throw Error(Error::Kind::Usage, "give either FILE or --format/--size, not both");
+        chargeMemory(kInput, "reading " + a.positional()[0]);
         const EnvMap m = readEnvMap(a.positional()[0], readOptionsFrom(a));
         f = m.format();
         size = m.size();
@@ -282,6 +284,7 @@ int cmdAnalyze(const std::vector<std::string>& argv) {
         throw Error(Error::Kind::Usage, "--layout " + std::string(toString(layout)) + " does not suit a " +
                                             std::string(toString(f)) + " map");
     if (layout == Layout::Auto) layout = mapsLayout(f, Layout::Auto);
+    chargeMemory(kUsage, "analysing a " + std::string(toString(f)) + " map of size " + std::to_string(size));
     AnalyzeOptions o;
     o.threads = a.getInt("threads", 0);
     const SamplingStats s = analyzeSampling(f, size, g, o);

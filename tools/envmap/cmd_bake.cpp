@@ -185,12 +185,15 @@ int cmdBake(const std::vector<std::string>& argv) {
     bo.grid = to == Format::Cube ? outGrid : Grid::Cell;
 
     SceneReport sr;
+    chargeMemory(kInput, "loading " + scenePath);
     const Scene scene = loadBakeScene(a, scenePath, sr);
     if (a.has("at")) bo.position = Vec3d(parseTriple(a.get("at"), "--at"));
     else bo.position = findNode(scene, a.get("probe"));
     if (!quiet && !json)
         for (const auto& w : sr.warnings) warn(w);
 
+    chargeMemory(kUsage, "a bake of --size " + std::to_string(bo.size) +
+                             (a.has("to-size") ? " and --to-size " + a.get("to-size") : ""));
     Progress progress("baking", !json && !quiet);
     bo.progress = progress.callback();
     BakeReport br;

@@ -127,12 +127,15 @@ int cmdConvert(const std::vector<std::string>& argv) {
     Progress progress("reading", !json && !quiet);
     progress(0.0);
     FileInfo info;
+    chargeMemory(kInput, "reading " + in);
     const EnvMap src = readEnvMap(in, readOptionsFrom(a), &info);
     run.read = clock.lap();
     // An EXR output keeps the input's pixel type unless asked (as oiiotool does): half in,
     // half out; float for every other input.
     if (!target.pixelTypeGiven) wo.half = info.pixelType == "half";
 
+    chargeMemory(kUsage, "the " + std::string(toString(co.to)) + " map of " +
+                             (co.size > 0 ? "--size " + std::to_string(co.size) : "the matched size"));
     progress.phase("converting");
     co.progress = progress.callback();
     run.onGpu = useGpu(a, quiet);

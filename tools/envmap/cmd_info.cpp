@@ -132,6 +132,7 @@ int cmdInfo(const std::vector<std::string>& argv) {
     if (a.positional().size() != 1) throw Error(Error::Kind::Usage, "info needs exactly one FILE");
     const std::string& path = a.positional()[0];
     FileInfo fi;
+    chargeMemory(kInput, "reading " + path);
     const EnvMap m = readEnvMap(path, readOptionsFrom(a), &fi);
     const ChannelStats st(m);
     if (a.has("json")) printInfoJson(path, fi, m, st);

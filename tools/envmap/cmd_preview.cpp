@@ -223,6 +223,7 @@ int runCompare(const Args& a, const Request& r, const EnvMap& env) {
         if (!(b >= 64 && b < 1e10)) throw Error(Error::Kind::Usage, "--budget must lie in [64, 1e10) texels");
         co.texelBudget = std::int64_t(b);
     }
+    chargeMemory(kUsage, "a comparison at --budget " + std::to_string(co.texelBudget) + " texels per version");
     Progress progress("comparing", !r.json && !r.quiet);
     progress(0.0);
     const CompareResult c = previewCompare(env, co);
@@ -285,7 +286,9 @@ void printRenderJson(const Request& r, const EnvMap& env, const PreviewInfo& inf
 int runFrames(const Args& a, const Request& r, const EnvMap& env, const ReadOptions& ro) {
     const PreviewOptions& o = r.options;
     std::unique_ptr<EnvMap> env2;
+    chargeMemory(kInput, "reading " + a.get("blend"));
     if (a.has("blend")) env2 = std::make_unique<EnvMap>(readEnvMap(a.get("blend"), ro));
+    chargeMemory(kUsage, "a preview of --size " + std::to_string(o.width) + "x" + std::to_string(o.height));
     PreviewRenderer renderer(env, o, r.device, env2.get());
     const PreviewInfo& info = renderer.info();
     if (!r.quiet && !r.json)
@@ -336,9 +339,11 @@ int cmdPreview(const std::vector<std::string>& argv) {
                                sp);
         return kOk;
     }
+    chargeMemory(kInput, "reading --mask or --displace");
     const Request r = requestFrom(a);
     const ReadOptions ro = readOptionsFrom(a);
     FileInfo fi;
+    chargeMemory(kInput, "reading " + r.envPath);
     const EnvMap env = readEnvMap(r.envPath, ro, &fi);
     return a.has("compare") ? runCompare(a, r, env) : runFrames(a, r, env, ro);
 }

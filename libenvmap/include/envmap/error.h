@@ -5,8 +5,11 @@
 
 #include "envmap/export.h"
 
+#include <cstddef>
+#include <new>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace envmap {
 
@@ -25,6 +28,21 @@ public:
 
 private:
     Kind kind_;
+};
+
+// A failed allocation whose size is known: a std::bad_alloc (callers that catch that still
+// do), carrying the bytes asked for and what they were for ("a 12000x72000x3 float image"),
+// so that a caller can say which request was too large (the CLI: the input or the options).
+class ENVMAP_API OutOfMemory : public std::bad_alloc {
+public:
+    OutOfMemory(std::size_t bytes, std::string what) : bytes_(bytes), what_(std::move(what)) {}
+    std::size_t bytes() const noexcept { return bytes_; }
+    const std::string& purpose() const noexcept { return what_; }
+    const char* what() const noexcept override { return "out of memory"; }
+
+private:
+    std::size_t bytes_;
+    std::string what_;
 };
 
 }  // namespace envmap

@@ -36,6 +36,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <new>
 #include <span>
 #include <thread>
 
@@ -214,6 +215,8 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
         return true;
     } catch (const Error&) {
         throw;  // from `allocate`: the header's own checks
+    } catch (const std::bad_alloc&) {
+        throw;  // the caller knows what the memory was for; the file is not to blame
     } catch (const std::exception& e) {
         error = e.what();
         return false;
@@ -284,6 +287,8 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
             fb.insert(name(c), Imf::Slice(type, base + size * std::size_t(c), px, row));
         out.setFrameBuffer(fb);
         out.writePixels(r.height);
+    } catch (const std::bad_alloc&) {
+        throw;
     } catch (const std::exception& e) {
         error = e.what();
         return created ? oiio::WriteStage::Pixels : oiio::WriteStage::Create;

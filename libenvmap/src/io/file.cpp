@@ -447,7 +447,12 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     std::vector<float> px;
     const float* pixels = image.data();
     if (!asIs) {
-        px.resize(image.pixelCount() * std::size_t(outChannels));
+        const std::size_t values = image.pixelCount() * std::size_t(outChannels);
+        try {
+            px.resize(values);
+        } catch (const std::bad_alloc&) {
+            throw OutOfMemory(values * sizeof(float), "the float copy " + quoted(path) + " is encoded from");
+        }
         const float* src = image.data();
         for (std::size_t i = 0; i < image.pixelCount(); ++i) {
             float* d = &px[i * std::size_t(outChannels)];
@@ -473,7 +478,11 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
         for (std::size_t i = 0; i < values; ++i)
             report.clampedHalf += std::isfinite(pixels[i]) && std::abs(pixels[i]) > 65504.0f;
     } else if (enc == Encoding::Uint8) {
-        bytes.resize(values);
+        try {
+            bytes.resize(values);
+        } catch (const std::bad_alloc&) {
+            throw OutOfMemory(values, "the 8-bit copy " + quoted(path) + " is encoded from");
+        }
         for (std::size_t i = 0; i < values; ++i) {
             float v = pixels[i];
             if (!(v >= 0.0f && v <= 1.0f)) {  // also NaN
