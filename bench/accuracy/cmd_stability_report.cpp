@@ -186,6 +186,18 @@ std::string report(std::vector<std::string>& violations) {
           "machine's memory |\n";
     md << "| Image INT_MAX x INT_MAX | " << escape(refusal([] { Image i(INT_MAX, INT_MAX, 4); })) << " | refused |\n";
 
+    // The CLI's memory budget (tools/envmap/options.h), beside the library's size limits.
+    md << "\n"
+          "## Memory\n\n`envmap convert`, `bake` and `preview` estimate the peak memory of a request before "
+          "allocating it and refuse it (exit 2, naming the estimate and the budget) when it exceeds the budget: "
+          "`--max-memory SIZE`, else `$ENVMAP_MAX_MEMORY`, else 3/4 of the physical memory (or of the control "
+          "group's `memory.max` when lower), and never more than the address space left under `ulimit -v`. SIZE "
+          "is bytes with k, M, G or T (decimal; Ki, Mi, Gi, Ti binary) or a percentage of the physical memory "
+          "(`50%`). The estimate adds the input map, the output map and the encoder's share of the written "
+          "image (a cross layout packs 12 face areas for 6 faces; measured peaks: OpenEXR 1x, other float files "
+          "1.3x, 8-bit files 6.5x the packed floats). An allocation that fails all the same exits 3 while an "
+          "input is read and 2 otherwise, naming the request and the bytes it needed.\n";
+
     md << "\n## Energy\n\n"
           "A lat-long 2048 with a 2-degree sun of peak 1e6 over a background of ~1, reduced with the area filter; "
           "energy = sum of texel value x exact texel solid angle (long double). The filter accumulates in double "

@@ -40,14 +40,19 @@ Layout defaultLayout(Format f, std::string_view extension) {
     return visit(f, [&](auto m) { return decltype(m)::defaultLayout(exr); });
 }
 
-EnvMap::EnvMap(Format format, int size, int channels, Grid grid) : format_(format), grid_(grid), size_(size) {
+void checkMapSize(Format format, int size, int channels) {
     const FaceDims d = faceDims(format, size);
     const std::int64_t faces = envmap::faceCount(format);
     if (std::int64_t(d.height) * faces > std::int64_t(1) << 30)
         throw Error(Error::Kind::Usage, "size " + std::to_string(size) + " is too large for a " +
                                             std::string(toString(format)) + " map");
     checkImageSize(d.width, std::int64_t(d.height) * faces, channels, "environment map");
-    storage_ = Image(d.width, d.height * int(faces), channels);
+}
+
+EnvMap::EnvMap(Format format, int size, int channels, Grid grid) : format_(format), grid_(grid), size_(size) {
+    checkMapSize(format, size, channels);
+    const FaceDims d = faceDims(format, size);
+    storage_ = Image(d.width, d.height * envmap::faceCount(format), channels);
 }
 
 bool EnvMap::texelInDomain(int, int x, int y) const {

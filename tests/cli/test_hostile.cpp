@@ -299,3 +299,44 @@ TEST(OutOfMemory, FailedAllocationsNameTheRequestAndTheBytes) {
     EXPECT_FALSE(fs::exists(dir / "o.exr"));
     EXPECT_TRUE(tempsIn(dir.path()).empty());
 }
+
+// Requests whose memory cannot fit the budget (--max-memory, $ENVMAP_MAX_MEMORY, else 3/4 of
+// the machine's memory, never beyond ulimit -v) are refused before anything is allocated,
+// with exit 2 naming the estimate and the budget: convert --size 12000 ran out of memory,
+// --size 6000 took 7.7 GB and 4 minutes, preview --compare --budget 1e9 ran out of memory.
+TEST(MemoryBudget, RequestsBeyondTheBudgetAreRefusedBeforeAllocating) {
+    TempDir dir;
+    const std::string out = dir / "o.exr";
+    const std::string room = ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj";
+    struct Case {
+        std::string args, env;
+        std::vector<std::string> mentions;
+    };
+    const std::vector<Case> cases = {
+        {"convert " + q(kSample) + " " + q(out) + " --to cube --size 12000 --max-memory 8G", "",
+         {"--size 12000", "the output 10.4 GB", "budget of 8.0 GB", "--max-memory 8G"}},
+        {"convert " + q(kSample) + " " + q(out) + " --to cube --size 12000", "ENVMAP_MAX_MEMORY=8GiB ",
+         {"--size 12000", "budget of 8.6 GB", "ENVMAP_MAX_MEMORY=8GiB"}},
+        {"preview --compare " + q(kSample) + " " + q(dir / "c.png") + " --budget 1e9 --device cpu --max-memory 8G", "",
+         {"--budget 1000000000", "budget of 8.0 GB"}},
+        {"bake " + q(room) + " " + q(out) + " --at 0,1,0 --size 16384 --max-memory 8G", "", {"--size 16384", "the cube 19.3 GB"}},
+        {"preview " + q(kSample) + " " + q(dir / "p.png") + " --size 60000x60000 --device cpu --max-memory 8G", "",
+         {"--size 60000x60000", "a frame 57.6 GB"}},
+    };
+    for (const Case& c : cases) {
+        const Result r = runLimited(c.args, dir, c.env + "timeout 60");
+        expectCleanError(r, 2, c.mentions, c.args);
+    }
+    // Under ulimit -v the budget is the address space left: --size 6000 (2.6 GB of output and
+    // as much for the encoder) is refused at once instead of running for minutes.
+    expectCleanError(runLimited("convert " + q(kSample) + " " + q(out) + " --to cube --size 6000", dir), 2,
+                     {"--size 6000", "ulimit -v"}, "under ulimit -v");
+    expectCleanError(run("convert " + q(kSample) + " " + q(out) + " --to cube --size 8 --max-memory 8X", dir), 2,
+                     {"--max-memory", "'8X'"}, "a bad size");
+    EXPECT_FALSE(fs::exists(out));
+    // Within the budget, a request runs.
+    for (const char* budget : {"1G", "50%", "200MB"}) {
+        const Result r = run("convert " + q(kSample) + " " + q(out) + " --to cube --size 64 --quiet --max-memory " + budget, dir);
+        EXPECT_EQ(r.code, 0) << budget << "\n" << r.err;
+    }
+}

@@ -40,6 +40,7 @@ std::vector<OptionSpec> spec() {
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
     };
+    s.push_back(memoryOptionSpec());
     for (auto& o : outputOptionSpecs()) s.push_back(o);
     return s;
 }
@@ -192,8 +193,17 @@ int cmdBake(const std::vector<std::string>& argv) {
     if (!quiet && !json)
         for (const auto& w : sr.warnings) warn(w);
 
-    chargeMemory(kUsage, "a bake of --size " + std::to_string(bo.size) +
-                             (a.has("to-size") ? " and --to-size " + a.get("to-size") : ""));
+    const std::string request = "a bake of --size " + std::to_string(bo.size) +
+                                (a.has("to-size") ? " and --to-size " + a.get("to-size") : "");
+    {
+        const double cube = mapTexels(Format::Cube, bo.size);
+        const int toSize = a.getInt("to-size", 0);
+        const double converted = to == Format::Cube ? 0.0 : mapTexels(to, toSize > 0 ? toSize : defaultSize(Format::Cube, bo.size, to));
+        const double written = to == Format::Cube ? cube : converted;
+        checkMemory(a, request, {{"the cube", floatBytes(cube, 3)}, {"the converted map", floatBytes(converted, 3)},
+                                 {"writing it", writePeakBytes(written, 3, wo.layout, out)}});
+    }
+    chargeMemory(kUsage, request);
     Progress progress("baking", !json && !quiet);
     bo.progress = progress.callback();
     BakeReport br;

@@ -28,6 +28,7 @@ std::vector<OptionSpec> spec() {
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
     };
+    s.push_back(memoryOptionSpec());
     for (auto& o : outputOptionSpecs()) s.push_back(o);
     for (auto& o : readOptionSpecs()) s.push_back(o);
     for (auto& o : rotationOptionSpecs()) s.push_back(o);
@@ -134,8 +135,13 @@ int cmdConvert(const std::vector<std::string>& argv) {
     // half out; float for every other input.
     if (!target.pixelTypeGiven) wo.half = info.pixelType == "half";
 
-    chargeMemory(kUsage, "the " + std::string(toString(co.to)) + " map of " +
-                             (co.size > 0 ? "--size " + std::to_string(co.size) : "the matched size"));
+    const std::string request = "the " + std::string(toString(co.to)) + " map of " +
+                                (co.size > 0 ? "--size " + std::to_string(co.size) : "the matched size");
+    const double outTexels = mapTexels(co.to, co.size > 0 ? co.size : defaultSize(src.format(), src.size(), co.to));
+    checkMemory(a, request, {{"the input", floatBytes(double(src.texelCount()), src.channels())},
+                             {"the output", floatBytes(outTexels, src.channels())},
+                             {"writing it", writePeakBytes(outTexels, src.channels(), wo.layout, out)}});
+    chargeMemory(kUsage, request);
     progress.phase("converting");
     co.progress = progress.callback();
     run.onGpu = useGpu(a, quiet);

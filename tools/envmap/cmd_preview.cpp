@@ -46,6 +46,7 @@ std::vector<OptionSpec> spec() {
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
     };
+    s.push_back(memoryOptionSpec());
     for (auto& o : readOptionSpecs()) s.push_back(o);
     return s;
 }
@@ -223,7 +224,13 @@ int runCompare(const Args& a, const Request& r, const EnvMap& env) {
         if (!(b >= 64 && b < 1e10)) throw Error(Error::Kind::Usage, "--budget must lie in [64, 1e10) texels");
         co.texelBudget = std::int64_t(b);
     }
-    chargeMemory(kUsage, "a comparison at --budget " + std::to_string(co.texelBudget) + " texels per version");
+    const std::string request = "a comparison at --budget " + std::to_string(co.texelBudget) + " texels per version";
+    // One version at a time, with the convert's own buffers (measured: twice the version).
+    const double sheet = double(co.preview.width) * double(co.preview.height) * 10.0;  // 5 x 2 cells
+    checkMemory(a, request, {{"the map", floatBytes(double(env.texelCount()), env.channels())},
+                             {"a version", 2.0 * floatBytes(double(co.texelBudget > 0 ? co.texelBudget : 98304), env.channels())},
+                             {"the sheet", floatBytes(sheet, 3) + writePeakBytes(sheet, 3, Layout::Single, r.out)}});
+    chargeMemory(kUsage, request);
     Progress progress("comparing", !r.json && !r.quiet);
     progress(0.0);
     const CompareResult c = previewCompare(env, co);
@@ -288,7 +295,13 @@ int runFrames(const Args& a, const Request& r, const EnvMap& env, const ReadOpti
     std::unique_ptr<EnvMap> env2;
     chargeMemory(kInput, "reading " + a.get("blend"));
     if (a.has("blend")) env2 = std::make_unique<EnvMap>(readEnvMap(a.get("blend"), ro));
-    chargeMemory(kUsage, "a preview of --size " + std::to_string(o.width) + "x" + std::to_string(o.height));
+    const std::string request = "a preview of --size " + std::to_string(o.width) + "x" + std::to_string(o.height);
+    const double frame = double(o.width) * double(o.height);
+    checkMemory(a, request, {{"the maps", floatBytes(double(env.texelCount()), env.channels()) +
+                                              (env2 ? floatBytes(double(env2->texelCount()), env2->channels()) : 0.0)},
+                             {"a frame", floatBytes(frame, 4)},
+                             {"writing it", writePeakBytes(frame, r.exr ? 4 : 3, Layout::Single, r.out)}});
+    chargeMemory(kUsage, request);
     PreviewRenderer renderer(env, o, r.device, env2.get());
     const PreviewInfo& info = renderer.info();
     if (!r.quiet && !r.json)

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sys/resource.h>
+#include <unistd.h>
 
 namespace envmap::cli {
 
@@ -114,6 +118,132 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
     wo.layout = r.layout;
     t.grid = r.grid;
     return t;
+}
+
+OptionSpec memoryOptionSpec() {
+    return {"max-memory", true,
+            "memory the request may take: bytes with k/M/G/T, or P% of the physical memory (default: "
+            "$ENVMAP_MAX_MEMORY, else 75%; never beyond ulimit -v)",
+            "SIZE"};
+}
+
+namespace {
+
+double physicalMemory() {
+    const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && pageSize > 0 ? double(pages) * double(pageSize) : 0.0;
+}
+
+// cgroup v2's memory.max of this process' group ("max" or absent: no limit, 0).
+double cgroupLimit() {
+    std::ifstream cg("/proc/self/cgroup");
+    std::string line, path;
+    while (std::getline(cg, line))
+        if (line.rfind("0::", 0) == 0) path = line.substr(3);
+    std::ifstream in("/sys/fs/cgroup" + path + "/memory.max");
+    std::string v;
+    if (!(in >> v) || v == "max") return 0.0;
+    return std::strtod(v.c_str(), nullptr);
+}
+
+// The address space left under RLIMIT_AS (0: no limit).
+double addressSpaceLeft() {
+    rlimit rl{};
+    if (getrlimit(RLIMIT_AS, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY) return 0.0;
+    std::ifstream statm("/proc/self/statm");
+    double pages = 0;
+    statm >> pages;
+    return std::max(1.0, double(rl.rlim_cur) - pages * double(sysconf(_SC_PAGE_SIZE)));
+}
+
+double parseMemorySize(const std::string& text, const std::string& what) {
+    const auto bad = [&]() {
+        return Error(Error::Kind::Usage, what + ": expected bytes with an optional k, M, G or T (as 8G or 512MiB) or a "
+                                                "percentage of the physical memory (as 50%), got '" + text + "'");
+    };
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || !std::isfinite(v) || v <= 0) throw bad();
+    std::string unit(end);
+    if (unit == "%") {
+        if (v > 100) throw bad();
+        return physicalMemory() * v / 100.0;
+    }
+    if (!unit.empty() && (unit.back() == 'B' || unit.back() == 'b')) unit.pop_back();
+    const bool binary = !unit.empty() && unit.back() == 'i';
+    if (binary) unit.pop_back();
+    if (unit.size() > 1) throw bad();
+    static const std::string prefixes = "kMGT";
+    double scale = 1;
+    if (!unit.empty()) {
+        const auto at = prefixes.find(unit == "K" ? 'k' : unit[0]);
+        if (at == std::string::npos) throw bad();
+        scale = std::pow(binary ? 1024.0 : 1000.0, double(at + 1));
+    } else if (binary) {
+        throw bad();
+    }
+    return v * scale;
+}
+
+}  // namespace
+
+MemoryBudget memoryBudget(const Args& a) {
+    MemoryBudget b;
+    if (a.has("max-memory")) {
+        b.bytes = parseMemorySize(a.get("max-memory"), "--max-memory");
+        b.source = "--max-memory " + a.get("max-memory");
+    } else if (const char* env = std::getenv("ENVMAP_MAX_MEMORY"); env && *env) {
+        b.bytes = parseMemorySize(env, "ENVMAP_MAX_MEMORY");
+        b.source = std::string("ENVMAP_MAX_MEMORY=") + env;
+    } else {
+        const double physical = physicalMemory(), cgroup = cgroupLimit();
+        b.bytes = 0.75 * physical;
+        b.source = "3/4 of this machine's memory";
+        if (cgroup > 0 && (physical <= 0 || cgroup < physical)) {
+            b.bytes = 0.75 * cgroup;
+            b.source = "3/4 of this control group's memory.max";
+        }
+        if (b.bytes <= 0) b.bytes = 1e300, b.source = "no limit known";
+    }
+    if (const double left = addressSpaceLeft(); left > 0 && left < b.bytes) {
+        b.bytes = left;
+        b.source = "the address space left under ulimit -v";
+    }
+    return b;
+}
+
+void checkMemory(const Args& a, const std::string& request, const std::vector<std::pair<std::string, double>>& parts) {
+    double needed = 0;
+    std::string detail;
+    for (const auto& [what, bytes] : parts) {
+        if (bytes <= 0) continue;
+        needed += bytes;
+        detail += (detail.empty() ? "" : ", ") + what + " " + byteText(bytes);
+    }
+    const MemoryBudget b = memoryBudget(a);
+    if (needed <= b.bytes) return;
+    throw Error(Error::Kind::Usage, request + " needs about " + byteText(needed) + " (" + detail +
+                                        "), more than the memory budget of " + byteText(b.bytes) + " (" + b.source +
+                                        "); ask for less, or " +
+                                        (b.source.find("ulimit") != std::string::npos
+                                             ? std::string("raise ulimit -v")
+                                             : std::string("set the budget with --max-memory or ENVMAP_MAX_MEMORY")));
+}
+
+double floatBytes(double texels, int channels) { return texels * double(channels) * sizeof(float); }
+
+double mapTexels(Format format, int size) {
+    checkMapSize(format, size, 1);
+    const FaceDims d = faceDims(format, size);
+    return double(d.width) * double(d.height) * double(faceCount(format));
+}
+
+double writePeakBytes(double texels, int channels, Layout layout, const std::string& path) {
+    const std::string ext = extensionOf(path);
+    const double packed = floatBytes(texels, channels) * (layout == Layout::HCross || layout == Layout::VCross ? 2.0 : 1.0);
+    if (ext == ".exr") return packed;
+    if (ext == ".hdr" || ext == ".tif" || ext == ".tiff" || ext == ".fits" || ext == ".pfm") return 1.3 * packed;
+    return 6.5 * packed;
 }
 
 std::string extensionOf(const std::string& path) {

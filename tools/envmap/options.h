@@ -27,6 +27,29 @@ struct OutputTarget {
 std::vector<OptionSpec> outputOptionSpecs();
 OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path);
 
+// The memory a request may take (README "Memory", docs/stability.md "Memory"): --max-memory
+// where the command has it, else $ENVMAP_MAX_MEMORY, else 3/4 of the physical memory (or of
+// the cgroup's memory.max when lower); never more than the address space left under
+// RLIMIT_AS (ulimit -v). A SIZE is bytes with an optional k, M, G or T (decimal; Ki, Mi, Gi,
+// Ti binary) and B, or a percentage of the physical memory ("50%").
+struct MemoryBudget {
+    double bytes = 0;
+    std::string source;  // "--max-memory 8G", "3/4 of this machine's memory", ...
+};
+OptionSpec memoryOptionSpec();
+MemoryBudget memoryBudget(const Args& a);
+// Throws Error(Usage) before anything is allocated when the estimate `needed` (bytes, the sum
+// of `parts`: "the output 10.4 GB", ...) exceeds the budget, naming `request` and both sizes.
+void checkMemory(const Args& a, const std::string& request, const std::vector<std::pair<std::string, double>>& parts);
+// The float bytes of `texels` x `channels`, and the peak of writing them to `path` in `layout`
+// beyond the map itself: the packed layout image (cross layouts hold 12 face areas for 6
+// faces) times the encoder's share, measured: OpenEXR 1, other float files 1.3, 8-bit files
+// 6.5 (OpenImageIO's conversions and the read-back check of writers without an I/O proxy).
+double floatBytes(double texels, int channels);
+// Texels of a map of `format` at `size` (Error(Usage) for a size the format refuses).
+double mapTexels(Format format, int size);
+double writePeakBytes(double texels, int channels, Layout layout, const std::string& path);
+
 Format parseFormatOrThrow(const std::string& s, const char* option);
 Layout parseLayoutOrThrow(const std::string& s, const char* option);
 Grid parseGridOrThrow(const std::string& s, const char* option);

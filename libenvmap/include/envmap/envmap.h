@@ -45,6 +45,9 @@ ENVMAP_API std::optional<Layout> parseLayout(std::string_view s);  // auto, sing
 // Face dimensions for a --size value; throws Error(Usage) if the size is invalid for the
 // format (non-positive, odd lat-long width, or too large).
 ENVMAP_API FaceDims faceDims(Format f, int size);
+// Throws Error(Usage) unless a map of `format` at `size` with `channels` can be made (what the
+// EnvMap constructor checks before it allocates).
+ENVMAP_API void checkMapSize(Format format, int size, int channels);
 // Layouts valid for a format, and the default one for a file extension (".exr", ".hdr", ...).
 ENVMAP_API bool layoutValidFor(Format f, Layout l);
 ENVMAP_API Layout defaultLayout(Format f, std::string_view extension);
