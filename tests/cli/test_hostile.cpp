@@ -57,9 +57,9 @@ void expectCleanError(const Result& r, int code, const std::vector<std::string>&
 // A small tmpfs (needs root, or CAP_SYS_ADMIN); the test is skipped where mounting is refused.
 class SmallFileSystem {
 public:
-    SmallFileSystem(const fs::path& at, const char* size) : at_(at) {
+    SmallFileSystem(const fs::path& at, const char* size, unsigned long flags = 0) : at_(at) {
         fs::create_directories(at);
-        mounted_ = ::mount("tmpfs", at.c_str(), "tmpfs", 0, (std::string("size=") + size).c_str()) == 0;
+        mounted_ = ::mount("tmpfs", at.c_str(), "tmpfs", flags, (std::string("size=") + size).c_str()) == 0;
     }
     ~SmallFileSystem() {
         if (mounted_) ::umount2(at_.c_str(), MNT_DETACH);
@@ -339,4 +339,48 @@ TEST(MemoryBudget, RequestsBeyondTheBudgetAreRefusedBeforeAllocating) {
         const Result r = run("convert " + q(kSample) + " " + q(out) + " --to cube --size 64 --quiet --max-memory " + budget, dir);
         EXPECT_EQ(r.code, 0) << budget << "\n" << r.err;
     }
+}
+
+// Outputs are checked before the input is read: an extension without a writer, a missing
+// folder, a folder that cannot be written into and an unknown --colorspace were found only
+// after the resampling (6-9 s at --size 1024 --filter area). A missing input shows the order:
+// the output's error comes first.
+TEST(OutputsFirst, BadOutputsAreRefusedBeforeTheInputIsRead) {
+    TempDir dir;
+    const std::string missing = dir / "missing.exr";
+    const std::string missingScene = dir / "missing.obj";
+    struct Case {
+        std::string out, extra;
+        int code;
+        std::string mention;
+    };
+    const std::vector<Case> cases = {
+        {dir / "o.xyz", "", 4, "no image writer"},
+        {dir / "nofolder/o.exr", "", 4, "does not exist"},
+        {dir / "o.png", "--colorspace bogus", 2, "unknown colour space 'bogus'"},
+        {dir / "sky_%.nope", "--layout separate", 4, "no image writer"},
+    };
+    for (const Case& c : cases) {
+        expectCleanError(run("convert " + q(missing) + " " + q(c.out) + " --to cube --size 1024 --filter area " + c.extra, dir),
+                         c.code, {c.mention}, "convert " + c.out);
+        expectCleanError(run("bake " + q(missingScene) + " " + q(c.out) + " --at 0,0,0 --size 8 " + c.extra, dir), c.code,
+                         {c.mention}, "bake " + c.out);
+    }
+    for (const Case& c : {cases[0], cases[1]})
+        expectCleanError(run("preview " + q(missing) + " " + q(c.out) + " --device cpu --size 8", dir), c.code, {c.mention},
+                         "preview " + c.out);
+    if (::geteuid() != 0) {  // root writes into any folder of a writable file system
+        fs::create_directories(dir / "ro");
+        fs::permissions(dir / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+        expectCleanError(run("convert " + q(missing) + " " + q(dir / "ro/o.exr") + " --to cube --size 8", dir), 4,
+                         {"cannot write into the folder"}, "read-only folder");
+        fs::permissions(dir / "ro", fs::perms::owner_all);
+    }
+    const SmallFileSystem readOnly(dir.path() / "rofs", "1m", MS_RDONLY);
+    if (readOnly.mounted())
+        expectCleanError(run("convert " + q(missing) + " " + q(dir / "rofs/o.exr") + " --to cube --size 8", dir), 4,
+                         {"cannot write into the folder", "Read-only file system"}, "read-only file system");
+    // A good output with the missing input: the input's error.
+    expectCleanError(run("convert " + q(missing) + " " + q(dir / "o.exr") + " --to cube --size 8", dir), 3,
+                     {"missing.exr", "no such file"}, "missing input");
 }

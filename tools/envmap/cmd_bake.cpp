@@ -184,6 +184,7 @@ int cmdBake(const std::vector<std::string>& argv) {
     const Grid outGrid = target.grid;
     // A cube is baked directly on its output grid; other formats are converted from a cell-grid cube.
     bo.grid = to == Format::Cube ? outGrid : Grid::Cell;
+    checkOutput(out, wo);  // before the scene is loaded and baked
 
     SceneReport sr;
     chargeMemory(kInput, "loading " + scenePath);

@@ -120,6 +120,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     const OutputTarget target = outputTargetFrom(a, co.to, out);
     WriteOptions wo = target.write;
     co.grid = target.grid;
+    checkOutput(out, wo);  // before the input is read and resampled
 
     const bool json = a.has("json"), quiet = a.has("quiet");
     ConvertRun run;

@@ -355,6 +355,7 @@ int cmdPreview(const std::vector<std::string>& argv) {
     chargeMemory(kInput, "reading --mask or --displace");
     const Request r = requestFrom(a);
     const ReadOptions ro = readOptionsFrom(a);
+    checkOutput(framePath(r.out, 0, r.frames));  // before the map is read and rendered
     FileInfo fi;
     chargeMemory(kInput, "reading " + r.envPath);
     const EnvMap env = readEnvMap(r.envPath, ro, &fi);

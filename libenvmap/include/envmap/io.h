@@ -113,6 +113,12 @@ ENVMAP_API OutputTarget outputTarget(Format format, const std::string& path, Lay
 // format and grid; Layout::Separate needs a '%' in the path.
 ENVMAP_API WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options = {});
 
+// Throws the Error a write of `path` with `options` would, for what is known before the pixels:
+// no image writer for the extension, a folder that does not exist or that this process cannot
+// write into, a folder at `path`, an unknown colour space or compression level. A path with a
+// '%' (one file per face) is checked for one face: the folder and the extension of the set.
+ENVMAP_API void checkOutput(const std::string& path, const WriteOptions& options = {});
+
 // Writes one image atomically, with optional string attributes (name, value).
 ENVMAP_API WriteReport writeImage(const Image& image, const std::string& path, const WriteOptions& options = {},
                        const std::vector<std::pair<std::string, std::string>>& attributes = {});

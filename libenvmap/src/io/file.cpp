@@ -395,29 +395,59 @@ Image io::readImageFile(const std::string& path, const std::string& colorspace, 
 
 namespace io {
 
-PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
-                      const Attributes& attributes, WriteReport& report) {
-    if (image.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": nothing to write (empty image)");
-    const std::string target = resolveLinks(path);
-    const fs::path parent = fs::path(target).parent_path();
+namespace {
+
+// Where and how a write of `path` goes, or the Error it fails with before any pixel: the
+// file it replaces (links resolved), the OpenImageIO module (null for OpenEXR) and the
+// writer's format name.
+struct OutputPlan {
+    std::string target;
+    const oiio::Api* module = nullptr;
+    std::string fmt;
+};
+
+OutputPlan planOutput(const std::string& path, const WriteOptions& options) {
+    OutputPlan plan;
+    plan.target = resolveLinks(path);
+    const fs::path parent = fs::path(plan.target).parent_path();
     std::error_code ec;
     if (!parent.empty() && !fs::is_directory(parent, ec))
         throw Error(Error::Kind::Output, quoted(path) + ": the folder " + quoted(parent.string()) + " does not exist");
-    if (fs::is_directory(target, ec))
+    if (fs::is_directory(plan.target, ec))
         throw Error(Error::Kind::Output, quoted(path) + ": is a directory");
+    // The temporary is created in the folder (POSIX access(2): write and search permission).
+    const std::string folder = parent.empty() ? std::string(".") : parent.string();
+    if (::access(folder.c_str(), W_OK | X_OK) != 0)
+        throw Error(Error::Kind::Output, quoted(path) + ": cannot write into the folder " + quoted(folder) + " (" +
+                                             errnoText(errno) + ")");
 
     const bool exr = extensionOf(path) == ".exr";
     if (exr) {
         const std::string problem = exrCompressionLevelProblem(options.compression, options.compressionLevel);
         if (!problem.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": compression level: " + problem);
     }
-    const oiio::Api* module = exr ? nullptr : &oiio::module("writing " + quoted(path) + " (" + formatWord(path) + " file)");
+    plan.module = exr ? nullptr : &oiio::module("writing " + quoted(path) + " (" + formatWord(path) + " file)");
     std::string error;
-    const std::string fmt = exr ? "openexr" : module->writerFormat(path, error);
-    if (fmt.empty())
+    plan.fmt = exr ? "openexr" : plan.module->writerFormat(path, error);
+    if (plan.fmt.empty())
         throw Error(Error::Kind::Output, quoted(path) + ": no image writer for the extension '" + extensionOf(path) +
                                              "' (" + trimMessage(error) +
                                              "); expected .exr, .hdr, .png, .jpg, .tif or another OpenImageIO format");
+    if (!options.colorspace.empty()) (void)canonicalColorspace(options.colorspace, "colour space for " + quoted(path));
+    return plan;
+}
+
+}  // namespace
+
+PendingFile writeTemp(const Image& image, const std::string& path, const WriteOptions& options,
+                      const Attributes& attributes, WriteReport& report) {
+    if (image.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": nothing to write (empty image)");
+    const OutputPlan plan = planOutput(path, options);
+    const std::string& target = plan.target;
+    const oiio::Api* module = plan.module;
+    const std::string& fmt = plan.fmt;
+    const bool exr = module == nullptr;
+    std::string error;
 
     // Channels the format can hold.
     const int c = image.channels();
@@ -623,6 +653,12 @@ void discard(const std::vector<PendingFile>& files) noexcept {
 }
 
 }  // namespace io
+
+void checkOutput(const std::string& path, const WriteOptions& options) {
+    std::string one = path;  // one file of a set: the folder and the extension are the set's
+    for (std::size_t at = one.find('%'); at != std::string::npos; at = one.find('%', at + 2)) one.replace(at, 1, "+X");
+    (void)io::planOutput(one, options);
+}
 
 WriteReport writeImage(const Image& image, const std::string& path, const WriteOptions& options,
                        const std::vector<std::pair<std::string, std::string>>& attributes) {
