@@ -384,3 +384,28 @@ TEST(OutputsFirst, BadOutputsAreRefusedBeforeTheInputIsRead) {
     expectCleanError(run("convert " + q(missing) + " " + q(dir / "o.exr") + " --to cube --size 8", dir), 3,
                      {"missing.exr", "no such file"}, "missing input");
 }
+
+// Names up to NAME_MAX (255 bytes) are written: the hidden temporary beside the output is
+// cut short to fit (".NAME.tmpPID-N.ext" added 16 bytes and failed with "File name too long",
+// naming the temporary). A name beyond NAME_MAX fails naming the output.
+TEST(LongNames, NamesUpToNameMaxAreWrittenAndErrorsNameTheOutput) {
+    TempDir dir;
+    for (std::size_t length : {236u, 250u, 255u})
+        for (const char* ext : {".exr", ".png"}) {
+            const std::string name = std::string(length - std::strlen(ext), 'n') + ext;
+            const std::string out = dir / name;
+            const Result r = run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 8 --quiet", dir);
+            EXPECT_EQ(r.code, 0) << length << ext << "\n" << r.err;
+            EXPECT_TRUE(fs::exists(out)) << length << ext;
+            // Replacing it works too (the replaced file's mode is read through the same name).
+            EXPECT_EQ(run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 16 --quiet", dir).code, 0);
+            EXPECT_TRUE(tempsIn(dir.path()).empty()) << length << ext;
+        }
+    // Faces of a set: "sky_" + "+X" + ext.
+    const std::string faces = dir / (std::string(240, 'f') + "_%.exr");
+    EXPECT_EQ(run("convert " + q(kSample) + " " + q(faces) + " --to cube --size 8 --quiet", dir).code, 0);
+    EXPECT_TRUE(tempsIn(dir.path()).empty());
+    const std::string tooLong = dir / (std::string(252, 'x') + ".exr");
+    expectCleanError(run("convert " + q(kSample) + " " + q(tooLong) + " --to latlong --size 8", dir), 4,
+                     {tooLong, "too long (256 bytes; at most 255"}, "256 bytes");
+}

@@ -30,6 +30,7 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <climits>
 #include <csignal>
 #include <cstdlib>
 #include <cmath>
@@ -290,11 +291,27 @@ std::string resolveLinks(const std::string& path) {
     throw Error(Error::Kind::Output, quoted(path) + ": too many levels of symbolic links");
 }
 
+// ".NAME" of the temporaries of `path`, NAME cut short (at a UTF-8 character boundary) so that
+// ".NAME.tmpPID-N.ext" fits in NAME_MAX bytes (POSIX <limits.h>; 255 on Linux's file systems)
+// with the longest PID (pid_max is at most 2^22: 7 digits) and counter (10 digits).
+std::string tempStem(const std::string& path) {
+    const fs::path p(path);
+    const std::string name = p.filename().string(), ext = extensionOf(path);
+    const std::size_t reserved = 1 + 4 + 7 + 1 + 10 + ext.size();  // '.', ".tmp", PID, '-', N, ext
+    std::size_t keep = name.size();
+    if (keep + reserved > NAME_MAX) {
+        keep = reserved < NAME_MAX ? NAME_MAX - reserved : 1;
+        while (keep > 1 && (static_cast<unsigned char>(name[keep]) & 0xc0) == 0x80) --keep;
+    }
+    std::string stem(".");  // appended, not "." + name: GCC 12 warns (-Wrestrict) on the inlined operator+
+    stem.append(name, 0, keep);
+    return stem;
+}
+
 std::string tempPathFor(const std::string& path) {
     static std::atomic<unsigned> counter{0};
     const fs::path p(path);
-    std::string name(".");
-    name += p.filename().string();
+    std::string name = tempStem(path);
     name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1)) + extensionOf(path);
     return (p.parent_path() / name).string();
 }
@@ -307,8 +324,8 @@ std::vector<std::string> removeStaleTemps(const std::string& path) {
     std::vector<std::string> removed;
     const fs::path p(path);
     const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-    std::string prefix(".");  // appended, not "." + name: GCC 12 warns (-Wrestrict) on the inlined operator+
-    prefix += p.filename().string() + ".tmp";
+    std::string prefix = tempStem(path);
+    prefix += ".tmp";
     const std::string ext = extensionOf(path);
     std::error_code ec;
     fs::directory_iterator it(dir, ec), end;
@@ -408,6 +425,9 @@ struct OutputPlan {
 
 OutputPlan planOutput(const std::string& path, const WriteOptions& options) {
     OutputPlan plan;
+    if (const std::size_t n = fs::path(path).filename().string().size(); n > NAME_MAX)
+        throw Error(Error::Kind::Output, quoted(path) + ": the file name is too long (" + std::to_string(n) +
+                                             " bytes; at most " + std::to_string(NAME_MAX) + ", NAME_MAX)");
     plan.target = resolveLinks(path);
     const fs::path parent = fs::path(plan.target).parent_path();
     std::error_code ec;
@@ -597,6 +617,9 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     }
     if (stage != oiio::WriteStage::Done) {
         removeQuietly(temp);
+        // A writer's message names the file it was given: the temporary, which the user never sees.
+        for (std::size_t at = error.find(temp); at != std::string::npos; at = error.find(temp, at + path.size()))
+            error.replace(at, temp.size(), path);
         const char* what = stage == oiio::WriteStage::Create   ? "cannot create the file"
                            : stage == oiio::WriteStage::Pixels ? "cannot write the pixels"
                                                                : "cannot finish the file";
