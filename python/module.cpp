@@ -373,7 +373,9 @@ py::dict writeMap(const EnvMap& map, const std::string& path, const std::string&
     wo.threads = nonNegativeThreads(threads);
     const WriteReport r = released([&] { return writeEnvMap(map, path, wo); });
     return py::dict("files"_a = r.files, "clamped_half"_a = r.clampedHalf, "clipped_ldr"_a = r.clampedLdr,
-                    "alpha_dropped"_a = r.alphaDropped, "stale_temps_removed"_a = r.staleTempsRemoved);
+                    "alpha_dropped"_a = r.alphaDropped, "stale_temps_removed"_a = r.staleTempsRemoved,
+                    "negative_zeroed"_a = r.negativeZeroed, "clamped_rgbe"_a = r.clampedRgbe,
+                    "nonfinite_zeroed"_a = r.nonFiniteZeroed);
 }
 
 MapPtr convertMap(const EnvMap& src, const std::string& to, int size, const std::string& filter,
@@ -609,7 +611,8 @@ layout auto is output_target's choice for the map's format and grid (OpenEXR's c
 node-grid cube in .exr, hcross for other cube files, ...). half writes 16-bit EXR halves;
 compression is an OpenEXR method (none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab);
 colorspace the encoding of 8/16-bit outputs (default sRGB). Returns a dict: files, clamped_half,
-clipped_ldr, alpha_dropped, stale_temps_removed. Raises OutputError if it cannot be written.)");
+clipped_ldr, alpha_dropped, stale_temps_removed, negative_zeroed, clamped_rgbe,
+nonfinite_zeroed. Raises OutputError if it cannot be written.)");
 
     m.def(
         "output_target",

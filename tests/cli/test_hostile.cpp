@@ -8,11 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <sys/mount.h>
 #include <sys/stat.h>
@@ -409,3 +412,37 @@ TEST(LongNames, NamesUpToNameMaxAreWrittenAndErrorsNameTheOutput) {
     expectCleanError(run("convert " + q(kSample) + " " + q(tooLong) + " --to latlong --size 8", dir), 4,
                      {tooLong, "too long (256 bytes; at most 255"}, "256 bytes");
 }
+
+// Radiance RGBE (.hdr) holds no negative values, none from 2^127 up and no NaN/Inf: they
+// became 0 without a word (half and 8-bit outputs warned), and with --nan keep the tool said
+// the NaNs were kept while the file held 0. Now negatives and non-finite values are written
+// as 0 and the too large as the largest code, each counted and warned.
+TEST(RadianceOutput, ValuesRgbeCannotHoldAreWarnedAndClamped) {
+    TempDir dir;
+    Image img(16, 8, 3, 0.5f);
+    img.at(2, 2)[0] = -1.0f;
+    img.at(5, 3)[1] = 3e38f;
+    img.at(9, 4)[2] = std::numeric_limits<float>::quiet_NaN();
+    const std::string in = dir / "in.exr", out = dir / "o.hdr";
+    writeImage(img, in);
+    Result r = run("convert " + q(in) + " " + q(out) + " --to latlong --size 16 --filter nearest --nan keep --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* m : {"negative values were written as 0", "clamped to the Radiance RGBE range",
+                          "were kept by the conversion, but", "cannot hold them", "written as 0"})
+        EXPECT_NE(r.err.find(m), std::string::npos) << m << "\n" << r.err;
+    EXPECT_EQ(r.err.find("NaN/Inf values in " + in + " were kept\n"), std::string::npos) << r.err;
+    for (const char* key : {"\"negative_zeroed\": 1", "\"clamped_rgbe\": 1", "\"nonfinite_zeroed\": 1"})
+        EXPECT_NE(r.out.find(key), std::string::npos) << key << "\n" << r.out;
+    const Image back = readImage(out);
+    float largest = 0;
+    for (float v : back.pixels()) {
+        EXPECT_TRUE(std::isfinite(v) && v >= 0.0f) << v;
+        largest = std::max(largest, v);
+    }
+    EXPECT_GT(largest, 1e38f) << "the value beyond the range became " << largest;
+    // Within the range, nothing is said.
+    r = run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 16", dir);
+    EXPECT_EQ(r.code, 0);
+    EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+

@@ -334,6 +334,12 @@ void warnWriteReport(const WriteReport& wr, bool quiet) {
     if (wr.clampedHalf > 0)
         warn(std::to_string(wr.clampedHalf) + " values were clamped to the half-float range (+-65504)");
     if (wr.clampedLdr > 0) warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode");
+    if (wr.negativeZeroed > 0)
+        warn(std::to_string(wr.negativeZeroed) + " negative values were written as 0 (Radiance RGBE holds none)");
+    if (wr.clampedRgbe > 0)
+        warn(std::to_string(wr.clampedRgbe) + " values were clamped to the Radiance RGBE range (1.7e38)");
+    if (wr.nonFiniteZeroed > 0)
+        warn(std::to_string(wr.nonFiniteZeroed) + " NaN/Inf values were written as 0 (the output format cannot hold them)");
     if (wr.alphaDropped) warn("the output format holds no alpha channel: alpha was left out");
     for (const auto& t : wr.staleTempsRemoved) warn("removed " + t + ", left behind by an earlier run that was killed");
     for (const auto& f : wr.hardLinksDetached)

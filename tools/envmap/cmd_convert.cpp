@@ -96,6 +96,9 @@ void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& ds
     j["nonfinite_source"] = stats.nonFiniteSource;
     j["clamped_half"] = wr.clampedHalf;
     j["clipped_ldr"] = wr.clampedLdr;
+    j["negative_zeroed"] = wr.negativeZeroed;
+    j["clamped_rgbe"] = wr.clampedRgbe;
+    j["nonfinite_zeroed"] = wr.nonFiniteZeroed;
     printJson(j);
 }
 
@@ -158,16 +161,26 @@ int cmdConvert(const std::vector<std::string>& argv) {
     // The CLI counts what the library's per-tap repair does not need to.
     ConvertStats& stats = run.stats;
     if (stats.nonFiniteSource < 0) stats.nonFiniteSource = countNonFinite(src.storage());
-    if (stats.nonFiniteSource > 0 && !quiet)
-        warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in +
-             (co.nan == NanPolicy::Repair ? " were set to 0" : " were kept"));
 
     progress.phase("writing");
     const WriteReport wr = writeEnvMap(dst, out, wo);
     run.write = clock.lap();
     progress(1.0);
     progress.finish();
-    warnWriteReport(wr, quiet);
+    WriteReport rest = wr;
+    if (stats.nonFiniteSource > 0 && !quiet) {
+        std::string what = " were set to 0";
+        if (co.nan != NanPolicy::Repair) {
+            what = " were kept";
+            if (wr.nonFiniteZeroed > 0) {  // an .hdr or 8-bit output stores them as 0
+                what += " by the conversion, but " + out + " cannot hold them: " + std::to_string(wr.nonFiniteZeroed) +
+                        " output values were written as 0";
+                rest.nonFiniteZeroed = 0;
+            }
+        }
+        warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in + what);
+    }
+    warnWriteReport(rest, quiet);
 
     if (json) printConvertJson(in, src, dst, co, wo, wr, run);
     else if (!quiet)

@@ -73,6 +73,11 @@ struct WriteReport {
     std::vector<std::string> files;   // files written
     std::int64_t clampedHalf = 0;     // texel channels beyond +-65504 clamped by a --half write
     std::int64_t clampedLdr = 0;      // texel channels outside [0,1] clipped by an 8-bit encode
+    // Radiance RGBE (.hdr) holds neither negative values nor values from 2^127 up: negatives
+    // are written as 0, values beyond as the largest code (about 1.7e38), and counted.
+    std::int64_t negativeZeroed = 0;  // .hdr: negative texel channels written as 0
+    std::int64_t clampedRgbe = 0;     // .hdr: texel channels beyond the RGBE range clamped to it
+    std::int64_t nonFiniteZeroed = 0; // NaN/Inf channels a .hdr or 8-bit file stores as 0
     bool alphaDropped = false;        // the file format holds no alpha (JPEG, HDR): it was left out
     // Hidden temporaries of earlier writes of the same files that were killed mid-write
     // (".NAME.tmpPID-N.ext" whose process is gone and that nothing touched for 10 minutes),

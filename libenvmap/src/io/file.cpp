@@ -493,7 +493,16 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
 
     // Pixels in the output's channel layout, still float: the image itself when that is what
     // the file stores (linear float or half with the same channels: no copy), else a copy.
-    const bool asIs = enc != Encoding::Uint8 && outChannels == c && !replicateGrey && space == kLinear;
+    // Radiance RGBE (Ward, "Real Pixels", Graphics Gems II): a shared exponent byte (bias 128)
+    // and 8-bit mantissas, so no negative values and none from 2^127 up (the exponent byte
+    // overflows) or non-finite ones: they are written as 0, or as the largest code, and counted.
+    const bool rgbe = fmt == "hdr";
+    constexpr float kRgbeMax = 0x1.fep126f;  // 255/256 x 2^127: mantissa 255, exponent 127
+    bool rgbeFixes = false;
+    if (rgbe)
+        for (std::size_t i = 0, n = image.pixelCount() * std::size_t(c); i < n && !rgbeFixes; ++i)
+            rgbeFixes = !(image.data()[i] >= 0.0f && image.data()[i] <= kRgbeMax);
+    const bool asIs = enc != Encoding::Uint8 && outChannels == c && !replicateGrey && space == kLinear && !rgbeFixes;
     std::vector<float> px;
     const float* pixels = image.data();
     if (!asIs) {
@@ -512,6 +521,13 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
                 for (int k = 0; k < outChannels; ++k) d[k] = s[k];
         }
         transformColor(px.data(), image.pixelCount(), outChannels, kLinear, space);
+        if (rgbe)
+            for (float& v : px) {
+                if (v >= 0.0f && v <= kRgbeMax) continue;
+                if (!std::isfinite(v)) ++report.nonFiniteZeroed, v = 0.0f;
+                else if (v < 0.0f) ++report.negativeZeroed, v = 0.0f;
+                else ++report.clampedRgbe, v = kRgbeMax;
+            }
         pixels = px.data();
     }
     const std::size_t values = image.pixelCount() * std::size_t(outChannels);
@@ -537,6 +553,7 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
             float v = pixels[i];
             if (!(v >= 0.0f && v <= 1.0f)) {  // also NaN
                 ++report.clampedLdr;
+                report.nonFiniteZeroed += !std::isfinite(v) && !(v > 1.0f);
                 v = v > 1.0f ? 1.0f : 0.0f;
             }
             bytes[i] = static_cast<unsigned char>(std::lround(v * 255.0f));
