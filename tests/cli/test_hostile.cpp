@@ -446,3 +446,36 @@ TEST(RadianceOutput, ValuesRgbeCannotHoldAreWarnedAndClamped) {
     EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
 }
 
+// Smaller things: what cannot be written to the standard output fails the command (exit 4;
+// `info --json > /dev/full` exited 0), a channel without finite values has no min/max/mean
+// (info said 0), --half on a PNG is refused, and a single-dash word is an unknown option (it
+// was taken for a file: "needs IN and OUT").
+TEST(Smaller, StdoutErrorsEmptyStatisticsAndUnknownShortOptions) {
+    TempDir dir;
+    if (fs::exists("/dev/full")) {
+        for (const std::string& args : {"info " + q(kSample) + " --json", "info " + q(kSample), std::string("--help")}) {
+            const int status = std::system((q(ENVMAP_CLI) + " " + args + " > /dev/full 2> " + q(dir / "err.txt")).c_str());
+            const std::string err = readText(dir / "err.txt");
+            EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 4) << args << "\n" << err;
+            EXPECT_NE(err.find("cannot write to the standard output"), std::string::npos) << err;
+        }
+    }
+    Image img(8, 4, 3, 0.5f);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 8; ++x) img.at(x, y)[1] = std::numeric_limits<float>::quiet_NaN();
+    writeImage(img, dir / "nan.exr");
+    Result r = run("info " + q(dir / "nan.exr") + " --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("\"G\": {\n      \"finite\": 0,\n      \"max\": null,\n      \"mean\": null,\n      \"min\": null"),
+              std::string::npos) << r.out;
+    r = run("info " + q(dir / "nan.exr"), dir);
+    EXPECT_NE(r.out.find("G:        no finite values"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("R:        min 0.5"), std::string::npos) << r.out;
+
+    expectCleanError(run("convert " + q(kSample) + " " + q(dir / "o.png") + " --to latlong --size 8 --half", dir), 2,
+                     {"--half", "OpenEXR"}, "--half on a PNG");
+    for (const std::string& cmd : {std::string("convert -x "), std::string("info -x "), std::string("bake -x ")})
+        expectCleanError(run(cmd + q(kSample) + " " + q(dir / "o.exr") + " --to latlong", dir), 2, {"unknown option -x"}, cmd);
+    // Negative numbers are values, not options.
+    EXPECT_EQ(run("convert " + q(kSample) + " " + q(dir / "o.exr") + " --to latlong --size 8 --rotate -90,0,0 --quiet", dir).code, 0);
+}

@@ -1,7 +1,10 @@
 #include "cli.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -55,6 +58,9 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& 
             values_[name] = value;
         } else if (a == "-h") {
             values_["help"] = "";
+        } else if (a.size() > 1 && a[0] == '-' && !std::isdigit(static_cast<unsigned char>(a[1])) && a[1] != '.') {
+            // Options are --NAME; a file whose name starts with '-' is given as ./-NAME.
+            throw Error(Error::Kind::Usage, "unknown option " + a + " (options are --NAME; see --help)");
         } else {
             positional_.push_back(a);
         }
@@ -282,12 +288,24 @@ int fail(const char* program, const Command& c, bool json, std::string_view kind
 
 }  // namespace
 
+int checkStdout(const std::string& program, int code) {
+    std::cout.flush();
+    errno = 0;
+    const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) != 0 || !std::cout;
+    if (!failed) return code;
+    const int e = errno;
+    std::cerr << program << ": error: cannot write to the standard output" << (e ? std::string(" (") + std::strerror(e) + ")" : "")
+              << std::endl;
+    return code == kOk ? kOutput : code;
+}
+
 int dispatch(const char* program, const std::vector<Command>& table, const std::vector<std::string>& args) {
     for (const auto& c : table) {
         if (args.empty() || args[0] != c.name) continue;
         const bool json = std::find(args.begin() + 1, args.end(), "--json") != args.end();
+        const std::string name = std::string(program) + " " + c.name;
         try {
-            return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
+            return checkStdout(name, c.run(std::vector<std::string>(args.begin() + 1, args.end())));
         } catch (const Error& e) {
             return fail(program, c, json, kindName(e.kind()), e.what(), exitCodeFor(e.kind()));
         } catch (const std::bad_alloc& e) {

@@ -131,6 +131,10 @@ const std::vector<Command>& commands();
 // "  name      summary" lines, the summaries aligned (at column 12 at least).
 std::string commandList(const std::vector<Command>& table);
 int dispatch(const char* program, const std::vector<Command>& table, const std::vector<std::string>& args);
+// `code`, or kOutput (with "PROGRAM: error: cannot write to the standard output" on stderr)
+// when what was printed on stdout could not be written (a full disk, a closed pipe) and `code`
+// is kOk. dispatch() applies it to every command.
+int checkStdout(const std::string& program, int code);
 
 // Entry points (one file each: cmd_<name>.cpp).
 int cmdConvert(const std::vector<std::string>& args);

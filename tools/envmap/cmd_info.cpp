@@ -65,10 +65,11 @@ struct ChannelStats {
             ++finite[k];
         }
     }
-    // 0 for a channel without finite values.
-    double min(int k) const { return finite[k] ? mn[k] : 0.0; }
-    double max(int k) const { return finite[k] ? mx[k] : 0.0; }
-    double mean(int k) const { return finite[k] ? sum[k] / double(finite[k]) : 0.0; }
+    // A channel without finite values has none of these (null in JSON, "none" in text).
+    bool any(int k) const { return finite[k] > 0; }
+    double min(int k) const { return mn[k]; }
+    double max(int k) const { return mx[k]; }
+    double mean(int k) const { return sum[k] / double(finite[k]); }
     const char* name(int k) const {
         static const char* names[] = {"R", "G", "B", "A"};
         return c == 1 ? "Y" : names[k];
@@ -92,8 +93,11 @@ void printInfoJson(const std::string& path, const FileInfo& fi, const EnvMap& m,
     j["exr_envmap"] = fi.exrEnvmap;
     j["nan"] = st.nan;
     j["inf"] = st.inf;
-    for (int k = 0; k < st.c; ++k)
-        j["stats"][std::string(st.name(k))] = {{"min", st.min(k)}, {"max", st.max(k)}, {"mean", st.mean(k)}};
+    for (int k = 0; k < st.c; ++k) {
+        auto& s = j["stats"][std::string(st.name(k))];
+        s = {{"min", nullptr}, {"max", nullptr}, {"mean", nullptr}, {"finite", st.finite[k]}};
+        if (st.any(k)) s.update({{"min", st.min(k)}, {"max", st.max(k)}, {"mean", st.mean(k)}});
+    }
     printJson(j);
 }
 
@@ -110,9 +114,11 @@ void printInfoText(const std::string& path, const FileInfo& fi, const EnvMap& m,
               << "\n";
     if (!fi.exrEnvmap.empty()) std::cout << "  envmap:   " << fi.exrEnvmap << " (OpenEXR attribute)\n";
     std::cout << std::setprecision(6);
-    for (int k = 0; k < st.c; ++k)
-        std::cout << "  " << st.name(k) << ":        min " << st.min(k) << "  max " << st.max(k) << "  mean "
-                  << st.mean(k) << "\n";
+    for (int k = 0; k < st.c; ++k) {
+        std::cout << "  " << st.name(k) << ":        ";
+        if (st.any(k)) std::cout << "min " << st.min(k) << "  max " << st.max(k) << "  mean " << st.mean(k) << "\n";
+        else std::cout << "no finite values\n";
+    }
     std::cout << "  NaN/Inf:  " << st.nan << " NaN, " << st.inf << " Inf\n";
 }
 

@@ -54,11 +54,11 @@ int main(int argc, char** argv) {
     if (args.size() == 2 && args[0] == "help") return dispatch("envmap", commands(), {args[1], "--help"});
     if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
         printHelp();
-        return args.empty() ? kUsage : kOk;
+        return checkStdout("envmap", args.empty() ? kUsage : kOk);
     }
     if (args[0] == "--version" || args[0] == "version") {
         printVersion();
-        return kOk;
+        return checkStdout("envmap", kOk);
     }
     return dispatch("envmap", commands(), args);
 }
