@@ -479,3 +479,47 @@ TEST(Smaller, StdoutErrorsEmptyStatisticsAndUnknownShortOptions) {
     // Negative numbers are values, not options.
     EXPECT_EQ(run("convert " + q(kSample) + " " + q(dir / "o.exr") + " --to latlong --size 8 --rotate -90,0,0 --quiet", dir).code, 0);
 }
+
+// Scenes that are not what they claim fail with exit 3 naming the file and the line: OBJ
+// numbers "nan"/"inf" and indices beyond int were read as 0 (or wrapped) without a word; a
+// zero-byte or random binary .obj and a glTF 1.0 file baked an empty scene with exit 0; a
+// triangle with 1e38 coordinates was called zero-area (its float cross product overflowed).
+// --to-size must be positive.
+TEST(BakeInputs, MalformedScenesAndSizesAreRefused) {
+    TempDir dir;
+    const std::string out = dir / "o.exr";
+    struct Case {
+        std::string name, text;
+        std::vector<std::string> mentions;
+    };
+    std::string binary(4096, '\0');
+    for (std::size_t i = 0; i < binary.size(); ++i) binary[i] = char((i * 2654435761u) >> 13);
+    const std::vector<Case> cases = {
+        {"nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", {"line 1", "'nan' is not a finite"}},
+        {"inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n", {"line 3", "'inf'"}},
+        {"big.obj", "v 0 0 0\nv 1 0 0\nv 0 1e39 0\nf 1 2 3\n", {"line 3", "'1e39'"}},
+        {"index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 99999999999999999999 1 2\n", {"line 4", "out of range"}},
+        {"empty.obj", "", {"the file is empty"}},
+        {"text.obj", "hello\nworld\n", {"not an OBJ file"}},
+        {"random.obj", binary, {"not an OBJ file"}},
+        {"huge.obj", "v -1e38 0 0\nv 1e38 0 0\nv 0 1e38 0\nf 1 2 3\n", {"1e+38", "1e18"}},
+        {"v1.gltf", R"({"asset":{"version":"1.0"},"scenes":[{"nodes":[]}]})", {"asset.version is '1.0'", "2.x"}},
+    };
+    for (const Case& c : cases) {
+        std::ofstream(dir / c.name, std::ios::binary) << c.text;
+        std::vector<std::string> mentions = c.mentions;
+        mentions.push_back(c.name);
+        const Result r = run("bake " + q(dir / c.name) + " " + q(out) + " --at 0,0,5 --size 4", dir);
+        expectCleanError(r, 3, mentions, c.name);
+        EXPECT_EQ(r.err.find("zero-area"), std::string::npos) << c.name << "\n" << r.err;
+    }
+    EXPECT_FALSE(fs::exists(out));
+    const std::string room = ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj";
+    for (const char* size : {"-5", "0"})
+        expectCleanError(run("bake " + q(room) + " " + q(out) + " --at 0,1,0 --size 4 --to latlong --to-size " + size, dir),
+                         2, {"--to-size must be positive"}, size);
+    // Negative relative indices, comments and w/colour components are OBJ.
+    std::ofstream(dir / "ok.obj") << "# a comment\nv 0 0 0 1\nv 1 0 0 1 0.5 0.5 0.5\nv 0 1 0\nvt 0 0\nf -3/1 -2/1 -1/1\n";
+    const Result r = run("bake " + q(dir / "ok.obj") + " " + q(out) + " --at 0,0,5 --size 4 --quiet", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+}

@@ -199,6 +199,9 @@ int cmdBake(const std::vector<std::string>& argv) {
     {
         const double cube = mapTexels(Format::Cube, bo.size);
         const int toSize = a.getInt("to-size", 0);
+        if (a.has("to-size") && toSize <= 0) throw Error(Error::Kind::Usage, "--to-size must be positive");
+        if (a.has("to-size") && to == Format::Cube)
+            throw Error(Error::Kind::Usage, "--to-size sizes the map of --to FORMAT; the cube's size is --size");
         const double converted = to == Format::Cube ? 0.0 : mapTexels(to, toSize > 0 ? toSize : defaultSize(Format::Cube, bo.size, to));
         const double written = to == Format::Cube ? cube : converted;
         checkMemory(a, request, {{"the cube", floatBytes(cube, 3)}, {"the converted map", floatBytes(converted, 3)},

@@ -129,9 +129,20 @@ public:
         const std::uint32_t* idx = &raw_.indices[3 * t];
         const Vec3f &p0 = raw_.positions[idx[0]], &p1 = raw_.positions[idx[1]], &p2 = raw_.positions[idx[2]];
         if (!finite3(p0) || !finite3(p1) || !finite3(p2)) { ++report_.droppedNonFinite; return; }
-        const Vec3f face = glm::cross(p1 - p0, p2 - p0);
+        Vec3f face = glm::cross(p1 - p0, p2 - p0);
         const float area2 = glm::length(face);
-        if (!(area2 > 0.0f) || !std::isfinite(area2)) { ++report_.droppedDegenerate; return; }
+        if (!std::isfinite(area2)) {
+            // The float cross product of edges from about 1e19 up overflows: no reason to call
+            // the triangle zero-area (the scene's extent check refuses it). In double, scaled
+            // back into float's range for the area-weighted normals.
+            const glm::dvec3 d = glm::cross(glm::dvec3(p1) - glm::dvec3(p0), glm::dvec3(p2) - glm::dvec3(p0));
+            const double a = glm::length(d);
+            if (!(a > 0.0) || !std::isfinite(a)) { ++report_.droppedDegenerate; return; }
+            face = Vec3f(d * (1e30 / a));
+        } else if (!(area2 > 0.0f)) {
+            ++report_.droppedDegenerate;
+            return;
+        }
         const std::uint32_t g = raw_.smoothing.empty() ? 0u : raw_.smoothing[t];
         for (int c = 0; c < 3; ++c) addCorner(idx[c], g, face);
     }

@@ -217,6 +217,12 @@ private:
             if (lines.size() > 1) msg += " (and " + std::to_string(lines.size() - 1) + " more)";
             fail(path_, "not a valid glTF 2.0 file: " + msg);
         }
+        // glTF 2.0, 3.1 (asset.version "<major>.<minor>"): a major version other than 2 is a
+        // different format (glTF 1.0's techniques and shaders), not one to read as 2.0.
+        const std::string& version = model_.asset.version;
+        if (version.rfind("2.", 0) != 0)
+            fail(path_, "asset.version is '" + version + "'; only glTF 2.x files are read (a glTF 1.0 file must be "
+                        "converted to 2.0 first)");
     }
 
     AccessorView accessor(int index, const std::string& what, std::initializer_list<int> types,

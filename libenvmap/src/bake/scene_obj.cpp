@@ -10,12 +10,74 @@
 
 #include "envmap/error.h"
 
+#include <cerrno>
+#include <cfloat>
+#include <climits>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <set>
+#include <sstream>
 
 namespace envmap::baking {
 
 namespace {
+
+// What tinyobjloader lets through: its number parser reads "nan", "inf" and out-of-range
+// values as 0 and wraps indices beyond int, and it skips lines it does not know, so a binary
+// or random file reads as an empty scene. Here every number of a v, vn or vt line must be a
+// finite float, every index of an f, l or p line an integer within int (Wavefront OBJ,
+// Appendix B1: v/vt/vn reals, element indices integers); the file must not be empty nor hold a
+// NUL byte, and lines other than comments must include an OBJ statement (a file of comments
+// alone is an empty scene).
+void checkObjText(const std::string& path) {
+    static const std::set<std::string> kStatements = {
+        "v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "usemtl", "mtllib", "cstype", "deg", "bmat", "step",
+        "curv", "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "mg", "bevel", "c_interp",
+        "d_interp", "lod", "maplib", "usemap", "shadow_obj", "trace_obj", "ctech", "stech", "call", "csh"};
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    bool statement = false, other = false;
+    std::error_code ec;
+    if (std::filesystem::file_size(path, ec) == 0 && !ec)
+        throw Error(Error::Kind::Input, path + ": the file is empty; not an OBJ file");
+    const auto fail = [&](std::size_t n, const std::string& why) {
+        throw Error(Error::Kind::Input, path + ": line " + std::to_string(n) + ": " + why);
+    };
+    for (std::size_t n = 1; std::getline(in, line); ++n) {
+        if (line.find('\0') != std::string::npos) fail(n, "binary data (a NUL byte); not an OBJ file");
+        std::istringstream words(line);
+        std::string key, w;
+        if (!(words >> key) || key[0] == '#') continue;
+        (kStatements.count(key) > 0 ? statement : other) = true;
+        const bool reals = key == "v" || key == "vn" || key == "vt";
+        const bool indices = key == "f" || key == "l" || key == "p";
+        while ((reals || indices) && words >> w) {
+            if (reals) {
+                char* end = nullptr;
+                const double x = std::strtod(w.c_str(), &end);
+                if (end == w.c_str() || *end != '\0') fail(n, "'" + w + "' is not a number (" + key + " line)");
+                if (!std::isfinite(x) || std::abs(x) > double(FLT_MAX))
+                    fail(n, "'" + w + "' is not a finite single-precision number (" + key + " line)");
+                continue;
+            }
+            std::istringstream parts(w);
+            for (std::string part; std::getline(parts, part, '/');) {
+                if (part.empty()) continue;
+                char* end = nullptr;
+                errno = 0;
+                const long long i = std::strtoll(part.c_str(), &end, 10);
+                if (end == part.c_str() || *end != '\0') fail(n, "'" + w + "' is not a vertex reference (" + key + " line)");
+                if (errno == ERANGE || i > INT_MAX || i < -INT_MAX)
+                    fail(n, "index " + part + " is out of range (" + key + " line)");
+            }
+        }
+    }
+    if (other && !statement)
+        throw Error(Error::Kind::Input, path + ": not an OBJ file (no v, f, o, g or other OBJ statement)");
+}
 
 // Parses the file; tinyobjloader's warnings and non-fatal errors go to the report.
 void readObj(tinyobj::ObjReader& reader, const std::string& path, SceneReport& report) {
@@ -195,6 +257,7 @@ private:
 }  // namespace
 
 void loadObj(Scene& scene, const std::string& path, const SceneOptions& options, SceneReport& report) {
+    checkObjText(path);
     tinyobj::ObjReader reader;
     readObj(reader, path, report);
     ObjLoader loader(scene, reader, path, options, report);

@@ -38,7 +38,7 @@ void checkGl(const char* what) {
     }
     if (oom)
         throw Error(Error::Kind::Unsupported, std::string("GPU: out of GPU memory during ") + what + " (" + names +
-                                                  "); use a smaller --size or --device cpu");
+                                                  "); use a smaller size or the CPU back-end (convert and preview: --device cpu; bake: --method embree)");
     throw Error(Error::Kind::Internal, std::string("GPU: OpenGL error during ") + what + ": " + names);
 }
 
