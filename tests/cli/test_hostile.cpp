@@ -523,3 +523,24 @@ TEST(BakeInputs, MalformedScenesAndSizesAreRefused) {
     const Result r = run("bake " + q(dir / "ok.obj") + " " + q(out) + " --at 0,0,5 --size 4 --quiet", dir);
     EXPECT_EQ(r.code, 0) << r.err;
 }
+
+// preview: a frame pattern's width is bounded (b%0999999999d.png wrote every frame to one
+// name, cut by a buffer, after 3 s of snprintf per frame), --exposure and the other real
+// options must be finite (nan rendered black with exit 0), and an --object that is neither
+// built in nor a mesh file names the built-in objects (it said "no such scene file").
+TEST(PreviewOptions, FramePatternsExposureAndObjectsAreChecked) {
+    TempDir dir;
+    const std::string base = "preview " + q(kSample) + " ";
+    expectCleanError(run(base + q(dir / "b%0999999999d.png") + " --frames 2 --device cpu --size 8", dir), 2,
+                     {"width", "0999999999", "at most 16"}, "a wide pattern");
+    for (const char* opt : {"--exposure nan", "--fov inf", "--exposure -inf"})
+        expectCleanError(run(base + q(dir / "p.png") + " --device cpu --size 8 " + opt, dir), 2, {"finite"}, opt);
+    expectCleanError(run(base + q(dir / "p.png") + " --device cpu --size 8 --object cube", dir), 2,
+                     {"--object cube", "sphere, torus, teapot", ".obj"}, "--object cube");
+    EXPECT_FALSE(fs::exists(dir / "p.png"));
+    // A bounded pattern numbers the frames.
+    const Result r = run(base + q(dir / "f%03d.png") + " --frames 2 --device cpu --size 8 --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir / "f000.png"));
+    EXPECT_TRUE(fs::exists(dir / "f001.png"));
+}

@@ -8,7 +8,9 @@
 #include <envmap/io.h>
 #include <envmap/preview.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -95,10 +97,20 @@ std::string framePath(const std::string& pattern, int index, int frames) {
         std::size_t end = pct + 1;
         while (end < pattern.size() && (std::isdigit((unsigned char)pattern[end]) != 0)) ++end;
         if (end < pattern.size() && pattern[end] == 'd') {
-            const std::string fmt = pattern.substr(pct, end - pct + 1);
-            char b[64];
-            std::snprintf(b, sizeof b, fmt.c_str(), index);
-            return pattern.substr(0, pct) + b + pattern.substr(end + 1);
+            // The width of %0Nd, at most kMaxFrameDigits: a larger one made a name longer than
+            // any file system takes (and the buffer cut it, so every frame got the same name).
+            const std::string digits = pattern.substr(pct + 1, end - pct - 1);
+            const std::size_t width = digits.empty() ? 0 : std::size_t(std::min(std::strtoull(digits.c_str(), nullptr, 10),
+                                                                                 1000000ull));
+            constexpr std::size_t kMaxFrameDigits = 16;
+            if (width > kMaxFrameDigits)
+                throw Error(Error::Kind::Usage, "OUT: the frame number's width in '" + pattern + "' is " + digits +
+                                                    "; at most " + std::to_string(kMaxFrameDigits) + " digits");
+            if (pattern.find('%', end + 1) != std::string::npos)
+                throw Error(Error::Kind::Usage, "OUT: only one %d or %0Nd may appear in a frame pattern, got '" + pattern + "'");
+            std::string number = std::to_string(index);
+            if (number.size() < width) number.insert(0, width - number.size(), '0');
+            return pattern.substr(0, pct) + number + pattern.substr(end + 1);
         }
         throw Error(Error::Kind::Usage, "OUT: only %d or %0Nd may appear in a frame pattern, got '" + pattern + "'");
     }
@@ -152,6 +164,10 @@ PreviewOptions previewOptionsFrom(const Args& a) {
     const std::string object = a.get("object", "sphere");
     if (auto ob = parsePreviewObject(object)) o.object = *ob;
     else {
+        const std::string ext = extensionOf(object);
+        if (ext != ".obj" && ext != ".gltf" && ext != ".glb")
+            throw Error(Error::Kind::Usage, "--object " + object + ": not a built-in object (sphere, torus, teapot) "
+                                            "nor a mesh file (.obj, .gltf, .glb)");
         o.object = PreviewObject::Mesh;
         o.meshPath = object;
     }
@@ -189,6 +205,9 @@ Request requestFrom(const Args& a) {
     r.quiet = a.has("quiet");
     r.options = previewOptionsFrom(a);
     r.exposure = a.getDouble("exposure", 0.0);
+    for (const char* name : {"exposure", "fov", "amount", "diff-scale"})
+        if (!std::isfinite(a.getDouble(name, 0.0)))
+            throw Error(Error::Kind::Usage, std::string("--") + name + " must be a finite number, got '" + a.get(name) + "'");
     if (a.has("tone")) {
         auto t = parseToneCurve(a.get("tone"));
         if (!t) throw Error(Error::Kind::Usage, "--tone: expected aces, reinhard or clamp, got '" + a.get("tone") + "'");
