@@ -544,3 +544,26 @@ TEST(PreviewOptions, FramePatternsExposureAndObjectsAreChecked) {
     EXPECT_TRUE(fs::exists(dir / "f000.png"));
     EXPECT_TRUE(fs::exists(dir / "f001.png"));
 }
+
+// '%' is legal in file names: an input named "100%.exr" is read as itself ("no face files
+// found": every '%' path was taken for a set of faces); a set of faces still reads, and
+// --in-layout separate asks for the faces even when a file of the pattern's name exists.
+TEST(Percent, InputsWithALiteralPercentAreReadAsThemselves) {
+    TempDir dir;
+    fs::copy_file(kSample, dir.path() / "100%.exr");
+    Result r = run("info " + q(dir / "100%.exr"), dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("latlong"), std::string::npos) << r.out;
+    r = run("convert " + q(dir / "100%.exr") + " " + q(dir / "sky_%.exr") + " --to cube --size 8 --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir / "sky_+X.exr"));
+    r = run("info " + q(dir / "sky_%.exr"), dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("layout separate"), std::string::npos) << r.out;
+    fs::copy_file(kSample, dir.path() / "sky_%.exr");  // a file named like the pattern
+    r = run("info " + q(dir / "sky_%.exr") + " --in-layout separate", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("layout separate"), std::string::npos) << r.out;
+    r = run("info " + q(dir / "sky_%.exr"), dir);
+    EXPECT_NE(r.out.find("latlong"), std::string::npos) << r.out;
+}

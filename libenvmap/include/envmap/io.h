@@ -93,7 +93,8 @@ ENVMAP_API Image readImage(const std::string& path, const std::string& colorspac
 // Reads just the header (no pixels).
 ENVMAP_API FileInfo readFileInfo(const std::string& path);
 
-// Reads an environment map. A path containing '%' reads Layout::Separate files. The layout
+// Reads an environment map. A path containing '%' reads Layout::Separate files, unless a file
+// of that very name exists (and options.layout is not Separate): then that file. The layout
 // comes from (in order) options, the file's tags, the OpenEXR envmap attribute, the aspect
 // ratio; an ambiguous or impossible shape is Error(Input) saying what was expected.
 ENVMAP_API EnvMap readEnvMap(const std::string& path, const ReadOptions& options = {}, FileInfo* info = nullptr);

@@ -127,7 +127,12 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
 }  // namespace
 
 EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo* info) {
-    if (path.find('%') != std::string::npos) return readSeparate(path, options, info);
+    // '%' is legal in a file name: a file of that very name is read as itself, and the faces
+    // only when there is none (or --in-layout separate asks for them).
+    std::error_code ec;
+    if (path.find('%') != std::string::npos &&
+        (options.layout == Layout::Separate || !std::filesystem::is_regular_file(path, ec)))
+        return readSeparate(path, options, info);
     if (options.layout == Layout::Separate)
         throw Error(Error::Kind::Usage, quoted(path) + ": layout separate needs a '%' in the path (one file per face)");
     if (options.format && options.layout != Layout::Auto && !layoutValidFor(*options.format, options.layout))
