@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -17,11 +19,14 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <spawn.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
+
+extern char** environ;
 
 using namespace envmap;
 namespace fs = std::filesystem;
@@ -566,4 +571,41 @@ TEST(Percent, InputsWithALiteralPercentAreReadAsThemselves) {
     EXPECT_NE(r.out.find("layout separate"), std::string::npos) << r.out;
     r = run("info " + q(dir / "sky_%.exr"), dir);
     EXPECT_NE(r.out.find("latlong"), std::string::npos) << r.out;
+}
+
+// SIGINT, SIGTERM and SIGHUP while an output is written remove its temporary (16-64 MB that
+// later writes kept for 10 minutes), and still end the process by that signal; the earlier
+// output is untouched. (SIGKILL cannot be caught: Atomic.* holds what it leaves.)
+TEST(Signals, InterruptedWritesLeaveNoTemporaries) {
+    TempDir dir;
+    const std::string out = dir / "out.exr";
+    ASSERT_EQ(run("convert " + q(kSample) + " " + q(out) + " --to cube --size 16 --quiet", dir).code, 0);
+    const std::string before = readText(out);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+        const std::vector<std::string> args{ENVMAP_CLI, "convert", kSample, out, "--to", "latlong",
+                                            "--size", "4096", "--quiet", "--threads", "2"};
+        std::vector<char*> argv;
+        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        pid_t pid = 0;
+        ASSERT_EQ(posix_spawn(&pid, ENVMAP_CLI, nullptr, nullptr, argv.data(), environ), 0);
+        bool caught = false;
+        int status = 0;
+        const auto start = std::chrono::steady_clock::now();
+        while (std::chrono::steady_clock::now() - start < std::chrono::seconds(300)) {
+            if (waitpid(pid, &status, WNOHANG) == pid) break;
+            const auto t = tempsIn(dir.path());
+            if (!t.empty() && fs::file_size(dir.path() / t.front()) > 0) {
+                kill(pid, sig);
+                caught = true;
+                ASSERT_EQ(waitpid(pid, &status, 0), pid);
+                break;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        ASSERT_TRUE(caught) << strsignal(sig) << ": the conversion ended before its temporary was seen";
+        EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << strsignal(sig) << ": status " << status;
+        EXPECT_TRUE(tempsIn(dir.path()).empty()) << strsignal(sig) << ": " << tempsIn(dir.path()).front();
+        EXPECT_EQ(readText(out), before) << strsignal(sig);
+    }
 }

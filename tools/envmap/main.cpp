@@ -4,7 +4,11 @@
 #include <envmap/features.h>
 #include <envmap/gpu.h>
 
+#include <envmap/io.h>
+
+#include <csignal>
 #include <iostream>
+#include <signal.h>
 
 namespace envmap::cli {
 
@@ -22,6 +26,26 @@ const std::vector<Command>& commands() {
 }  // namespace envmap::cli
 
 namespace {
+
+// SIGINT, SIGTERM, SIGHUP: the temporaries being written are removed, then the signal ends
+// the process as it would have (default action, re-raised), so the exit status still tells.
+extern "C" void removeTemporariesAndDie(int sig) {
+    envmap::removeTemporaries();
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+}
+
+void installSignalHandlers() {
+    struct sigaction sa {};
+    sa.sa_handler = removeTemporariesAndDie;
+    sigemptyset(&sa.sa_mask);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+        struct sigaction old {};
+        // A signal ignored by the parent (nohup, a shell's background job) stays ignored.
+        if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+        sigaction(sig, &sa, nullptr);
+    }
+}
 
 void printVersion() {
     const auto f = envmap::buildFeatures();
@@ -49,6 +73,7 @@ void printHelp() {
 
 int main(int argc, char** argv) {
     using namespace envmap::cli;
+    installSignalHandlers();
     std::vector<std::string> args(argv + 1, argv + argc);
     // `envmap help CMD` is `envmap CMD --help`.
     if (args.size() == 2 && args[0] == "help") return dispatch("envmap", commands(), {args[1], "--help"});

@@ -125,6 +125,11 @@ ENVMAP_API WriteReport writeEnvMap(const EnvMap& map, const std::string& path, c
 // '%' (one file per face) is checked for one face: the folder and the extension of the set.
 ENVMAP_API void checkOutput(const std::string& path, const WriteOptions& options = {});
 
+// Removes the temporaries of the writes in progress in this process (the hidden files that
+// become outputs by rename(2)). Async-signal-safe (it only calls unlink(2)): for a handler of
+// SIGINT, SIGTERM or SIGHUP that then ends the process; the library installs none itself.
+ENVMAP_API void removeTemporaries() noexcept;
+
 // Writes one image atomically, with optional string attributes (name, value).
 ENVMAP_API WriteReport writeImage(const Image& image, const std::string& path, const WriteOptions& options = {},
                        const std::vector<std::pair<std::string, std::string>>& attributes = {});

@@ -350,7 +350,33 @@ std::vector<std::string> removeStaleTemps(const std::string& path) {
     return removed;
 }
 
+// The temporaries being written, for removeTemporaries() from a signal handler: fixed slots
+// of atomics and char arrays, so that the handler reads them with no lock and no allocation
+// (POSIX async-signal safety: unlink(2) is safe, malloc and mutexes are not).
+struct TempSlot {
+    std::atomic<int> state{0};  // 0 free, 1 being filled, 2 holds a live temporary
+    char path[PATH_MAX];
+};
+TempSlot g_temps[64];
+
+void rememberTemp(const std::string& path) noexcept {
+    if (path.size() >= PATH_MAX) return;
+    for (TempSlot& s : g_temps) {
+        int expected = 0;
+        if (!s.state.compare_exchange_strong(expected, 1)) continue;
+        std::memcpy(s.path, path.c_str(), path.size() + 1);
+        s.state.store(2, std::memory_order_release);
+        return;
+    }
+}
+
+void forgetTemp(const std::string& path) noexcept {
+    for (TempSlot& s : g_temps)
+        if (s.state.load(std::memory_order_acquire) == 2 && path == s.path) s.state.store(0, std::memory_order_release);
+}
+
 void removeQuietly(const std::string& path) noexcept {
+    forgetTemp(path);
     std::error_code ec;
     fs::remove(path, ec);
 }
@@ -589,6 +615,7 @@ PendingFile writeTemp(const Image& image, const std::string& path, const WriteOp
     const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0)
         throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
+    rememberTemp(temp);
     // The replaced file's mode, owner and group (the last two only where permitted).
     struct stat old {};
     if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
@@ -681,6 +708,7 @@ void commit(const std::vector<PendingFile>& files, WriteReport* report) {
                                                  errnoText(e) + ")" +
                                                  (i > 0 ? "; the files of the set written before it were restored" : ""));
         }
+        forgetTemp(files[i].temp);
     }
     dropBackups();
     for (const auto& f : files)
@@ -698,6 +726,14 @@ void checkOutput(const std::string& path, const WriteOptions& options) {
     std::string one = path;  // one file of a set: the folder and the extension are the set's
     for (std::size_t at = one.find('%'); at != std::string::npos; at = one.find('%', at + 2)) one.replace(at, 1, "+X");
     (void)io::planOutput(one, options);
+}
+
+void removeTemporaries() noexcept {
+    for (TempSlot& s : g_temps)
+        if (s.state.load(std::memory_order_acquire) == 2) {
+            (void)::unlink(s.path);
+            s.state.store(0, std::memory_order_release);
+        }
 }
 
 WriteReport writeImage(const Image& image, const std::string& path, const WriteOptions& options,
