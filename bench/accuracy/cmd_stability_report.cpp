@@ -186,7 +186,8 @@ std::string report(std::vector<std::string>& violations) {
           "machine's memory |\n";
     md << "| Image INT_MAX x INT_MAX | " << escape(refusal([] { Image i(INT_MAX, INT_MAX, 4); })) << " | refused |\n";
 
-    // The CLI's memory budget (tools/envmap/options.h), beside the library's size limits.
+    // The CLI's memory budget (tools/envmap/options.h) and the scenes' triangle budget
+    // (SceneOptions::maxTriangles), beside the library's size limits.
     md << "\n"
           "## Memory\n\n`envmap convert`, `bake` and `preview` estimate the peak memory of a request before "
           "allocating it and refuse it (exit 2, naming the estimate and the budget) when it exceeds the budget: "
@@ -196,7 +197,10 @@ std::string report(std::vector<std::string>& violations) {
           "(`50%`). The estimate adds the input map, the output map and the encoder's share of the written "
           "image (a cross layout packs 12 face areas for 6 faces; measured peaks: OpenEXR 1x, other float files "
           "1.3x, 8-bit files 6.5x the packed floats). An allocation that fails all the same exits 3 while an "
-          "input is read and 2 otherwise, naming the request and the bytes it needed.\n";
+          "input is read and 2 otherwise, naming the request and the bytes it needed. Scenes: the triangles "
+          "glTF nodes instance (each instance is a copy, about 270 bytes a triangle) are bounded by `bake "
+          "--max-triangles N` (`SceneOptions::maxTriangles`, default 20 M; 0: no limit); a scene beyond it is "
+          "refused (exit 3, naming the budget) before the copies are made.\n";
 
     md << "\n## Energy\n\n"
           "A lat-long 2048 with a 2-degree sun of peak 1e6 over a background of ~1, reduced with the area filter; "

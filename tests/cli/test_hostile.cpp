@@ -609,3 +609,34 @@ TEST(Signals, InterruptedWritesLeaveNoTemporaries) {
         EXPECT_EQ(readText(out), before) << strsignal(sig);
     }
 }
+
+// glTF nodes that instance a mesh many times are held to a triangle budget (--max-triangles,
+// SceneOptions::maxTriangles, default 20 M) before the copies are made: a 514 KB file of 10000
+// nodes using one 1000-triangle mesh took 2.7 GB, 100000 nodes ran out of memory.
+TEST(TriangleBudget, InstancingBeyondTheBudgetIsRefusedBeforeCopying) {
+    TempDir dir;
+    const float tri[9] = {0, 0, -1, 1, 0, -1, 0, 1, -1};
+    std::ofstream(dir / "tri.bin", std::ios::binary).write(reinterpret_cast<const char*>(tri), sizeof tri);
+    std::string nodes, roots;
+    for (int i = 0; i < 1000; ++i) {
+        nodes += std::string(i ? "," : "") + "{\"mesh\":0,\"translation\":[" + std::to_string(i * 0.001) + ",0,0]}";
+        roots += std::string(i ? "," : "") + std::to_string(i);
+    }
+    std::ofstream(dir / "many.gltf")
+        << R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":36,"uri":"tri.bin"}],)"
+        << R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+        << R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,-1],"max":[1,1,-1]}],)"
+        << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"nodes":[)" << nodes << R"(],"scenes":[{"nodes":[)"
+        << roots << R"(]}],"scene":0})";
+    const std::string scene = dir / "many.gltf", out = dir / "o.exr";
+    expectCleanError(run("bake " + q(scene) + " " + q(out) + " --at 0,0,1 --size 4 --max-triangles 500", dir), 3,
+                     {"many.gltf", "more than 500 triangles", "--max-triangles"}, "a budget of 500");
+    EXPECT_FALSE(fs::exists(out));
+    expectCleanError(run("bake " + q(scene) + " " + q(out) + " --at 0,0,1 --size 4 --max-triangles -1", dir), 2,
+                     {"--max-triangles"}, "a negative budget");
+    for (const char* budget : {"", " --max-triangles 1000", " --max-triangles 0"}) {
+        const Result r = run("bake " + q(scene) + " " + q(out) + " --at 0,0,1 --size 4 --quiet --json" + budget, dir);
+        EXPECT_EQ(r.code, 0) << budget << "\n" << r.err;
+        EXPECT_NE(r.out.find("\"triangles\": 1000"), std::string::npos) << budget << "\n" << r.out;
+    }
+}

@@ -10,6 +10,7 @@
 #include <envmap/parallel.h>
 #include <envmap/scene.h>
 
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -33,6 +34,8 @@ std::vector<OptionSpec> spec() {
         {"light", true, "add lights: dir:X,Y,Z:R,G,B (X,Y,Z = direction the light travels, RGB in lux) or "
                         "point:X,Y,Z:R,G,B (position, candela); several separated by ';'", "SPEC"},
         {"no-textures", false, "ignore textures (factors only)"},
+        {"max-triangles", true, "the most triangles the scene may hold once glTF nodes instance their meshes "
+                                "(default 20000000; 0: no limit)", "N"},
         {"to", true, "convert the baked cube to this format: cube|latlong|sphere|paraboloid", "F"},
         {"to-size", true, "size of the converted map (default: matched to the cube)", "N"},
         {"threads", true, "embree: worker threads (default 0 = all cores); output identical for any count", "N"},
@@ -113,6 +116,13 @@ Scene loadBakeScene(const Args& a, const std::string& path, SceneReport& sr) {
     so.background = a.get("background");
     so.sceneBackground = !a.has("no-scene-background");
     so.textures = !a.has("no-textures");
+    if (a.has("max-triangles")) {
+        const double n = a.getDouble("max-triangles", 0);
+        if (!(n >= 0 && n <= 9e18) || n != std::floor(n))
+            throw Error(Error::Kind::Usage, "--max-triangles must be a whole number >= 0 (0: no limit), got '" +
+                                                a.get("max-triangles") + "'");
+        so.maxTriangles = std::int64_t(n);
+    }
     Scene scene = loadScene(path, so, &sr);
     if (a.has("light"))
         for (auto& l : parseLights(a.get("light"))) scene.lights.push_back(l);

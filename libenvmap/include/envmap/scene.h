@@ -109,6 +109,11 @@ struct SceneOptions {
     ReadOptions backgroundRead;     // how to read it (format/layout hints)
     bool textures = true;           // false: factors only, no texture is decoded
     bool sceneBackground = true;    // false: ignore a background named inside the scene
+    // The most triangles a scene may hold once glTF nodes have instanced their meshes (each
+    // instance is a copy, about 270 bytes a triangle with the ray tracer's structures): a
+    // scene beyond it is Error(Input) before the copies are made. 0: no limit.
+    std::int64_t maxTriangles = kDefaultMaxTriangles;
+    static constexpr std::int64_t kDefaultMaxTriangles = 20'000'000;
 };
 
 struct SceneReport {

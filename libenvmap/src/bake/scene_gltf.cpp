@@ -485,6 +485,18 @@ private:
                 report_.warnings.push_back(path_ + ": " + what + " has no POSITION; skipped");
                 continue;
             }
+            // The triangle budget, before this instance's copy is made.
+            {
+                const int source = p.indices >= 0 ? p.indices : pos->second;
+                const std::int64_t n = source >= 0 && std::size_t(source) < model_.accessors.size()
+                                           ? std::int64_t(model_.accessors[std::size_t(source)].count)
+                                           : 0;
+                instanced_ += p.mode == TINYGLTF_MODE_TRIANGLES || p.mode == -1 ? n / 3 : std::max<std::int64_t>(n - 2, 0);
+                if (options_.maxTriangles > 0 && instanced_ > options_.maxTriangles)
+                    fail(path_, "the nodes instance more than " + std::to_string(options_.maxTriangles) +
+                                    " triangles (the triangle budget; at " + what + " of a node using mesh " +
+                                    std::to_string(meshIndex) + "): raise it with --max-triangles, or instance fewer");
+            }
             RawMesh raw;
             raw.name = mesh.name.empty() ? "mesh" + std::to_string(meshIndex) : mesh.name;
             if (mesh.primitives.size() > 1) raw.name += "/" + std::to_string(pi);
@@ -558,6 +570,7 @@ private:
     Scene& scene_;
     const std::string& path_;
     const SceneOptions& options_;
+    std::int64_t instanced_ = 0;  // triangles of the meshes instanced so far
     SceneReport& report_;
     TextureTable textures_;
     std::string dir_;
