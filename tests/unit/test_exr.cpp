@@ -342,3 +342,23 @@ TEST(Exr, PngGoesThroughTheOpenImageIOModule) {
     ASSERT_EQ(back.channels(), 3);
     for (std::size_t i = 0; i < img.pixelCount() * 3; ++i) EXPECT_NEAR(back.data()[i], img.data()[i], 5e-3f);
 }
+
+// OpenEXR's channels are named: a 4th channel that is not alpha is not read as alpha (R,G,B,Z
+// used Z as alpha, X,Y,Z,W was taken as RGBA). R,G,B and another 4th read as R,G,B; other
+// sets of four are refused, naming the channels.
+TEST(Exr, AFourthChannelIsAlphaOnlyWhenNamedSo) {
+    TempDir dir;
+    writeScanline(dir / "rgbz.exr", {"R", "G", "B", "Z"}, Imf::FLOAT, 8, 4);
+    EXPECT_EQ(readImage(dir / "rgbz.exr").channels(), 3);
+    writeScanline(dir / "rgba.exr", {"R", "G", "B", "A"}, Imf::FLOAT, 8, 4);
+    EXPECT_EQ(readImage(dir / "rgba.exr").channels(), 4);
+    writeScanline(dir / "xyzw.exr", {"X", "Y", "Z", "W"}, Imf::FLOAT, 8, 4);
+    try {
+        (void)readImage(dir / "xyzw.exr");
+        ADD_FAILURE() << "X,Y,Z,W was read";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Input);
+        EXPECT_NE(std::string(e.what()).find("is not alpha"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("X,Y,Z,W"), std::string::npos) << e.what();
+    }
+}

@@ -138,16 +138,31 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
 // Which of the file's channels to read: [0, count).
 int channelsToRead(const std::string& path, const oiio::Header& spec) {
     const int n = int(spec.channelNames.size());
-    if (n >= 1 && n <= 4) return n;
     auto name = [&](int i) { return spec.channelNames[std::size_t(i)]; };
-    if (n > 4 && name(0) == "R" && name(1) == "G" && name(2) == "B") return name(3) == "A" ? 4 : 3;
-    std::string names;
-    for (int i = 0; i < n && i < 8; ++i) {
-        if (i) names += ',';
-        names += name(i);
+    const auto list = [&]() {
+        std::string names;
+        for (int i = 0; i < n && i < 8; ++i) names += (i ? "," : "") + name(i);
+        return names + (n > 8 ? ",..." : "");
+    };
+    // OpenEXR names its channels (Technical Introduction, "Channel names"): the 4th of 4 is read
+    // as alpha only when its name says so; R,G,B with another 4th (Z, depth) are read as R,G,B.
+    // (2 channels stay grey and alpha whatever their names: this library's writer names them
+    // R,G, as OpenImageIO's does.) Other formats' channels carry no such names.
+    const auto suffix = [&](int i) {
+        const std::string s = name(i);
+        const auto dot = s.find_last_of('.');
+        return dot == std::string::npos ? s : s.substr(dot + 1);
+    };
+    const auto alpha = [&](int i) { return suffix(i) == "A" || suffix(i) == "Alpha"; };
+    if (spec.fileFormat == "openexr" && n == 4 && !alpha(3)) {
+        if (suffix(0) == "R" && suffix(1) == "G" && suffix(2) == "B") return 3;
+        throw Error(Error::Kind::Input, quoted(path) + ": channels " + list() +
+                                            ": 4 channels are read as R,G,B and alpha, but " + name(3) +
+                                            " is not alpha (A); expected R,G,B[,A] first, or 1 to 3 channels");
     }
-    if (n > 8) names += ",...";
-    throw Error(Error::Kind::Input, quoted(path) + ": " + std::to_string(n) + " channels (" + names +
+    if (n >= 1 && n <= 4) return n;
+    if (n > 4 && name(0) == "R" && name(1) == "G" && name(2) == "B") return name(3) == "A" ? 4 : 3;
+    throw Error(Error::Kind::Input, quoted(path) + ": " + std::to_string(n) + " channels (" + list() +
                                         "); expected 1 to 4 channels, or R,G,B[,A] first");
 }
 
