@@ -640,3 +640,39 @@ TEST(TriangleBudget, InstancingBeyondTheBudgetIsRefusedBeforeCopying) {
         EXPECT_NE(r.out.find("\"triangles\": 1000"), std::string::npos) << budget << "\n" << r.out;
     }
 }
+
+// bake --confine-scene (SceneOptions::confine) keeps a scene to its own folder: a glTF buffer,
+// an OBJ material library or texture, or a link, that leads outside it is refused (exit 3)
+// before it is opened; without the option such references are read, as a local tool should.
+TEST(ConfinedScenes, ReferencesOutsideTheSceneFolderAreRefused) {
+    TempDir dir;
+    fs::create_directories(dir.path() / "scene");
+    const float tri[9] = {0, 0, -1, 1, 0, -1, 0, 1, -1};
+    std::ofstream(dir / "outside.bin", std::ios::binary).write(reinterpret_cast<const char*>(tri), sizeof tri);
+    const auto gltf = [&](const std::string& name, const std::string& uri) {
+        std::ofstream(dir / ("scene/" + name))
+            << R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":36,"uri":")" << uri << R"("}],)"
+            << R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+            << R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,-1],"max":[1,1,-1]}],)"
+            << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],"scene":0})";
+    };
+    gltf("up.gltf", "../outside.bin");
+    fs::create_symlink(dir / "outside.bin", dir.path() / "scene" / "link.bin");
+    gltf("link.gltf", "link.bin");
+    fs::copy_file(dir / "outside.bin", dir.path() / "scene" / "inside.bin");
+    gltf("inside.gltf", "inside.bin");
+    std::ofstream(dir / "outside.mtl") << "newmtl m\nKd 1 1 1\n";
+    std::ofstream(dir / "scene/mtl.obj") << "mtllib ../outside.mtl\nv 0 0 -1\nv 1 0 -1\nv 0 1 -1\nusemtl m\nf 1 2 3\n";
+    std::ofstream(dir / "scene/tex.mtl") << "newmtl t\nKd 1 1 1\nmap_Kd ../tex.png\n";
+    std::ofstream(dir / "scene/tex.obj") << "mtllib tex.mtl\nv 0 0 -1\nv 1 0 -1\nv 0 1 -1\nusemtl t\nf 1 2 3\n";
+    const std::string out = dir / "o.exr";
+    for (const char* name : {"up.gltf", "link.gltf", "mtl.obj", "tex.obj"}) {
+        const std::string scene = dir / (std::string("scene/") + name);
+        expectCleanError(run("bake " + q(scene) + " " + q(out) + " --at 0,0,1 --size 4 --confine-scene", dir), 3,
+                         {name, "outside the scene's folder"}, name);
+        const Result r = run("bake " + q(scene) + " " + q(out) + " --at 0,0,1 --size 4 --quiet", dir);
+        EXPECT_EQ(r.code, 0) << name << " without --confine-scene\n" << r.err;
+    }
+    const Result r = run("bake " + q(dir / "scene/inside.gltf") + " " + q(out) + " --at 0,0,1 --size 4 --quiet --confine-scene", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+}

@@ -34,6 +34,8 @@ std::vector<OptionSpec> spec() {
         {"light", true, "add lights: dir:X,Y,Z:R,G,B (X,Y,Z = direction the light travels, RGB in lux) or "
                         "point:X,Y,Z:R,G,B (position, candela); several separated by ';'", "SPEC"},
         {"no-textures", false, "ignore textures (factors only)"},
+        {"confine-scene", false, "refuse files the scene names outside its folder (buffers, images, material "
+                                 "libraries, textures, its background): for scenes from untrusted sources"},
         {"max-triangles", true, "the most triangles the scene may hold once glTF nodes instance their meshes "
                                 "(default 20000000; 0: no limit)", "N"},
         {"to", true, "convert the baked cube to this format: cube|latlong|sphere|paraboloid", "F"},
@@ -116,6 +118,7 @@ Scene loadBakeScene(const Args& a, const std::string& path, SceneReport& sr) {
     so.background = a.get("background");
     so.sceneBackground = !a.has("no-scene-background");
     so.textures = !a.has("no-textures");
+    so.confine = a.has("confine-scene");
     if (a.has("max-triangles")) {
         const double n = a.getDouble("max-triangles", 0);
         if (!(n >= 0 && n <= 9e18) || n != std::floor(n))

@@ -113,6 +113,11 @@ struct SceneOptions {
     // instance is a copy, about 270 bytes a triangle with the ray tracer's structures): a
     // scene beyond it is Error(Input) before the copies are made. 0: no limit.
     std::int64_t maxTriangles = kDefaultMaxTriangles;
+    // true: every file the scene names (glTF buffers and images, OBJ material libraries and
+    // textures, a background in the scene) must lie inside the scene file's folder once links
+    // and ".." are resolved; another is Error(Input), before it is opened. For services that
+    // bake uploaded scenes; off by default (a local scene may share files with its neighbours).
+    bool confine = false;
     static constexpr std::int64_t kDefaultMaxTriangles = 20'000'000;
 };
 

@@ -53,6 +53,22 @@ std::string directoryOf(const std::string& path) {
     return std::filesystem::path(path).parent_path().string();
 }
 
+bool insideSceneFolder(const std::string& scenePath, const std::string& file) {
+    namespace fs = std::filesystem;
+    std::error_code e1, e2;
+    const fs::path dir = fs::weakly_canonical(fs::absolute(fs::path(scenePath)).parent_path(), e1);
+    const fs::path f = fs::weakly_canonical(fs::absolute(file), e2);
+    if (e1 || e2) return false;
+    const fs::path rel = f.lexically_relative(dir);
+    return !rel.empty() && *rel.begin() != ".." && !rel.is_absolute();
+}
+
+void checkConfined(const std::string& scenePath, const std::string& file, const std::string& what) {
+    if (!insideSceneFolder(scenePath, file))
+        throw Error(Error::Kind::Input, scenePath + ": " + what + " " + file +
+                                            " lies outside the scene's folder (the scene is confined to it)");
+}
+
 std::shared_ptr<const Image> toRgba(Image&& im) {
     if (im.channels() == 4) return std::make_shared<const Image>(std::move(im));
     Image out(im.width(), im.height(), 4, 1.0f);
@@ -84,6 +100,7 @@ int TextureTable::add(const std::string& source, std::shared_ptr<const Image> im
 int TextureTable::get(const std::string& path, TextureWrap u, TextureWrap v, const std::string& context) {
     const std::string key = path + "#" + std::to_string(int(u)) + std::to_string(int(v));
     if (auto it = index_.find(key); it != index_.end()) return it->second;
+    if (!confinedTo_.empty()) checkConfined(confinedTo_, path, context + ": texture");
     std::shared_ptr<const Image> image;
     if (decode_) {
         if (auto it = images_.find(path); it != images_.end()) {
@@ -288,6 +305,8 @@ Scene loadScene(const std::string& path, const SceneOptions& options, SceneRepor
 
     checkSceneExtent(scene, path);
     if (!options.sceneBackground) scene.backgroundPath.clear();
+    if (options.confine && !scene.backgroundPath.empty() && options.background.empty())
+        baking::checkConfined(path, scene.backgroundPath, "the background");
     if (!options.background.empty()) scene.backgroundPath = options.background;
     if (!scene.backgroundPath.empty()) {
         // An explicitly requested background must be readable; one named in the scene file

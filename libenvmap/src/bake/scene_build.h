@@ -44,7 +44,9 @@ inline std::vector<std::string> messageLines(const std::string& s) {
 // Texture cache: one SceneTexture per (file, wrap) used; decoded at most once.
 class TextureTable {
 public:
-    TextureTable(Scene& scene, SceneReport& report, bool decode) : scene_(scene), report_(report), decode_(decode) {}
+    // `confinedTo`: the scene file whose folder texture files must lie in ("": anywhere).
+    TextureTable(Scene& scene, SceneReport& report, bool decode, std::string confinedTo = "")
+        : scene_(scene), report_(report), decode_(decode), confinedTo_(std::move(confinedTo)) {}
     // Index into scene.textures for this file. A file that cannot be read gives a white
     // texture (null image) and a warning naming `context`.
     int get(const std::string& path, TextureWrap u, TextureWrap v, const std::string& context);
@@ -55,6 +57,7 @@ private:
     Scene& scene_;
     SceneReport& report_;
     bool decode_;
+    std::string confinedTo_;
     std::map<std::string, std::shared_ptr<const Image>> images_;
     std::map<std::string, int> index_;
 };
@@ -66,5 +69,9 @@ void loadGltf(Scene& scene, const std::string& path, const SceneOptions& options
 void loadObj(Scene& scene, const std::string& path, const SceneOptions& options, SceneReport& report);
 
 std::string directoryOf(const std::string& path);
+// Whether `file` lies inside the folder of `scenePath` once links and ".." are resolved.
+bool insideSceneFolder(const std::string& scenePath, const std::string& file);
+// Error(Input) unless it does: "SCENE: WHAT FILE lies outside the scene's folder ...".
+void checkConfined(const std::string& scenePath, const std::string& file, const std::string& what);
 
 }  // namespace envmap::baking

@@ -138,7 +138,7 @@ int typeComponents(int type) {
 class GltfReader {
 public:
     GltfReader(Scene& scene, const std::string& path, const SceneOptions& options, SceneReport& report)
-        : scene_(scene), path_(path), options_(options), report_(report), textures_(scene, report, options.textures),
+        : scene_(scene), path_(path), options_(options), report_(report), textures_(scene, report, options.textures, options.confine ? path : ""),
           dir_(directoryOf(path)) {}
 
     void run() {
@@ -184,13 +184,17 @@ private:
     }
 
     static bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+        if (const auto* confinedTo = static_cast<const std::string*>(user); confinedTo && !insideSceneFolder(*confinedTo, path)) {
+            if (err) *err += "File " + path + " lies outside the scene's folder (the scene is confined to it)\n";
+            return false;
+        }
         std::error_code ec;
         const auto status = std::filesystem::status(path, ec);
         if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
             if (err) *err += "File " + path + " is not a regular file (a folder, FIFO, device or socket)\n";
             return false;
         }
-        return tinygltf::ReadWholeFile(out, err, path, user);
+        return tinygltf::ReadWholeFile(out, err, path, nullptr);
     }
 
     void load() {
@@ -199,7 +203,7 @@ private:
         // Buffers and images named by URI are read only when they are regular files: a FIFO
         // would block the read for ever, a device never end.
         tinygltf::FsCallbacks fs{&fileExists, &tinygltf::ExpandFilePath, &readRegularFile,
-                                 &tinygltf::WriteWholeFile, nullptr};
+                                 &tinygltf::WriteWholeFile, options_.confine ? const_cast<std::string*>(&path_) : nullptr};
         loader.SetFsCallbacks(fs);
         std::string err;
         const bool binary = std::filesystem::path(path_).extension() == ".glb" ||

@@ -32,7 +32,7 @@ namespace {
 // Appendix B1: v/vt/vn reals, element indices integers); the file must not be empty nor hold a
 // NUL byte, and lines other than comments must include an OBJ statement (a file of comments
 // alone is an empty scene).
-void checkObjText(const std::string& path) {
+void checkObjText(const std::string& path, bool confine) {
     static const std::set<std::string> kStatements = {
         "v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "usemtl", "mtllib", "cstype", "deg", "bmat", "step",
         "curv", "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "mg", "bevel", "c_interp",
@@ -52,6 +52,12 @@ void checkObjText(const std::string& path) {
         std::string key, w;
         if (!(words >> key) || key[0] == '#') continue;
         (kStatements.count(key) > 0 ? statement : other) = true;
+        if (confine && key == "mtllib")  // tinyobjloader opens these itself
+            for (std::string lib; words >> lib;) {
+                const std::filesystem::path p(lib);
+                checkConfined(path, p.is_absolute() ? lib : (std::filesystem::path(directoryOf(path)) / p).string(),
+                              "line " + std::to_string(n) + ": the material library");
+            }
         const bool reals = key == "v" || key == "vn" || key == "vt";
         const bool indices = key == "f" || key == "l" || key == "p";
         while ((reals || indices) && words >> w) {
@@ -153,7 +159,7 @@ public:
               SceneReport& report)
         : scene_(scene), report_(report), path_(path), a_(reader.GetAttrib()), mats_(reader.GetMaterials()),
           nv_(a_.vertices.size() / 3), nn_(a_.normals.size() / 3), nt_(a_.texcoords.size() / 2),
-          textures_(scene, report, options.textures), dir_(directoryOf(path)) {}
+          textures_(scene, report, options.textures, options.confine ? path : ""), dir_(directoryOf(path)) {}
 
     // One mesh per material of the object, and a node at its bounding-box centre.
     void addObject(const tinyobj::shape_t& shape) {
@@ -257,7 +263,7 @@ private:
 }  // namespace
 
 void loadObj(Scene& scene, const std::string& path, const SceneOptions& options, SceneReport& report) {
-    checkObjText(path);
+    checkObjText(path, options.confine);
     tinyobj::ObjReader reader;
     readObj(reader, path, report);
     ObjLoader loader(scene, reader, path, options, report);
