@@ -186,8 +186,8 @@ std::string report(std::vector<std::string>& violations) {
           "machine's memory |\n";
     md << "| Image INT_MAX x INT_MAX | " << escape(refusal([] { Image i(INT_MAX, INT_MAX, 4); })) << " | refused |\n";
 
-    // The CLI's memory budget (tools/envmap/options.h) and the scenes' triangle budget
-    // (SceneOptions::maxTriangles), beside the library's size limits.
+    // The CLI's memory budget (tools/envmap/options.h), the scenes' triangle budget
+    // (SceneOptions::maxTriangles) and what a scene may reference, beside the size limits.
     md << "\n"
           "## Memory\n\n`envmap convert`, `bake` and `preview` estimate the peak memory of a request before "
           "allocating it and refuse it (exit 2, naming the estimate and the budget) when it exceeds the budget: "
@@ -200,7 +200,11 @@ std::string report(std::vector<std::string>& violations) {
           "input is read and 2 otherwise, naming the request and the bytes it needed. Scenes: the triangles "
           "glTF nodes instance (each instance is a copy, about 270 bytes a triangle) are bounded by `bake "
           "--max-triangles N` (`SceneOptions::maxTriangles`, default 20 M; 0: no limit); a scene beyond it is "
-          "refused (exit 3, naming the budget) before the copies are made.\n";
+          "refused (exit 3, naming the budget) before the copies are made.\n\n## Scene references\n\nA scene "
+          "may name any file (absolute paths, `../`, links), as a local tool should. `bake --confine-scene` "
+          "(`SceneOptions::confine`) refuses (exit 3, before opening it) every glTF buffer or image, OBJ "
+          "material library or texture and scene-named background outside the scene file's folder once links "
+          "and `..` are resolved; services that bake uploaded scenes should set it.\n";
 
     md << "\n## Energy\n\n"
           "A lat-long 2048 with a 2-degree sun of peak 1e6 over a background of ~1, reduced with the area filter; "
