@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <new>
 #include <string>
 
 #ifdef __linux__
@@ -52,10 +53,15 @@ Image::Image(int width, int height, int channels, float fill) {
     width_ = width;
     height_ = height;
     channels_ = channels;
-    const std::size_t count = std::size_t(width) * std::size_t(height) * std::size_t(channels);
-    pixels_.reserve(count);
-    adviseHugePages(pixels_.data(), count * sizeof(float));
-    pixels_.assign(count, fill);
+    const std::size_t values = std::size_t(width) * std::size_t(height) * std::size_t(channels);
+    try {
+        pixels_.reserve(values);
+        adviseHugePages(pixels_.data(), values * sizeof(float));
+        pixels_.assign(values, fill);
+    } catch (const std::bad_alloc&) {
+        throw OutOfMemory(values * sizeof(float), "a " + std::to_string(width) + "x" + std::to_string(height) + "x" +
+                                                      std::to_string(channels) + " float image");
+    }
 }
 
 void copyPixels(ConstImageView src, ImageView dst) {

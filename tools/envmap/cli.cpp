@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -58,8 +60,9 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& 
             values_["help"] = "";
         } else if (a == "-q" && find("quiet")) {
             values_["quiet"] = "";
-        } else if (a.size() > 1 && a[0] == '-' && !(std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.')) {
-            throw Error(Error::Kind::Usage, "unknown option " + a + " (see --help)");
+        } else if (a.size() > 1 && a[0] == '-' && !std::isdigit(static_cast<unsigned char>(a[1])) && a[1] != '.') {
+            // Options are --NAME; a file whose name starts with '-' is given as ./-NAME.
+            throw Error(Error::Kind::Usage, "unknown option " + a + " (options are --NAME; see --help)");
         } else {
             positional_.push_back(a);
         }
@@ -268,6 +271,15 @@ std::string_view kindName(Error::Kind k) {
     return "internal";
 }
 
+struct MemoryCharge {
+    Exit code = kInternal;
+    std::string request;
+};
+MemoryCharge& memoryCharge() {
+    static MemoryCharge charge;
+    return charge;
+}
+
 // A failed command: the text on stderr, and with --json also a JSON object on stdout.
 int fail(const char* program, const Command& c, bool json, std::string_view kind, const std::string& message, int code,
          const char* prefix = "error: ") {
@@ -278,16 +290,37 @@ int fail(const char* program, const Command& c, bool json, std::string_view kind
 
 }  // namespace
 
+int checkStdout(const std::string& program, int code) {
+    std::cout.flush();
+    errno = 0;
+    const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) != 0 || !std::cout;
+    if (!failed) return code;
+    const int e = errno;
+    std::cerr << program << ": error: cannot write to the standard output" << (e ? std::string(" (") + std::strerror(e) + ")" : "")
+              << std::endl;
+    return code == kOk ? kOutput : code;
+}
+
 int dispatch(const char* program, const std::vector<Command>& table, const std::vector<std::string>& args) {
     for (const auto& c : table) {
         if (args.empty() || args[0] != c.name) continue;
         const bool json = std::find(args.begin() + 1, args.end(), "--json") != args.end();
+        const std::string name = std::string(program) + " " + c.name;
         try {
-            return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
+            return checkStdout(name, c.run(std::vector<std::string>(args.begin() + 1, args.end())));
         } catch (const Error& e) {
             return fail(program, c, json, kindName(e.kind()), e.what(), exitCodeFor(e.kind()));
-        } catch (const std::bad_alloc&) {
-            return fail(program, c, json, "internal", "out of memory", kInternal);
+        } catch (const std::bad_alloc& e) {
+            const MemoryCharge& charge = memoryCharge();
+            std::string message = "out of memory";
+            if (!charge.request.empty()) message += ": " + charge.request;
+            if (const auto* oom = dynamic_cast<const OutOfMemory*>(&e))
+                message += (charge.request.empty() ? ": " : " needs ") + byteText(double(oom->bytes())) + " for " +
+                           oom->purpose();
+            const Error::Kind kind = charge.code == kInput   ? Error::Kind::Input
+                                     : charge.code == kUsage ? Error::Kind::Usage
+                                                             : Error::Kind::Internal;
+            return fail(program, c, json, kindName(kind), message, charge.code);
         } catch (const std::exception& e) {
             return fail(program, c, json, "internal", e.what(), kInternal, "internal error: ");
         }
@@ -311,6 +344,17 @@ void emptyStringsToNull(nlohmann::json& j) {
 }
 
 }  // namespace
+
+void chargeMemory(Exit code, std::string request) { memoryCharge() = {code, std::move(request)}; }
+
+std::string byteText(double bytes) {
+    char b[32];
+    if (bytes >= 1e9) std::snprintf(b, sizeof b, "%.1f GB", bytes / 1e9);
+    else if (bytes >= 1e6) std::snprintf(b, sizeof b, "%.1f MB", bytes / 1e6);
+    else if (bytes >= 1e3) std::snprintf(b, sizeof b, "%.1f KB", bytes / 1e3);
+    else std::snprintf(b, sizeof b, "%.0f bytes", bytes);
+    return b;
+}
 
 void printJson(const nlohmann::json& j) {
     nlohmann::json out = j;
@@ -344,6 +388,13 @@ void warnWriteReport(const WriteReport& wr, bool quiet, const char* clipHint) {
     if (wr.clampedLdr > 0)
         warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode" +
                  (clipHint ? std::string(" (") + clipHint + ")" : std::string()),
+             quiet);
+    if (wr.negativeZeroed > 0)
+        warn(std::to_string(wr.negativeZeroed) + " negative values were written as 0 (Radiance RGBE holds none)", quiet);
+    if (wr.clampedRgbe > 0)
+        warn(std::to_string(wr.clampedRgbe) + " values were clamped to the Radiance RGBE range (1.7e38)", quiet);
+    if (wr.nonFiniteZeroed > 0)
+        warn(std::to_string(wr.nonFiniteZeroed) + " NaN/Inf values were written as 0 (the output format cannot hold them)",
              quiet);
     if (wr.alphaDropped) warn("the output format holds no alpha channel: alpha was left out", quiet);
     for (const auto& t : wr.staleTempsRemoved)

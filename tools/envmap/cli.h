@@ -122,6 +122,15 @@ void warn(const std::string& message, bool silent = false);
 // `clipHint` names what avoids the 8-bit clipping, where the command has it.
 void warnWriteReport(const WriteReport& report, bool quiet, const char* clipHint = nullptr);
 
+// What a failed allocation (std::bad_alloc) is charged to until the next call: the input
+// being read (kInput, "reading 'in.exr'") or the size the options ask for (kUsage, "the
+// output of --to cube --size 12000"). dispatch() turns the failure into that exit code and a
+// message naming the request and, for envmap::OutOfMemory, the bytes that were needed; with
+// no charge made (or kInternal) it is an internal error.
+void chargeMemory(Exit code, std::string request);
+// "9.6 GB", "512.0 KB", "100 bytes" (decimal units).
+std::string byteText(double bytes);
+
 // Subcommands: name, one-line summary, entry point.
 struct Command {
     const char* name;
@@ -135,6 +144,10 @@ const std::vector<Command>& commands();
 // "  name      summary" lines, the summaries aligned (at column 12 at least).
 std::string commandList(const std::vector<Command>& table);
 int dispatch(const char* program, const std::vector<Command>& table, const std::vector<std::string>& args);
+// `code`, or kOutput (with "PROGRAM: error: cannot write to the standard output" on stderr)
+// when what was printed on stdout could not be written (a full disk, a closed pipe) and `code`
+// is kOk. dispatch() applies it to every command.
+int checkStdout(const std::string& program, int code);
 
 // Entry points (one file each: cmd_<name>.cpp).
 int cmdConvert(const std::vector<std::string>& args);

@@ -10,6 +10,7 @@
 #include <envmap/parallel.h>
 #include <envmap/scene.h>
 
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -33,6 +34,10 @@ std::vector<OptionSpec> spec() {
         {"light", true, "add lights: dir:X,Y,Z:R,G,B (X,Y,Z = direction the light travels, RGB in lux) or "
                         "point:X,Y,Z:R,G,B (position, candela); several separated by ';'", "SPEC"},
         {"no-textures", false, "ignore textures (factors only)"},
+        {"confine-scene", false, "refuse files the scene names outside its folder (buffers, images, material "
+                                 "libraries, textures, its background): for scenes from untrusted sources"},
+        {"max-triangles", true, "the most triangles the scene may hold once glTF nodes instance their meshes "
+                                "(default 20000000; 0: no limit)", "N"},
         {"to", true, "convert the baked cube to this format: cube|latlong|sphere|paraboloid|octahedral-equal-area|octahedral", "F"},
         {"to-size", true, "size of the converted map (default: matched to the cube)", "N"},
         {"threads", true, "embree: worker threads (default 0 = all cores); output identical for any count", "N"},
@@ -40,6 +45,7 @@ std::vector<OptionSpec> spec() {
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
     };
+    s.push_back(memoryOptionSpec());
     for (auto& o : outputOptionSpecs()) s.push_back(o);
     return s;
 }
@@ -112,6 +118,14 @@ Scene loadBakeScene(const Args& a, const std::string& path, SceneReport& sr) {
     so.background = a.get("background");
     so.sceneBackground = !a.has("no-scene-background");
     so.textures = !a.has("no-textures");
+    so.confine = a.has("confine-scene");
+    if (a.has("max-triangles")) {
+        const double n = a.getDouble("max-triangles", 0);
+        if (!(n >= 0 && n <= 9e18) || n != std::floor(n))
+            throw Error(Error::Kind::Usage, "--max-triangles must be a whole number >= 0 (0: no limit), got '" +
+                                                a.get("max-triangles") + "'");
+        so.maxTriangles = std::int64_t(n);
+    }
     Scene scene = loadScene(path, so, &sr);
     if (a.has("light"))
         for (auto& l : parseLights(a.get("light"))) scene.lights.push_back(l);
@@ -183,13 +197,29 @@ int cmdBake(const std::vector<std::string>& argv) {
     const Grid outGrid = target.grid;
     // A cube is baked directly on its output grid; other formats are converted from a cell-grid cube.
     bo.grid = to == Format::Cube ? outGrid : Grid::Cell;
+    checkOutput(out, wo);  // before the scene is loaded and baked
 
     SceneReport sr;
+    chargeMemory(kInput, "loading " + scenePath);
     const Scene scene = loadBakeScene(a, scenePath, sr);
     if (a.has("at")) bo.position = Vec3d(parseTriple(a.get("at"), "--at"));
     else bo.position = findNode(scene, a.get("probe"));
     for (const auto& w : sr.warnings) warn(w, quiet || json);
 
+    const std::string request = "a bake of --size " + std::to_string(bo.size) +
+                                (a.has("to-size") ? " and --to-size " + a.get("to-size") : "");
+    {
+        const double cube = mapTexels(Format::Cube, bo.size);
+        const int toSize = a.getInt("to-size", 0);
+        if (a.has("to-size") && toSize <= 0) throw Error(Error::Kind::Usage, "--to-size must be positive");
+        if (a.has("to-size") && to == Format::Cube)
+            throw Error(Error::Kind::Usage, "--to-size sizes the map of --to FORMAT; the cube's size is --size");
+        const double converted = to == Format::Cube ? 0.0 : mapTexels(to, toSize > 0 ? toSize : defaultSize(Format::Cube, bo.size, to));
+        const double written = to == Format::Cube ? cube : converted;
+        checkMemory(a, request, {{"the cube", floatBytes(cube, 3)}, {"the converted map", floatBytes(converted, 3)},
+                                 {"writing it", writePeakBytes(written, 3, wo.layout, out)}});
+    }
+    chargeMemory(kUsage, request);
     Progress progress("baking", !json && !quiet);
     bo.progress = progress.callback();
     BakeReport br;

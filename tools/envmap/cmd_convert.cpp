@@ -41,6 +41,7 @@ std::vector<OptionSpec> spec() {
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
     };
+    s.push_back(memoryOptionSpec());
     for (auto& o : outputOptionSpecs()) s.push_back(o);
     for (auto& o : readOptionSpecs()) s.push_back(o);
     for (auto& o : rotationOptionSpecs()) s.push_back(o);
@@ -110,6 +111,9 @@ void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& ds
     j["nonfinite_source"] = stats.nonFiniteSource;
     j["clamped_half"] = wr.clampedHalf;
     j["clipped_ldr"] = wr.clampedLdr;
+    j["negative_zeroed"] = wr.negativeZeroed;
+    j["clamped_rgbe"] = wr.clampedRgbe;
+    j["nonfinite_zeroed"] = wr.nonFiniteZeroed;
     printJson(j);
 }
 
@@ -142,6 +146,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     const ToneCurve tone = a.has("tone") ? parseModeOrThrow<ToneCurve>(a.get("tone"), "--tone") : ToneCurve::Clamp;
     WriteOptions wo = target.write;
     co.grid = target.grid;
+    checkOutput(out, wo);  // before the input is read and resampled
 
     const bool json = a.has("json"), quiet = a.has("quiet");
     ConvertRun run;
@@ -150,12 +155,20 @@ int cmdConvert(const std::vector<std::string>& argv) {
     Progress progress("reading", !json && !quiet);
     progress(0.0);
     FileInfo info;
+    chargeMemory(kInput, "reading " + in);
     const EnvMap src = readEnvMap(in, readOptionsFrom(a), &info);
     run.read = clock.lap();
     // An EXR output keeps the input's pixel type unless asked (as oiiotool does): half in,
     // half out; float for every other input.
     if (!target.pixelTypeGiven) wo.half = info.pixelType == "half";
 
+    const std::string request = "the " + std::string(toString(co.to)) + " map of " +
+                                (co.size > 0 ? "--size " + std::to_string(co.size) : "the matched size");
+    const double outTexels = mapTexels(co.to, co.size > 0 ? co.size : defaultSize(src.format(), src.size(), co.to));
+    checkMemory(a, request, {{"the input", floatBytes(double(src.texelCount()), src.channels())},
+                             {"the output", floatBytes(outTexels, src.channels())},
+                             {"writing it", writePeakBytes(outTexels, src.channels(), wo.layout, out)}});
+    chargeMemory(kUsage, request);
     progress.phase("converting");
     co.progress = progress.callback();
     run.onGpu = useGpu(a, quiet);
@@ -172,17 +185,26 @@ int cmdConvert(const std::vector<std::string>& argv) {
     // The CLI counts what the library's per-tap repair does not need to.
     ConvertStats& stats = run.stats;
     if (stats.nonFiniteSource < 0) stats.nonFiniteSource = countNonFinite(src.storage());
-    if (stats.nonFiniteSource > 0)
-        warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in +
-                 (co.nan == NanPolicy::Repair ? " were set to 0" : " were kept"),
-             quiet);
 
     progress.phase("writing");
     const WriteReport wr = writeEnvMap(dst, out, wo);
     run.write = clock.lap();
     progress(1.0);
     progress.finish();
-    warnWriteReport(wr, quiet, "--exposure or --tone reinhard|aces keeps them");
+    WriteReport rest = wr;
+    if (stats.nonFiniteSource > 0) {
+        std::string what = " were set to 0";
+        if (co.nan != NanPolicy::Repair) {
+            what = " were kept";
+            if (wr.nonFiniteZeroed > 0) {  // an .hdr or 8-bit output stores them as 0
+                what += " by the conversion, but " + out + " cannot hold them: " + std::to_string(wr.nonFiniteZeroed) +
+                        " output values were written as 0";
+                rest.nonFiniteZeroed = 0;
+            }
+        }
+        warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in + what, quiet);
+    }
+    warnWriteReport(rest, quiet, "--exposure or --tone reinhard|aces keeps them");
 
     if (json) printConvertJson(in, src, dst, co, wo, wr, run);
     else if (!quiet)

@@ -8,7 +8,9 @@
 #include <envmap/io.h>
 #include <envmap/preview.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -46,6 +48,7 @@ std::vector<OptionSpec> spec() {
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
     };
+    s.push_back(memoryOptionSpec());
     for (auto& o : readOptionSpecs()) s.push_back(o);
     return s;
 }
@@ -94,10 +97,20 @@ std::string framePath(const std::string& pattern, int index, int frames) {
         std::size_t end = pct + 1;
         while (end < pattern.size() && (std::isdigit((unsigned char)pattern[end]) != 0)) ++end;
         if (end < pattern.size() && pattern[end] == 'd') {
-            const std::string fmt = pattern.substr(pct, end - pct + 1);
-            char b[64];
-            std::snprintf(b, sizeof b, fmt.c_str(), index);
-            return pattern.substr(0, pct) + b + pattern.substr(end + 1);
+            // The width of %0Nd, at most kMaxFrameDigits: a larger one made a name longer than
+            // any file system takes (and the buffer cut it, so every frame got the same name).
+            const std::string digits = pattern.substr(pct + 1, end - pct - 1);
+            const std::size_t width = digits.empty() ? 0 : std::size_t(std::min(std::strtoull(digits.c_str(), nullptr, 10),
+                                                                                 1000000ull));
+            constexpr std::size_t kMaxFrameDigits = 16;
+            if (width > kMaxFrameDigits)
+                throw Error(Error::Kind::Usage, "OUT: the frame number's width in '" + pattern + "' is " + digits +
+                                                    "; at most " + std::to_string(kMaxFrameDigits) + " digits");
+            if (pattern.find('%', end + 1) != std::string::npos)
+                throw Error(Error::Kind::Usage, "OUT: only one %d or %0Nd may appear in a frame pattern, got '" + pattern + "'");
+            std::string number = std::to_string(index);
+            if (number.size() < width) number.insert(0, width - number.size(), '0');
+            return pattern.substr(0, pct) + number + pattern.substr(end + 1);
         }
         throw Error(Error::Kind::Usage, "OUT: only %d or %0Nd may appear in a frame pattern, got '" + pattern + "'");
     }
@@ -151,6 +164,10 @@ PreviewOptions previewOptionsFrom(const Args& a) {
     const std::string object = a.get("object", "sphere");
     if (auto ob = parsePreviewObject(object)) o.object = *ob;
     else {
+        const std::string ext = extensionOf(object);
+        if (ext != ".obj" && ext != ".gltf" && ext != ".glb")
+            throw Error(Error::Kind::Usage, "--object " + object + ": not a built-in object (sphere, torus, teapot) "
+                                            "nor a mesh file (.obj, .gltf, .glb)");
         o.object = PreviewObject::Mesh;
         o.meshPath = object;
     }
@@ -188,6 +205,9 @@ Request requestFrom(const Args& a) {
     r.quiet = a.has("quiet");
     r.options = previewOptionsFrom(a);
     r.exposure = a.getDouble("exposure", 0.0);
+    for (const char* name : {"exposure", "fov", "amount", "diff-scale"})
+        if (!std::isfinite(a.getDouble(name, 0.0)))
+            throw Error(Error::Kind::Usage, std::string("--") + name + " must be a finite number, got '" + a.get(name) + "'");
     if (a.has("tone")) {
         auto t = parseToneCurve(a.get("tone"));
         if (!t) throw Error(Error::Kind::Usage, "--tone: expected aces, reinhard or clamp, got '" + a.get("tone") + "'");
@@ -223,6 +243,13 @@ int runCompare(const Args& a, const Request& r, const EnvMap& env) {
         if (!(b >= 64 && b < 1e10)) throw Error(Error::Kind::Usage, "--budget must lie in [64, 1e10) texels");
         co.texelBudget = std::int64_t(b);
     }
+    const std::string request = "a comparison at --budget " + std::to_string(co.texelBudget) + " texels per version";
+    // One version at a time, with the convert's own buffers (measured: twice the version).
+    const double sheet = double(co.preview.width) * double(co.preview.height) * 10.0;  // 5 x 2 cells
+    checkMemory(a, request, {{"the map", floatBytes(double(env.texelCount()), env.channels())},
+                             {"a version", 2.0 * floatBytes(double(co.texelBudget > 0 ? co.texelBudget : 98304), env.channels())},
+                             {"the sheet", floatBytes(sheet, 3) + writePeakBytes(sheet, 3, Layout::Single, r.out)}});
+    chargeMemory(kUsage, request);
     Progress progress("comparing", !r.json && !r.quiet);
     progress(0.0);
     const CompareResult c = previewCompare(env, co);
@@ -285,7 +312,15 @@ void printRenderJson(const Request& r, const EnvMap& env, const PreviewInfo& inf
 int runFrames(const Args& a, const Request& r, const EnvMap& env, const ReadOptions& ro) {
     const PreviewOptions& o = r.options;
     std::unique_ptr<EnvMap> env2;
+    chargeMemory(kInput, "reading " + a.get("blend"));
     if (a.has("blend")) env2 = std::make_unique<EnvMap>(readEnvMap(a.get("blend"), ro));
+    const std::string request = "a preview of --size " + std::to_string(o.width) + "x" + std::to_string(o.height);
+    const double frame = double(o.width) * double(o.height);
+    checkMemory(a, request, {{"the maps", floatBytes(double(env.texelCount()), env.channels()) +
+                                              (env2 ? floatBytes(double(env2->texelCount()), env2->channels()) : 0.0)},
+                             {"a frame", floatBytes(frame, 4)},
+                             {"writing it", writePeakBytes(frame, r.exr ? 4 : 3, Layout::Single, r.out)}});
+    chargeMemory(kUsage, request);
     PreviewRenderer renderer(env, o, r.device, env2.get());
     const PreviewInfo& info = renderer.info();
     for (const auto& n : info.notes) warn(n, r.quiet || r.json);
@@ -335,9 +370,12 @@ int cmdPreview(const std::vector<std::string>& argv) {
                                sp);
         return kOk;
     }
+    chargeMemory(kInput, "reading --mask or --displace");
     const Request r = requestFrom(a);
     const ReadOptions ro = readOptionsFrom(a);
+    checkOutput(framePath(r.out, 0, r.frames));  // before the map is read and rendered
     FileInfo fi;
+    chargeMemory(kInput, "reading " + r.envPath);
     const EnvMap env = readEnvMap(r.envPath, ro, &fi);
     return a.has("compare") ? runCompare(a, r, env) : runFrames(a, r, env, ro);
 }

@@ -78,6 +78,11 @@ struct WriteReport {
     std::vector<std::string> files;   // files written
     std::int64_t clampedHalf = 0;     // texel channels beyond +-65504 clamped by a --half write
     std::int64_t clampedLdr = 0;      // texel channels outside [0,1] clipped by an 8-bit encode
+    // Radiance RGBE (.hdr) holds neither negative values nor values from 2^127 up: negatives
+    // are written as 0, values beyond as the largest code (about 1.7e38), and counted.
+    std::int64_t negativeZeroed = 0;  // .hdr: negative texel channels written as 0
+    std::int64_t clampedRgbe = 0;     // .hdr: texel channels beyond the RGBE range clamped to it
+    std::int64_t nonFiniteZeroed = 0; // NaN/Inf channels a .hdr or 8-bit file stores as 0
     bool alphaDropped = false;        // the file format holds no alpha (JPEG, HDR): it was left out
     // Hidden temporaries of earlier writes of the same files that were killed mid-write
     // (".NAME.tmpPID-N.ext" whose process is gone and that nothing touched for 10 minutes),
@@ -93,7 +98,8 @@ ENVMAP_API Image readImage(const std::string& path, const std::string& colorspac
 // Reads just the header (no pixels).
 ENVMAP_API FileInfo readFileInfo(const std::string& path);
 
-// Reads an environment map. A path containing '%' reads Layout::Separate files. The layout
+// Reads an environment map. A path containing '%' reads Layout::Separate files, unless a file
+// of that very name exists (and options.layout is not Separate): then that file. The layout
 // comes from (in order) options, the file's tags, the OpenEXR envmap attribute, the aspect
 // ratio; an ambiguous or impossible shape is Error(Input) saying what was expected.
 ENVMAP_API EnvMap readEnvMap(const std::string& path, const ReadOptions& options = {}, FileInfo* info = nullptr);
@@ -117,6 +123,17 @@ ENVMAP_API OutputTarget outputTarget(Format format, const std::string& path, Lay
 // Writes an environment map atomically. Layout::Auto is outputTarget's layout for the map's
 // format and grid; Layout::Separate needs a '%' in the path.
 ENVMAP_API WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options = {});
+
+// Throws the Error a write of `path` with `options` would, for what is known before the pixels:
+// no image writer for the extension, a folder that does not exist or that this process cannot
+// write into, a folder at `path`, an unknown colour space or compression level. A path with a
+// '%' (one file per face) is checked for one face: the folder and the extension of the set.
+ENVMAP_API void checkOutput(const std::string& path, const WriteOptions& options = {});
+
+// Removes the temporaries of the writes in progress in this process (the hidden files that
+// become outputs by rename(2)). Async-signal-safe (it only calls unlink(2)): for a handler of
+// SIGINT, SIGTERM or SIGHUP that then ends the process; the library installs none itself.
+ENVMAP_API void removeTemporaries() noexcept;
 
 // Writes one image atomically, with optional string attributes (name, value).
 ENVMAP_API WriteReport writeImage(const Image& image, const std::string& path, const WriteOptions& options = {},

@@ -138,7 +138,7 @@ int typeComponents(int type) {
 class GltfReader {
 public:
     GltfReader(Scene& scene, const std::string& path, const SceneOptions& options, SceneReport& report)
-        : scene_(scene), path_(path), options_(options), report_(report), textures_(scene, report, options.textures),
+        : scene_(scene), path_(path), options_(options), report_(report), textures_(scene, report, options.textures, options.confine ? path : ""),
           dir_(directoryOf(path)) {}
 
     void run() {
@@ -184,13 +184,17 @@ private:
     }
 
     static bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+        if (const auto* confinedTo = static_cast<const std::string*>(user); confinedTo && !insideSceneFolder(*confinedTo, path)) {
+            if (err) *err += "File " + path + " lies outside the scene's folder (the scene is confined to it)\n";
+            return false;
+        }
         std::error_code ec;
         const auto status = std::filesystem::status(path, ec);
         if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
             if (err) *err += "File " + path + " is not a regular file (a folder, FIFO, device or socket)\n";
             return false;
         }
-        return tinygltf::ReadWholeFile(out, err, path, user);
+        return tinygltf::ReadWholeFile(out, err, path, nullptr);
     }
 
     void load() {
@@ -199,7 +203,7 @@ private:
         // Buffers and images named by URI are read only when they are regular files: a FIFO
         // would block the read for ever, a device never end.
         tinygltf::FsCallbacks fs{&fileExists, &tinygltf::ExpandFilePath, &readRegularFile,
-                                 &tinygltf::WriteWholeFile, nullptr};
+                                 &tinygltf::WriteWholeFile, options_.confine ? const_cast<std::string*>(&path_) : nullptr};
         loader.SetFsCallbacks(fs);
         std::string err;
         const bool binary = std::filesystem::path(path_).extension() == ".glb" ||
@@ -217,6 +221,12 @@ private:
             if (lines.size() > 1) msg += " (and " + std::to_string(lines.size() - 1) + " more)";
             fail(path_, "not a valid glTF 2.0 file: " + msg);
         }
+        // glTF 2.0, 3.1 (asset.version "<major>.<minor>"): a major version other than 2 is a
+        // different format (glTF 1.0's techniques and shaders), not one to read as 2.0.
+        const std::string& version = model_.asset.version;
+        if (version.rfind("2.", 0) != 0)
+            fail(path_, "asset.version is '" + version + "'; only glTF 2.x files are read (a glTF 1.0 file must be "
+                        "converted to 2.0 first)");
     }
 
     AccessorView accessor(int index, const std::string& what, std::initializer_list<int> types,
@@ -479,6 +489,18 @@ private:
                 report_.warnings.push_back(path_ + ": " + what + " has no POSITION; skipped");
                 continue;
             }
+            // The triangle budget, before this instance's copy is made.
+            {
+                const int source = p.indices >= 0 ? p.indices : pos->second;
+                const std::int64_t n = source >= 0 && std::size_t(source) < model_.accessors.size()
+                                           ? std::int64_t(model_.accessors[std::size_t(source)].count)
+                                           : 0;
+                instanced_ += p.mode == TINYGLTF_MODE_TRIANGLES || p.mode == -1 ? n / 3 : std::max<std::int64_t>(n - 2, 0);
+                if (options_.maxTriangles > 0 && instanced_ > options_.maxTriangles)
+                    fail(path_, "the nodes instance more than " + std::to_string(options_.maxTriangles) +
+                                    " triangles (the triangle budget; at " + what + " of a node using mesh " +
+                                    std::to_string(meshIndex) + "): raise it with --max-triangles, or instance fewer");
+            }
             RawMesh raw;
             raw.name = mesh.name.empty() ? "mesh" + std::to_string(meshIndex) : mesh.name;
             if (mesh.primitives.size() > 1) raw.name += "/" + std::to_string(pi);
@@ -552,6 +574,7 @@ private:
     Scene& scene_;
     const std::string& path_;
     const SceneOptions& options_;
+    std::int64_t instanced_ = 0;  // triangles of the meshes instanced so far
     SceneReport& report_;
     TextureTable textures_;
     std::string dir_;

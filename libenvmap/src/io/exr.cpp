@@ -37,6 +37,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <new>
 #include <span>
 #include <thread>
 
@@ -215,6 +216,8 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
         return true;
     } catch (const Error&) {
         throw;  // from `allocate`: the header's own checks
+    } catch (const std::bad_alloc&) {
+        throw;  // the caller knows what the memory was for; the file is not to blame
     } catch (const std::exception& e) {
         error = e.what();
         return false;
@@ -314,6 +317,8 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
                 out.writePixels(n);
             }
         }
+    } catch (const std::bad_alloc&) {
+        throw;
     } catch (const std::exception& e) {
         error = e.what();
         return created ? oiio::WriteStage::Pixels : oiio::WriteStage::Create;

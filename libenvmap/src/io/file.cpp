@@ -30,6 +30,7 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <climits>
 #include <csignal>
 #include <cstdlib>
 #include <cmath>
@@ -137,16 +138,31 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
 // Which of the file's channels to read: [0, count).
 int channelsToRead(const std::string& path, const oiio::Header& spec) {
     const int n = int(spec.channelNames.size());
-    if (n >= 1 && n <= 4) return n;
     auto name = [&](int i) { return spec.channelNames[std::size_t(i)]; };
-    if (n > 4 && name(0) == "R" && name(1) == "G" && name(2) == "B") return name(3) == "A" ? 4 : 3;
-    std::string names;
-    for (int i = 0; i < n && i < 8; ++i) {
-        if (i) names += ',';
-        names += name(i);
+    const auto list = [&]() {
+        std::string names;
+        for (int i = 0; i < n && i < 8; ++i) names += (i ? "," : "") + name(i);
+        return names + (n > 8 ? ",..." : "");
+    };
+    // OpenEXR names its channels (Technical Introduction, "Channel names"): the 4th of 4 is read
+    // as alpha only when its name says so; R,G,B with another 4th (Z, depth) are read as R,G,B.
+    // (2 channels stay grey and alpha whatever their names: this library's writer names them
+    // R,G, as OpenImageIO's does.) Other formats' channels carry no such names.
+    const auto suffix = [&](int i) {
+        const std::string s = name(i);
+        const auto dot = s.find_last_of('.');
+        return dot == std::string::npos ? s : s.substr(dot + 1);
+    };
+    const auto alpha = [&](int i) { return suffix(i) == "A" || suffix(i) == "Alpha"; };
+    if (spec.fileFormat == "openexr" && n == 4 && !alpha(3)) {
+        if (suffix(0) == "R" && suffix(1) == "G" && suffix(2) == "B") return 3;
+        throw Error(Error::Kind::Input, quoted(path) + ": channels " + list() +
+                                            ": 4 channels are read as R,G,B and alpha, but " + name(3) +
+                                            " is not alpha (A); expected R,G,B[,A] first, or 1 to 3 channels");
     }
-    if (n > 8) names += ",...";
-    throw Error(Error::Kind::Input, quoted(path) + ": " + std::to_string(n) + " channels (" + names +
+    if (n >= 1 && n <= 4) return n;
+    if (n > 4 && name(0) == "R" && name(1) == "G" && name(2) == "B") return name(3) == "A" ? 4 : 3;
+    throw Error(Error::Kind::Input, quoted(path) + ": " + std::to_string(n) + " channels (" + list() +
                                         "); expected 1 to 4 channels, or R,G,B[,A] first");
 }
 
@@ -290,11 +306,27 @@ std::string resolveLinks(const std::string& path) {
     throw Error(Error::Kind::Output, quoted(path) + ": too many levels of symbolic links");
 }
 
+// ".NAME" of the temporaries of `path`, NAME cut short (at a UTF-8 character boundary) so that
+// ".NAME.tmpPID-N.ext" fits in NAME_MAX bytes (POSIX <limits.h>; 255 on Linux's file systems)
+// with the longest PID (pid_max is at most 2^22: 7 digits) and counter (10 digits).
+std::string tempStem(const std::string& path) {
+    const fs::path p(path);
+    const std::string name = p.filename().string(), ext = extensionOf(path);
+    const std::size_t reserved = 1 + 4 + 7 + 1 + 10 + ext.size();  // '.', ".tmp", PID, '-', N, ext
+    std::size_t keep = name.size();
+    if (keep + reserved > NAME_MAX) {
+        keep = reserved < NAME_MAX ? NAME_MAX - reserved : 1;
+        while (keep > 1 && (static_cast<unsigned char>(name[keep]) & 0xc0) == 0x80) --keep;
+    }
+    std::string stem(".");  // appended, not "." + name: GCC 12 warns (-Wrestrict) on the inlined operator+
+    stem.append(name, 0, keep);
+    return stem;
+}
+
 std::string tempPathFor(const std::string& path) {
     static std::atomic<unsigned> counter{0};
     const fs::path p(path);
-    std::string name(".");
-    name += p.filename().string();
+    std::string name = tempStem(path);
     name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1)) + extensionOf(path);
     return (p.parent_path() / name).string();
 }
@@ -307,8 +339,8 @@ std::vector<std::string> removeStaleTemps(const std::string& path) {
     std::vector<std::string> removed;
     const fs::path p(path);
     const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-    std::string prefix(".");  // appended, not "." + name: GCC 12 warns (-Wrestrict) on the inlined operator+
-    prefix += p.filename().string() + ".tmp";
+    std::string prefix = tempStem(path);
+    prefix += ".tmp";
     const std::string ext = extensionOf(path);
     std::error_code ec;
     fs::directory_iterator it(dir, ec), end;
@@ -333,7 +365,33 @@ std::vector<std::string> removeStaleTemps(const std::string& path) {
     return removed;
 }
 
+// The temporaries being written, for removeTemporaries() from a signal handler: fixed slots
+// of atomics and char arrays, so that the handler reads them with no lock and no allocation
+// (POSIX async-signal safety: unlink(2) is safe, malloc and mutexes are not).
+struct TempSlot {
+    std::atomic<int> state{0};  // 0 free, 1 being filled, 2 holds a live temporary
+    char path[PATH_MAX];
+};
+TempSlot g_temps[64];
+
+void rememberTemp(const std::string& path) noexcept {
+    if (path.size() >= PATH_MAX) return;
+    for (TempSlot& s : g_temps) {
+        int expected = 0;
+        if (!s.state.compare_exchange_strong(expected, 1)) continue;
+        std::memcpy(s.path, path.c_str(), path.size() + 1);
+        s.state.store(2, std::memory_order_release);
+        return;
+    }
+}
+
+void forgetTemp(const std::string& path) noexcept {
+    for (TempSlot& s : g_temps)
+        if (s.state.load(std::memory_order_acquire) == 2 && path == s.path) s.state.store(0, std::memory_order_release);
+}
+
 void removeQuietly(const std::string& path) noexcept {
+    forgetTemp(path);
     std::error_code ec;
     fs::remove(path, ec);
 }
@@ -410,29 +468,71 @@ RowSource rowsOf(const Image& image) {
     return r;
 }
 
-PendingFile writeTemp(const RowSource& image, const std::string& path, const WriteOptions& options,
-                      const Attributes& attributes, WriteReport& report) {
-    if (image.width <= 0 || image.height <= 0 || image.channels <= 0) throw Error(Error::Kind::Usage, quoted(path) + ": nothing to write (empty image)");
-    const std::string target = resolveLinks(path);
-    const fs::path parent = fs::path(target).parent_path();
+namespace {
+
+// Where and how a write of `path` goes, or the Error it fails with before any pixel: the
+// file it replaces (links resolved), the OpenImageIO module (null for OpenEXR) and the
+// writer's format name.
+struct OutputPlan {
+    std::string target;
+    const oiio::Api* module = nullptr;
+    std::string fmt;
+};
+
+OutputPlan planOutput(const std::string& path, const WriteOptions& options) {
+    OutputPlan plan;
+    if (const std::size_t n = fs::path(path).filename().string().size(); n > NAME_MAX)
+        throw Error(Error::Kind::Output, quoted(path) + ": the file name is too long (" + std::to_string(n) +
+                                             " bytes; at most " + std::to_string(NAME_MAX) + ", NAME_MAX)");
+    plan.target = resolveLinks(path);
+    const fs::path parent = fs::path(plan.target).parent_path();
     std::error_code ec;
     if (!parent.empty() && !fs::is_directory(parent, ec))
         throw Error(Error::Kind::Output, quoted(path) + ": the folder " + quoted(parent.string()) + " does not exist");
-    if (fs::is_directory(target, ec))
+    if (fs::is_directory(plan.target, ec))
         throw Error(Error::Kind::Output, quoted(path) + ": is a directory");
+    // The temporary is created in the folder (POSIX access(2): write and search permission).
+    const std::string folder = parent.empty() ? std::string(".") : parent.string();
+    if (::access(folder.c_str(), W_OK | X_OK) != 0)
+        throw Error(Error::Kind::Output, quoted(path) + ": cannot write into the folder " + quoted(folder) + " (" +
+                                             errnoText(errno) + ")");
 
+    // The texture containers are written here (io/ktx2.cpp, io/dds.cpp), from a cube map.
+    if (extensionOf(path) == ".ktx2" || extensionOf(path) == ".dds") {
+        plan.fmt = extensionOf(path).substr(1);
+        return plan;
+    }
     const bool exr = extensionOf(path) == ".exr";
     if (exr) {
         const std::string problem = exrCompressionLevelProblem(options.compression, options.compressionLevel);
         if (!problem.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": compression level: " + problem);
     }
-    const oiio::Api* module = exr ? nullptr : &oiio::module("writing " + quoted(path) + " (" + formatWord(path) + " file)");
+    plan.module = exr ? nullptr : &oiio::module("writing " + quoted(path) + " (" + formatWord(path) + " file)");
     std::string error;
-    const std::string fmt = exr ? "openexr" : module->writerFormat(path, error);
-    if (fmt.empty())
+    plan.fmt = exr ? "openexr" : plan.module->writerFormat(path, error);
+    if (plan.fmt.empty())
         throw Error(Error::Kind::Output, quoted(path) + ": no image writer for the extension '" + extensionOf(path) +
                                              "' (" + trimMessage(error) +
                                              "); expected .exr, .hdr, .png, .jpg, .tif or another OpenImageIO format");
+    if (!options.colorspace.empty()) (void)canonicalColorspace(options.colorspace, "colour space for " + quoted(path));
+    return plan;
+}
+
+}  // namespace
+
+PendingFile writeTemp(const RowSource& image, const std::string& path, const WriteOptions& options,
+                      const Attributes& attributes, WriteReport& report) {
+    if (image.width <= 0 || image.height <= 0 || image.channels <= 0)
+        throw Error(Error::Kind::Usage, quoted(path) + ": nothing to write (empty image)");
+    const OutputPlan plan = planOutput(path, options);
+    if (plan.fmt == "ktx2" || plan.fmt == "dds")
+        throw Error(Error::Kind::Usage, quoted(path) + ": a " + plan.fmt + " file holds a cube map and its mip levels: "
+                                                       "write the map (writeEnvMap), not an image");
+    const std::string& target = plan.target;
+    const oiio::Api* module = plan.module;
+    const std::string& fmt = plan.fmt;
+    const bool exr = module == nullptr;
+    std::string error;
 
     // Channels the format can hold.
     const int c = image.channels;
@@ -460,12 +560,30 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
     // Pixels in the output's channel layout, still float: the image's own rows when that is
     // what the file stores (linear float or half with the same channels: no copy; OpenEXR
     // takes them row by row, other writers one block), else a copy.
-    const bool asIs = enc != Encoding::Uint8 && outChannels == c && !replicateGrey && space == kLinear;
+    // Radiance RGBE (Ward, "Real Pixels", Graphics Gems II): a shared exponent byte (bias 128)
+    // and 8-bit mantissas, so no negative values and none from 2^127 up (the exponent byte
+    // overflows) or non-finite ones: they are written as 0, or as the largest code, and counted.
+    const bool rgbe = fmt == "hdr";
+    constexpr float kRgbeMax = 0x1.fep126f;  // 255/256 x 2^127: mantissa 255, exponent 127
+    bool rgbeFixes = false;
+    if (rgbe)
+        for (int y = 0; y < image.height && !rgbeFixes; ++y) {
+            std::ptrdiff_t step = 0;
+            const float* r = image.row(y, step);
+            for (int x = 0; x < image.width && !rgbeFixes; ++x, r += step)
+                for (int k = 0; k < c; ++k) rgbeFixes |= !(r[k] >= 0.0f && r[k] <= kRgbeMax);
+        }
+    const bool asIs = enc != Encoding::Uint8 && outChannels == c && !replicateGrey && space == kLinear && !rgbeFixes;
     const bool byRows = asIs && exr && (enc == Encoding::Half || !image.contiguous);
     std::vector<float> px;
     const float* pixels = asIs ? image.contiguous : nullptr;
     if (!byRows && !pixels) {
-        px.resize(pixelCount * std::size_t(outChannels));
+        const std::size_t copyValues = pixelCount * std::size_t(outChannels);
+        try {
+            px.resize(copyValues);
+        } catch (const std::bad_alloc&) {
+            throw OutOfMemory(copyValues * sizeof(float), "the float copy " + quoted(path) + " is encoded from");
+        }
         for (int y = 0; y < image.height; ++y) {
             std::ptrdiff_t step = 0;
             const float* s = image.row(y, step);
@@ -477,6 +595,13 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
             }
         }
         if (!asIs) transformColor(px.data(), pixelCount, outChannels, kLinear, space);
+        if (rgbe)
+            for (float& v : px) {
+                if (v >= 0.0f && v <= kRgbeMax) continue;
+                if (!std::isfinite(v)) ++report.nonFiniteZeroed, v = 0.0f;
+                else if (v < 0.0f) ++report.negativeZeroed, v = 0.0f;
+                else ++report.clampedRgbe, v = kRgbeMax;
+            }
         pixels = px.data();
     }
     const std::size_t values = pixelCount * std::size_t(outChannels);
@@ -502,11 +627,16 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
                 count(r, step, image.width);
             }
     } else if (enc == Encoding::Uint8) {
-        bytes.resize(values);
+        try {
+            bytes.resize(values);
+        } catch (const std::bad_alloc&) {
+            throw OutOfMemory(values, "the 8-bit copy " + quoted(path) + " is encoded from");
+        }
         for (std::size_t i = 0; i < values; ++i) {
             float v = pixels[i];
             if (!(v >= 0.0f && v <= 1.0f)) {  // also NaN
                 ++report.clampedLdr;
+                report.nonFiniteZeroed += !std::isfinite(v) && !(v > 1.0f);
                 v = v > 1.0f ? 1.0f : 0.0f;
             }
             bytes[i] = static_cast<unsigned char>(std::lround(v * 255.0f));
@@ -542,6 +672,7 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
     const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0)
         throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
+    rememberTemp(temp);
     // The replaced file's mode, owner and group (the last two only where permitted).
     struct stat old {};
     if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
@@ -587,6 +718,9 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
     }
     if (stage != oiio::WriteStage::Done) {
         removeQuietly(temp);
+        // A writer's message names the file it was given: the temporary, which the user never sees.
+        for (std::size_t at = error.find(temp); at != std::string::npos; at = error.find(temp, at + path.size()))
+            error.replace(at, temp.size(), path);
         const char* what = stage == oiio::WriteStage::Create   ? "cannot create the file"
                            : stage == oiio::WriteStage::Pixels ? "cannot write the pixels"
                                                                : "cannot finish the file";
@@ -596,16 +730,12 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
 }
 
 PendingFile writeBytesTemp(const std::vector<unsigned char>& bytes, const std::string& path, WriteReport& report) {
-    const std::string target = resolveLinks(path);
-    const fs::path parent = fs::path(target).parent_path();
-    std::error_code ec;
-    if (!parent.empty() && !fs::is_directory(parent, ec))
-        throw Error(Error::Kind::Output, quoted(path) + ": the folder " + quoted(parent.string()) + " does not exist");
-    if (fs::is_directory(target, ec)) throw Error(Error::Kind::Output, quoted(path) + ": is a directory");
+    const std::string target = planOutput(path, WriteOptions{}).target;
     const std::string temp = tempPathFor(target);
     const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0)
         throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
+    rememberTemp(temp);
     struct stat old {};
     if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
         if (old.st_uid != ::geteuid() || old.st_gid != ::getegid()) (void)::fchown(fd, old.st_uid, old.st_gid);
@@ -664,6 +794,7 @@ void commit(const std::vector<PendingFile>& files, WriteReport* report) {
                                                  errnoText(e) + ")" +
                                                  (i > 0 ? "; the files of the set written before it were restored" : ""));
         }
+        forgetTemp(files[i].temp);
     }
     dropBackups();
     for (const auto& f : files)
@@ -676,6 +807,20 @@ void discard(const std::vector<PendingFile>& files) noexcept {
 }
 
 }  // namespace io
+
+void checkOutput(const std::string& path, const WriteOptions& options) {
+    std::string one = path;  // one file of a set: the folder and the extension are the set's
+    for (std::size_t at = one.find('%'); at != std::string::npos; at = one.find('%', at + 2)) one.replace(at, 1, "+X");
+    (void)io::planOutput(one, options);
+}
+
+void removeTemporaries() noexcept {
+    for (TempSlot& s : g_temps)
+        if (s.state.load(std::memory_order_acquire) == 2) {
+            (void)::unlink(s.path);
+            s.state.store(0, std::memory_order_release);
+        }
+}
 
 WriteReport writeImage(const Image& image, const std::string& path, const WriteOptions& options,
                        const std::vector<std::pair<std::string, std::string>>& attributes) {
