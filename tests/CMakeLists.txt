@@ -32,6 +32,9 @@ if(ENVMAP_CLI_TESTS)
   target_include_directories(envmap_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(envmap_cli_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ENVMAP_CLI="$<TARGET_FILE:envmap_cli>")
+  if(ENVMAP_SANITIZE)  # tests that limit the address space (ulimit -v) cannot run sanitized
+    target_compile_definitions(envmap_cli_tests PRIVATE ENVMAP_TEST_SANITIZED=1)
+  endif()
   add_dependencies(envmap_cli_tests envmap_cli)
   if(TARGET envmap_bench_tool)
     target_compile_definitions(envmap_cli_tests PRIVATE ENVMAP_BENCH_TOOL="$<TARGET_FILE:envmap_bench_tool>")

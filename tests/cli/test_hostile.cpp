@@ -175,6 +175,16 @@ void putBigEndian(std::string& s, std::size_t at, std::uint32_t v) {
     for (int i = 0; i < 4; ++i) s[at + std::size_t(i)] = char(v >> (24 - 8 * i) & 0xff);
 }
 
+// AddressSanitizer reserves terabytes of shadow memory at start-up, so a process under an
+// address-space limit (ulimit -v) cannot start: those checks run in the plain build only.
+#ifdef ENVMAP_TEST_SANITIZED
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#define SKIP_IF_ADDRESS_LIMIT_CANNOT_APPLY() \
+    if (kSanitized) GTEST_SKIP() << "sanitized build: an address-space limit (ulimit -v) cannot apply"
+
 // `envmap ARGS` with its address space limited to 4 GB, so that a lying header's allocation
 // fails (bad_alloc) instead of succeeding on a large machine.
 Result runLimited(const std::string& args, const TempDir& dir, const std::string& limit = "ulimit -v 4000000;") {
@@ -193,6 +203,7 @@ Result runLimited(const std::string& args, const TempDir& dir, const std::string
 // file size and what the codec can compress (exit 3, naming the claim) before the pixels are
 // allocated: a zero-filled allocation of the claim was made first, then the decoder failed.
 TEST(LyingHeaders, TinyFilesClaimingHugeImagesAreRefusedBeforeAllocating) {
+    SKIP_IF_ADDRESS_LIMIT_CANNOT_APPLY();
     TempDir dir;
     writeImage(Image(4, 2, 3, 0.5f), dir / "small.exr");
     std::string exr = readText(dir / "small.exr");
@@ -243,6 +254,7 @@ TEST(LyingHeaders, TinyFilesClaimingHugeImagesAreRefusedBeforeAllocating) {
 // --threads 10000 take 10 GB, a bake with --threads 2147483647 ran out of memory), and an
 // analysis whose map cannot be held is refused before it starts (the row count overflowed).
 TEST(Unbounded, ThreadCountsAreClampedAndHugeAnalysesRefused) {
+    SKIP_IF_ADDRESS_LIMIT_CANNOT_APPLY();
     TempDir dir;
     Result r = runLimited("analyze --format cube --size 16 --threads 10000 --json", dir);
     EXPECT_EQ(r.code, 0) << r.err;
@@ -292,6 +304,7 @@ TEST(SpecialFiles, FifosAndDevicesAreRefusedWithoutReading) {
 // read (exit 3), and the message names the request and the bytes it needed. It was "out of
 // memory" with exit 1, the code of a bug.
 TEST(OutOfMemory, FailedAllocationsNameTheRequestAndTheBytes) {
+    SKIP_IF_ADDRESS_LIMIT_CANNOT_APPLY();
     TempDir dir;
     // 6 x 12000^2 RGB floats: 10.4 GB, beyond a 4 GB address space.
     Result r = runLimited("convert " + q(kSample) + " " + q(dir / "o.exr") + " --to cube --size 12000", dir);
@@ -337,8 +350,9 @@ TEST(MemoryBudget, RequestsBeyondTheBudgetAreRefusedBeforeAllocating) {
     }
     // Under ulimit -v the budget is the address space left: --size 6000 (2.6 GB of output and
     // as much for the encoder) is refused at once instead of running for minutes.
-    expectCleanError(runLimited("convert " + q(kSample) + " " + q(out) + " --to cube --size 6000", dir), 2,
-                     {"--size 6000", "ulimit -v"}, "under ulimit -v");
+    if (!kSanitized)  // a sanitized process cannot start under ulimit -v
+        expectCleanError(runLimited("convert " + q(kSample) + " " + q(out) + " --to cube --size 6000", dir), 2,
+                         {"--size 6000", "ulimit -v"}, "under ulimit -v");
     expectCleanError(run("convert " + q(kSample) + " " + q(out) + " --to cube --size 8 --max-memory 8X", dir), 2,
                      {"--max-memory", "'8X'"}, "a bad size");
     EXPECT_FALSE(fs::exists(out));
