@@ -518,6 +518,29 @@ OutputPlan planOutput(const std::string& path, const WriteOptions& options) {
     return plan;
 }
 
+// Creates the temporary `temp` (O_EXCL) for replacing `target` (`path` as the caller gave it),
+// listed for removal on a signal, with the replaced file's mode, owner and group (the last two
+// only where permitted); Error(Output) when it cannot be made so.
+int createTemp(const std::string& temp, const std::string& target, const std::string& path, WriteReport& report) {
+    const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0)
+        throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
+    rememberTemp(temp);
+    struct stat old {};
+    if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
+        if (old.st_uid != ::geteuid() || old.st_gid != ::getegid()) (void)::fchown(fd, old.st_uid, old.st_gid);
+        if (::fchmod(fd, old.st_mode & 07777) != 0) {
+            const int e = errno;
+            ::close(fd);
+            removeQuietly(temp);
+            throw Error(Error::Kind::Output, quoted(path) + ": cannot give the new file the mode of the old (" +
+                                                 errnoText(e) + ")");
+        }
+        if (old.st_nlink > 1) report.hardLinksDetached.push_back(path);
+    }
+    return fd;
+}
+
 }  // namespace
 
 PendingFile writeTemp(const RowSource& image, const std::string& path, const WriteOptions& options,
@@ -669,23 +692,7 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
     request.pixels = enc == Encoding::Uint8 ? static_cast<const void*>(bytes.data()) : byRows ? nullptr : pixels;
 
     const std::string temp = tempPathFor(target);
-    const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0)
-        throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
-    rememberTemp(temp);
-    // The replaced file's mode, owner and group (the last two only where permitted).
-    struct stat old {};
-    if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
-        if (old.st_uid != ::geteuid() || old.st_gid != ::getegid()) (void)::fchown(fd, old.st_uid, old.st_gid);
-        if (::fchmod(fd, old.st_mode & 07777) != 0) {
-            const int e = errno;
-            ::close(fd);
-            removeQuietly(temp);
-            throw Error(Error::Kind::Output, quoted(path) + ": cannot give the new file the mode of the old (" +
-                                                 errnoText(e) + ")");
-        }
-        if (old.st_nlink > 1) report.hardLinksDetached.push_back(path);
-    }
+    const int fd = createTemp(temp, target, path, report);
     request.fd = fd;
     request.name = path;
     bool wroteFd = exr;
@@ -732,16 +739,7 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
 PendingFile writeBytesTemp(const std::vector<unsigned char>& bytes, const std::string& path, WriteReport& report) {
     const std::string target = planOutput(path, WriteOptions{}).target;
     const std::string temp = tempPathFor(target);
-    const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0)
-        throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
-    rememberTemp(temp);
-    struct stat old {};
-    if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
-        if (old.st_uid != ::geteuid() || old.st_gid != ::getegid()) (void)::fchown(fd, old.st_uid, old.st_gid);
-        (void)::fchmod(fd, old.st_mode & 07777);
-        if (old.st_nlink > 1) report.hardLinksDetached.push_back(path);
-    }
+    const int fd = createTemp(temp, target, path, report);
     std::string why;
     for (std::size_t done = 0; done < bytes.size() && why.empty();) {
         const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
