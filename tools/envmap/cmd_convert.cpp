@@ -88,7 +88,7 @@ void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& ds
     j["input"] = {{"path", in}, {"format", toString(src.format())}, {"layout", toString(src.layout())},
                   {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()}};
     const bool exr = !wr.files.empty() && extensionOf(wr.files.front()) == ".exr";
-    const bool ktx2 = !wr.files.empty() && (extensionOf(wr.files.front()) == ".ktx2" || extensionOf(wr.files.front()) == ".dds");
+    const bool ktx2 = !wr.files.empty() && isTextureContainer(wr.files.front());
     j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", ktx2 ? nlohmann::json(nullptr) : nlohmann::json(toString(wo.layout))},
                    {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()},
                    {"pixel_type", exr || ktx2 ? nlohmann::json(wo.half ? "half" : "float") : nlohmann::json(nullptr)},
@@ -139,7 +139,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     // Exposure and tone curve, as preview applies them, for outputs that clip to [0, 1].
     const std::string outExt = extensionOf(out);
     const bool clipsToUnit = !(outExt == ".exr" || outExt == ".hdr" || outExt == ".tif" || outExt == ".tiff" ||
-                               outExt == ".ktx2" || outExt == ".dds" || outExt == ".fits");
+                               isTextureContainer(out) || outExt == ".fits");
     refuseUnless(a, clipsToUnit, {"exposure", "tone"}, "on " + out + " (it stores HDR values as they are)");
     const double exposure = a.getDouble("exposure", 0.0);
     if (!std::isfinite(exposure)) throw Error(Error::Kind::Usage, "--exposure must be a finite number of stops");

@@ -83,7 +83,7 @@ std::vector<OptionSpec> outputOptionSpecs() {
 OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path) {
     OutputTarget t;
     WriteOptions& wo = t.write;
-    const bool exr = extensionOf(path) == ".exr", ktx2 = extensionOf(path) == ".ktx2" || extensionOf(path) == ".dds";
+    const bool exr = extensionOf(path) == ".exr", ktx2 = isTextureContainer(path);
     if (a.has("pixel-type") || a.has("half")) {
         const std::string type = a.has("pixel-type") ? a.get("pixel-type") : "half";
         if (a.has("pixel-type") && a.has("half") && type != "half")
@@ -258,6 +258,11 @@ double writePeakBytes(double texels, int channels, Layout layout, const std::str
     if (ext == ".exr") return packed;
     if (ext == ".hdr" || ext == ".tif" || ext == ".tiff" || ext == ".fits" || ext == ".pfm") return 1.3 * packed;
     return 6.5 * packed;
+}
+
+bool isTextureContainer(const std::string& path) {
+    const std::string e = extensionOf(path);
+    return e == ".ktx2" || e == ".dds";
 }
 
 std::string extensionOf(const std::string& path) {

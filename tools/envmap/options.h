@@ -54,6 +54,9 @@ Format parseFormatOrThrow(const std::string& s, const char* option);
 Layout parseLayoutOrThrow(const std::string& s, const char* option);
 Grid parseGridOrThrow(const std::string& s, const char* option);
 Filter parseFilterOrThrow(const std::string& s);
+// Whether `path` names a texture container (.ktx2, .dds): a cube map with its faces stored
+// as faces, half or float, with or without a mip chain.
+bool isTextureContainer(const std::string& path);
 std::string extensionOf(const std::string& path);
 
 }  // namespace envmap::cli
