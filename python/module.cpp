@@ -505,6 +505,26 @@ py::array previewMap(const EnvMap& env, const py::object& size, const std::strin
     return imageToArray(std::move(img));
 }
 
+// Docstrings that list the formats: the registry's names (formats.h), never a copy.
+const std::string& formatDoc() {
+    static const std::string doc = modeList<Format>() + ".";
+    return doc;
+}
+const std::string& convertDoc() {
+    static const std::string doc = std::string(R"(Resamples a map into another format, as `envmap convert`.
+
+to: )") + modeList<Format>() + R"(. size: the output --size (0: matched to the source).
+filter: nearest, bilinear, bicubic or area. outside: extend or zero (texels outside a disk).
+nan: repair, keep or error (NumericError). device: cpu, gpu or auto. threads: 0 = all cores (the
+output is identical for any count). rotate=(yaw, pitch, roll) in degrees or matrix (9 numbers
+row-major, or 3x3) rotate the environment. grid: the output's texel grid (cell or node; the CLI
+takes node for OpenEXR envmaps, see output_target). layout: stored on the result for write().
+progress: called with the fraction done from the library's threads (holding the GIL); returning
+False cancels with CancelledError, an exception it raises cancels and is raised. The GIL is
+released while converting.)";
+    return doc;
+}
+
 }  // namespace
 
 }  // namespace envmap::python
@@ -566,7 +586,7 @@ float32.)")
             "pixels", [](py::object self) { return pixelsOf(self.cast<EnvMap&>(), self); },
             "The pixels as a float32 array (faces, height, width, channels) sharing the map's memory.")
         .def_property_readonly("format", [](const EnvMap& e) { return name(e.format()); },
-                               "cube, latlong, sphere, paraboloid, octahedral-equal-area or octahedral.")
+                               formatDoc().c_str())
         .def_property(
             "grid", [](const EnvMap& e) { return name(e.grid()); },
             [](EnvMap& e, const std::string& g) { e.setGrid(mode<Grid>(g, "grid")); },
@@ -630,17 +650,7 @@ grid=that grid and write with layout=that layout to get the CLI's file.)");
           "outside"_a = "extend", "nan"_a = "repair", "device"_a = "cpu", "threads"_a = 0,
           "rotate"_a = py::none(), "matrix"_a = py::none(), "grid"_a = "cell", "layout"_a = "auto",
           "progress"_a = py::none(),
-          R"(Resamples a map into another format, as `envmap convert`.
-
-to: cube, latlong, sphere, paraboloid, octahedral-equal-area or octahedral. size: the output --size (0: matched to the source).
-filter: nearest, bilinear, bicubic or area. outside: extend or zero (texels outside a disk).
-nan: repair, keep or error (NumericError). device: cpu, gpu or auto. threads: 0 = all cores (the
-output is identical for any count). rotate=(yaw, pitch, roll) in degrees or matrix (9 numbers
-row-major, or 3x3) rotate the environment. grid: the output's texel grid (cell or node; the CLI
-takes node for OpenEXR envmaps, see output_target). layout: stored on the result for write().
-progress: called with the fraction done from the library's threads (holding the GIL); returning
-False cancels with CancelledError, an exception it raises cancels and is raised. The GIL is
-released while converting.)");
+          convertDoc().c_str());
 
     m.def("analyze", &analyzeFormat, "format"_a, "size"_a, py::kw_only(), "grid"_a = "cell", "threads"_a = 0,
           "bins"_a = 0,

@@ -5,6 +5,7 @@
 // tests; not for production use: slow, and they cancel.
 //
 //   cube      four-corner sum of the antiderivative atan(s t / sqrt(1 + s^2 + t^2))
+//   eac       the same at s = tan(pi a / 4)
 //   lat-long  dlon (sin lat1 - sin lat0)
 //   disks     Green's theorem on the boundary of texel ∩ unit disk, with a 1-form whose
 //             exterior derivative is the area element:
@@ -33,6 +34,7 @@ template <class T> struct Math {
     static T atan(T x) { return std::atan(x); }
     static T atan2(T y, T x) { return std::atan2(y, x); }
     static T sin(T x) { return std::sin(x); }
+    static T tan(T x) { return std::tan(x); }
     static T pi() { return kPi<T>; }
 };
 
@@ -87,6 +89,8 @@ template <> struct Math<Quad> {
         }
         return sum;
     }
+    // only used for |x| <= pi/4: cos x = sin(pi/2 - |x|)
+    static Quad tan(Quad x) { return sin(x) / sin(pi() / 2 - abs(x)); }
 };
 
 template <class T> T ratio(std::int64_t a, std::int64_t d) { return T(a) / T(d); }
@@ -249,6 +253,16 @@ template <class T> T octahedralFan(TexelSpan sx, TexelSpan sy) {
 }
 template <class T> T textbook(octahedral::Mapping, Grid g, int size, int x, int y) {
     return octahedralFan<T>(texelSpan(g, x, size), texelSpan(g, y, size));
+}
+
+// The equi-angular cube: the cube's four-corner sum with corners at s = tan(pi a / 4).
+template <class T> T textbook(eac::Mapping, Grid g, int size, int x, int y) {
+    using M = Math<T>;
+    auto F = [](T p, T q) { return M::atan(p * q / M::sqrt(p * p + q * q + T(1))); };
+    const TexelSpan sx = texelSpan(g, x, size), sy = texelSpan(g, y, size);
+    auto t = [](std::int64_t a, std::int64_t d) { return M::tan(M::pi() / T(4) * ratio<T>(a, d)); };
+    const T x0 = t(sx.a0, sx.d), x1 = t(sx.a1, sx.d), y0 = t(sy.a0, sy.d), y1 = t(sy.a1, sy.d);
+    return F(x1, y1) - F(x0, y1) - F(x1, y0) + F(x0, y0);
 }
 
 // Texel (x, y) of any face of a map of the given format and --size, in precision T.

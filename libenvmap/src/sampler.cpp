@@ -99,7 +99,8 @@ std::size_t EnvSampler::borderSlot(int face, int x, int y) const {
 }
 
 // Cube faces (cell grid): the texel beyond an edge is the neighbouring face's texel that
-// contains the extrapolated texel centre (the face plane continued and projected onto the
+// contains the extrapolated texel centre (Mapping::extendedPoint: the cube's face plane
+// continued, the equi-angular cube's face angles continued, projected onto the
 // neighbour). The texel diagonally beyond a corner is the mean of the three texels that
 // meet there; the rest of each 2x2 corner block repeats it.
 void EnvSampler::buildCubeBorders() {
@@ -108,7 +109,11 @@ void EnvSampler::buildCubeBorders() {
     auto slot = [&](int face, int x, int y) { return t_->borders.data() + borderSlot(face, x, y); };
     auto neighbour = [&](int face, int x, int y) -> const float* {
         const double u = (x + 0.5) / w_, v = (y + 0.5) / h_;
-        const FaceUV<double> p = cube::toFace(cube::toCubePoint(face, u, v));
+        const FaceUV<double> p = visit(map_.format(), [&](auto m) -> FaceUV<double> {
+            using M = decltype(m);
+            if constexpr (requires { M::extendedPoint(face, u, v); }) return M::toFace(M::extendedPoint(face, u, v));
+            else return {};  // only formats with Seams::CubeEdges get here
+        });
         return texel(p.face, nearestIndex(Grid::Cell, p.u, w_), nearestIndex(Grid::Cell, p.v, h_));
     };
     for (int f = 0; f < 6; ++f) {

@@ -20,6 +20,7 @@
     X(int, FORMAT_PARABOLOID, 3)                                                              \
     X(int, FORMAT_OCTAHEDRAL_EQUAL_AREA, 4)                                                   \
     X(int, FORMAT_OCTAHEDRAL, 5)                                                              \
+    X(int, FORMAT_EAC, 6)                                                                     \
     X(int, GRID_CELL, 0)                                                                      \
     X(int, GRID_NODE, 1)                                                                      \
     /* texels of border on every side of the GPU conversion's source (convert/gl.cpp,      */ \

@@ -266,6 +266,31 @@ double texelSolidAngle(Grid g, int n, int x, int y) {
 
 }  // namespace cube
 
+namespace eac {
+
+double spanSolidAngle(TexelSpan sx, TexelSpan sy) {
+    const double q = 0.25 * kPiD;
+    auto corners = [q](TexelSpan sp, double& lo, double& hi, double& width) {
+        const double x0 = q * sp.lo(), x1 = q * sp.hi();
+        lo = std::tan(x0);
+        hi = std::tan(x1);
+        width = std::sin(q * sp.width()) / (std::cos(x0) * std::cos(x1));
+    };
+    double x0, x1, wx, y0, y1, wy;
+    corners(sx, x0, x1, wx);
+    corners(sy, y0, y1, wy);
+    const double det = wx * wy;
+    const Vec3d p00(x0, y0, 1.0), p10(x1, y0, 1.0), p11(x1, y1, 1.0), p01(x0, y1, 1.0);
+    return triangle(p00, p10, p11, det) + triangle(p00, p11, p01, det);
+}
+
+double texelSolidAngle(Grid g, int n, int x, int y) {
+    canonicalSquare(n, x, y);
+    return spanSolidAngle(texelSpan(g, x, n), texelSpan(g, y, n));
+}
+
+}  // namespace eac
+
 namespace latlong {
 
 double texelSolidAngle(Grid g, int width, int x, int y) {

@@ -9,6 +9,7 @@
 #include "mapping/octahedral_common.glsl"
 #include "mapping/octahedral_equal_area.glsl"
 #include "mapping/octahedral.glsl"
+#include "mapping/eac.glsl"
 
 FaceUV envToFace(const int format, vec3 d) {
     if (format == FORMAT_CUBE) return cubeToFace(d);
@@ -16,6 +17,7 @@ FaceUV envToFace(const int format, vec3 d) {
     if (format == FORMAT_SPHERE) return sphereToFace(d);
     if (format == FORMAT_OCTAHEDRAL_EQUAL_AREA) return octahedralEqualAreaToFace(d);
     if (format == FORMAT_OCTAHEDRAL) return octahedralToFace(d);
+    if (format == FORMAT_EAC) return eacToFace(d);
     return paraboloidToFace(d);
 }
 
@@ -25,6 +27,7 @@ vec3 envToDirection(const int format, int face, float u, float v) {
     if (format == FORMAT_SPHERE) return sphereToDirection(u, v);
     if (format == FORMAT_OCTAHEDRAL_EQUAL_AREA) return octahedralEqualAreaToDirection(u, v);
     if (format == FORMAT_OCTAHEDRAL) return octahedralToDirection(u, v);
+    if (format == FORMAT_EAC) return eacToDirection(face, u, v);
     return paraboloidToDirection(face, u, v);
 }
 

@@ -11,6 +11,7 @@ float solidAngleDensity(const int format, float u, float v) {
     if (format == FORMAT_SPHERE) return sphereSolidAngleDensity(u, v);
     if (format == FORMAT_OCTAHEDRAL_EQUAL_AREA) return octahedralEqualAreaSolidAngleDensity(u, v);
     if (format == FORMAT_OCTAHEDRAL) return octahedralSolidAngleDensity(u, v);
+    if (format == FORMAT_EAC) return eacSolidAngleDensity(u, v);
     return paraboloidSolidAngleDensity(u, v);
 }
 
@@ -20,5 +21,6 @@ vec2 texelDensity(const int format, int w, int h, float u, float v) {
     if (format == FORMAT_SPHERE) return sphereTexelDensity(w, h, u, v);
     if (format == FORMAT_OCTAHEDRAL_EQUAL_AREA) return octahedralEqualAreaTexelDensity(w, h, u, v);
     if (format == FORMAT_OCTAHEDRAL) return octahedralTexelDensity(w, h, u, v);
+    if (format == FORMAT_EAC) return eacTexelDensity(w, h, u, v);
     return paraboloidTexelDensity(w, h, u, v);
 }

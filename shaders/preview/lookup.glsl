@@ -7,6 +7,9 @@
 //               texel ring blends to the rim value, as EnvSampler does
 //   paraboloid  sampler2DArray, one layer per half: front/back chosen by the sign of z
 //               (mapping/paraboloid.glsl); within one rim texel of z = 0 the halves blend
+//   eac         sampler2DArray, six layers per level (a GL cube texture would sample the
+//               faces by the tangent, not the angle), the equi-angular mapping (mapping/eac.glsl)
+//   octahedral  sampler2DArray, one layer, the square folded at its border
 // The 2D formats carry a one-texel border per face and level (faceLookup), so bilinear taps
 // across the seam, over a pole, or across a rim read what the CPU reads. Levels of the
 // prefiltered chain are read at integer lod and blended linearly here (the texture unit's
@@ -36,6 +39,8 @@ vec3 levelLookup(samplerCube s, vec4 rim, vec3 d, int level) { return textureLod
 #else
 #if FORMAT == FORMAT_PARABOLOID
 #define FACES 2
+#elif FORMAT == FORMAT_EAC
+#define FACES 6
 #else
 #define FACES 1
 #endif

@@ -85,7 +85,13 @@ TEST(Convert, EveryPairMatchesAnalyticEnvironment) {
                 // 3.8e-3 (equal-area -> sphere), 2.5e-3 (octahedral -> sphere); the mean stays
                 // within the common bound. Tests/unit/test_octahedral.cpp compares the formats
                 // at an equal texel budget.
-                const double maxBound = filter == Filter::Bilinear && seamsOf(from) == Seams::OctahedralFold ? 8e-3 : bound;
+                // An equi-angular cube source of the cube's size has its coarsest texels at
+                // the corners, about pi/2 times the cube's there along both axes (the
+                // price of its larger-than-the-cube's centre resolution): bilinear's h^2
+                // error 2.5x the cube's, measured 2.2e-3 (eac -> octahedral).
+                const double maxBound = filter == Filter::Bilinear && seamsOf(from) == Seams::OctahedralFold ? 8e-3
+                                        : filter == Filter::Bilinear && from == Format::Eac                 ? 4e-3
+                                                                                                             : bound;
                 EXPECT_LT(e.maxRel, maxBound) << toString(from) << " -> " << toString(to) << " " << toString(filter);
                 EXPECT_LT(e.meanRel, bound / 4) << toString(from) << " -> " << toString(to) << " " << toString(filter);
                 EXPECT_GT(e.count, 0);

@@ -348,8 +348,8 @@ Agreement compare(const EnvMap& src, const EnvMap& gpu, const EnvMap& cpu, const
     return a;
 }
 
-int cubeEquivalent(Format f) {  // sizes with about 32 texels per cube face edge
-    return f == Format::Cube ? 32 : f == Format::LatLong ? 128 : 64;
+int cubeEquivalent(Format f) {  // sizes with 32 texels per cube face edge (Mapping::sizeForCubeEquivalent)
+    return defaultSize(Format::Cube, 32, f);
 }
 
 TEST(GpuConvert, MatchesCpuForEveryFormatPairAndFilter) {
@@ -377,8 +377,14 @@ TEST(GpuConvert, MatchesCpuForEveryFormatPairAndFilter) {
                 // Nearest into an octahedral map has more exact ties: its diagonals |s| = |t| are
                 // the planes x = +-z, on which the cube's face edges and the lat-long's 45-degree
                 // meridians (texel edges at width 128) lie (measured 3.3 % from the cube, 6.8 %
-                // from the lat-long; every one of them sensitive).
-                const int percent = filter != Filter::Nearest ? 1 : seamsOf(to) == Seams::OctahedralFold ? 10 : 3;
+                // from the lat-long; every one of them sensitive). Bicubic from a cube or an
+                // equi-angular cube is not continuous across its face edges (the 4x4 footprints
+                // differ from either side), so the same ties show there too (measured 0.65 % cube,
+                // 1.16 % eac into the equal-area map).
+                const bool octOut = seamsOf(to) == Seams::OctahedralFold;
+                const int percent = filter == Filter::Nearest                                            ? (octOut ? 10 : 3)
+                                    : filter == Filter::Bicubic && octOut && seamsOf(from) == Seams::CubeEdges ? 2
+                                                                                                              : 1;
                 EXPECT_LE(a.mismatched, a.texels * percent / 100)
                     << "more texels at a rounding-dependent choice than expected";
                 EXPECT_LE(a.maxRelUnflagged, 1e-4);

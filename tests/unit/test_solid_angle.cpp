@@ -36,7 +36,7 @@ long double faceSum(Format f, Grid g, int n) {
 }
 
 double faceTotal(Format f) {
-    return f == Format::Cube ? 4 * kPiD / 6 : f == Format::Paraboloid ? 2 * kPiD : 4 * kPiD;
+    return 4 * kPiD / faceCount(f);  // every face of a format covers the same solid angle
 }
 
 // The area element dOmega / (du dv) of each mapping, as derived in solid_angle.h.

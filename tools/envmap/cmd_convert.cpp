@@ -28,7 +28,7 @@ namespace {
 
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
-        {"to", true, "output format: cube|latlong|sphere|paraboloid|octahedral-equal-area|octahedral (required)", "F"},
+        {"to", true, "output format: " + formatChoices() + " (required)", "F"},
         {"size", true, "cube face edge, lat-long width, sphere edge, paraboloid half edge (default: matched)", "N"},
         {"filter", true, "nearest | bilinear (default) | bicubic (enlarging) | area (reducing: solid-angle-weighted footprint mean)", "F"},
         {"outside", true, "texels outside a disk: extend (default; continuation/rim) | zero", "P"},
@@ -130,7 +130,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
         return kOk;
     }
     if (a.positional().size() != 2) throw Error(Error::Kind::Usage, "convert needs IN and OUT (see --help)");
-    if (!a.has("to")) throw Error(Error::Kind::Usage, "convert needs --to FORMAT (cube, latlong, sphere, paraboloid)");
+    if (!a.has("to")) throw Error(Error::Kind::Usage, "convert needs --to FORMAT (" + modeList<Format>() + ")");
     const std::string& in = a.positional()[0];
     const std::string& out = a.positional()[1];
 

@@ -12,7 +12,7 @@ namespace envmap::cli {
 
 std::vector<OptionSpec> readOptionSpecs() {
     return {
-        {"from", true, "input format if it cannot be detected: cube|latlong|sphere|paraboloid|octahedral-equal-area|octahedral", "F"},
+        {"from", true, "input format if it cannot be detected: " + formatChoices(), "F"},
         {"in-layout", true, "input layout: auto|single|sidebyside|separate|hcross|vcross|hstrip|vstrip|exr", "L"},
         {"in-grid", true, "input texel grid: cell (GL) | node (OpenEXR envmap)", "G"},
         {"in-colorspace", true, "colour space of an 8/16-bit input (default: from the file, else sRGB)", "CS"},
@@ -20,6 +20,15 @@ std::vector<OptionSpec> readOptionSpecs() {
 }
 
 Format parseFormatOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Format>(s, option); }
+
+std::string formatChoices() {
+    std::string r;
+    for (Format f : kAllFormats) {
+        if (!r.empty()) r += '|';
+        r += toString(f);
+    }
+    return r;
+}
 Layout parseLayoutOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Layout>(s, option); }
 Grid parseGridOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Grid>(s, option); }
 Filter parseFilterOrThrow(const std::string& s) { return parseModeOrThrow<Filter>(s, "--filter"); }

@@ -20,13 +20,15 @@
 //   cubeEquivalent, sizeForCubeEquivalent              the default size rule
 //   shapeLayouts, otherLayouts, detectedByShape,
 //   defaultLayout(exr), faceNames, shapes              file layouts (layout.h)
-// Optional: Rows (directions of whole rows at once, see latlong.h), smoothPiece (for formats
+// Formats with Seams::CubeEdges: extendedPoint (the texels beyond an edge). Optional:
+// glCubeTexture (cube.h), Rows (directions of whole rows at once, see latlong.h), smoothPiece (for formats
 // with kinks inside a face: which smooth piece (u, v) is in, see octahedral.h) and, for disk
 // formats, anisotropyFromOneMinusRho2.
 #pragma once
 
 #include "envmap/error.h"
 #include "envmap/mapping/cube.h"
+#include "envmap/mapping/eac.h"
 #include "envmap/mapping/latlong.h"
 #include "envmap/mapping/octahedral.h"
 #include "envmap/mapping/octahedral_equal_area.h"
@@ -47,7 +49,7 @@ template <class... M> struct FormatList {
 
 // The registry, in Format's order.
 using Formats = FormatList<cube::Mapping, latlong::Mapping, sphere::Mapping, paraboloid::Mapping,
-                           octahedral_equal_area::Mapping, octahedral::Mapping>;
+                           octahedral_equal_area::Mapping, octahedral::Mapping, eac::Mapping>;
 
 namespace detail {
 
@@ -132,6 +134,13 @@ inline bool isDisk(Format f) {
 }
 inline Seams seamsOf(Format f) {
     return visit(f, [](auto m) { return decltype(m)::seams; });
+}
+// Whether a GL cube texture samples the format's faces as they are (Mapping::glCubeTexture).
+inline bool isGlCubeTexture(Format f) {
+    return visit(f, [](auto m) {
+        if constexpr (requires { decltype(m)::glCubeTexture; }) return decltype(m)::glCubeTexture;
+        else return false;
+    });
 }
 inline std::string_view exrEnvmapOf(Format f) {
     return visit(f, [](auto m) { return std::string_view(decltype(m)::exrEnvmap); });

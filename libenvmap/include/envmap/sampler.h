@@ -4,7 +4,8 @@
 // Bilinear reconstruction is continuous over the whole sphere. Texels a bilinear footprint
 // needs beyond a face's edge or a disk's rim come from tables built once (O(perimeter), not
 // O(texels)):
-//   cube       the adjacent face's texel (as OpenGL's seamless cube filtering reads it); each
+//   cube, eac  the adjacent face's texel holding the texel centre extrapolated past the edge
+//              (Mapping::extendedPoint; as OpenGL's seamless cube filtering reads it); each
 //              corner is the mean of the three texels that meet there.
 //   lat-long   the wrapped column across the seam; over a pole, the first (last) row half a
 //              turn around.

@@ -19,7 +19,7 @@ namespace envmap {
 static_assert(int(Format::Cube) == shared::FORMAT_CUBE && int(Format::LatLong) == shared::FORMAT_LATLONG &&
                   int(Format::Sphere) == shared::FORMAT_SPHERE && int(Format::Paraboloid) == shared::FORMAT_PARABOLOID &&
                   int(Format::OctahedralEqualArea) == shared::FORMAT_OCTAHEDRAL_EQUAL_AREA &&
-                  int(Format::Octahedral) == shared::FORMAT_OCTAHEDRAL,
+                  int(Format::Octahedral) == shared::FORMAT_OCTAHEDRAL && int(Format::Eac) == shared::FORMAT_EAC,
               "shared_constants.h FORMAT_* values");
 static_assert(int(Grid::Cell) == shared::GRID_CELL && int(Grid::Node) == shared::GRID_NODE,
               "shared_constants.h GRID_* values");

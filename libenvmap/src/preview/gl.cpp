@@ -206,7 +206,7 @@ private:
         const gpu::GlApi& g = gpu::gl();
         const EnvMap& base = chain.levels.front();
         const int levels = int(chain.levels.size()), faces = base.faceCount();
-        const bool cube = seamsOf(base.format()) == Seams::CubeEdges;  // a GL cube texture
+        const bool cube = isGlCubeTexture(base.format());
         gpu::Texture t = gpu::makeTexture(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D_ARRAY);
         // Cube: the levels are mip levels. 2D formats: layer k * faces + f holds face f of
         // level k with a one-texel border (lookup.glsl, faceLookup), no mip levels.

@@ -47,7 +47,7 @@ enum class Grid : std::uint8_t { Cell, Node };
 
 // The formats: each is one header of this folder whose `Mapping` struct holds every fact of
 // the format (envmap/formats.h lists them and turns a runtime Format into that type).
-enum class Format : std::uint8_t { Cube, LatLong, Sphere, Paraboloid, OctahedralEqualArea, Octahedral };
+enum class Format : std::uint8_t { Cube, LatLong, Sphere, Paraboloid, OctahedralEqualArea, Octahedral, Eac };
 
 // How the faces of a map sit in one or more files (layout.h packs and unpacks them). Which
 // layouts suit a format is one of the format's facts (Mapping::layouts).

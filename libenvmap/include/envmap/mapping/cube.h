@@ -42,41 +42,52 @@ inline constexpr int kFaces = 6;
 // Face name as exrenvmap writes it into file names: "+X", "-X", ...
 ENVMAP_API std::string_view faceName(int face);
 
-// direction -> (face, u, v). d need not be normalised.
-template <class T> FaceUV<T> toFace(Vec3<T> d) {
-    const T ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
-    if (!(std::isfinite(ax) && std::isfinite(ay) && std::isfinite(az))) return {PosX, T(0.5), T(0.5)};
+// The face of a direction and its table coordinates sc, tc and |ma| (ma = 0: the zero or a
+// non-finite vector, given the centre of +X).
+template <class T> struct FaceAxes {
     int face;
     T sc, tc, ma;
+};
+template <class T> FaceAxes<T> faceAxes(Vec3<T> d) {
+    const T ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
+    if (!(std::isfinite(ax) && std::isfinite(ay) && std::isfinite(az))) return {PosX, T(0), T(0), T(0)};
     if (ax >= ay && ax >= az) {
-        if (ax == T(0)) return {PosX, T(0.5), T(0.5)};
-        ma = ax;
-        if (d.x > T(0)) { face = PosX; sc = -d.z; tc = -d.y; }
-        else            { face = NegX; sc = d.z;  tc = -d.y; }
-    } else if (ay >= az) {
-        ma = ay;
-        if (d.y > T(0)) { face = PosY; sc = d.x; tc = d.z; }
-        else            { face = NegY; sc = d.x; tc = -d.z; }
-    } else {
-        ma = az;
-        if (d.z > T(0)) { face = PosZ; sc = d.x;  tc = -d.y; }
-        else            { face = NegZ; sc = -d.x; tc = -d.y; }
+        if (ax == T(0)) return {PosX, T(0), T(0), T(0)};
+        if (d.x > T(0)) return {PosX, -d.z, -d.y, ax};
+        return {NegX, d.z, -d.y, ax};
     }
+    if (ay >= az) {
+        if (d.y > T(0)) return {PosY, d.x, d.z, ay};
+        return {NegY, d.x, -d.z, ay};
+    }
+    if (d.z > T(0)) return {PosZ, d.x, -d.y, az};
+    return {NegZ, -d.x, -d.y, az};
+}
+
+// direction -> (face, u, v). d need not be normalised.
+template <class T> FaceUV<T> toFace(Vec3<T> d) {
+    const FaceAxes<T> f = faceAxes(d);
+    if (f.ma == T(0)) return {PosX, T(0.5), T(0.5)};
     // |sc|, |tc| <= ma, so the quotients lie in [-1, 1] exactly (IEEE division is monotone).
-    return {face, (sc / ma + T(1)) * T(0.5), (tc / ma + T(1)) * T(0.5)};
+    return {f.face, (f.sc / f.ma + T(1)) * T(0.5), (f.tc / f.ma + T(1)) * T(0.5)};
+}
+
+// The point ma * (the face's axis) + sc * (its s axis) + tc * (its t axis): the inverse of
+// faceAxes (with ma = 1, the point of the face whose table coordinates are sc, tc).
+template <class T> Vec3<T> pointOfFaceCoordinates(int face, T sc, T tc, T ma = T(1)) {
+    switch (face) {
+        case PosX: return {ma, -tc, -sc};
+        case NegX: return {-ma, -tc, sc};
+        case PosY: return {sc, ma, tc};
+        case NegY: return {sc, -ma, -tc};
+        case PosZ: return {sc, -tc, ma};
+        default:   return {-sc, -tc, -ma};
+    }
 }
 
 // (face, u, v) -> point on the cube surface [-1,1]^3 (not normalised). The inverse of toFace.
 template <class T> Vec3<T> toCubePoint(int face, T u, T v) {
-    const T sc = T(2) * u - T(1), tc = T(2) * v - T(1);
-    switch (face) {
-        case PosX: return {T(1), -tc, -sc};
-        case NegX: return {T(-1), -tc, sc};
-        case PosY: return {sc, T(1), tc};
-        case NegY: return {sc, T(-1), -tc};
-        case PosZ: return {sc, -tc, T(1)};
-        default:   return {-sc, -tc, T(-1)};
-    }
+    return pointOfFaceCoordinates(face, T(2) * u - T(1), T(2) * v - T(1));
 }
 
 // (face, u, v) -> unit direction.
@@ -102,6 +113,9 @@ struct Mapping : SquareFaces {
     // The value of OpenEXR's `envmap` attribute for this format ("" where ImfEnvmap has none).
     static constexpr const char* exrEnvmap = "cube";
     static constexpr bool rowsAlike = false;
+    // A GL cube texture samples the faces as they are (textureLod with a direction, OpenGL
+    // 4.5 section 8.13): the preview uploads them as one.
+    static constexpr bool glCubeTexture = true;
 
 
     // The smallest level of a mip chain (a 2 x 2 face: 45-degree texels).
@@ -109,6 +123,9 @@ struct Mapping : SquareFaces {
 
     template <class T> static FaceUV<T> toFace(Vec3<T> d) { return cube::toFace(d); }
     template <class T> static Vec3<T> toDirection(int face, T u, T v) { return cube::toDirection(face, u, v); }
+    // Formats with Seams::CubeEdges: a vector in the direction of (face, u, v), defined past
+    // the face's edges (here the face plane continued), for the texels beyond an edge.
+    template <class T> static Vec3<T> extendedPoint(int face, T u, T v) { return cube::toCubePoint(face, u, v); }
     template <class T> static bool inDomain(T u, T v) { return cube::inDomain(u, v); }
 
     // dOmega / (du dv): gnomonic, a = 2u-1, b = 2v-1, dOmega = da db / (1+a^2+b^2)^(3/2).

@@ -38,6 +38,9 @@
 //             P . (1, 1, +-1) = d, so the triple product of three vertices is d times twice
 //             their area in (s, t), exact in integers, and every vertex has the signs of its
 //             octant: the denominator's dot products are non-negative. No cancellation.
+//   eac       the cube's faces with corners at s = tan(pi a / 4): the same two triangles, whose
+//             numerator ds dt takes each width as sin(x1 - x0) / (cos x0 cos x1), x = pi a / 4,
+//             with x1 - x0 from the integers: no cancellation either.
 //   Disk texels that the rim cuts are split into quadrant pieces and each piece into a
 //   rectangle, a trapezoid under the chord of the rim and the circular segment over it. The
 //   sphere map's pieces are closed forms; the paraboloid's trapezoid and segment are
@@ -128,6 +131,12 @@ namespace octahedral {
 ENVMAP_API double spanSolidAngle(TexelSpan sx, TexelSpan sy);
 ENVMAP_API double texelSolidAngle(Grid g, int n, int x, int y);
 }  // namespace octahedral
+
+namespace eac {
+// Solid angle of the rectangle sx x sy of a face in the face angles a = 2u - 1, b = 2v - 1.
+ENVMAP_API double spanSolidAngle(TexelSpan sx, TexelSpan sy);
+ENVMAP_API double texelSolidAngle(Grid g, int n, int x, int y);  // the same on every face
+}  // namespace eac
 
 // Whether texel sx x sy of a disk format lies wholly inside, partly inside (the rim cuts it:
 // positive area on both sides) or wholly outside the unit disk. Exact (integer arithmetic).

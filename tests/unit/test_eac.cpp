@@ -1,0 +1,274 @@
+// The equi-angular cube map (mapping/eac.h): round trips, the relation to the cube's face
+// coordinates, values worked by hand, exact texel solid angles against numerical integration
+// and the 113-bit reference, the sqrt 2 ratio, lookups continuous across every edge and
+// corner, and the round trip at an equal texel budget against the cube's.
+#include <envmap/analyze.h>
+#include <envmap/convert.h>
+#include <envmap/envmap.h>
+#include <envmap/formats.h>
+#include <envmap/sampler.h>
+
+#include "solid_angle_reference.h"
+#include "support/analytic_env.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace envmap;
+using envmap::test::AnalyticEnv;
+using envmap::test::makeAnalytic;
+
+namespace {
+
+constexpr double kPiD = kPi<double>;
+
+// Random directions plus the cube's hard ones: the axes, edges, corners and points within
+// 1e-15 of an edge.
+std::vector<Vec3d> hardDirections(std::size_t random) {
+    std::vector<Vec3d> dirs;
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (std::size_t i = 0; i < random; ++i) dirs.push_back(glm::normalize(Vec3d(n(rng), n(rng), n(rng))));
+    for (double x : {-1.0, -0.5, 0.0, 0.5, 1.0})
+        for (double y : {-1.0, -0.3, 0.0, 0.3, 1.0})
+            for (double z : {-1.0, -0.7, 0.0, 0.7, 1.0})
+                if (x != 0 || y != 0 || z != 0) dirs.push_back(glm::normalize(Vec3d(x, y, z)));
+    for (double e : {1e-3, 1e-9, 1e-15}) {
+        dirs.push_back(glm::normalize(Vec3d(1, 1 - e, 0.2)));
+        dirs.push_back(glm::normalize(Vec3d(-1 + e, 0.4, -1)));
+        dirs.push_back(glm::normalize(Vec3d(1, 1 - e, 1)));
+    }
+    return dirs;
+}
+
+double angle(const Vec3d& a, const Vec3d& b) { return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)); }
+
+}  // namespace
+
+TEST(Eac, DirectionToFaceToDirectionRoundTripsInDoubleAndFloat) {
+    for (const Vec3d& d : hardDirections(20000)) {
+        const FaceUV<double> p = eac::toFace(d);
+        ASSERT_GE(p.u, 0.0);
+        ASSERT_LE(p.u, 1.0);
+        ASSERT_GE(p.v, 0.0);
+        ASSERT_LE(p.v, 1.0);
+        EXPECT_LT(angle(eac::toDirection(p.face, p.u, p.v), d), 4e-16) << d.x << " " << d.y << " " << d.z;
+        const FaceUV<float> pf = eac::toFace(Vec3f(d));
+        if (pf.face == p.face) {  // a direction on an edge may round to either face in float
+            EXPECT_NEAR(pf.u, p.u, 4e-7);
+            EXPECT_NEAR(pf.v, p.v, 4e-7);
+        }
+        EXPECT_LT(angle(Vec3d(eac::toDirection(pf.face, pf.u, pf.v)), d), 6e-7);
+    }
+}
+
+// The faces are the cube's (same face, GL orientation), with u = (4/pi atan(2 u_cube - 1) + 1) / 2.
+TEST(Eac, FacesAreTheCubesWithAngleCoordinates) {
+    for (const Vec3d& d : hardDirections(5000)) {
+        const FaceUV<double> c = cube::toFace(d), e = eac::toFace(d);
+        ASSERT_EQ(e.face, c.face);
+        EXPECT_NEAR(e.u, (4 / kPiD * std::atan(2 * c.u - 1) + 1) / 2, 1e-15);
+        EXPECT_NEAR(e.v, (4 / kPiD * std::atan(2 * c.v - 1) + 1) / 2, 1e-15);
+    }
+    // Worked by hand: 22.5 degrees from +Z towards +X is a quarter of the way across the face
+    // from its centre (u = 0.75; the cube has tan 22.5 = 0.414, u = 0.707); the face's edges
+    // and centre are where the cube's are.
+    const double t = kPiD / 8;
+    const FaceUV<double> p = eac::toFace(Vec3d(std::sin(t), 0, std::cos(t)));
+    EXPECT_EQ(p.face, cube::PosZ);
+    EXPECT_NEAR(p.u, 0.75, 1e-15);
+    EXPECT_NEAR(p.v, 0.5, 1e-15);
+    EXPECT_NEAR(cube::toFace(Vec3d(std::sin(t), 0, std::cos(t))).u, (std::tan(t) + 1) / 2, 1e-15);
+    const FaceUV<double> corner = eac::toFace(Vec3d(1, -1, 1));
+    EXPECT_EQ(corner.face, cube::PosX);
+    EXPECT_DOUBLE_EQ(corner.u, 0.0);
+    EXPECT_DOUBLE_EQ(corner.v, 1.0);
+    // Equal angles: the directions of texel centres along a face's centre line are pi / 2N apart.
+    const int n = 16;
+    for (int x = 0; x + 1 < n; ++x)
+        EXPECT_NEAR(angle(eac::toDirection(cube::PosZ, (x + 0.5) / n, 0.5), eac::toDirection(cube::PosZ, (x + 1.5) / n, 0.5)),
+                    kPiD / (2 * n), 1e-15);
+}
+
+// The texel beyond an edge continues the equal-angle spacing: the extended point half a
+// texel past the edge is the neighbour's first texel centre along the edge's normal.
+TEST(Eac, ExtendedPointContinuesTheAngleAcrossEdges) {
+    const int n = 8;
+    for (int y = 0; y < n; ++y) {
+        const double v = (y + 0.5) / n;
+        const FaceUV<double> p = eac::toFace(eac::extendedPoint(cube::PosZ, 1 + 0.5 / n, v));
+        EXPECT_EQ(p.face, cube::PosX);
+        EXPECT_NEAR(p.u, 0.5 / n, 1e-15);  // +X's u grows towards -Z: its first column
+    }
+    // Defined (finite, non-zero) far past the edges, as tiny faces' two-texel borders need.
+    for (double u : {-1.5, -1.0, -0.5, 1.5, 2.0, 2.5})
+        for (double v : {-1.0, 0.5, 2.0}) {
+            const Vec3d q = eac::extendedPoint(cube::NegY, u, v);
+            EXPECT_TRUE(std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z));
+            EXPECT_GT(glm::length(q), 0.0);
+        }
+}
+
+// Numerical integration of the mapping, each texel split into k x k geodesic quadrilaterals
+// between mapped corners (two van Oosterom-Strackee triangles each).
+double integrate(Grid g, int n, int x, int y, int k) {
+    const Vec2d bu = gridTexelBounds<double>(g, x, n), bv = gridTexelBounds<double>(g, y, n);
+    auto tri = [](const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+        const double det = std::abs(glm::dot(a, glm::cross(b, c)));
+        return 2 * std::atan2(det, 1 + glm::dot(a, b) + glm::dot(a, c) + glm::dot(b, c));
+    };
+    double sum = 0;
+    for (int j = 0; j < k; ++j)
+        for (int i = 0; i < k; ++i) {
+            const double u0 = bu.x + (bu.y - bu.x) * i / k, u1 = bu.x + (bu.y - bu.x) * (i + 1) / k;
+            const double v0 = bv.x + (bv.y - bv.x) * j / k, v1 = bv.x + (bv.y - bv.x) * (j + 1) / k;
+            const Vec3d a = eac::toDirection(cube::PosZ, u0, v0), b = eac::toDirection(cube::PosZ, u1, v0),
+                        c = eac::toDirection(cube::PosZ, u1, v1), d = eac::toDirection(cube::PosZ, u0, v1);
+            sum += tri(a, b, c) + tri(a, c, d);
+        }
+    return sum;
+}
+
+TEST(Eac, TexelSolidAnglesMatchIntegrationAndTheReference) {
+    for (Grid g : {Grid::Cell, Grid::Node})
+        for (int n : {1, 2, 3, 5, 8, 64}) {
+            long double total = 0;
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const double exact = texelSolidAngle(Format::Eac, g, n, 0, x, y);
+                    total += 6 * exact;
+                    // The same on every face.
+                    EXPECT_EQ(texelSolidAngle(Format::Eac, g, n, 5, x, y), exact);
+                    if (n <= 8 || (x % 7 == 0 && y % 5 == 0)) {
+                        // The quadrilaterals' chords lie on the texel's own great circles only
+                        // along its edges; inside they converge as O(1/k^2).
+                        EXPECT_NEAR(integrate(g, n, x, y, 64), exact, 1e-4 * exact)
+                            << toString(g) << " " << n << " (" << x << ", " << y << ")";
+                    }
+                    const double ref = double(reference::texelSolidAngle<reference::Quad>(Format::Eac, g, n, x, y));
+                    EXPECT_NEAR(exact, ref, 1e-14 * ref) << toString(g) << " " << n << " (" << x << ", " << y << ")";
+                }
+            EXPECT_NEAR(double(total), 4 * kPiD, 1e-12) << toString(g) << " " << n;
+        }
+    // Large faces: a few texels at the centre, the edges and the corners (the Quad reference
+    // cancels ~40 of its 113 bits there, the library's evaluation nothing).
+    for (int n : {4097, 65536})
+        for (int x : {0, 1, n / 4, n / 2 - 1, n / 2})
+            for (int y : {0, n / 3, n / 2, n - 1}) {
+                const double exact = texelSolidAngle(Format::Eac, Grid::Cell, n, 0, x, y);
+                const double ref = double(reference::texelSolidAngle<reference::Quad>(Format::Eac, Grid::Cell, n, x, y));
+                EXPECT_NEAR(exact, ref, 1e-14 * ref) << n << " (" << x << ", " << y << ")";
+            }
+}
+
+// Largest over smallest texel: sqrt 2 in the limit (face centre over edge middle), below it
+// at every finite size and closer as the size grows; the cube's tends to 3 sqrt 3.
+TEST(Eac, SolidAngleRatioTendsToSqrtTwo) {
+    double previous = 0;
+    for (int n : {16, 64, 256, 1024}) {
+        const SamplingStats s = analyzeSampling(Format::Eac, n, Grid::Cell);
+        EXPECT_NEAR(s.totalSolidAngle, 4 * kPiD, 1e-11);
+        EXPECT_LT(s.ratioMaxMin, std::sqrt(2.0)) << n;
+        EXPECT_GT(s.ratioMaxMin, previous) << n;
+        previous = s.ratioMaxMin;
+        // The largest texel is the centre one, the smallest the middle of an edge.
+        const double centre = texelSolidAngle(Format::Eac, Grid::Cell, n, 0, n / 2, n / 2);
+        const double edge = texelSolidAngle(Format::Eac, Grid::Cell, n, 0, 0, n / 2);
+        EXPECT_NEAR(s.maxSolidAngle, centre, 1e-12 * centre);
+        EXPECT_NEAR(s.minSolidAngle, edge, 1e-12 * edge);
+        const SamplingStats c = analyzeSampling(Format::Cube, n, Grid::Cell);
+        EXPECT_GT(c.ratioMaxMin, 3 * s.ratioMaxMin);
+    }
+    EXPECT_NEAR(previous, std::sqrt(2.0), 2e-3);
+    // The density's closed form against the exact texels (its integral over a texel).
+    const int n = 512;
+    for (int x : {0, 100, 255})
+        for (int y : {0, 37, 256}) {
+            const double u = (x + 0.5) / n, v = (y + 0.5) / n;
+            EXPECT_NEAR(solidAngleDensity(Format::Eac, u, v) / (double(n) * n), texelSolidAngle(Format::Eac, Grid::Cell, n, 0, x, y),
+                        2e-5 * texelSolidAngle(Format::Eac, Grid::Cell, n, 0, x, y));
+        }
+}
+
+// Bilinear lookups across every edge and corner of a map of random texels: the two (three)
+// faces give the same value as the direction approaches the edge (corner) from each side, as
+// on the cube (where a wrong border texel is a jump of a texel difference, ~0.3).
+TEST(Eac, LookupsAreContinuousAcrossEdgesAndCorners) {
+    for (Format fmt : {Format::Cube, Format::Eac})
+        for (int n : {8, 9}) {
+        EnvMap m(fmt, n, 1);
+        std::mt19937_64 rng(n);
+        std::uniform_real_distribution<float> uni(0.0f, 1.0f);
+        for (int f = 0; f < 6; ++f)
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) m.face(f).at(x, y)[0] = uni(rng);
+        for (Filter filter : {Filter::Bilinear}) {
+            const EnvSampler s(m, filter);
+            auto at = [&](const Vec3d& d) {
+                float out[1];
+                s.sample(d, out);
+                return double(out[0]);
+            };
+            double worst = 0;
+            const double e = 1e-8;
+            const Vec3d ax[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) {
+                    if (i == j) continue;
+                    const int k = 3 - i - j;
+                    for (double si : {-1.0, 1.0})
+                        for (double sj : {-1.0, 1.0})
+                            for (double t = -0.95; t < 0.96; t += 0.0731) {  // along the edge
+                                const Vec3d onEdge = si * ax[i] + sj * ax[j] + t * ax[k];
+                                const Vec3d across = si * ax[i] - sj * ax[j];
+                                worst = std::max(worst, std::abs(at(onEdge + e * across) - at(onEdge - e * across)));
+                            }
+                }
+            for (double x : {-1.0, 1.0})
+                for (double y : {-1.0, 1.0})
+                    for (double z : {-1.0, 1.0}) {
+                        const Vec3d c(x, y, z);
+                        const double a = at(c + Vec3d(e * x, 0, 0)), b = at(c + Vec3d(0, e * y, 0)), d = at(c + Vec3d(0, 0, e * z));
+                        worst = std::max({worst, std::abs(a - b), std::abs(a - d)});
+                    }
+            EXPECT_LT(worst, 1e-4) << toString(fmt) << n << " " << toString(filter);
+        }
+    }
+}
+
+// The smooth analytic environment sampled at the texel centres of a cube and of an
+// equi-angular cube of the same size, then looked up at random directions: the equi-angular
+// cube's error is of the cube's order (its worst texels, at the corners, are larger than the
+// cube's; its centre texels smaller), with each filter.
+TEST(Eac, ReconstructionErrorIsOfTheCubesOrderAtTheSameBudget) {
+    const AnalyticEnv env;
+    for (Filter filter : {Filter::Nearest, Filter::Bilinear, Filter::Bicubic}) {
+        double worst[2] = {}, mean[2] = {};
+        const Format formats[2] = {Format::Cube, Format::Eac};
+        for (int i = 0; i < 2; ++i) {
+            const EnvMap m = makeAnalytic(formats[i], 64, env);
+            const EnvSampler s(m, filter);
+            std::mt19937_64 rng(1);
+            std::normal_distribution<double> nd(0.0, 1.0);
+            const int samples = 100000;
+            for (int j = 0; j < samples; ++j) {
+                const Vec3d d = glm::normalize(Vec3d(nd(rng), nd(rng), nd(rng)));
+                float out[3];
+                s.sample(d, out);
+                for (int k = 0; k < 3; ++k) {
+                    const double r = std::abs(out[k] - env(d, k)) / std::abs(env(d, k));
+                    mean[i] += r / (3.0 * samples);
+                    worst[i] = std::max(worst[i], r);
+                }
+            }
+        }
+        std::printf("  %-8s cube worst %.3g mean %.3g; eac worst %.3g mean %.3g\n", std::string(toString(filter)).c_str(), worst[0],
+                    mean[0], worst[1], mean[1]);
+        EXPECT_GT(worst[1], 0.0);
+        EXPECT_LT(worst[1], 2.0 * worst[0]) << toString(filter);
+        EXPECT_LT(mean[1], 2.5 * mean[0]) << toString(filter);
+    }
+}
