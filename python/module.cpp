@@ -220,8 +220,9 @@ Mat3d rotationFrom(const std::optional<std::vector<double>>& rotate, const py::o
     double err = 0;
     for (int c = 0; c < 3; ++c)
         for (int r = 0; r < 3; ++r) err = std::max(err, std::abs(e[c][r]));
-    if (!(err < 1e-6) || !(glm::determinant(m) > 0))
-        throw Error(Error::Kind::Usage, "matrix is not a rotation (orthonormal, determinant +1)");
+    // A rotation or a reflection (determinant -1, as the CLI's --matrix): the conversion
+    // reads out(d) = in(M^T d), which needs M^T = M^-1 only.
+    if (!(err < 1e-6)) throw Error(Error::Kind::Usage, "matrix is not orthonormal (a rotation or a reflection: M^T M = I)");
     return m;
 }
 

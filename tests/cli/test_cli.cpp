@@ -506,3 +506,38 @@ TEST(Cli, ExrCompressionIsTheUsersChoiceAndLosslessOnesAgree) {
     EXPECT_NE(bad.err.find("none, rle, zips, zip"), std::string::npos) << bad.err;  // lists the valid names
     EXPECT_EQ(envmapRun("convert " + q(kSample) + " " + q(dir / "x.png") + " --to cube --size 8 --compression piz", dir).code, 2);
 }
+
+// --mirror and reflection matrices: --mirror x is the matrix diag(-1, 1, 1); on a cube
+// (nearest, the same size) mirroring x swaps the +X and -X faces with each face mirrored
+// left-right, texel for texel; mirroring twice gives the file back bit for bit; bad axes and
+// non-orthonormal matrices are usage errors.
+TEST(Cli, MirrorAndReflectionMatricesAreExact) {
+    TempDir dir;
+    const std::string base = " --to cube --size 16 --filter nearest --layout hstrip --quiet";
+    ASSERT_EQ(envmapRun("convert " + q(kSample) + " " + q(dir / "c.exr") + base, dir).code, 0);
+    ASSERT_EQ(envmapRun("convert " + q(dir / "c.exr") + " " + q(dir / "m.exr") + base + " --mirror x", dir).code, 0);
+    ASSERT_EQ(envmapRun("convert " + q(dir / "c.exr") + " " + q(dir / "mm.exr") + base + " --matrix -1,0,0,0,1,0,0,0,1", dir).code, 0);
+    ASSERT_EQ(envmapRun("convert " + q(dir / "m.exr") + " " + q(dir / "back.exr") + base + " --mirror X", dir).code, 0);
+    const EnvMap c = readEnvMap(dir / "c.exr"), m = readEnvMap(dir / "m.exr"), mm = readEnvMap(dir / "mm.exr"),
+                 back = readEnvMap(dir / "back.exr");
+    EXPECT_EQ(m.storage().pixels(), mm.storage().pixels());
+    EXPECT_EQ(back.storage().pixels(), c.storage().pixels());
+    const int n = 16, swapped[6] = {1, 0, 2, 3, 4, 5};
+    long mismatches = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                // +-X swap places, and every face is mirrored left-right: u runs along +-X on
+                // +-Y and +-Z, and along -+Z on +-X, which the swap turns round.
+                const int g = swapped[f];
+                const float* got = m.face(f).at(x, y);
+                const float* want = c.face(g).at(n - 1 - x, y);
+                for (int k = 0; k < 3; ++k) mismatches += got[k] != want[k];
+            }
+    EXPECT_EQ(mismatches, 0);
+    for (const char* bad : {"--mirror w", "--mirror xx", "--mirror ''", "--matrix 1,0,0,0,2,0,0,0,1"}) {
+        const Result r = envmapRun("convert " + q(dir / "c.exr") + " " + q(dir / "bad.exr") + base + " " + bad, dir);
+        EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+        EXPECT_FALSE(fs::exists(dir / "bad.exr")) << bad;
+    }
+}

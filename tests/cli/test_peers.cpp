@@ -190,15 +190,19 @@ TEST(PeerAgreement, CmgenSmoothMap) { checkAgreement("cmgen"); }
 // The octahedral maps of ffmpeg's v360 and cmgen, texel for texel: a direction-encoded
 // lat-long ((d + 1) / 2: v360 clips to [0, 1]) converted by each peer shows at every texel a
 // fixed relabelling of our `octahedral` texel direction (docs/conventions.md): ffmpeg
-// (z, -x, y), cmgen --no-mirror (z, y, x). Both are reflections of our pbrt-v4 frame.
+// (z, -x, y), cmgen --no-mirror (z, y, x). Both are reflections of our pbrt-v4 frame, so
+// `--from octahedral --matrix` with the relabelling's matrix (docs/conventions.md) reads
+// either peer's file as the environment it was made from: converted back to a lat-long, every
+// texel holds its own direction again (and without the matrix it does not).
 TEST(PeerOctahedral, PeersShowFixedRelabellingsOfOurTexelDirections) {
     struct Case {
         const char* peer;
         Vec3d (*relabel)(const Vec3d&);
-        double median;  // degrees, measured 0.10 (ffmpeg, bilinear), 0.26 (cmgen's filtered skybox)
+        const char* matrix;  // the relabelling, row-major
+        double median;       // degrees, measured 0.10 (ffmpeg, bilinear), 0.26 (cmgen's filtered skybox)
     };
-    const Case cases[] = {{"ffmpeg-v360", [](const Vec3d& d) { return Vec3d(d.z, -d.x, d.y); }, 0.2},
-                          {"cmgen", [](const Vec3d& d) { return Vec3d(d.z, d.y, d.x); }, 0.4}};
+    const Case cases[] = {{"ffmpeg-v360", [](const Vec3d& d) { return Vec3d(d.z, -d.x, d.y); }, "0,0,1,-1,0,0,0,1,0", 0.2},
+                          {"cmgen", [](const Vec3d& d) { return Vec3d(d.z, d.y, d.x); }, "0,0,1,0,1,0,1,0,0", 0.4}};
     for (const Case& c : cases) {
         if (!installed(c.peer)) {
             std::cout << "[ skipped  ] " << c.peer << " is not installed\n";
@@ -239,6 +243,31 @@ TEST(PeerOctahedral, PeersShowFixedRelabellingsOfOurTexelDirections) {
         std::cout << "[ octahedral ] " << c.peer << ": median " << median << " deg, 99th percentile " << p99 << " deg\n";
         EXPECT_LT(median, c.median);
         EXPECT_LT(p99, 4 * c.median);
+
+        // Read back with the matrix: each lat-long texel holds its own direction.
+        auto readBack = [&](const std::string& options) {
+            const auto r = test::runEnvmap("convert '" + out + "' '" + (dir / "back.exr") +
+                                               "' --from octahedral --to latlong --size 512 --quiet " + options,
+                                           dir);
+            EXPECT_EQ(r.code, 0) << r.err;
+            const EnvMap back = readEnvMap(dir / "back.exr");
+            std::vector<double> e;
+            for (int y = 8; y < 248; y += 3)  // away from the poles, where v360's clipped encoding bends
+                for (int x = 0; x < 512; x += 3) {
+                    const float* t = back.face(0).at(x, y);
+                    const Vec3d got3 = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
+                    const Vec3d want = faceToDirection(Format::LatLong, 0, gridCentre<double>(back.grid(), x, 512),
+                                                       gridCentre<double>(back.grid(), y, 256));
+                    e.push_back(std::acos(std::clamp(glm::dot(got3, want), -1.0, 1.0)) * 180 / kPi<double>);
+                }
+            std::sort(e.begin(), e.end());
+            return e[e.size() / 2];
+        };
+        const double withMatrix = readBack(std::string("--matrix ") + c.matrix), without = readBack("");
+        std::cout << "[ octahedral ] " << c.peer << " read back with --matrix " << c.matrix << ": median " << withMatrix
+                  << " deg (without: " << without << " deg)\n";
+        EXPECT_LT(withMatrix, 2 * c.median);
+        EXPECT_GT(without, 20.0);
     }
 }
 

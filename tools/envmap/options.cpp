@@ -47,11 +47,30 @@ std::vector<OptionSpec> rotationOptionSpecs() {
     return {
         {"rotate", true, "rotate the environment: yaw,pitch,roll in degrees (about +Y, +X, +Z); "
                          "for a sphere map this sets the viewer", "Y,P,R"},
-        {"matrix", true, "rotate by a 3x3 matrix, 9 numbers, row-major", "M"},
+        {"matrix", true, "rotate or reflect by a 3x3 orthonormal matrix (determinant +1 or -1), 9 numbers, row-major", "M"},
+        {"mirror", true, "mirror the environment across the planes normal to these axes (x, y, z, or several: xz), "
+                         "before --rotate or --matrix", "AXES"},
     };
 }
 
-Mat3d rotationFrom(const Args& a) {
+namespace {
+
+// --mirror AXES: diag(+-1), the listed axes negated.
+Mat3d mirrorFrom(const Args& a) {
+    Mat3d m(1.0);
+    if (!a.has("mirror")) return m;
+    const std::string axes = a.get("mirror");
+    if (axes.empty()) throw Error(Error::Kind::Usage, "--mirror needs axes: x, y, z or several (xz)");
+    for (char c : axes) {
+        const int i = c == 'x' || c == 'X' ? 0 : c == 'y' || c == 'Y' ? 1 : c == 'z' || c == 'Z' ? 2 : -1;
+        if (i < 0 || m[i][i] < 0)
+            throw Error(Error::Kind::Usage, "--mirror '" + axes + "': expected each of x, y, z at most once (as in xz)");
+        m[i][i] = -1.0;
+    }
+    return m;
+}
+
+Mat3d rotationOrMatrixFrom(const Args& a) {
     if (a.has("rotate") && a.has("matrix"))
         throw Error(Error::Kind::Usage, "--rotate and --matrix cannot be combined");
     if (a.has("rotate")) {
@@ -65,17 +84,22 @@ Mat3d rotationFrom(const Args& a) {
         Mat3d m;
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c) m[c][r] = v[r * 3 + c];
-        // Must be a rotation: orthonormal with determinant +1.
+        // A rotation or a reflection: orthonormal (so the determinant is +1 or -1). The
+        // conversion reads out(d) = in(M^T d), which needs M^T = M^-1 and nothing more.
         const Mat3d e = glm::transpose(m) * m - Mat3d(1.0);
         double err = 0;
         for (int c = 0; c < 3; ++c)
             for (int r = 0; r < 3; ++r) err = std::max(err, std::abs(e[c][r]));
-        if (!(err < 1e-6) || !(glm::determinant(m) > 0))
-            throw Error(Error::Kind::Usage, "--matrix is not a rotation (orthonormal, determinant +1)");
+        if (!(err < 1e-6))
+            throw Error(Error::Kind::Usage, "--matrix is not orthonormal (a rotation or a reflection: M^T M = I)");
         return m;
     }
     return Mat3d(1.0);
 }
+
+}  // namespace
+
+Mat3d rotationFrom(const Args& a) { return rotationOrMatrixFrom(a) * mirrorFrom(a); }
 
 std::vector<OptionSpec> outputOptionSpecs() {
     return {
