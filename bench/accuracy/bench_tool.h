@@ -10,6 +10,7 @@ namespace envmap::bench {
 
 // Entry points.
 int cmdAccuracy(const std::vector<std::string>& args);         // cmd_accuracy.cpp
+int cmdBudget(const std::vector<std::string>& args);           // cmd_budget.cpp
 int cmdSolidAngle(const std::vector<std::string>& args);       // cmd_solid_angle.cpp
 int cmdStabilityReport(const std::vector<std::string>& args);  // cmd_stability_report.cpp
 

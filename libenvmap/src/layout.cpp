@@ -28,7 +28,7 @@ namespace {
 
 // How a face sits in a packed image: the cell (in face units) and the transform applied to
 // the GL face when it is stored there.
-enum class Orient : std::uint8_t { Same, FlipX, FlipY, Rot180 };
+enum class Orient : std::uint8_t { Same, FlipX, FlipY, Rot180, Transpose, AntiTranspose };
 
 struct Cell {
     int cx, cy;
@@ -38,6 +38,11 @@ struct Cell {
 struct CubeLayoutDesc {
     int cellsX, cellsY;
     std::array<Cell, 6> cells;  // indexed by GL face +X, -X, +Y, -Y, +Z, -Z
+    int padX = 0, padY = 0;     // texels of padding left and right of the image, above and below each row of cells
+    int width(int n) const { return cellsX * n + 2 * padX; }
+    int height(int n) const { return cellsY * (n + 2 * padY); }
+    int cellX(const Cell& c, int n) const { return padX + c.cx * n; }
+    int cellY(const Cell& c, int n) const { return padY + c.cy * (n + 2 * padY); }
 };
 
 const CubeLayoutDesc* cubeLayout(Layout l) {
@@ -48,12 +53,18 @@ const CubeLayoutDesc* cubeLayout(Layout l) {
     static const CubeLayoutDesc hstrip{6, 1, {{{0, 0, O::Same}, {1, 0, O::Same}, {2, 0, O::Same}, {3, 0, O::Same}, {4, 0, O::Same}, {5, 0, O::Same}}}};
     static const CubeLayoutDesc vstrip{1, 6, {{{0, 0, O::Same}, {0, 1, O::Same}, {0, 2, O::Same}, {0, 3, O::Same}, {0, 4, O::Same}, {0, 5, O::Same}}}};
     static const CubeLayoutDesc exr{1, 6, {{{0, 0, O::FlipX}, {0, 1, O::FlipX}, {0, 2, O::FlipY}, {0, 3, O::FlipY}, {0, 4, O::FlipX}, {0, 5, O::FlipX}}}};
+    // ffmpeg's v360 `eac` (libavfilter/vf_v360.c, xyz_to_eac: pixel_pad = 2, the faces'
+    // texels at (u_face + u) (1 - 2 u_pad) / 3 + u_pad across and v (1/2 - 2 v_pad) + v_pad +
+    // v_face / 2 down), learnt with a direction map (tests/cli/test_peers.cpp): top row
+    // +X +Z -X mirrored left-right, bottom row -Y and +Y transposed, -Z anti-transposed.
+    static const CubeLayoutDesc eac3x2{3, 2, {{{0, 0, O::FlipX}, {2, 0, O::FlipX}, {2, 1, O::Transpose}, {0, 1, O::Transpose}, {1, 0, O::FlipX}, {1, 1, O::AntiTranspose}}}, 2, 2};
     switch (l) {
         case Layout::HCross: return &hcross;
         case Layout::VCross: return &vcross;
         case Layout::HStrip: return &hstrip;
         case Layout::VStrip: return &vstrip;
         case Layout::ExrCube: return &exr;
+        case Layout::Eac3x2: return &eac3x2;
         default: return nullptr;
     }
 }
@@ -65,6 +76,8 @@ inline void sourceTexel(Orient o, int n, int x, int y, int& sx, int& sy) {
         case Orient::FlipX: sx = n - 1 - x; sy = y; break;
         case Orient::FlipY: sx = x; sy = n - 1 - y; break;
         case Orient::Rot180: sx = n - 1 - x; sy = n - 1 - y; break;
+        case Orient::Transpose: sx = y; sy = x; break;
+        case Orient::AntiTranspose: sx = n - 1 - y; sy = n - 1 - x; break;
     }
 }
 
@@ -104,9 +117,9 @@ std::optional<int> layoutFaceSize(Format format, Layout l, int width, int height
     }
     if (l == Layout::SideBySide) return w == 2 * h ? std::optional<int>(height) : std::nullopt;
     const CubeLayoutDesc* d = cubeLayout(l);
-    if (!d || w % d->cellsX != 0) return std::nullopt;
-    const std::int64_t n = w / d->cellsX;
-    return n > 0 && n * d->cellsY == h ? std::optional<int>(int(n)) : std::nullopt;
+    if (!d || w <= 2 * d->padX || (w - 2 * d->padX) % d->cellsX != 0) return std::nullopt;
+    const std::int64_t n = (w - 2 * d->padX) / d->cellsX;
+    return n > 0 && d->cellsY * (n + 2 * d->padY) == h ? std::optional<int>(int(n)) : std::nullopt;
 }
 
 // The shape of a single-image map, for messages: "2N x N (width twice the height)".
@@ -142,10 +155,26 @@ Image packLayout(const EnvMap& map, Layout layout) {
                     "layout exr is OpenEXR's cube, whose texel centres lie on the face edges (grid node); "
                     "this map has grid cell (convert it with grid node)");
     const CubeLayoutDesc* d = cubeLayout(layout);
-    Image out(d->cellsX * w, d->cellsY * w, c);  // unused cells stay zero
+    Image out(d->width(w), d->height(w), c);  // unused cells stay zero
     for (int i = 0; i < 6; ++i) {
         const Cell& cell = d->cells[std::size_t(i)];
-        moveFace(map.face(i), out.view().sub(cell.cx * w, cell.cy * w, w, w), cell.orient);
+        moveFace(map.face(i), out.view().sub(d->cellX(cell, w), d->cellY(cell, w), w, w), cell.orient);
+    }
+    if (d->padX > 0 || d->padY > 0) {
+        // Padding repeats the nearest texel of its row of cells (the image's edge columns and
+        // each row's top and bottom rows), as a clamp-to-edge read of it would.
+        for (int row = 0; row < d->cellsY; ++row) {
+            const int y0 = d->padY + row * (w + 2 * d->padY), y1 = y0 + w - 1;
+            for (int y = y0; y <= y1; ++y)
+                for (int p = 0; p < d->padX; ++p) {
+                    std::memcpy(out.at(p, y), out.at(d->padX, y), sizeof(float) * std::size_t(c));
+                    std::memcpy(out.at(out.width() - 1 - p, y), out.at(out.width() - 1 - d->padX, y), sizeof(float) * std::size_t(c));
+                }
+            for (int p = 1; p <= d->padY; ++p) {
+                std::memcpy(out.at(0, y0 - p), out.at(0, y0), sizeof(float) * std::size_t(out.width()) * std::size_t(c));
+                std::memcpy(out.at(0, y1 + p), out.at(0, y1), sizeof(float) * std::size_t(out.width()) * std::size_t(c));
+            }
+        }
     }
     return out;
 }
@@ -178,15 +207,20 @@ EnvMap unpackLayout(ConstImageView image, Format format, Layout layout, Grid gri
             break;
         default: {
             const CubeLayoutDesc* d = cubeLayout(layout);
-            const int n = w / d->cellsX;
-            if (n <= 0 || n * d->cellsX != w || n * d->cellsY != h)
-                throw Error(Error::Kind::Input,
-                            layoutMismatch(format, layout, w, h,
-                                           std::to_string(d->cellsX) + "N x " + std::to_string(d->cellsY) + "N"));
+            const std::optional<int> fn = layoutFaceSize(format, layout, w, h);
+            if (!fn) {
+                auto dim = [](int cells, int pad) {
+                    return std::to_string(cells) + "N" + (pad ? " + " + std::to_string(pad) : std::string());
+                };
+                throw Error(Error::Kind::Input, layoutMismatch(format, layout, w, h,
+                                                               dim(d->cellsX, 2 * d->padX) + " x " +
+                                                                   dim(d->cellsY, 2 * d->cellsY * d->padY)));
+            }
+            const int n = *fn;
             map = EnvMap(format, n, image.channels, grid);
             for (int i = 0; i < 6; ++i) {
                 const Cell& cell = d->cells[std::size_t(i)];
-                moveFace(image.sub(cell.cx * n, cell.cy * n, n, n), map.face(i), cell.orient);
+                moveFace(image.sub(d->cellX(cell, n), d->cellY(cell, n), n, n), map.face(i), cell.orient);
             }
         }
     }

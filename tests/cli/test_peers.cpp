@@ -272,3 +272,49 @@ TEST(PeerOctahedral, PeersShowFixedRelabellingsOfOurTexelDirections) {
 }
 
 }  // namespace
+
+namespace {
+
+// ffmpeg's v360 `eac` at (3N + 4) x (2N + 8), read with --from eac (its padded frame is
+// detected from the shape): every texel of our equi-angular cube holds its own direction, and
+// the map read back as a lat-long is the direction map it was made from.
+TEST(PeerEac, FfmpegsEquiAngularCubeReadsAsOurs) {
+    if (!installed("ffmpeg-v360")) {
+        std::cout << "[ skipped  ] ffmpeg is not installed\n";
+        return;
+    }
+    test::TempDir dir;
+    EnvMap src = directions(Format::LatLong, 1024);
+    for (float& v : src.storage().pixels()) v = 0.5f * (v + 1.0f);
+    writeEnvMap(src, dir / "dirs.exr");
+    const int n = 96;
+    const std::string cmd = "ffmpeg -hide_banner -nostdin -loglevel error -y -i '" + (dir / "dirs.exr") +
+                            "' -vf v360=input=e:output=eac:interp=line:w=" + std::to_string(3 * n + 4) +
+                            ":h=" + std::to_string(2 * n + 8) + " -pix_fmt gbrpf32le -frames:v 1 -update 1 '" +
+                            (dir / "eac.exr") + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const auto info = test::runEnvmap("info '" + (dir / "eac.exr") + "' --from eac", dir);
+    ASSERT_EQ(info.code, 0) << info.err;
+    EXPECT_NE(info.out.find("eac3x2"), std::string::npos) << info.out;
+    ReadOptions ro;
+    ro.format = Format::Eac;
+    const EnvMap got = readEnvMap(dir / "eac.exr", ro);
+    ASSERT_EQ(got.faceWidth(), n);
+    std::vector<double> err;
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; y += 2)
+            for (int x = 0; x < n; x += 2) {
+                const float* t = got.face(f).at(x, y);
+                const Vec3d peer = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
+                const Vec3d ours = faceToDirection(Format::Eac, f, (x + 0.5) / n, (y + 0.5) / n);
+                err.push_back(std::acos(std::clamp(glm::dot(peer, ours), -1.0, 1.0)) * 180 / kPi<double>);
+            }
+    std::sort(err.begin(), err.end());
+    const double median = err[err.size() / 2], p99 = err[err.size() * 99 / 100];
+    std::cout << "[ eac ] ffmpeg-v360 eac read as ours: median " << median << " deg, 99th percentile " << p99 << " deg\n";
+    // A texel is 0.94 degrees at the face centre; the lat-long source's texels 0.35.
+    EXPECT_LT(median, 0.2);
+    EXPECT_LT(p99, 0.8);
+}
+
+}  // namespace

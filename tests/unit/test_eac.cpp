@@ -6,6 +6,7 @@
 #include <envmap/convert.h>
 #include <envmap/envmap.h>
 #include <envmap/formats.h>
+#include <envmap/layout.h>
 #include <envmap/sampler.h>
 
 #include "solid_angle_reference.h"
@@ -13,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -271,4 +273,50 @@ TEST(Eac, ReconstructionErrorIsOfTheCubesOrderAtTheSameBudget) {
         EXPECT_LT(worst[1], 2.0 * worst[0]) << toString(filter);
         EXPECT_LT(mean[1], 2.5 * mean[0]) << toString(filter);
     }
+}
+
+// ffmpeg's padded 3x2 frame: (3N + 4) x (2N + 8), packing and unpacking are inverse texel
+// moves, each face lands in its cell with its orientation, the padding repeats the nearest
+// face texel, and a wrong shape is refused with the shape it needed.
+TEST(Eac, Eac3x2LayoutIsYouTubesPaddedFrame) {
+    const int n = 5;
+    EnvMap m(Format::Eac, n, 1);
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) m.face(f).at(x, y)[0] = float(100 * f + 10 * y + x);
+    const Image img = packLayout(m, Layout::Eac3x2);
+    ASSERT_EQ(img.width(), 3 * n + 4);
+    ASSERT_EQ(img.height(), 2 * n + 8);
+    const EnvMap back = unpackLayout(img.view(), Format::Eac, Layout::Eac3x2);
+    EXPECT_EQ(back.storage().pixels(), m.storage().pixels());
+    // +Z in the top middle, mirrored left-right; -Y bottom left, transposed.
+    EXPECT_EQ(img.at(2 + n + 0, 2)[0], m.face(cube::PosZ).at(n - 1, 0)[0]);
+    EXPECT_EQ(img.at(2 + 1, 2 + n + 4 + 3)[0], m.face(cube::NegY).at(3, 1)[0]);
+    EXPECT_EQ(img.at(2 + 2 * n + 4, 2 + n + 4)[0], m.face(cube::PosY).at(0, 4)[0]);  // +Y bottom right, transposed
+    // Padding: the image's edge columns and each row's top and bottom rows repeat their neighbour.
+    for (int y = 0; y < img.height(); ++y) {
+        EXPECT_EQ(img.at(0, y)[0], img.at(1, y)[0]);
+        EXPECT_EQ(img.at(1, y)[0], img.at(2, y)[0]);
+        EXPECT_EQ(img.at(img.width() - 1, y)[0], img.at(img.width() - 2, y)[0]);
+    }
+    for (int x = 0; x < img.width(); ++x) {
+        EXPECT_EQ(img.at(x, 0)[0], img.at(x, 2)[0]);
+        EXPECT_EQ(img.at(x, n + 3)[0], img.at(x, n + 1)[0]);
+        EXPECT_EQ(img.at(x, n + 4)[0], img.at(x, n + 6)[0]);
+        EXPECT_EQ(img.at(x, 2 * n + 7)[0], img.at(x, 2 * n + 5)[0]);
+    }
+    const auto d = detectLayout(3 * n + 4, 2 * n + 8, Format::Eac);
+    ASSERT_TRUE(d.has_value());
+    EXPECT_EQ(d->layout, Layout::Eac3x2);
+    EXPECT_FALSE(detectLayout(3 * n + 4, 2 * n + 8).has_value());  // not without --from eac
+    const Image wrong(3 * n, 2 * n, 1);
+    try {
+        unpackLayout(wrong.view(), Format::Eac, Layout::Eac3x2);
+        ADD_FAILURE() << "a 3N x 2N image was read as eac3x2";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Input);
+        EXPECT_NE(std::string(e.what()).find("3N + 4 x 2N + 8"), std::string::npos) << e.what();
+    }
+    // Only the equi-angular cube has this frame.
+    EXPECT_THROW(packLayout(EnvMap(Format::Cube, n, 1), Layout::Eac3x2), Error);
 }

@@ -13,7 +13,7 @@ namespace envmap::cli {
 std::vector<OptionSpec> readOptionSpecs() {
     return {
         {"from", true, "input format if it cannot be detected: " + formatChoices(), "F"},
-        {"in-layout", true, "input layout: auto|single|sidebyside|separate|hcross|vcross|hstrip|vstrip|exr", "L"},
+        {"in-layout", true, "input layout: auto|single|sidebyside|separate|hcross|vcross|hstrip|vstrip|exr|eac3x2", "L"},
         {"in-grid", true, "input texel grid: cell (GL) | node (OpenEXR envmap)", "G"},
         {"in-colorspace", true, "colour space of an 8/16-bit input (default: from the file, else sRGB)", "CS"},
     };

@@ -33,7 +33,7 @@ inline constexpr ModeName<Layout> kLayoutNames[] = {
     {"auto", Layout::Auto},       {"single", Layout::Single}, {"sidebyside", Layout::SideBySide},
     {"separate", Layout::Separate}, {"hcross", Layout::HCross}, {"vcross", Layout::VCross},
     {"hstrip", Layout::HStrip},   {"vstrip", Layout::VStrip}, {"exr", Layout::ExrCube},
-    {"faces", Layout::Separate},  {"exrcube", Layout::ExrCube}};
+    {"eac3x2", Layout::Eac3x2},   {"faces", Layout::Separate},  {"exrcube", Layout::ExrCube}};
 constexpr std::span<const ModeName<Layout>> modeNames(Layout) { return kLayoutNames; }
 constexpr std::string_view modeKind(Layout) { return "layout"; }
 

@@ -8,6 +8,9 @@
 //                                -Z (rotated 180)    same order, down     -Y   ±Y: top-bottom)
 //                                                                         +Z  relative to GL, and
 //                                                                         -Z  Grid::Node texels
+//   Eac3x2 ((3N + 4) x (2N + 8), equi-angular cubes: YouTube's frame as ffmpeg's v360 `eac`
+//   writes it): +X +Z -X above -Y -Z +Y, two texels of padding (written as the nearest
+//   face texel) left and right of the image and above and below each row of faces.
 // Unused cells of a cross are written as zero. Paraboloid SideBySide is front | back.
 #pragma once
 

@@ -62,6 +62,8 @@ enum class Layout : std::uint8_t {
     VStrip,      // cube: 1x6 strip, GL orientation
     ExrCube,     // cube: OpenEXR's 1x6 strip with ImfEnvmap CubeMap face orientation and
                  // Grid::Node; written with envmap = cube (default for EXR cube files)
+    Eac3x2,      // eac: the 3x2 frame of YouTube's equi-angular cube as ffmpeg's v360 writes
+                 // it, (3N + 4) x (2N + 8) with two texels of padding around each face row
 };
 
 // How a format's faces continue past their edges and rims: which reconstruction rule the

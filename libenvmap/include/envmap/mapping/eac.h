@@ -105,17 +105,19 @@ struct Mapping : SquareFaces {
     static double cubeEquivalent(int size) { return size; }
     static int sizeForCubeEquivalent(double e) { return std::max(1, int(std::lround(e))); }
 
-    // The cube's layouts (GL face orientation), never detected from the shape alone: a 4:3
-    // image is a cube map unless the file's envmap:format tag or --from says eac. OpenEXR's
-    // cube layout is left out: its envmap attribute would tell readers it is a cube.
-    static constexpr std::array<Layout, 4> shapeLayouts{Layout::HCross, Layout::VCross, Layout::HStrip, Layout::VStrip};
+    // The cube's layouts (GL face orientation) and ffmpeg's padded 3x2 frame, never detected
+    // from the shape alone: a 4:3 image is a cube map unless the file's envmap:format tag or
+    // --from says eac. OpenEXR's cube layout is left out: its envmap attribute would tell
+    // readers it is a cube.
+    static constexpr std::array<Layout, 5> shapeLayouts{Layout::HCross, Layout::VCross, Layout::HStrip, Layout::VStrip,
+                                                        Layout::Eac3x2};
     static constexpr std::array<Layout, 1> otherLayouts{Layout::Separate};
     static constexpr bool detectedByShape = false;
     static Layout defaultLayout(bool) { return Layout::HCross; }
     static constexpr std::array<std::string_view, 6> faceNames = cube::Mapping::faceNames;
     static constexpr const char* shapes =
-        "an equi-angular cube map is 4N x 3N (hcross), 3N x 4N (vcross), 6N x N (hstrip), N x 6N (vstrip) or six "
-        "N x N files named with '%'";
+        "an equi-angular cube map is 4N x 3N (hcross), 3N x 4N (vcross), 6N x N (hstrip), N x 6N (vstrip), "
+        "(3N + 4) x (2N + 8) (eac3x2: YouTube's and ffmpeg's) or six N x N files named with '%'";
 };
 
 }  // namespace envmap::eac
