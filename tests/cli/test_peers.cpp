@@ -268,6 +268,32 @@ TEST(PeerOctahedral, PeersShowFixedRelabellingsOfOurTexelDirections) {
                   << " deg (without: " << without << " deg)\n";
         EXPECT_LT(withMatrix, 2 * c.median);
         EXPECT_GT(without, 20.0);
+
+        // Written for ffmpeg with the transpose (the inverse relabelling), ffmpeg's own
+        // octahedron reader turns our map back into the direction map.
+        if (std::string(c.peer) != "ffmpeg-v360") continue;
+        const auto w = test::runEnvmap("convert '" + (dir / "dirs.exr") + "' '" + (dir / "for_ffmpeg.exr") +
+                                           "' --to octahedral --size 256 --quiet --matrix 0,-1,0,0,0,1,1,0,0",
+                                       dir);
+        ASSERT_EQ(w.code, 0) << w.err;
+        const std::string back = "ffmpeg -hide_banner -nostdin -loglevel error -y -i '" + (dir / "for_ffmpeg.exr") +
+                                 "' -vf v360=input=octahedron:output=e:interp=line:w=512:h=256 -pix_fmt gbrpf32le -frames:v 1 "
+                                 "-update 1 '" + (dir / "ffback.exr") + "'";
+        ASSERT_EQ(std::system(back.c_str()), 0) << back;
+        ReadOptions ll;
+        ll.format = Format::LatLong;
+        const EnvMap fb = readEnvMap(dir / "ffback.exr", ll);
+        std::vector<double> e;
+        for (int y = 8; y < 248; y += 3)
+            for (int x = 0; x < 512; x += 3) {
+                const float* t = fb.face(0).at(x, y);
+                const Vec3d got3 = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
+                const Vec3d want = faceToDirection(Format::LatLong, 0, (x + 0.5) / 512, (y + 0.5) / 256);
+                e.push_back(std::acos(std::clamp(glm::dot(got3, want), -1.0, 1.0)) * 180 / kPi<double>);
+            }
+        std::sort(e.begin(), e.end());
+        std::cout << "[ octahedral ] written for ffmpeg, read by ffmpeg: median " << e[e.size() / 2] << " deg\n";
+        EXPECT_LT(e[e.size() / 2], 0.5);  // two bilinear resamplings (ours to 256, ffmpeg's to 512): measured 0.36
     }
 }
 
@@ -315,6 +341,30 @@ TEST(PeerEac, FfmpegsEquiAngularCubeReadsAsOurs) {
     // A texel is 0.94 degrees at the face centre; the lat-long source's texels 0.35.
     EXPECT_LT(median, 0.2);
     EXPECT_LT(p99, 0.8);
+
+    // Written with --layout eac3x2, ffmpeg's eac reader gives the direction map back.
+    const auto w = test::runEnvmap("convert '" + (dir / "dirs.exr") + "' '" + (dir / "ours.exr") +
+                                       "' --to eac --size " + std::to_string(n) + " --layout eac3x2 --quiet",
+                                   dir);
+    ASSERT_EQ(w.code, 0) << w.err;
+    const std::string back = "ffmpeg -hide_banner -nostdin -loglevel error -y -i '" + (dir / "ours.exr") +
+                             "' -vf v360=input=eac:output=e:interp=line:w=512:h=256 -pix_fmt gbrpf32le -frames:v 1 -update 1 '" +
+                             (dir / "ffback.exr") + "'";
+    ASSERT_EQ(std::system(back.c_str()), 0) << back;
+    ReadOptions ll;
+    ll.format = Format::LatLong;
+    const EnvMap fb = readEnvMap(dir / "ffback.exr", ll);
+    std::vector<double> e;
+    for (int y = 8; y < 248; y += 3)
+        for (int x = 0; x < 512; x += 3) {
+            const float* t = fb.face(0).at(x, y);
+            const Vec3d got3 = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
+            const Vec3d want = faceToDirection(Format::LatLong, 0, (x + 0.5) / 512, (y + 0.5) / 256);
+            e.push_back(std::acos(std::clamp(glm::dot(got3, want), -1.0, 1.0)) * 180 / kPi<double>);
+        }
+    std::sort(e.begin(), e.end());
+    std::cout << "[ eac ] written as eac3x2, read by ffmpeg: median " << e[e.size() / 2] << " deg\n";
+    EXPECT_LT(e[e.size() / 2], 0.5);
 }
 
 }  // namespace
