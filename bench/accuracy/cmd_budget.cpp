@@ -9,7 +9,9 @@
 //             reductions) and back onto its own grid (bilinear), against itself: the median of
 //             |a - b| / (|b| + 0.01) over every texel channel (robust to the sun, whose blur
 //             would dominate a mean) and the solid-angle-weighted energy ratio. The round trip
-//             charges the format twice, the same for every format.
+//             charges the format twice, the same for every format. Budgets above a photograph's
+//             own texel count are not measured on it (an enlargement and its reduction back
+//             come out nearly exact and measure nothing).
 //   time      the conversion from the photograph into the format (in process, kernel only, no
 //             file I/O; the median of 3 runs on all threads), in milliseconds.
 #include "bench_tool.h"
@@ -179,10 +181,13 @@ int cmdBudget(const std::vector<std::string>& argv) {
                      "(bilinear) | photo median rel. (nearest / bilinear / bicubic / area) | photo energy (area) | "
                      "ms (bilinear / area) |\n|---|---|---|---|---|---|---|---|---|\n";
     std::string tsv = "budget\tformat\tsize\ttexels\tfilter\tanalytic_mean\tanalytic_p999\tphoto_median\tphoto_energy\tmtexels_per_s\n";
-    // The plot: bilinear analytic mean error against the budget, one line per format.
-    plot::Panel panel{"analytic environment, bilinear lookups", "texel budget", "log10 mean relative error", true, {}};
-    for (std::size_t fi = 0; fi < kAllFormats.size(); ++fi)
-        panel.series.push_back({std::string(toString(kAllFormats[fi])), {}, {}, plot::seriesColour(int(fi))});
+    // The plot: the analytic mean error against the budget as digits (-log10; higher is
+    // better), bilinear and bicubic, one line per format.
+    plot::Panel panels[2] = {{"analytic environment, bilinear lookups", "texel budget", "-log10 mean relative error", true, {}, 170},
+                             {"analytic environment, bicubic lookups", "texel budget", "-log10 mean relative error", true, {}, 170}};
+    for (plot::Panel& panel : panels)
+        for (std::size_t fi = 0; fi < kAllFormats.size(); ++fi)
+            panel.series.push_back({std::string(toString(kAllFormats[fi])), {}, {}, plot::seriesColour(int(fi))});
     for (std::int64_t budget : budgets)
         for (std::size_t fi = 0; fi < kAllFormats.size(); ++fi) {
             const Format f = kAllFormats[fi];
@@ -192,26 +197,35 @@ int cmdBudget(const std::vector<std::string>& argv) {
             AnalyticError ae[3];
             for (int i = 0; i < 3; ++i) ae[i] = analyticError(m, kPointFilters[i], env, dirs);
             RoundTrip rt[4];
+            std::vector<const EnvMap*> reduced;  // the photographs this budget reduces
+            for (const EnvMap& p : photos)
+                if (double(p.texelCount()) >= double(budget)) reduced.push_back(&p);
             for (int i = 0; i < 4; ++i) {
                 RoundTrip sum;
                 sum.median = sum.energy = sum.seconds = sum.mtexelsPerSecond = 0;
-                for (const EnvMap& p : photos) {
+                for (const EnvMap* pp : reduced) {
+                    const EnvMap& p = *pp;
                     const RoundTrip r = roundTrip(p, f, size, kAllFilters[i], threads);
-                    sum.median += r.median / double(photos.size());
-                    sum.energy += r.energy / double(photos.size());
-                    sum.seconds += r.seconds / double(photos.size());
-                    sum.mtexelsPerSecond += r.mtexelsPerSecond / double(photos.size());
+                    sum.median += r.median / double(reduced.size());
+                    sum.energy += r.energy / double(reduced.size());
+                    sum.seconds += r.seconds / double(reduced.size());
+                    sum.mtexelsPerSecond += r.mtexelsPerSecond / double(reduced.size());
                 }
-                rt[i] = photos.empty() ? RoundTrip{} : sum;
+                rt[i] = sum;
             }
+            const bool photo = !reduced.empty();
+            auto ph = [&](const std::string& v) { return photo ? v : std::string("—"); };
             const std::int64_t texels = texelCount(f, size);
-            panel.series[fi].x.push_back(double(texels));
-            panel.series[fi].y.push_back(std::log10(ae[1].mean));
+            for (int i = 0; i < 2; ++i) {
+                panels[i].series[fi].x.push_back(double(texels));
+                panels[i].series[fi].y.push_back(-std::log10(ae[1 + i].mean));
+            }
             md += "| " + std::to_string(budget) + " | " + std::string(toString(f)) + " | " + std::to_string(size) + " | " +
                   std::to_string(texels) + " | " + g3(ae[0].mean) + " / " + g3(ae[1].mean) + " / " + g3(ae[2].mean) + " | " +
-                  g3(ae[1].p999) + " | " + g3(rt[0].median) + " / " + g3(rt[1].median) + " / " + g3(rt[2].median) + " / " +
-                  g3(rt[3].median) + " | " + fixed5(rt[3].energy) + " | " + g3(1e3 * rt[1].seconds) + " / " +
-                  g3(1e3 * rt[3].seconds) + " |\n";
+                  g3(ae[1].p999) + " | " +
+                  ph(g3(rt[0].median) + " / " + g3(rt[1].median) + " / " + g3(rt[2].median) + " / " + g3(rt[3].median)) +
+                  " | " + ph(fixed5(rt[3].energy)) + " | " + ph(g3(1e3 * rt[1].seconds) + " / " + g3(1e3 * rt[3].seconds)) +
+                  " |\n";
             for (int i = 0; i < 4; ++i) {
                 const bool point = i < 3;
                 nlohmann::json row = {{"budget", budget},
@@ -221,15 +235,15 @@ int cmdBudget(const std::vector<std::string>& argv) {
                                       {"filter", toString(kAllFilters[i])},
                                       {"analytic_mean_rel", point ? nlohmann::json(ae[i].mean) : nlohmann::json(nullptr)},
                                       {"analytic_p999_rel", point ? nlohmann::json(ae[i].p999) : nlohmann::json(nullptr)},
-                                      {"photo_median_rel", rt[i].median},
-                                      {"photo_energy_ratio", rt[i].energy},
-                                      {"seconds", rt[i].seconds},
-                                      {"mtexels_per_second", rt[i].mtexelsPerSecond}};
+                                      {"photo_median_rel", photo ? nlohmann::json(rt[i].median) : nlohmann::json(nullptr)},
+                                      {"photo_energy_ratio", photo ? nlohmann::json(rt[i].energy) : nlohmann::json(nullptr)},
+                                      {"seconds", photo ? nlohmann::json(rt[i].seconds) : nlohmann::json(nullptr)},
+                                      {"mtexels_per_second", photo ? nlohmann::json(rt[i].mtexelsPerSecond) : nlohmann::json(nullptr)}};
                 rows.push_back(row);
                 tsv += std::to_string(budget) + "\t" + std::string(toString(f)) + "\t" + std::to_string(size) + "\t" +
                        std::to_string(texels) + "\t" + std::string(toString(kAllFilters[i])) + "\t" +
-                       (point ? g3(ae[i].mean) : "") + "\t" + (point ? g3(ae[i].p999) : "") + "\t" + g3(rt[i].median) + "\t" +
-                       g3(rt[i].energy) + "\t" + g3(rt[i].mtexelsPerSecond) + "\n";
+                       (point ? g3(ae[i].mean) : "") + "\t" + (point ? g3(ae[i].p999) : "") + "\t" + (photo ? g3(rt[i].median) : "") + "\t" +
+                       (photo ? g3(rt[i].energy) : "") + "\t" + (photo ? g3(rt[i].mtexelsPerSecond) : "") + "\n";
             }
             if (!a.has("json"))
                 std::cerr << "  " << budget << " " << toString(f) << " " << size << ": bilinear " << g3(ae[1].mean) << "\n";
@@ -242,7 +256,7 @@ int cmdBudget(const std::vector<std::string>& argv) {
         };
         save("budget.md", md);
         save("budget.tsv", tsv);
-        const Image img = plot::linePlot({panel}, 720, 460, "every format at equal texel budgets (cell grid)");
+        const Image img = plot::linePlot({panels[0], panels[1]}, 720, 460, "every format at equal texel budgets (cell grid)");
         writeImage(img, out + "/budget.png");
     }
     if (a.has("json")) printJson({{"budget", rows}});

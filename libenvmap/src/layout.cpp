@@ -262,7 +262,7 @@ std::vector<std::string> separateFaceNames(Format format) {
     });
     if (names.empty())
         throw Error(Error::Kind::Usage, "a " + std::string(toString(format)) +
-                                            " map is one image; only cube and paraboloid maps have separate faces");
+                                            " map is one image: it has no separate faces");
     return names;
 }
 

@@ -94,6 +94,9 @@ TEST(Cli, SampleConvertsToEveryFormatAndLayoutAndBack) {
         {"paraboloid", "separate", "p_%.tif", "192", 0.05, 0.25},
         {"octahedral-equal-area", "single", "o.exr", "256", 0.05, 0.25},  // read back by its tag
         {"octahedral", "single", "oct.exr", "256", 0.05, 0.25},
+        {"eac", "hcross", "e.exr", "128", 0.05, 0.25},        // read back by its tag
+        {"eac", "eac3x2", "e3x2.exr", "128", 0.05, 0.25},
+        {"eac", "separate", "e_%.exr", "128", 0.05, 0.25},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(std::string(c.to) + "/" + c.layout + " " + c.file);

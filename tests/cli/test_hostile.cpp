@@ -267,7 +267,7 @@ TEST(Unbounded, ThreadCountsAreClampedAndHugeAnalysesRefused) {
     const auto at = r.out.find("\"threads\": ");
     ASSERT_NE(at, std::string::npos) << r.out;
     EXPECT_LE(std::stol(r.out.substr(at + 11)), 4L * long(std::max(1u, std::thread::hardware_concurrency())));
-    for (const char* f : {"cube", "latlong", "sphere", "paraboloid", "octahedral-equal-area", "octahedral"})
+    for (const char* f : {"cube", "latlong", "sphere", "paraboloid", "octahedral-equal-area", "octahedral", "eac"})
         expectCleanError(run(std::string("analyze --format ") + f + " --size 2147483646", dir), 2,
                          {"2147483646", "texels", "at most"}, f);
 }

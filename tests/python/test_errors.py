@@ -22,7 +22,7 @@ def test_bad_format_name_is_a_usage_error(forest):
     assert e.value.kind == "usage"
     assert isinstance(e.value, ValueError)
     # parseModeOrThrow's message: the option, the name and the valid names.
-    assert "to: unknown format 'cubemapp'; expected cube, latlong, sphere, paraboloid, octahedral-equal-area or octahedral" in str(e.value)
+    assert "to: unknown format 'cubemapp'; expected cube, latlong, sphere, paraboloid, octahedral-equal-area, octahedral or eac" in str(e.value)
 
 
 @pytest.mark.parametrize("call", [

@@ -60,16 +60,18 @@ bool hasSeparateFaces(Format f) { return layoutValidFor(f, Layout::Separate); }
 EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, FileInfo* info) {
     std::optional<Format> format = options.format;
     if (format && !hasSeparateFaces(*format))
-        throw Error(Error::Kind::Usage, quoted(pattern) + ": a '%' names one file per face, which only cube and "
-                                                          "paraboloid maps have");
+        throw Error(Error::Kind::Usage, quoted(pattern) + ": a '%' names one file per face, which a " +
+                                            std::string(toString(*format)) + " map does not have");
     const bool exrFaces = options.layout == Layout::ExrCube;
     if (exrFaces) format = formatOfLayout(Layout::ExrCube);
     if (options.layout != Layout::Auto && options.layout != Layout::Separate && !exrFaces)
         throw Error(Error::Kind::Usage, quoted(pattern) + ": a '%' path is read as separate faces (layout separate, "
                                                           "or exr for exrenvmap's split faces), not " +
                                             std::string(toString(options.layout)));
+    const bool formatGiven = format.has_value();
     if (!format) {
-        // The first format whose first face file exists.
+        // The first format whose first face file exists (the file's own tag, read below,
+        // decides between formats with the same face names: cube and eac).
         std::error_code ec;
         std::string tried;
         for (Format f : kAllFormats) {
@@ -103,6 +105,9 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
                                                 std::to_string(faces[0].channels()) + " channels like " +
                                                 quoted(substitute(pattern, names[0])));
     }
+    if (!formatGiven && first.taggedFormat && *first.taggedFormat != *format && hasSeparateFaces(*first.taggedFormat) &&
+        separateFaceNames(*first.taggedFormat) == names)
+        format = first.taggedFormat;
     const int n = faces[0].width(), c = faces[0].channels();
     bool exr = exrFaces || (options.layout == Layout::Auto && first.taggedLayout == Layout::ExrCube);
     Grid grid = options.grid ? *options.grid : first.taggedGrid ? *first.taggedGrid : Grid::Cell;
