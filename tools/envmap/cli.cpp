@@ -180,8 +180,17 @@ double secondsSinceProcessStart() {
     return std::max(0.0, double(ts.tv_sec) + ts.tv_nsec * 1e-9 - ticks / hz);
 }
 
+namespace {
+bool& progressBarsAllowed() {
+    static bool allowed = true;
+    return allowed;
+}
+}  // namespace
+
+void allowProgressBars(bool allowed) { progressBarsAllowed() = allowed; }
+
 Progress::Progress(std::string label, bool enabled)
-    : label_(std::move(label)), enabled_(enabled && stderrIsTerminal()), start_(nowSeconds()), phaseStart_(start_) {}
+    : label_(std::move(label)), enabled_(enabled && progressBarsAllowed() && stderrIsTerminal()), start_(nowSeconds()), phaseStart_(start_) {}
 Progress::~Progress() { finish(); }
 
 std::string Progress::line(const std::string& label, double fraction, double elapsed, double inPhase, int columns) {
@@ -301,29 +310,35 @@ int checkStdout(const std::string& program, int code) {
     return code == kOk ? kOutput : code;
 }
 
+Outcome runCommand(const Command& c, const std::vector<std::string>& args) {
+    try {
+        return {c.run(args), {}, {}};
+    } catch (const Error& e) {
+        return {exitCodeFor(e.kind()), std::string(kindName(e.kind())), e.what()};
+    } catch (const std::bad_alloc& e) {
+        const MemoryCharge& charge = memoryCharge();
+        std::string message = "out of memory";
+        if (!charge.request.empty()) message += ": " + charge.request;
+        if (const auto* oom = dynamic_cast<const OutOfMemory*>(&e))
+            message += (charge.request.empty() ? ": " : " needs ") + byteText(double(oom->bytes())) + " for " +
+                       oom->purpose();
+        const Error::Kind kind = charge.code == kInput   ? Error::Kind::Input
+                                 : charge.code == kUsage ? Error::Kind::Usage
+                                                         : Error::Kind::Internal;
+        return {charge.code, std::string(kindName(kind)), message};
+    } catch (const std::exception& e) {
+        return {kInternal, "internal", e.what(), true};
+    }
+}
+
 int dispatch(const char* program, const std::vector<Command>& table, const std::vector<std::string>& args) {
     for (const auto& c : table) {
         if (args.empty() || args[0] != c.name) continue;
         const bool json = std::find(args.begin() + 1, args.end(), "--json") != args.end();
         const std::string name = std::string(program) + " " + c.name;
-        try {
-            return checkStdout(name, c.run(std::vector<std::string>(args.begin() + 1, args.end())));
-        } catch (const Error& e) {
-            return fail(program, c, json, kindName(e.kind()), e.what(), exitCodeFor(e.kind()));
-        } catch (const std::bad_alloc& e) {
-            const MemoryCharge& charge = memoryCharge();
-            std::string message = "out of memory";
-            if (!charge.request.empty()) message += ": " + charge.request;
-            if (const auto* oom = dynamic_cast<const OutOfMemory*>(&e))
-                message += (charge.request.empty() ? ": " : " needs ") + byteText(double(oom->bytes())) + " for " +
-                           oom->purpose();
-            const Error::Kind kind = charge.code == kInput   ? Error::Kind::Input
-                                     : charge.code == kUsage ? Error::Kind::Usage
-                                                             : Error::Kind::Internal;
-            return fail(program, c, json, kindName(kind), message, charge.code);
-        } catch (const std::exception& e) {
-            return fail(program, c, json, "internal", e.what(), kInternal, "internal error: ");
-        }
+        const Outcome o = runCommand(c, std::vector<std::string>(args.begin() + 1, args.end()));
+        if (o.kind.empty()) return checkStdout(name, o.code);
+        return fail(program, c, json, o.kind, o.message, o.code, o.unexpected ? "internal error: " : "error: ");
     }
     std::cerr << program << ": unknown command '" << (args.empty() ? std::string() : args[0]) << "' (see " << program
               << " --help)" << std::endl;
@@ -344,6 +359,12 @@ void emptyStringsToNull(nlohmann::json& j) {
 }
 
 }  // namespace
+
+std::vector<std::string> takeWarnings() {
+    std::vector<std::string> taken;
+    taken.swap(runWarnings());
+    return taken;
+}
 
 void chargeMemory(Exit code, std::string request) { memoryCharge() = {code, std::move(request)}; }
 

@@ -6,6 +6,7 @@
 //   1 internal error (a bug)      5 unsupported here (back-end not built or not available)
 //   2 usage error                 6 numeric policy tripped (--nan error)
 //   3 input error (missing, corrupt or wrongly shaped file, malformed scene)
+//   7 envmap batch: at least one job failed (each job's own code is in its log line)
 #pragma once
 
 #include <envmap/error.h>
@@ -21,7 +22,8 @@
 
 namespace envmap::cli {
 
-enum Exit : int { kOk = 0, kInternal = 1, kUsage = 2, kInput = 3, kOutput = 4, kUnsupported = 5, kNumeric = 6 };
+enum Exit : int { kOk = 0, kInternal = 1, kUsage = 2, kInput = 3, kOutput = 4, kUnsupported = 5, kNumeric = 6,
+            kJobsFailed = 7 };
 int exitCodeFor(Error::Kind kind);
 
 // Options of one subcommand: `--name value`, `--name=value` or a bare `--flag`.
@@ -117,6 +119,11 @@ void printWritten(const std::vector<std::string>& files);
 void refuseUnless(const Args& a, bool applies, std::initializer_list<const char*> options, const std::string& why);
 // "envmap: warning: ..." on stderr unless `silent` (--quiet); kept for --json's "warnings".
 void warn(const std::string& message, bool silent = false);
+// The warnings recorded since the last call (or the start), which are forgotten: `batch` takes
+// each job's own this way.
+std::vector<std::string> takeWarnings();
+// Whether Progress may draw at all (default true): `batch` turns it off while a job runs.
+void allowProgressBars(bool allowed);
 // The warnings a write can raise: values clamped to half or clipped to 8 bits, alpha left out,
 // stale temporaries of killed runs removed. Not printed when `quiet`.
 // `clipHint` names what avoids the 8-bit clipping, where the command has it.
@@ -131,18 +138,30 @@ void chargeMemory(Exit code, std::string request);
 // "9.6 GB", "512.0 KB", "100 bytes" (decimal units).
 std::string byteText(double bytes);
 
-// Subcommands: name, one-line summary, entry point.
+// Subcommands: name, one-line summary, entry point, and its options (so that `batch` can find
+// a job's positional arguments without running it).
 struct Command {
     const char* name;
     const char* summary;
     int (*run)(const std::vector<std::string>& args);
+    std::vector<OptionSpec> (*options)();
 };
 const std::vector<Command>& commands();
+// "  name      summary" lines, the summaries aligned (at column 12 at least).
+std::string commandList(const std::vector<Command>& table);
+// How one run of a command ended: its exit code and, when it threw, the error's kind
+// ("usage", "input", ... as in --json's "error") and message. An exception other than
+// envmap::Error is an internal error; std::bad_alloc is charged as chargeMemory() says.
+struct Outcome {
+    int code = kOk;
+    std::string kind;     // empty when the command returned normally
+    std::string message;
+    bool unexpected = false;  // an exception other than envmap::Error or std::bad_alloc
+};
+Outcome runCommand(const Command& command, const std::vector<std::string>& args);
 // Runs the command of `table` named by args[0] with the remaining arguments: its exit code, or
 // the code of the error it threw, printed as "PROGRAM NAME: error: ..."; kUsage for an
 // unknown command.
-// "  name      summary" lines, the summaries aligned (at column 12 at least).
-std::string commandList(const std::vector<Command>& table);
 int dispatch(const char* program, const std::vector<Command>& table, const std::vector<std::string>& args);
 // `code`, or kOutput (with "PROGRAM: error: cannot write to the standard output" on stderr)
 // when what was printed on stdout could not be written (a full disk, a closed pipe) and `code`
@@ -155,5 +174,13 @@ int cmdInfo(const std::vector<std::string>& args);
 int cmdAnalyze(const std::vector<std::string>& args);
 int cmdBake(const std::vector<std::string>& args);
 int cmdPreview(const std::vector<std::string>& args);
+int cmdBatch(const std::vector<std::string>& args);
+// Their options (the spec each parses its arguments with).
+std::vector<OptionSpec> convertOptions();
+std::vector<OptionSpec> infoOptions();
+std::vector<OptionSpec> analyzeOptions();
+std::vector<OptionSpec> bakeOptions();
+std::vector<OptionSpec> previewOptions();
+std::vector<OptionSpec> batchOptions();
 
 }  // namespace envmap::cli

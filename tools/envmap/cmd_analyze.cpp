@@ -246,6 +246,8 @@ int runCompare(const Args& a) {
 
 }  // namespace
 
+std::vector<OptionSpec> analyzeOptions() { return spec(); }
+
 int cmdAnalyze(const std::vector<std::string>& argv) {
     const auto sp = spec();
     Args a(argv, sp);

@@ -173,6 +173,8 @@ void printBakeJson(const std::string& scenePath, const Scene& scene, const Scene
 
 }  // namespace
 
+std::vector<OptionSpec> bakeOptions() { return spec(); }
+
 int cmdBake(const std::vector<std::string>& argv) {
     const auto sp = spec();
     Args a(argv, sp);

@@ -119,6 +119,8 @@ void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& ds
 
 }  // namespace
 
+std::vector<OptionSpec> convertOptions() { return spec(); }
+
 int cmdConvert(const std::vector<std::string>& argv) {
     const auto sp = spec();
     Args a(argv, sp);

@@ -125,6 +125,8 @@ void printInfoText(const std::string& path, const FileInfo& fi, const EnvMap& m,
 
 }  // namespace
 
+std::vector<OptionSpec> infoOptions() { return spec(); }
+
 int cmdInfo(const std::vector<std::string>& argv) {
     const auto sp = spec();
     Args a(argv, sp);

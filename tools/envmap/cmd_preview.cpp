@@ -359,6 +359,8 @@ int runFrames(const Args& a, const Request& r, const EnvMap& env, const ReadOpti
 
 }  // namespace
 
+std::vector<OptionSpec> previewOptions() { return spec(); }
+
 int cmdPreview(const std::vector<std::string>& argv) {
     const auto sp = spec();
     Args a(argv, sp);

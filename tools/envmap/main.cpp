@@ -14,11 +14,13 @@ namespace envmap::cli {
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> table{
-        {"convert", "convert an environment map between formats and layouts", cmdConvert},
-        {"info", "describe a map file: format, layout, size, conventions, statistics", cmdInfo},
-        {"analyze", "per-texel solid angle and distortion of a format", cmdAnalyze},
-        {"bake", "bake a cube map from a scene (raster on the GPU or Embree rays)", cmdBake},
-        {"preview", "render a reflective object lit by a map", cmdPreview},
+        {"convert", "convert an environment map between formats and layouts", cmdConvert, convertOptions},
+        {"info", "describe a map file: format, layout, size, conventions, statistics", cmdInfo, infoOptions},
+        {"analyze", "per-texel solid angle and distortion of a format", cmdAnalyze, analyzeOptions},
+        {"bake", "bake a cube map from a scene (raster on the GPU or Embree rays)", cmdBake, bakeOptions},
+        {"preview", "render a reflective object lit by a map", cmdPreview, previewOptions},
+        {"batch", "run many jobs from a manifest or a glob, resumable and sharded (Slurm, GNU parallel)", cmdBatch,
+         batchOptions},
     };
     return table;
 }
@@ -66,7 +68,8 @@ void printVersion() {
 void printHelp() {
     std::cout << "usage: envmap <command> [options]    (envmap help <command> or envmap <command> --help for details)\n\ncommands:\n";
     std::cout << envmap::cli::commandList(envmap::cli::commands()) << "\nexit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 output failed,\n"
-                 "            5 unsupported here (back-end missing), 6 numeric policy (--nan error)\n";
+                 "            5 unsupported here (back-end missing), 6 numeric policy (--nan error),\n"
+                 "            7 batch: at least one job failed\n";
 }
 
 }  // namespace
