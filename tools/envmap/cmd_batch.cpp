@@ -293,8 +293,6 @@ void checkUnique(const std::vector<Job>& jobs, bool generated) {
     std::map<std::string, const Job*> ids, outputs;
     const Error::Kind kind = generated ? Error::Kind::Usage : Error::Kind::Input;
     for (const auto& j : jobs) {
-        if (auto [it, fresh] = ids.emplace(j.id, &j); !fresh)
-            throw Error(kind, j.origin + ": the id \"" + j.id + "\" is already used at " + it->second->origin);
         for (const auto& o : j.outputs) {
             const std::string key = fs::absolute(o).lexically_normal().string();
             if (auto [it, fresh] = outputs.emplace(key, &j); !fresh)
@@ -302,6 +300,8 @@ void checkUnique(const std::vector<Job>& jobs, bool generated) {
                                       it->second->origin + ")" +
                                       (generated ? ": make --out distinguish them ({stem}, {format}, {size})" : ""));
         }
+        if (auto [it, fresh] = ids.emplace(j.id, &j); !fresh)
+            throw Error(kind, j.origin + ": the id \"" + j.id + "\" is already used at " + it->second->origin);
     }
 }
 
