@@ -31,6 +31,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <unistd.h>
@@ -261,10 +262,21 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
             if (k == "textureformat" && v == "CubeFace Environment") Imf::addEnvmap(header, Imf::ENVMAP_CUBE);
             if (k == "textureformat" && v == "LatLong Environment") Imf::addEnvmap(header, Imf::ENVMAP_LATLONG);
         }
-        // capDate as OpenImageIO writes its DateTime: "YYYY:MM:DD HH:MM:SS", local time.
-        const std::time_t now = std::time(nullptr);
+        // capDate as OpenImageIO writes its DateTime: "YYYY:MM:DD HH:MM:SS", local time; or,
+        // when $SOURCE_DATE_EPOCH holds a time (seconds since 1970, reproducible-builds.org),
+        // that time in UTC, so that the same conversion gives the same bytes on every run.
+        std::time_t now = std::time(nullptr);
         std::tm local{};
-        localtime_r(&now, &local);
+        bool fixed = false;
+        if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch && *epoch) {
+            char* end = nullptr;
+            const long long t = std::strtoll(epoch, &end, 10);
+            if (*end == '\0' && t >= 0) {
+                now = std::time_t(t);
+                fixed = gmtime_r(&now, &local) != nullptr;
+            }
+        }
+        if (!fixed) localtime_r(&now, &local);
         char date[32];
         std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
         Imf::addCapDate(header, date);
