@@ -43,6 +43,13 @@ if(ENVMAP_CLI_TESTS)
   gtest_discover_tests(envmap_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
 
+# scripts/batch-parallel killed mid-way and rerun over a 200-job manifest (GNU parallel; the
+# script exits 77, skipped, without it). RUN_SERIAL: its kill lands by the log's progress,
+# and other tests on the two cores would only stretch it.
+add_test(NAME batch.parallel_kill_rerun
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/batch/parallel_kill_rerun.sh $<TARGET_FILE:envmap_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(batch.parallel_kill_rerun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
 if(ENVMAP_FUZZ)
   add_subdirectory(fuzz)
 endif()
