@@ -10,7 +10,10 @@
 #include <envmap/parallel.h>
 #include <envmap/scene.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -22,6 +25,9 @@ std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
         {"at", true, "probe position x,y,z (world units)", "X,Y,Z"},
         {"probe", true, "probe at a named node: glTF node origin, OBJ object's bounding-box centre", "NAME"},
+        {"probes", true, "many probes from one scene load and BVH: a JSON file holding {\"grid\": {\"min\": [x,y,z], "
+                         "\"max\": [x,y,z], \"count\": [nx,ny,nz]}} or {\"positions\": [[x,y,z], ...]}; OUT names "
+                         "each probe's file with {i} (its index) or {x} {y} {z} (its grid cell)", "FILE"},
         {"size", true, "cube face edge in texels (default 256)", "N"},
         {"method", true, "embree (CPU ray tracing, default) | raster (GPU, six 90-degree cameras)", "M"},
         {"spp", true, "samples per texel, a square: 1, 4, 9, 16, ... (default 1)", "N"},
@@ -132,6 +138,101 @@ Scene loadBakeScene(const Args& a, const std::string& path, SceneReport& sr) {
     return scene;
 }
 
+// One probe of --probes: its position, index and grid cell (for a list: its index, 0, 0).
+struct ProbeSpot {
+    Vec3d position;
+    int index = 0;
+    int cell[3] = {0, 0, 0};
+};
+
+Vec3d tripleOf(const nlohmann::json& v, const std::string& where) {
+    if (!v.is_array() || v.size() != 3)
+        throw Error(Error::Kind::Input, where + ": expected three numbers [x, y, z], got " + v.dump());
+    Vec3d out;
+    for (int i = 0; i < 3; ++i) {
+        if (!v[std::size_t(i)].is_number() || !std::isfinite(v[std::size_t(i)].get<double>()))
+            throw Error(Error::Kind::Input, where + ": " + v[std::size_t(i)].dump() + " is not a finite number");
+        out[i] = v[std::size_t(i)].get<double>();
+    }
+    return out;
+}
+
+// The probes of a --probes file: a grid (x fastest, then y, then z; count 1 on an axis puts its
+// probes at the middle of min and max) or a list of positions.
+std::vector<ProbeSpot> readProbes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(Error::Kind::Input, path + ": cannot open the probe file");
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        throw Error(Error::Kind::Input, path + ": not valid JSON: " + e.what());
+    }
+    std::vector<ProbeSpot> spots;
+    if (j.is_object() && j.contains("grid") && !j.contains("positions")) {
+        const auto& g = j["grid"];
+        if (!g.is_object() || !g.contains("min") || !g.contains("max") || !g.contains("count"))
+            throw Error(Error::Kind::Input, path + ": \"grid\" needs \"min\", \"max\" and \"count\"");
+        const Vec3d lo = tripleOf(g["min"], path + ": grid min"), hi = tripleOf(g["max"], path + ": grid max");
+        int n[3];
+        const auto& c = g["count"];
+        for (int i = 0; i < 3; ++i) {
+            if (!c.is_array() || c.size() != 3 || !c[std::size_t(i)].is_number_integer() || c[std::size_t(i)].get<long long>() < 1 ||
+                c[std::size_t(i)].get<long long>() > 4096)
+                throw Error(Error::Kind::Input, path + ": grid count must be three integers [nx, ny, nz] in 1..4096, got " +
+                                                    c.dump());
+            n[i] = c[std::size_t(i)].get<int>();
+        }
+        if (double(n[0]) * n[1] * n[2] > 1e6)
+            throw Error(Error::Kind::Input, path + ": the grid has more than a million probes");
+        for (int z = 0; z < n[2]; ++z)
+            for (int y = 0; y < n[1]; ++y)
+                for (int x = 0; x < n[0]; ++x) {
+                    ProbeSpot s;
+                    const int k[3] = {x, y, z};
+                    for (int a = 0; a < 3; ++a) {
+                        const double t = n[a] == 1 ? 0.5 : double(k[a]) / double(n[a] - 1);
+                        s.position[a] = lo[a] + (hi[a] - lo[a]) * t;
+                        s.cell[a] = k[a];
+                    }
+                    s.index = int(spots.size());
+                    spots.push_back(s);
+                }
+    } else if (j.is_object() && j.contains("positions") && !j.contains("grid")) {
+        const auto& list = j["positions"];
+        if (!list.is_array() || list.empty()) throw Error(Error::Kind::Input, path + ": \"positions\" must be a non-empty array");
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            ProbeSpot s;
+            s.position = tripleOf(list[i], path + ": positions[" + std::to_string(i) + "]");
+            s.index = int(i);
+            s.cell[0] = int(i);
+            spots.push_back(s);
+        }
+    } else {
+        throw Error(Error::Kind::Input, path + ": a probe file is {\"grid\": {\"min\", \"max\", \"count\"}} or "
+                                               "{\"positions\": [[x, y, z], ...]}");
+    }
+    return spots;
+}
+
+// OUT with {i} (the probe's index) and {x} {y} {z} (its grid cell) replaced.
+std::string probePath(const std::string& pattern, const ProbeSpot& s) {
+    std::string out;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] == '{' && i + 2 < pattern.size() && pattern[i + 2] == '}') {
+            const char key = pattern[i + 1];
+            const int value = key == 'i' ? s.index : key == 'x' ? s.cell[0] : key == 'y' ? s.cell[1] : key == 'z' ? s.cell[2] : -1;
+            if (value >= 0) {
+                out += std::to_string(value);
+                i += 2;
+                continue;
+            }
+        }
+        out += pattern[i];
+    }
+    return out;
+}
+
 void printBakeJson(const std::string& scenePath, const Scene& scene, const SceneReport& sr, const BakeOptions& bo,
                    const BakeReport& br, const WriteReport& wr, const EnvMap& written, const WriteOptions& wo,
                    const ConvertStats& cs) {
@@ -171,6 +272,83 @@ void printBakeJson(const std::string& scenePath, const Scene& scene, const Scene
     printJson(j);
 }
 
+// The baked cube as OUT gets it: converted to `to` when that is not the cube, then written.
+struct Written {
+    EnvMap converted;  // empty for a cube
+    ConvertStats stats;
+    WriteReport report;
+};
+Written writeBaked(const Args& a, const EnvMap& cube, Format to, Grid outGrid, int threads, const std::string& out,
+                   const WriteOptions& wo, bool quiet) {
+    Written w;
+    if (to != Format::Cube) {
+        ConvertOptions co;
+        co.to = to;
+        co.size = a.getInt("to-size", 0);
+        co.grid = outGrid;
+        co.threads = threads;
+        w.converted = convert(cube, co, &w.stats);
+    }
+    w.report = writeEnvMap(to != Format::Cube ? w.converted : cube, out, wo);
+    warnWriteReport(w.report, quiet);
+    return w;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// --probes: one ProbeBaker (the scene loaded and its BVH built once) for every probe; each
+// probe's file is written as it is done.
+int bakeProbes(const Args& a, const std::string& scenePath, const Scene& scene, const SceneReport& sr, const BakeOptions& bo,
+               const std::vector<ProbeSpot>& spots, double loadSeconds, Format to, Grid outGrid, const std::string& out,
+               const WriteOptions& wo, bool json, bool quiet) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ProbeBaker baker(scene, bo);
+    const double setup = secondsSince(t0);
+    nlohmann::json probes = nlohmann::json::array();
+    BakeReport br;
+    std::vector<double> seconds;
+    Progress progress("baking probes", !json && !quiet);
+    for (const ProbeSpot& spot : spots) {
+        const auto t1 = std::chrono::steady_clock::now();
+        const std::string path = probePath(out, spot);
+        EnvMap cube = baker.bake(spot.position, &br);
+        for (const auto& w : br.warnings) warn("probe " + std::to_string(spot.index) + ": " + w, quiet || json);
+        const Written w = writeBaked(a, cube, to, outGrid, bo.threads, path, wo, quiet || json);
+        seconds.push_back(secondsSince(t1));
+        probes.push_back({{"index", spot.index},
+                          {"position", {spot.position.x, spot.position.y, spot.position.z}},
+                          {"cell", {spot.cell[0], spot.cell[1], spot.cell[2]}},
+                          {"files", w.report.files},
+                          {"render_seconds", br.renderSeconds},
+                          {"seconds", seconds.back()}});
+        if (!json && !quiet) printWritten(w.report.files);
+        progress(double(seconds.size()) / double(spots.size()));
+    }
+    progress.finish();
+    double rest = 0;
+    for (std::size_t i = 1; i < seconds.size(); ++i) rest += seconds[i];
+    const double perProbe = seconds.size() > 1 ? rest / double(seconds.size() - 1) : seconds[0];
+    if (json) {
+        nlohmann::json j;
+        j["scene"] = {{"path", scenePath}, {"meshes", scene.meshes.size()}, {"triangles", scene.triangleCount()},
+                      {"lights", scene.lights.size()}, {"warnings", sr.warnings}};
+        j["bake"] = {{"method", br.method}, {"device", br.device}, {"size", bo.size}, {"spp", br.spp},
+                     {"grid", toString(bo.grid)}, {"shadows", bo.shadows}};
+        j["probes"] = probes;
+        j["seconds"] = {{"scene_load", loadSeconds}, {"setup", setup}, {"first_probe", seconds[0]},
+                        {"per_probe_after_first", perProbe}, {"total", loadSeconds + setup + seconds[0] + rest}};
+        printJson(j);
+    } else if (!quiet) {
+        char b[200];
+        std::snprintf(b, sizeof b, "envmap bake: %zu probes from one scene load (%.3f s) and setup (%.3f s): the first %.3f s, "
+                                   "then %.3f s a probe", spots.size(), loadSeconds, setup, seconds[0], perProbe);
+        std::cerr << b << std::endl;
+    }
+    return kOk;
+}
+
 }  // namespace
 
 std::vector<OptionSpec> bakeOptions() { return spec(); }
@@ -179,15 +357,18 @@ int cmdBake(const std::vector<std::string>& argv) {
     const auto sp = spec();
     Args a(argv, sp);
     if (a.has("help")) {
-        std::cout << usageText("envmap bake SCENE OUT (--at X,Y,Z | --probe NAME) [options]",
+        std::cout << usageText("envmap bake SCENE OUT (--at X,Y,Z | --probe NAME | --probes FILE) [options]",
                                "Bake the cube map seen from a point of SCENE (.gltf, .glb, .obj) and write OUT.\n"
+                               "--probes bakes every probe of FILE with one scene load and one BVH; OUT holds {i} or {x} {y} {z}.\n"
                                "Shading (both methods): emissive + baseColour x (sum of lights E max(N.L,0)/pi + mean of the\n"
                                "background), two-sided, no shadows unless --shadows (embree only). See docs/baking.md.",
                                sp);
         return kOk;
     }
     if (a.positional().size() != 2) throw Error(Error::Kind::Usage, "bake needs SCENE and OUT (see --help)");
-    if (a.has("at") == a.has("probe")) throw Error(Error::Kind::Usage, "bake needs exactly one of --at X,Y,Z or --probe NAME");
+    const bool many = a.has("probes");
+    if (int(a.has("at")) + int(a.has("probe")) + int(many) != 1)
+        throw Error(Error::Kind::Usage, "bake needs exactly one of --at X,Y,Z, --probe NAME or --probes FILE");
     const std::string& scenePath = a.positional()[0];
     const std::string& out = a.positional()[1];
     const bool json = a.has("json"), quiet = a.has("quiet");
@@ -199,12 +380,22 @@ int cmdBake(const std::vector<std::string>& argv) {
     const Grid outGrid = target.grid;
     // A cube is baked directly on its output grid; other formats are converted from a cell-grid cube.
     bo.grid = to == Format::Cube ? outGrid : Grid::Cell;
-    checkOutput(out, wo);  // before the scene is loaded and baked
+    std::vector<ProbeSpot> spots;
+    if (many) {
+        spots = readProbes(a.get("probes"));
+        if (spots.size() > 1 && probePath(out, spots[0]) == probePath(out, spots[1]))
+            throw Error(Error::Kind::Usage, "--probes: OUT '" + out + "' names every probe's file alike: put {i} (or {x} {y} "
+                                                                      "{z} for a grid) in it");
+    }
+    checkOutput(many ? probePath(out, spots[0]) : out, wo);  // before the scene is loaded and baked
 
     SceneReport sr;
     chargeMemory(kInput, "loading " + scenePath);
+    const auto loadStart = std::chrono::steady_clock::now();
     const Scene scene = loadBakeScene(a, scenePath, sr);
-    if (a.has("at")) bo.position = Vec3d(parseTriple(a.get("at"), "--at"));
+    const double loadSeconds = secondsSince(loadStart);
+    if (many) bo.position = spots[0].position;
+    else if (a.has("at")) bo.position = Vec3d(parseTriple(a.get("at"), "--at"));
     else bo.position = findNode(scene, a.get("probe"));
     for (const auto& w : sr.warnings) warn(w, quiet || json);
 
@@ -222,6 +413,7 @@ int cmdBake(const std::vector<std::string>& argv) {
                                  {"writing it", writePeakBytes(written, 3, wo.layout, out)}});
     }
     chargeMemory(kUsage, request);
+    if (many) return bakeProbes(a, scenePath, scene, sr, bo, spots, loadSeconds, to, outGrid, out, wo, json, quiet);
     Progress progress("baking", !json && !quiet);
     bo.progress = progress.callback();
     BakeReport br;
@@ -229,23 +421,10 @@ int cmdBake(const std::vector<std::string>& argv) {
     progress.finish();
     for (const auto& w : br.warnings) warn(w, quiet || json);
 
-    EnvMap result;
-    ConvertStats cs;
-    if (to != Format::Cube) {
-        ConvertOptions co;
-        co.to = to;
-        co.size = a.getInt("to-size", 0);
-        co.grid = outGrid;
-        co.threads = bo.threads;
-        result = convert(cube, co, &cs);
-    }
-    const EnvMap& written = to != Format::Cube ? result : cube;
-    const WriteReport wr = writeEnvMap(written, out, wo);
-    warnWriteReport(wr, quiet);
-
-    if (json) printBakeJson(scenePath, scene, sr, bo, br, wr, written, wo, cs);
+    const Written w = writeBaked(a, cube, to, outGrid, bo.threads, out, wo, quiet);
+    if (json) printBakeJson(scenePath, scene, sr, bo, br, w.report, to != Format::Cube ? w.converted : cube, wo, w.stats);
     else if (!quiet)
-        printWritten(wr.files);
+        printWritten(w.report.files);
     return kOk;
 }
 

@@ -29,6 +29,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -83,5 +84,28 @@ ENVMAP_API bool bakeAvailable(BakeMethod m, std::string* why = nullptr);
 // Error(Output) "cancelled" when progress returns false. Findings that leave a defined
 // result (a probe that sees mostly back faces, i.e. is probably inside geometry) are warnings.
 ENVMAP_API EnvMap bake(const Scene& scene, const BakeOptions& options, BakeReport* report = nullptr);
+
+// Many probes of one scene with one setup: the constructor checks the options as bake() does
+// (options.position is not used) and, for the Embree method, builds the BVH and the
+// background's sampler once; each bake(position) then traces one probe and gives the map
+// bake() would give for those options at that position. The raster method shares the GL
+// context between probes but uploads the scene for each. Not thread-safe: one bake at a time.
+class ENVMAP_API ProbeBaker {
+public:
+    ProbeBaker(const Scene& scene, const BakeOptions& options);
+    ~ProbeBaker();
+    ProbeBaker(const ProbeBaker&) = delete;
+    ProbeBaker& operator=(const ProbeBaker&) = delete;
+
+    // The report's setupSeconds is the setup this probe paid on its own: 0 for Embree (see
+    // setupSeconds()), the uploads for raster.
+    EnvMap bake(const Vec3d& position, BakeReport* report = nullptr);
+    // Seconds the constructor spent on the shared setup (the BVH build).
+    double setupSeconds() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace envmap

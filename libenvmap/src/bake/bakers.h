@@ -33,6 +33,16 @@ private:
 // The background's mean radiance over the sphere (solid-angle weighted), RGB.
 Vec3f backgroundMean(const EnvMap& map);
 
+// A scene made ready once for many probes (the Embree BVH built); bake(job) traces the probe
+// at job.options.position.
+class PreparedScene {
+public:
+    virtual ~PreparedScene() = default;
+    virtual EnvMap bake(const BakeJob& job) = 0;
+    double setupSeconds = 0;
+};
+std::unique_ptr<PreparedScene> prepareEmbree(const Scene& scene, const BakeOptions& options);
+
 EnvMap bakeEmbree(const BakeJob& job);
 bool embreeAvailable(std::string* why);
 EnvMap bakeRaster(const BakeJob& job);

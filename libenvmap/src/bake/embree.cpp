@@ -268,35 +268,59 @@ bool embreeAvailable(std::string* why) {
     return true;
 }
 
+namespace {
+
+// The BVH and the background's sampler, built once; each bake traces one probe.
+class EmbreeScene final : public PreparedScene {
+public:
+    EmbreeScene(const Scene& scene, const BakeOptions& o)
+        : rt_(o.threads > 0 ? resolveThreads(o.threads) : 0), background_(scene) {
+        rt_.build(scene);
+    }
+
+    EnvMap bake(const BakeJob& job) override {
+        const BakeOptions& o = job.options;
+        using clock = std::chrono::steady_clock;
+        const auto t1 = clock::now();
+        const int threads = resolveThreads(o.threads);
+        EnvMap out(Format::Cube, o.size, 3, o.grid);
+        std::vector<WorkerCounts> counts(std::size_t(threads) + 1);
+        const std::int64_t rows = std::int64_t(o.size) * 6;
+        RowProgress progress(o.progress, rows);
+        const Vec3f origin(o.position);
+        const Tracer tracer{job, rt_.scene(), background_, origin, shadowOffset(job.scene, origin)};
+        parallelFor(rows, o.threads, [&](std::int64_t begin, std::int64_t end, int worker) {
+            for (std::int64_t r = begin; r < end; ++r) {
+                tracer.row(r, out.face(int(r / o.size)), counts[std::size_t(worker)]);
+                progress.rowDone();
+            }
+        }, 1, [&] { return progress.cancelled(); });
+        rt_.check("tracing");
+        if (progress.cancelled()) throw Error(Error::Kind::Output, "bake cancelled");
+        if (o.progress) o.progress(1.0);
+        const auto t2 = clock::now();
+        fillReport(job.report, counts, 0.0, std::chrono::duration<double>(t2 - t1).count(), threads);
+        return out;
+    }
+
+private:
+    Embree rt_;
+    const Background background_;
+};
+
+}  // namespace
+
+std::unique_ptr<PreparedScene> prepareEmbree(const Scene& scene, const BakeOptions& o) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto prepared = std::make_unique<EmbreeScene>(scene, o);
+    prepared->setupSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return prepared;
+}
+
 EnvMap bakeEmbree(const BakeJob& job) {
-    const BakeOptions& o = job.options;
-    using clock = std::chrono::steady_clock;
-    const auto t0 = clock::now();
-    Embree rt(o.threads > 0 ? resolveThreads(o.threads) : 0);
-    rt.build(job.scene);
-    const Background background(job.scene);
-    const auto t1 = clock::now();
-
-    const int threads = resolveThreads(o.threads);
-    EnvMap out(Format::Cube, o.size, 3, o.grid);
-    std::vector<WorkerCounts> counts(std::size_t(threads) + 1);
-    const std::int64_t rows = std::int64_t(o.size) * 6;
-    RowProgress progress(o.progress, rows);
-    const Vec3f origin(o.position);
-    const Tracer tracer{job, rt.scene(), background, origin, shadowOffset(job.scene, origin)};
-    parallelFor(rows, o.threads, [&](std::int64_t begin, std::int64_t end, int worker) {
-        for (std::int64_t r = begin; r < end; ++r) {
-            tracer.row(r, out.face(int(r / o.size)), counts[std::size_t(worker)]);
-            progress.rowDone();
-        }
-    }, 1, [&] { return progress.cancelled(); });
-    rt.check("tracing");
-    if (progress.cancelled()) throw Error(Error::Kind::Output, "bake cancelled");
-    if (o.progress) o.progress(1.0);
-    const auto t2 = clock::now();
-
-    fillReport(job.report, counts, std::chrono::duration<double>(t1 - t0).count(),
-               std::chrono::duration<double>(t2 - t1).count(), threads);
+    const auto prepared = prepareEmbree(job.scene, job.options);
+    EnvMap out = prepared->bake(job);
+    job.report.setupSeconds = prepared->setupSeconds;
     return out;
 }
 
