@@ -337,3 +337,21 @@ TEST(Batch, GlobGeneratesConvertJobs) {
     EXPECT_EQ(noGlob.code, 2);
     EXPECT_NE(noGlob.err.find("--filter has no effect without --glob"), std::string::npos) << noGlob.err;
 }
+
+// Outputs found from other commands' options: analyze --maps PREFIX writes four files, which
+// the record holds; info writes none, so it runs every time.
+TEST(Batch, AnalyzeMapsAreOutputsAndInfoAlwaysRuns) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const std::string manifest = dir / "m.jsonl", log = dir / "log.jsonl";
+    writeText(manifest, job("maps", {"analyze", "--format", "sphere", "--size", "16", "--maps", dir / "a/sphere"}) +
+                            job("info", {"info", in}));
+    ASSERT_EQ(envmapRun("batch " + q(manifest) + " --log " + q(log), dir).code, 0);
+    EXPECT_EQ(logLines(log)[0]["outputs"].size(), 4u) << logLines(log)[0];
+    EXPECT_TRUE(fs::exists(dir / "a/.sphere_solid_angle.exr.envmap-batch.json"));
+    ASSERT_EQ(envmapRun("batch " + q(manifest) + " --log " + q(log), dir).code, 0);
+    EXPECT_EQ(statuses(log, 2), (std::map<std::string, std::string>{{"maps", "skipped"}, {"info", "ok"}}));
+    fs::remove(dir / "a/sphere_anisotropy.png");
+    ASSERT_EQ(envmapRun("batch " + q(manifest) + " --log " + q(log), dir).code, 0);
+    EXPECT_EQ(statuses(log, 2), (std::map<std::string, std::string>{{"maps", "ok"}, {"info", "ok"}}));
+}

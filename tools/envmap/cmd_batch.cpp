@@ -92,19 +92,27 @@ std::string commandNames() {
 }
 
 // The files a job reads and writes, from its arguments: convert IN OUT, preview ENV OUT (one
-// frame), bake SCENE OUT (and --background), analyze --plot FILE. Paths with '%' stand for
-// their faces (expanded when stamped).
+// frame; --blend, --mask and --displace are read too), bake SCENE OUT (and --background; with
+// --probes FILE, FILE is read and the probes' files are not found),
+// analyze [FILE] with --plot FILE and --maps PREFIX (its four files). Paths with '%' stand
+// for their faces (expanded when stamped).
 void derivePaths(Job& j, const Args& a) {
     const std::string cmd = j.command->name;
     const auto& p = a.positional();
     std::vector<std::string> in, out;
     if ((cmd == "convert" || cmd == "bake" || cmd == "preview") && p.size() == 2) {
         in.push_back(p[0]);
-        if (cmd != "preview" || a.getInt("frames", 1) <= 1) out.push_back(p[1]);
+        if ((cmd != "preview" || a.getInt("frames", 1) <= 1) && (cmd != "bake" || !a.has("probes"))) out.push_back(p[1]);
         if (cmd == "bake" && a.has("background")) in.push_back(a.get("background"));
-        if (cmd == "preview" && a.has("env2")) in.push_back(a.get("env2"));
-    } else if (cmd == "analyze" && a.has("plot")) {
-        out.push_back(a.get("plot"));
+        if (cmd == "bake" && a.has("probes")) in.push_back(a.get("probes"));
+        if (cmd == "preview")
+            for (const char* o : {"blend", "mask", "displace"})
+                if (a.has(o)) in.push_back(a.get(o));
+    } else if (cmd == "analyze") {
+        if (a.has("plot")) out.push_back(a.get("plot"));
+        if (a.has("maps"))
+            for (const char* suffix : {"_solid_angle.exr", "_anisotropy.exr", "_solid_angle.png", "_anisotropy.png"})
+                out.push_back(a.get("maps") + suffix);
         if (p.size() == 1) in.push_back(p[0]);
     } else if (cmd == "info" && p.size() == 1) {
         in.push_back(p[0]);
