@@ -70,6 +70,9 @@ TEST(BakeProbes, GridNamesItsCellsAndBadInputIsRefused) {
     const Result same = envmapRun("bake " + q(kRoom) + " " + q(dir / "x.exr") + " --probes " + q(dir / "grid.json"), dir);
     EXPECT_EQ(same.code, 2);
     EXPECT_NE(same.err.find("put {i}"), std::string::npos) << same.err;
+    const Result partly = envmapRun("bake " + q(kRoom) + " " + q(dir / "x{x}.exr") + " --probes " + q(dir / "grid.json"), dir);
+    EXPECT_EQ(partly.code, 2) << "probes 0 and 3 share {x}";
+    EXPECT_NE(partly.err.find("probe 3's file"), std::string::npos) << partly.err;
     const Result both = envmapRun("bake " + q(kRoom) + " " + q(dir / "x{i}.exr") + " --probes " + q(dir / "grid.json") +
                                       " --at 0,1,0",
                                   dir);

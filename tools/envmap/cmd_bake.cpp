@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 namespace envmap::cli {
@@ -383,9 +384,11 @@ int cmdBake(const std::vector<std::string>& argv) {
     std::vector<ProbeSpot> spots;
     if (many) {
         spots = readProbes(a.get("probes"));
-        if (spots.size() > 1 && probePath(out, spots[0]) == probePath(out, spots[1]))
-            throw Error(Error::Kind::Usage, "--probes: OUT '" + out + "' names every probe's file alike: put {i} (or {x} {y} "
-                                                                      "{z} for a grid) in it");
+        std::set<std::string> paths;
+        for (const ProbeSpot& spot : spots)
+            if (!paths.insert(probePath(out, spot)).second)
+                throw Error(Error::Kind::Usage, "--probes: OUT '" + out + "' names probe " + std::to_string(spot.index) +
+                                                    "'s file as an earlier one's: put {i} (or {x} {y} {z} for a grid) in it");
     }
     checkOutput(many ? probePath(out, spots[0]) : out, wo);  // before the scene is loaded and baked
 
