@@ -694,6 +694,7 @@ int runBatch(const Args& a, std::vector<Job> jobs, bool generated) {
     for (std::size_t k = 0; k < jobs.size(); ++k)
         if (int(k % std::size_t(shard.count)) == shard.index) mine.push_back(&jobs[k]);
     if (a.has("list")) {
+        refuseUnless(a, false, {"log", "force", "verbose", "json"}, "with --list (it runs nothing)");
         for (const Job* j : mine) std::cout << manifestLine(*j).dump() << "\n";
         return kOk;
     }
