@@ -32,9 +32,9 @@ namespace {
 
 const std::vector<cli::Command>& commands() {
     static const std::vector<cli::Command> table{
-        {"accuracy", "error against run time of every conversion, with peers (exrenvmap, ffmpeg, cmgen)", cmdAccuracy, nullptr},
-        {"solid-angle", "texel solid angles against a 113-bit reference and the textbook formulas", cmdSolidAngle, nullptr},
-        {"stability-report", "write docs/stability.md: the stiff and extreme cases, measured", cmdStabilityReport, nullptr},
+        {"accuracy", "error against run time of every conversion, with peers (exrenvmap, ffmpeg, cmgen)", cmdAccuracy},
+        {"solid-angle", "texel solid angles against a 113-bit reference and the textbook formulas", cmdSolidAngle},
+        {"stability-report", "write docs/stability.md: the stiff and extreme cases, measured", cmdStabilityReport},
     };
     return table;
 }

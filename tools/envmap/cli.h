@@ -144,7 +144,7 @@ struct Command {
     const char* name;
     const char* summary;
     int (*run)(const std::vector<std::string>& args);
-    std::vector<OptionSpec> (*options)();
+    std::vector<OptionSpec> (*options)() = nullptr;  // null: the command cannot be a batch job
 };
 const std::vector<Command>& commands();
 // "  name      summary" lines, the summaries aligned (at column 12 at least).

@@ -80,14 +80,14 @@ struct Job {
 
 const Command* findCommand(const std::string& name) {
     for (const auto& c : commands())
-        if (name == c.name && name != "batch") return &c;
+        if (name == c.name && name != "batch" && c.options) return &c;
     return nullptr;
 }
 
 std::string commandNames() {
     std::string s;
     for (const auto& c : commands())
-        if (std::string(c.name) != "batch") s += (s.empty() ? "" : ", ") + std::string(c.name);
+        if (std::string(c.name) != "batch" && c.options) s += (s.empty() ? "" : ", ") + std::string(c.name);
     return s;
 }
 
