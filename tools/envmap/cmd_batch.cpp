@@ -6,6 +6,9 @@
 #include "cli.h"
 #include "options.h"
 
+#include <envmap/formats.h>
+#include <envmap/layout.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -379,14 +382,33 @@ std::optional<Stamp> stampOf(const std::string& path) {
     return Stamp{path, std::int64_t(st.st_size), std::int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
 }
 
+// Every name a '%' stands for in a separate-faces path, over all formats (+X..-Z, front/back).
+const std::vector<std::string>& allFaceNames() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n;
+        for (Format f : kAllFormats) {
+            std::vector<std::string> faces;
+            try {
+                faces = separateFaceNames(f);
+            } catch (const Error&) {  // a format of one image has no separate faces
+                continue;
+            }
+            for (const auto& face : faces)
+                if (std::find(n.begin(), n.end(), face) == n.end()) n.push_back(face);
+        }
+        return n;
+    }();
+    return names;
+}
+
 // The files a path stands for: itself, or with a '%' (and no file of that very name) each face
-// name that exists (+X..-Z, front/back).
+// file that exists.
 std::vector<std::string> filesOf(const std::string& path) {
     if (path.find('%') == std::string::npos || stampOf(path)) return {path};
     std::vector<std::string> out;
-    for (const char* face : {"+X", "-X", "+Y", "-Y", "+Z", "-Z", "front", "back"}) {
+    for (const auto& face : allFaceNames()) {
         std::string f;
-        for (char c : path) f += c == '%' ? std::string(face) : std::string(1, c);
+        for (char c : path) f += c == '%' ? face : std::string(1, c);
         if (stampOf(f)) out.push_back(f);
     }
     return out;
