@@ -28,7 +28,7 @@ if(ENVMAP_CLI_TESTS)
   add_executable(envmap_cli_tests ${ENVMAP_CLI_TESTS})
   # test_peers.cpp calls the benchmark's peer runners directly (envmap_bench_peers).
   target_link_libraries(envmap_cli_tests PRIVATE envmap_internal envmap_cli_common envmap_verify envmap_bench_peers envmap_warnings GTest::gtest
-    GTest::gtest_main)
+    GTest::gtest_main OpenEXR::OpenEXR)  # OpenEXR: to craft inputs the library does not write
   target_include_directories(envmap_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(envmap_cli_tests PRIVATE ENVMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ENVMAP_CLI="$<TARGET_FILE:envmap_cli>")

@@ -6,7 +6,17 @@
 
 #include <envmap/io.h>
 
+#include <ImfChannelList.h>
+#include <ImfEnvmapAttribute.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfMultiPartOutputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfOutputPart.h>
+#include <ImfPartType.h>
+#include <ImfStandardAttributes.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -689,4 +699,100 @@ TEST(ConfinedScenes, ReferencesOutsideTheSceneFolderAreRefused) {
     }
     const Result r = run("bake " + q(dir / "scene/inside.gltf") + " " + q(out) + " --at 0,0,1 --size 4 --quiet --confine-scene", dir);
     EXPECT_EQ(r.code, 0) << r.err;
+}
+
+namespace {
+
+// An OpenEXR file of float channels `names` over `data` inside `display`, every value 0.25.
+void writeExrWindows(const std::string& path, const std::vector<std::string>& names, Imath::Box2i display,
+                     Imath::Box2i data) {
+    Imf::Header header(display, data);
+    for (const std::string& n : names) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+    const int w = data.max.x - data.min.x + 1, h = data.max.y - data.min.y + 1;
+    std::vector<float> px(std::size_t(w) * std::size_t(h), 0.25f);
+    Imf::FrameBuffer fb;
+    const std::ptrdiff_t shift = -(std::ptrdiff_t(data.min.x) + std::ptrdiff_t(data.min.y) * w);
+    for (const std::string& n : names)
+        fb.insert(n, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data() + shift), sizeof(float), sizeof(float) * std::size_t(w)));
+    Imf::OutputFile out(path.c_str(), header);
+    out.setFrameBuffer(fb);
+    out.writePixels(h);
+}
+
+}  // namespace
+
+// Inputs that were misread without a word: a crop (data window inside a larger display window)
+// of a 128 x 64 lat-long was read as a 64 x 64 sphere map, R,G as grey and alpha, R,G,B,Z with
+// Z as alpha, X,Y,Z,W as RGBA, and only part 0 of a multi-part file. Now the geometry follows
+// the display window, channels follow their OpenEXR names, and what was filled in, left out or
+// chosen is a warning on stderr and in --json's "warnings".
+TEST(MisreadInputs, WindowsChannelsAndPartsAreReadAsOpenExrDefinesThem) {
+    TempDir dir;
+    const std::string crop = dir / "crop.exr";
+    writeExrWindows(crop, {"R", "G", "B"}, Imath::Box2i({0, 0}, {127, 63}), Imath::Box2i({0, 0}, {63, 63}));
+    Result r = run("info " + q(crop) + " --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json info = nlohmann::json::parse(r.out);
+    EXPECT_EQ(info["format"], "latlong") << r.out;
+    EXPECT_EQ(info["face_width"], 128) << r.out;
+    ASSERT_EQ(info["warnings"].size(), 1u) << r.out;
+    EXPECT_NE(info["warnings"][0].get<std::string>().find("data window (0,0)-(63,63) differs from the display window"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.err.find("envmap: warning: '" + crop + "': the data window"), std::string::npos) << r.err;
+
+    const std::string rg = dir / "rg.exr", rgbz = dir / "rgbz.exr", xyzw = dir / "xyzw.exr";
+    const Imath::Box2i whole({0, 0}, {31, 15});
+    writeExrWindows(rg, {"R", "G"}, whole, whole);
+    writeExrWindows(rgbz, {"R", "G", "B", "Z"}, whole, whole);
+    writeExrWindows(xyzw, {"X", "Y", "Z", "W"}, whole, whole);
+    r = run("convert " + q(rg) + " " + q(dir / "o.exr") + " --to cube --size 4 --json --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");  // --quiet: the warning is in the JSON only
+    EXPECT_NE(r.out.find("no B channel, read as 0"), std::string::npos) << r.out;
+    FileInfo fi;
+    EXPECT_EQ(readImage(dir / "o.exr", "", &fi).channels(), 3);  // was grey and alpha
+    r = run("convert " + q(rgbz) + " " + q(dir / "o.exr") + " --to cube --size 4 --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("left out Z (alpha is only a channel named A)"), std::string::npos) << r.out;
+    EXPECT_EQ(readImage(dir / "o.exr").channels(), 3);  // Z was alpha
+    r = run("info " + q(xyzw), dir);
+    expectCleanError(r, 3, {"X,Y,Z,W", "CIE XYZ"}, "X,Y,Z,W");
+
+    // Two parts: the lat-long of the second, with an envmap attribute; --part takes the first.
+    const std::string parts = dir / "parts.exr";
+    {
+        std::vector<Imf::Header> headers(2, Imf::Header(32, 16));
+        headers[0].setName("depth");
+        headers[0].channels().insert("Z", Imf::Channel(Imf::FLOAT));
+        headers[1].setName("beauty");
+        for (const char* n : {"R", "G", "B"}) headers[1].channels().insert(n, Imf::Channel(Imf::FLOAT));
+        Imf::addEnvmap(headers[1], Imf::ENVMAP_LATLONG);
+        for (auto& h : headers) h.setType(Imf::SCANLINEIMAGE);
+        Imf::MultiPartOutputFile out(parts.c_str(), headers.data(), 2);
+        std::vector<float> px(32 * 16, 1.0f);
+        for (int p = 0; p < 2; ++p) {
+            Imf::OutputPart part(out, p);
+            Imf::FrameBuffer fb;
+            for (auto it = headers[std::size_t(p)].channels().begin(); it != headers[std::size_t(p)].channels().end(); ++it)
+                fb.insert(it.name(), Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data()), sizeof(float), 32 * sizeof(float)));
+            part.setFrameBuffer(fb);
+            part.writePixels(16);
+        }
+    }
+    r = run("info " + q(parts) + " --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("read part 1 (\\\"beauty\\\"), the first with an envmap attribute; left out 0 (\\\"depth\\\")"),
+              std::string::npos)
+        << r.out;
+    r = run("info " + q(parts) + " --part depth --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["channels"].size(), 1u) << r.out;
+    r = run("info " + q(parts) + " --part 7", dir);
+    expectCleanError(r, 2, {"no part 7", "0 (\"depth\"), 1 (\"beauty\")"}, "--part 7");
+    r = run("info " + q(kSample) + " --part 1", dir);
+    expectCleanError(r, 2, {"no part 1", "parts are 0"}, "--part 1 of a one-part file");
+    writeImage(Image(16, 8, 3, 0.5f), dir / "a.png");
+    r = run("info " + q(dir / "a.png") + " --part 0", dir);
+    expectCleanError(r, 2, {"multi-part OpenEXR files only"}, "--part of a PNG");
 }

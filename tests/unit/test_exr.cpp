@@ -12,6 +12,9 @@
 #include <envmap/layout.h>
 
 #include <ImfChannelList.h>
+#include <ImfEnvmapAttribute.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfMultiPartOutputFile.h>
@@ -287,7 +290,8 @@ TEST(Exr, TiledMipMappedAndMultiPartInputsGiveLevelZeroOfTheFirstPart) {
     EXPECT_EQ(std::memcmp(theirs.pixels.data(), expected.data(), theirs.pixels.size() * sizeof(float)), 0);
 }
 
-// Channel order, pixel type, size and values as OpenImageIO reads the same file.
+// Channel order, pixel type and values as OpenImageIO reads the same file; the size is the
+// display window (OpenImageIO's full size), the data window's pixels placed inside it.
 TEST(Exr, ChannelsTypesAndWindowsMatchOpenImageIO) {
     TempDir dir;
     struct Case {
@@ -295,6 +299,7 @@ TEST(Exr, ChannelsTypesAndWindowsMatchOpenImageIO) {
         Imf::PixelType type;
         std::vector<Imf::PixelType> types;
         int x0, y0;
+        bool refused = false;  // X,Y,Z is CIE XYZ; channels only in several layers
     };
     const std::vector<Case> cases = {
         {{"R", "G", "B"}, Imf::HALF, {}, 0, 0},
@@ -302,33 +307,46 @@ TEST(Exr, ChannelsTypesAndWindowsMatchOpenImageIO) {
         {{"Y"}, Imf::HALF, {}, 0, 0},
         {{"Y", "A"}, Imf::FLOAT, {}, 0, 0},
         {{"R", "G", "B", "A", "Z"}, Imf::FLOAT, {}, 0, 0},
-        {{"P.x", "P.y", "P.z", "N.x", "N.y"}, Imf::FLOAT, {}, 0, 0},
-        {{"X", "Y", "Z"}, Imf::FLOAT, {}, 0, 0},
+        {{"P.x", "P.y", "P.z", "N.x", "N.y"}, Imf::FLOAT, {}, 0, 0, true},
+        {{"X", "Y", "Z"}, Imf::FLOAT, {}, 0, 0, true},
         {{"diffuse.R", "diffuse.G", "diffuse.B", "R", "G", "B"}, Imf::HALF, {}, 0, 0},
         {{"R", "G", "B"}, Imf::HALF, {Imf::HALF, Imf::FLOAT, Imf::HALF}, 0, 0},
         {{"R"}, Imf::UINT, {}, 0, 0},
         {{"R", "G", "B"}, Imf::FLOAT, {}, 5, 3},
+        {{"R", "G", "B", "A"}, Imf::UINT, {}, 2, 4},
     };
     int n = 0;
     for (const Case& c : cases) {
         const std::string path = dir / ("case" + std::to_string(n++) + ".exr");
-        writeScanline(path, c.names, c.type, 11, 6, c.x0, c.y0, c.types);
+        const int w = 11, h = 6;
+        writeScanline(path, c.names, c.type, w, h, c.x0, c.y0, c.types);
         const oiio::Header ours = readWithExr(path);
         const OiioRead theirs = readWithOiio(path);
         EXPECT_EQ(ours.channelNames, theirs.header.channelNames) << path;
         EXPECT_EQ(ours.pixelType, theirs.header.pixelType) << path;
         EXPECT_EQ(ours.integer, theirs.header.integer) << path;
-        EXPECT_EQ(ours.width, theirs.header.width) << path;
-        EXPECT_EQ(ours.height, theirs.header.height) << path;
-        if (ours.channelNames.size() > 4 && ours.channelNames[0] != "R") continue;  // refused by both paths
+        EXPECT_EQ(theirs.header.width, w) << path;  // OpenImageIO's size is the data window's
+        EXPECT_EQ(ours.width, c.x0 + w) << path;    // ours the display window's
+        EXPECT_EQ(ours.height, c.y0 + h) << path;
+        if (c.refused) {
+            EXPECT_THROW((void)readImage(path, "raw"), Error) << path;
+            continue;
+        }
         FileInfo fi;
         const Image img = readImage(path, "raw", &fi);
+        ASSERT_EQ(img.width(), c.x0 + w) << path;
+        ASSERT_EQ(img.height(), c.y0 + h) << path;
         const std::size_t all = theirs.header.channelNames.size();
         bool same = true;
-        for (std::size_t i = 0; i < img.pixelCount(); ++i)
-            for (int k = 0; k < img.channels(); ++k)
-                same &= img.data()[i * std::size_t(img.channels()) + std::size_t(k)] == theirs.pixels[i * all + std::size_t(k)];
+        for (int y = 0; y < img.height(); ++y)
+            for (int x = 0; x < img.width(); ++x)
+                for (int k = 0; k < img.channels(); ++k) {
+                    const bool stored = x >= c.x0 && y >= c.y0;
+                    const std::size_t i = std::size_t(y - c.y0) * std::size_t(w) + std::size_t(x - c.x0);
+                    same &= img.at(x, y)[k] == (stored ? theirs.pixels[i * all + std::size_t(k)] : 0.0f);
+                }
         EXPECT_TRUE(same) << path;
+        EXPECT_EQ(fi.warnings.empty(), c.x0 == 0 && c.names.size() == std::size_t(img.channels())) << path;
     }
 }
 
@@ -381,22 +399,243 @@ TEST(Exr, LayoutsWrittenByRowsHoldThePackedPixels) {
                 }
 }
 
+// The warnings of a read, as one string.
+std::string warningsOf(const FileInfo& fi) {
+    std::string all;
+    for (const std::string& w : fi.warnings) all += w + "\n";
+    return all;
+}
+
 // OpenEXR's channels are named: a 4th channel that is not alpha is not read as alpha (R,G,B,Z
-// used Z as alpha, X,Y,Z,W was taken as RGBA). R,G,B and another 4th read as R,G,B; other
-// sets of four are refused, naming the channels.
-TEST(Exr, AFourthChannelIsAlphaOnlyWhenNamedSo) {
+// used Z as alpha, X,Y,Z,W was taken as RGBA), R,G is red and green (it was read as grey and
+// alpha), and what is filled in or left out is a warning naming the channels.
+TEST(Exr, ChannelsAreTakenByTheirOpenExrNames) {
     TempDir dir;
+    FileInfo fi;
     writeScanline(dir / "rgbz.exr", {"R", "G", "B", "Z"}, Imf::FLOAT, 8, 4);
-    EXPECT_EQ(readImage(dir / "rgbz.exr").channels(), 3);
+    Image img = readImage(dir / "rgbz.exr", "", &fi);
+    EXPECT_EQ(img.channels(), 3);
+    EXPECT_EQ(img.at(3, 2)[2], value(3, 2, 2));
+    ASSERT_EQ(fi.warnings.size(), 1u);
+    EXPECT_NE(warningsOf(fi).find("left out Z"), std::string::npos) << warningsOf(fi);
+
     writeScanline(dir / "rgba.exr", {"R", "G", "B", "A"}, Imf::FLOAT, 8, 4);
-    EXPECT_EQ(readImage(dir / "rgba.exr").channels(), 4);
-    writeScanline(dir / "xyzw.exr", {"X", "Y", "Z", "W"}, Imf::FLOAT, 8, 4);
+    EXPECT_EQ(readImage(dir / "rgba.exr", "", &fi).channels(), 4);
+    EXPECT_TRUE(fi.warnings.empty()) << warningsOf(fi);
+
+    // R, G: red and green, blue 0.
+    writeScanline(dir / "rg.exr", {"R", "G"}, Imf::FLOAT, 8, 4);
+    img = readImage(dir / "rg.exr", "", &fi);
+    ASSERT_EQ(img.channels(), 3);
+    EXPECT_EQ(img.at(5, 1)[0], value(5, 1, 0));
+    EXPECT_EQ(img.at(5, 1)[1], value(5, 1, 1));
+    EXPECT_EQ(img.at(5, 1)[2], 0.0f);
+    EXPECT_NE(warningsOf(fi).find("no B channel"), std::string::npos) << warningsOf(fi);
+
+    // R, G, A: blue 0, alpha kept as the 4th.
+    writeScanline(dir / "rga.exr", {"R", "G", "A"}, Imf::FLOAT, 8, 4);
+    img = readImage(dir / "rga.exr", "", &fi);
+    ASSERT_EQ(img.channels(), 4);
+    EXPECT_EQ(img.at(2, 3)[2], 0.0f);
+    EXPECT_EQ(img.at(2, 3)[3], value(2, 3, 2));  // A sorts after R, G: decoded channel 2
+
+    // Y, A: grey and alpha, and what this library writes for two channels.
+    writeScanline(dir / "ya.exr", {"Y", "A"}, Imf::FLOAT, 8, 4);
+    EXPECT_EQ(readImage(dir / "ya.exr", "", &fi).channels(), 2);
+    EXPECT_TRUE(fi.warnings.empty()) << warningsOf(fi);
+    const Image grey = pattern(6, 3, 2);
+    writeImage(grey, dir / "grey.exr");
+    EXPECT_EQ(readWithExr(dir / "grey.exr").channelNames, (std::vector<std::string>{"Y", "A"}));
+    EXPECT_TRUE(sameBits(readImage(dir / "grey.exr", "", &fi), grey));
+    EXPECT_TRUE(fi.warnings.empty()) << warningsOf(fi);
+
+    // Refused, naming the channels: CIE XYZ (with W), names that are neither colour nor luminance.
+    const std::vector<std::pair<std::vector<std::string>, std::string>> refused = {
+        {{"X", "Y", "Z", "W"}, "CIE XYZ"}, {{"U", "V"}, "neither R,G,B"}, {{"N.x", "P.y"}, "every channel is in a layer"}};
+    for (const auto& [names, why] : refused) {
+        const std::string path = dir / "refused.exr";
+        writeScanline(path, names, Imf::FLOAT, 8, 4);
+        try {
+            (void)readImage(path);
+            ADD_FAILURE() << names[0] << "... was read";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), Error::Kind::Input);
+            EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(names[0] + "," + names[1]), std::string::npos) << e.what();
+        }
+    }
+    // One channel, whatever its name, is grey.
+    writeScanline(dir / "z.exr", {"Z"}, Imf::FLOAT, 8, 4);
+    EXPECT_EQ(readImage(dir / "z.exr", "", &fi).channels(), 1);
+    EXPECT_TRUE(fi.warnings.empty()) << warningsOf(fi);
+}
+
+// R, G in a file with this library's tags is grey and alpha: its writer named two channels so
+// before it wrote Y, A.
+TEST(Exr, TaggedRedGreenFilesOfThisLibraryStayGreyAndAlpha) {
+    TempDir dir;
+    const std::string path = dir / "old.exr";
+    Imf::Header header(4, 2);
+    for (const char* n : {"R", "G"}) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+    header.insert("envmap:format", Imf::StringAttribute("sphere"));
+    std::vector<float> px(4 * 2 * 2, 0.5f);
+    Imf::FrameBuffer fb;
+    for (int c = 0; c < 2; ++c)
+        fb.insert(std::string(1, "RG"[c]), Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data() + c), 2 * sizeof(float),
+                                                      2 * sizeof(float) * 4));
+    {
+        Imf::OutputFile out(path.c_str(), header);
+        out.setFrameBuffer(fb);
+        out.writePixels(2);
+    }
+    FileInfo fi;
+    EXPECT_EQ(readImage(path, "", &fi).channels(), 2);
+    EXPECT_TRUE(fi.warnings.empty()) << warningsOf(fi);
+}
+
+namespace {
+
+// A multi-part file: part p has `names[p]` channels (float), `envmap[p]` an envmap attribute
+// (lat-long), every value 10 * p + 1.
+void writeParts(const std::string& path, const std::vector<std::vector<std::string>>& names, std::vector<bool> envmap,
+                int w = 16, int h = 8) {
+    std::vector<Imf::Header> headers(names.size(), Imf::Header(w, h));
+    for (std::size_t p = 0; p < names.size(); ++p) {
+        headers[p].setName("part" + std::to_string(p));
+        headers[p].setType(Imf::SCANLINEIMAGE);
+        for (const std::string& n : names[p]) headers[p].channels().insert(n, Imf::Channel(Imf::FLOAT));
+        if (envmap[p]) Imf::addEnvmap(headers[p], Imf::ENVMAP_LATLONG);
+    }
+    Imf::MultiPartOutputFile out(path.c_str(), headers.data(), int(headers.size()));
+    for (std::size_t p = 0; p < names.size(); ++p) {
+        std::vector<float> px(std::size_t(w) * std::size_t(h), 10.0f * float(p) + 1.0f);
+        Imf::OutputPart part(out, int(p));
+        Imf::FrameBuffer fb;
+        for (const std::string& n : names[p])
+            fb.insert(n, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data()), sizeof(float), sizeof(float) * std::size_t(w)));
+        part.setFrameBuffer(fb);
+        part.writePixels(h);
+    }
+}
+
+}  // namespace
+
+// A multi-part file is read from the part with an envmap attribute, else the first with colour
+// channels, and says which part it read and which it left out; ReadOptions::part picks another
+// by index or name.
+TEST(Exr, MultiPartFilesSayWhichPartWasRead) {
+    TempDir dir;
+    const std::string path = dir / "parts.exr";
+    FileInfo fi;
+    writeParts(path, {{"Z"}, {"R", "G", "B"}, {"R", "G", "B"}}, {false, false, true});
+    EnvMap m = readEnvMap(path, {}, &fi);
+    EXPECT_EQ(m.face(0).at(0, 0)[0], 21.0f);  // part 2: the envmap attribute
+    EXPECT_EQ(m.format(), Format::LatLong);
+    EXPECT_NE(warningsOf(fi).find("read part 2 (\"part2\"), the first with an envmap attribute"), std::string::npos)
+        << warningsOf(fi);
+    EXPECT_NE(warningsOf(fi).find("left out 0 (\"part0\"), 1 (\"part1\")"), std::string::npos) << warningsOf(fi);
+
+    writeParts(path, {{"Z"}, {"R", "G", "B"}}, {false, false});
+    Image img = readImage(path, "", &fi);
+    EXPECT_EQ(img.channels(), 3);
+    EXPECT_EQ(img.at(0, 0)[0], 11.0f);  // part 1: the first with R, G, B
+    EXPECT_NE(warningsOf(fi).find("the first with R, G, B or Y channels"), std::string::npos) << warningsOf(fi);
+
+    ReadOptions o;
+    for (const char* which : {"0", "part0"}) {
+        o.part = which;
+        m = readEnvMap(path, o, &fi);
+        EXPECT_EQ(m.channels(), 1);
+        EXPECT_EQ(m.face(0).at(0, 0)[0], 1.0f) << which;
+        EXPECT_NE(warningsOf(fi).find("read part 0 (\"part0\"), as asked"), std::string::npos) << warningsOf(fi);
+    }
+    for (const char* bad : {"2", "beauty"}) {
+        o.part = bad;
+        try {
+            (void)readEnvMap(path, o);
+            ADD_FAILURE() << "part " << bad << " was read";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), Error::Kind::Usage);
+            EXPECT_NE(std::string(e.what()).find("0 (\"part0\"), 1 (\"part1\")"), std::string::npos) << e.what();
+        }
+    }
+    // One part: nothing to say.
+    writeParts(path, {{"R", "G", "B"}}, {false});
+    (void)readImage(path, "", &fi);
+    EXPECT_TRUE(fi.warnings.empty()) << warningsOf(fi);
+}
+
+// The image is the display window (OpenEXR: the data window holds the stored pixels, and may be
+// smaller, larger or offset): a 64 x 64 crop of a 128 x 64 lat-long is read as that lat-long,
+// 0 outside the crop, not as a 64 x 64 sphere map; stored pixels outside the display window
+// are left out; either way a warning names both windows.
+TEST(Exr, TheDisplayWindowIsTheImage) {
+    TempDir dir;
+    const auto write = [&](const std::string& path, Imath::Box2i display, Imath::Box2i data) {
+        Imf::Header header(display, data);
+        for (const char* n : {"R", "G", "B"}) header.channels().insert(n, Imf::Channel(Imf::HALF));
+        const int w = data.max.x - data.min.x + 1, h = data.max.y - data.min.y + 1;
+        std::vector<half> px(std::size_t(w) * std::size_t(h) * 3);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                for (int c = 0; c < 3; ++c)
+                    px[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3 + std::size_t(c)] =
+                        half(value(x + data.min.x, y + data.min.y, c));
+        Imf::FrameBuffer fb;
+        const std::ptrdiff_t shift = -(std::ptrdiff_t(data.min.x) + std::ptrdiff_t(data.min.y) * w) * 3;
+        for (int c = 0; c < 3; ++c)
+            fb.insert(std::string(1, "RGB"[c]), Imf::Slice(Imf::HALF, reinterpret_cast<char*>(px.data() + shift + c),
+                                                          3 * sizeof(half), 3 * sizeof(half) * std::size_t(w)));
+        Imf::OutputFile out(path.c_str(), header);
+        out.setFrameBuffer(fb);
+        out.writePixels(h);
+    };
+    FileInfo fi;
+    const std::string crop = dir / "crop.exr";
+    write(crop, Imath::Box2i({0, 0}, {127, 63}), Imath::Box2i({32, 0}, {95, 63}));
+    const EnvMap m = readEnvMap(crop, {}, &fi);
+    EXPECT_EQ(m.format(), Format::LatLong);
+    EXPECT_EQ(m.faceWidth(), 128);
+    EXPECT_EQ(m.faceHeight(), 64);
+    EXPECT_EQ(m.face(0).at(40, 10)[1], value(40, 10, 1));
+    EXPECT_EQ(m.face(0).at(10, 10)[1], 0.0f);
+    EXPECT_EQ(m.face(0).at(100, 63)[0], 0.0f);
+    EXPECT_NE(warningsOf(fi).find("the data window (32,0)-(95,63) differs from the display window (0,0)-(127,63)"),
+              std::string::npos)
+        << warningsOf(fi);
+    EXPECT_EQ(readFileInfo(crop).width, 128);
+    EXPECT_EQ(readFileInfo(crop).warnings, fi.warnings);
+
+    // Overscan and an offset display window: the display window's pixels only.
+    const std::string over = dir / "over.exr";
+    write(over, Imath::Box2i({10, 20}, {41, 35}), Imath::Box2i({0, 16}, {50, 40}));
+    const Image img = readImage(over, "", &fi);
+    ASSERT_EQ(img.width(), 32);
+    ASSERT_EQ(img.height(), 16);
+    bool same = true;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 32; ++x)
+            for (int c = 0; c < 3; ++c) same &= img.at(x, y)[c] == value(x + 10, y + 20, c);
+    EXPECT_TRUE(same);
+    EXPECT_NE(warningsOf(fi).find("the stored pixels outside it left out"), std::string::npos) << warningsOf(fi);
+
+    // Partly overlapping: both at once.
+    const std::string part = dir / "part.exr";
+    write(part, Imath::Box2i({0, 0}, {15, 7}), Imath::Box2i({8, -4}, {23, 3}));
+    const Image p = readImage(part, "", &fi);
+    EXPECT_EQ(p.at(9, 2)[0], value(9, 2, 0));
+    EXPECT_EQ(p.at(9, 5)[0], 0.0f);
+    EXPECT_EQ(p.at(3, 2)[0], 0.0f);
+    EXPECT_NE(warningsOf(fi).find("left out and 0 where no pixel is stored"), std::string::npos) << warningsOf(fi);
+
+    // No stored pixel in the image: refused.
+    const std::string apart = dir / "apart.exr";
+    write(apart, Imath::Box2i({0, 0}, {15, 7}), Imath::Box2i({100, 100}, {103, 101}));
     try {
-        (void)readImage(dir / "xyzw.exr");
-        ADD_FAILURE() << "X,Y,Z,W was read";
+        (void)readImage(apart);
+        ADD_FAILURE() << "a file without a pixel in its display window was read";
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), Error::Kind::Input);
-        EXPECT_NE(std::string(e.what()).find("is not alpha"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("X,Y,Z,W"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("lies outside the display window"), std::string::npos) << e.what();
     }
 }

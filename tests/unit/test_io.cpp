@@ -508,7 +508,8 @@ TEST(Io, MoreThanFourChannelsTakeLeadingRgbaOrAreRefused) {
     write(dir / "aovs.exr", {"P.x", "P.y", "P.z", "N.x", "N.y"});
     std::string msg;
     EXPECT_EQ(kindOf([&] { readImage(dir / "aovs.exr"); }, &msg), Error::Kind::Input);
-    EXPECT_NE(msg.find("5 channels"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("N.x,N.y,P.x,P.y,P.z"), std::string::npos) << msg;  // named, by their layers
+    EXPECT_NE(msg.find("every channel is in a layer"), std::string::npos) << msg;
     EXPECT_NE(msg.find("aovs.exr"), std::string::npos) << msg;
 }
 

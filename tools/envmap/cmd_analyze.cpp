@@ -265,7 +265,7 @@ int cmdAnalyze(const std::vector<std::string>& argv) {
     refuseUnless(a, !compare, {"format", "size", "layout", "maps"}, "with --compare (it sets every format's size from --budget)");
     if (compare && file) throw Error(Error::Kind::Usage, "--compare takes no FILE");
     refuseUnless(a, compare, {"budget", "plot"}, "without --compare");
-    refuseUnless(a, file, {"from", "in-layout", "in-grid", "in-colorspace"}, "without a FILE to read");
+    refuseUnless(a, file, {"from", "in-layout", "in-grid", "in-colorspace", "part"}, "without a FILE to read");
     refuseUnless(a, a.has("maps"), {"layout"}, "without --maps (it is the layout of the maps' files)");
     if (compare) return runCompare(a);
 
@@ -278,7 +278,7 @@ int cmdAnalyze(const std::vector<std::string>& argv) {
         if (a.has("format") || a.has("size"))
             throw Error(Error::Kind::Usage, "give either FILE or --format/--size, not both");
         chargeMemory(kInput, "reading " + a.positional()[0]);
-        const EnvMap m = readEnvMap(a.positional()[0], readOptionsFrom(a));
+        const EnvMap m = readInput(a.positional()[0], readOptionsFrom(a), a.has("quiet") || a.has("json"));
         f = m.format();
         size = m.size();
         g = gridFrom(a, m.grid());

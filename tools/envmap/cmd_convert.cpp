@@ -156,7 +156,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     progress(0.0);
     FileInfo info;
     chargeMemory(kInput, "reading " + in);
-    const EnvMap src = readEnvMap(in, readOptionsFrom(a), &info);
+    const EnvMap src = readInput(in, readOptionsFrom(a), quiet, &info);
     run.read = clock.lap();
     // An EXR output keeps the input's pixel type unless asked (as oiiotool does): half in,
     // half out; float for every other input.

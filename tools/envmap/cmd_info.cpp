@@ -140,7 +140,7 @@ int cmdInfo(const std::vector<std::string>& argv) {
     const std::string& path = a.positional()[0];
     FileInfo fi;
     chargeMemory(kInput, "reading " + path);
-    const EnvMap m = readEnvMap(path, readOptionsFrom(a), &fi);
+    const EnvMap m = readInput(path, readOptionsFrom(a), a.has("quiet"), &fi);
     const ChannelStats st(m);
     if (a.has("json")) printInfoJson(path, fi, m, st);
     else printInfoText(path, fi, m, st);

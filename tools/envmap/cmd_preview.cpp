@@ -313,7 +313,7 @@ int runFrames(const Args& a, const Request& r, const EnvMap& env, const ReadOpti
     const PreviewOptions& o = r.options;
     std::unique_ptr<EnvMap> env2;
     chargeMemory(kInput, "reading " + a.get("blend"));
-    if (a.has("blend")) env2 = std::make_unique<EnvMap>(readEnvMap(a.get("blend"), ro));
+    if (a.has("blend")) env2 = std::make_unique<EnvMap>(readInput(a.get("blend"), ro, r.quiet || r.json));
     const std::string request = "a preview of --size " + std::to_string(o.width) + "x" + std::to_string(o.height);
     const double frame = double(o.width) * double(o.height);
     checkMemory(a, request, {{"the maps", floatBytes(double(env.texelCount()), env.channels()) +
@@ -376,7 +376,7 @@ int cmdPreview(const std::vector<std::string>& argv) {
     checkOutput(framePath(r.out, 0, r.frames));  // before the map is read and rendered
     FileInfo fi;
     chargeMemory(kInput, "reading " + r.envPath);
-    const EnvMap env = readEnvMap(r.envPath, ro, &fi);
+    const EnvMap env = readInput(r.envPath, ro, r.quiet || r.json, &fi);
     return a.has("compare") ? runCompare(a, r, env) : runFrames(a, r, env, ro);
 }
 

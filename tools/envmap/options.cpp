@@ -16,6 +16,8 @@ std::vector<OptionSpec> readOptionSpecs() {
         {"in-layout", true, "input layout: auto|single|sidebyside|separate|hcross|vcross|hstrip|vstrip|exr", "L"},
         {"in-grid", true, "input texel grid: cell (GL) | node (OpenEXR envmap)", "G"},
         {"in-colorspace", true, "colour space of an 8/16-bit input (default: from the file, else sRGB)", "CS"},
+        {"part", true, "the part of a multi-part OpenEXR input: its index or name (default: the first with an "
+                       "envmap attribute, else with R,G,B or Y channels)", "P"},
     };
 }
 
@@ -30,8 +32,17 @@ ReadOptions readOptionsFrom(const Args& a) {
     if (a.has("in-layout")) r.layout = parseLayoutOrThrow(a.get("in-layout"), "--in-layout");
     if (a.has("in-grid")) r.grid = parseModeOrThrow<Grid>(a.get("in-grid"), "--in-grid");
     r.colorspace = a.get("in-colorspace");
+    r.part = a.get("part");
     r.threads = a.getInt("threads", 0);  // OpenEXR's decoding threads, where the command has --threads
     return r;
+}
+
+EnvMap readInput(const std::string& path, const ReadOptions& options, bool quiet, FileInfo* info) {
+    FileInfo fi;
+    EnvMap map = readEnvMap(path, options, &fi);
+    for (const std::string& w : fi.warnings) warn(w, quiet);
+    if (info) *info = std::move(fi);
+    return map;
 }
 
 std::vector<OptionSpec> rotationOptionSpecs() {

@@ -8,9 +8,12 @@
 
 namespace envmap::cli {
 
-// --from, --in-layout, --in-grid, --in-colorspace
+// --from, --in-layout, --in-grid, --in-colorspace, --part
 std::vector<OptionSpec> readOptionSpecs();
 ReadOptions readOptionsFrom(const Args& a);
+// readEnvMap, its FileInfo warnings (channels filled in or left out, the part read, the data
+// window) passed to warn(): on stderr unless `quiet`, and in --json's "warnings".
+EnvMap readInput(const std::string& path, const ReadOptions& options, bool quiet, FileInfo* info = nullptr);
 
 // --rotate yaw,pitch,roll (degrees) or --matrix m00,m01,...,m22 (row-major)
 std::vector<OptionSpec> rotationOptionSpecs();

@@ -33,6 +33,10 @@ struct FileInfo {
     std::optional<Format> taggedFormat;  // from envmap:format / the EXR attribute
     std::optional<Layout> taggedLayout;
     std::optional<Grid> taggedGrid;
+    // What the reader did that the file does not say by itself, one sentence each naming the
+    // file: the part of a multi-part OpenEXR file read and those left out, a data window other
+    // than the display window, channels filled in or left out (docs/stability.md, "Inputs").
+    std::vector<std::string> warnings;
 };
 
 struct ReadOptions {
@@ -41,6 +45,9 @@ struct ReadOptions {
     std::optional<Grid> grid;      // force the texel grid
     std::string colorspace;        // decode from this colour space ("" = from the file / its type)
     int threads = 0;               // OpenEXR decoding threads (0 = all cores)
+    // The part of a multi-part OpenEXR file to read: its index or its name; "" takes the first
+    // part with an envmap attribute, else the first with R, G, B or Y channels, else part 0.
+    std::string part;
 };
 
 // OpenEXR's compression methods (OpenEXR's Imf::Compression; B44, B44A, DWAA, DWAB and

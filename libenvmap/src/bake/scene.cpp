@@ -312,7 +312,9 @@ Scene loadScene(const std::string& path, const SceneOptions& options, SceneRepor
         // An explicitly requested background must be readable; one named in the scene file
         // falls back to black with a warning.
         try {
-            scene.background = std::make_shared<const EnvMap>(readEnvMap(scene.backgroundPath, options.backgroundRead));
+            FileInfo fi;
+            scene.background = std::make_shared<const EnvMap>(readEnvMap(scene.backgroundPath, options.backgroundRead, &fi));
+            report.warnings.insert(report.warnings.end(), fi.warnings.begin(), fi.warnings.end());
         } catch (const Error& e) {
             if (!options.background.empty()) throw;
             report.warnings.push_back(path + ": background " + scene.backgroundPath + " cannot be read (" + e.what() +

@@ -89,11 +89,12 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
     for (std::size_t i = 0; i < names.size(); ++i) {
         const std::string path = substitute(pattern, names[i]);
         FileInfo fi;
-        faces.push_back(io::readImageFile(path, options.colorspace, options.threads, &fi));
+        faces.push_back(io::readImageFile(path, options.colorspace, options.threads, &fi, options.part));
         const Image& f = faces.back();
         if (f.width() != f.height())
             throw Error(Error::Kind::Input, quoted(path) + ": a face is " + std::to_string(f.width()) + "x" +
                                                 std::to_string(f.height()) + "; expected a square N x N face");
+        if (i > 0) first.warnings.insert(first.warnings.end(), fi.warnings.begin(), fi.warnings.end());
         if (i == 0) first = fi;
         else if (f.width() != faces[0].width() || f.channels() != faces[0].channels())
             throw Error(Error::Kind::Input, quoted(path) + ": " + std::to_string(f.width()) + "x" +
@@ -141,7 +142,7 @@ EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo*
                                             std::string(toString(*options.format)) + " map");
 
     FileInfo fi;
-    const Image img = io::readImageFile(path, options.colorspace, options.threads, &fi);
+    const Image img = io::readImageFile(path, options.colorspace, options.threads, &fi, options.part);
     const int w = img.width(), h = img.height();
 
     std::optional<Format> format = options.format;

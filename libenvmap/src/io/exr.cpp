@@ -3,8 +3,10 @@
 // channels and tags), pixels of any part type as float, and the writer of what OpenImageIO
 // wrote before (same channels, pixel type, ZIP compression and attributes).
 //
-// Parts: the first part of a multi-part file is read (OpenImageIO's subimage 0); tiled parts
-// give their level 0, the full-resolution level of a mip- or rip-map. Decoding and encoding use
+// Parts: one part of a multi-part file is read (choosePart: the part asked for, else the first
+// with an envmap attribute, else the first with colour channels), with a note naming it and
+// the parts left out; tiled parts give their level 0, the full-resolution level of a mip- or
+// rip-map. The image is the display window (readExr). Decoding and encoding use
 // OpenEXR's global thread pool, sized per call from the caller's thread count.
 #include "io/io_internal.h"
 
@@ -129,6 +131,62 @@ int poolSize(int threads) {
     return n > 1 ? n : 0;  // 0: OpenEXR works in the calling thread
 }
 
+// The part of a multi-part file to read: `wanted` (an index or a part's name) when given, else
+// the first part with an envmap attribute (OpenEXR's "envmap" standard attribute), else the
+// first flat part with colour or luminance channels (R, G, B or Y without a layer), else part
+// 0. A note names the part read and the parts left out when the file has several.
+int choosePart(const Imf::MultiPartInputFile& file, const std::string& path, const std::string& wanted,
+               std::vector<std::string>& notes) {
+    const int parts = file.parts();
+    const auto label = [&](int i) {
+        const Imf::Header& hd = file.header(i);
+        return std::to_string(i) + (hd.hasName() ? " (\"" + hd.name() + "\")" : std::string());
+    };
+    const auto list = [&](int except) {
+        std::string s;
+        for (int i = 0; i < parts; ++i)
+            if (i != except) s += (s.empty() ? "" : ", ") + label(i);
+        return s;
+    };
+    int chosen = -1;
+    std::string why;
+    if (!wanted.empty()) {
+        if (wanted.find_first_not_of("0123456789") == std::string::npos && wanted.size() < 10) {
+            chosen = std::stoi(wanted);
+            if (chosen >= parts) chosen = -1;
+        } else {
+            for (int i = 0; i < parts && chosen < 0; ++i)
+                if (file.header(i).hasName() && file.header(i).name() == wanted) chosen = i;
+        }
+        if (chosen < 0)
+            throw Error(Error::Kind::Usage, "'" + path + "': no part " + wanted + "; the file's parts are " + list(-1));
+        why = "as asked";
+    } else {
+        const auto deep = [&](int i) { return file.header(i).hasType() && Imf::isDeepData(file.header(i).type()); };
+        for (int i = 0; i < parts && chosen < 0; ++i)
+            if (!deep(i) && file.header(i).findTypedAttribute<Imf::EnvmapAttribute>("envmap")) {
+                chosen = i;
+                why = "the first with an envmap attribute";
+            }
+        for (int i = 0; i < parts && chosen < 0; ++i) {
+            if (deep(i)) continue;
+            const Imf::ChannelList& cl = file.header(i).channels();
+            if (cl.findChannel("R") || cl.findChannel("G") || cl.findChannel("B") || cl.findChannel("Y")) {
+                chosen = i;
+                why = "the first with R, G, B or Y channels";
+            }
+        }
+        if (chosen < 0) {
+            chosen = 0;
+            why = "the first";
+        }
+    }
+    if (parts > 1)
+        notes.push_back("the file has " + std::to_string(parts) + " parts: read part " + label(chosen) + ", " + why +
+                        "; left out " + list(chosen) + " (a part is chosen by index or name with --part)");
+    return chosen;
+}
+
 }  // namespace
 
 bool isOpenExr(const std::string& path) {
@@ -140,17 +198,47 @@ bool isOpenExr(const std::string& path) {
 }
 
 bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& allocate, int threads, bool& opened,
-             std::string& error) {
+             std::string& error, const std::string& wantedPart) {
     opened = false;
     try {
         Imf::setGlobalThreadCount(poolSize(threads));
         Imf::MultiPartInputFile file(path.c_str());
         opened = true;
-        const Imf::Header& header = file.header(0);
+        const int partIndex = choosePart(file, path, wantedPart, h.notes);
+        const Imf::Header& header = file.header(partIndex);
         h.fileFormat = "openexr";
-        const Imath::Box2i dw = header.dataWindow();
-        h.width = dw.max.x - dw.min.x + 1;
-        h.height = dw.max.y - dw.min.y + 1;
+        // The image is the display window; only the pixels of the data window are stored, and
+        // the two may differ (OpenEXR, "Technical Introduction", "Data Window and Display
+        // Window": the display window is the boundary of the image, the data window the
+        // region for which pixel data are available, which may be smaller, larger or offset).
+        // The display window's pixels outside the data window are read as 0; stored pixels
+        // outside the display window are not read. So the image's shape, and with it the
+        // detection of its format from the aspect ratio, follows the display window.
+        const Imath::Box2i dw = header.dataWindow(), disp = header.displayWindow();
+        h.width = disp.max.x - disp.min.x + 1;
+        h.height = disp.max.y - disp.min.y + 1;
+        Imath::Box2i in(Imath::V2i(std::max(dw.min.x, disp.min.x), std::max(dw.min.y, disp.min.y)),
+                        Imath::V2i(std::min(dw.max.x, disp.max.x), std::min(dw.max.y, disp.max.y)));
+        const auto box = [](const Imath::Box2i& b) {
+            return "(" + std::to_string(b.min.x) + "," + std::to_string(b.min.y) + ")-(" + std::to_string(b.max.x) + "," +
+                   std::to_string(b.max.y) + ")";
+        };
+        if (dw != disp) {
+            h.storedWidth = dw.max.x - dw.min.x + 1;
+            h.storedHeight = dw.max.y - dw.min.y + 1;
+            if (in.isEmpty())
+                throw Error(Error::Kind::Input, "'" + path + "': the data window " + box(dw) +
+                                                    " lies outside the display window " + box(disp) +
+                                                    ": none of the stored pixels is part of the image");
+            const bool inside = in == dw;
+            h.notes.push_back("the data window " + box(dw) + " differs from the display window " + box(disp) +
+                              ": read as the display window's " + std::to_string(h.width) + "x" +
+                              std::to_string(h.height) +
+                              (inside ? std::string(", 0 where no pixel is stored")
+                                      : std::string(", the stored pixels outside it left out") +
+                                            (in == disp ? "" : " and 0 where no pixel is stored")) +
+                              " (OpenEXR: the display window is the image)");
+        }
         h.deep = header.hasType() && Imf::isDeepData(header.type());
         static constexpr const char* kCompressionNames[] = {"none", "rle",  "zips", "zip",  "piz",
                                                             "pxr24", "b44", "b44a", "dwaa", "dwab"};
@@ -188,34 +276,55 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
         int n = 0;
         float* data = allocate(h, n);
         if (!data) return true;
-        Imf::InputPart part(file, 0);
+        Imf::InputPart part(file, partIndex);
+        // Where the rows in.min.y..in.max.y go: straight into the image when the data window
+        // lies inside the display window (texel (x, y) of the file at (x - disp.min.x, y -
+        // disp.min.y)), else into a buffer as wide as the data window, copied from below.
+        const bool direct = in == dw;
+        const int stageWidth = direct ? h.width : dw.max.x - dw.min.x + 1, rows = in.max.y - in.min.y + 1;
+        const int originX = direct ? disp.min.x : dw.min.x, originY = direct ? disp.min.y : in.min.y;
+        std::vector<float> stage;
+        if (direct && dw != disp) std::fill(data, data + std::size_t(h.width) * std::size_t(h.height) * std::size_t(n), 0.0f);
+        if (!direct) stage.assign(std::size_t(stageWidth) * std::size_t(rows) * std::size_t(n), 0.0f);
+        float* target = direct ? data : stage.data();
+        const std::size_t targetPixels = direct ? std::size_t(h.width) * std::size_t(h.height)
+                                                : std::size_t(stageWidth) * std::size_t(rows);
         Imf::FrameBuffer fb;
-        const std::size_t px = sizeof(float) * std::size_t(n), row = px * std::size_t(h.width);
-        // The slice's base is where texel (0, 0) would be: the data window need not start there.
-        char* base = reinterpret_cast<char*>(data) - std::ptrdiff_t(dw.min.x) * std::ptrdiff_t(px) -
-                     std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(row);
+        const std::size_t px = sizeof(float) * std::size_t(n), row = px * std::size_t(stageWidth);
+        // The slice's base is where texel (0, 0) of the file would be.
+        char* base = reinterpret_cast<char*>(target) - std::ptrdiff_t(originX) * std::ptrdiff_t(px) -
+                     std::ptrdiff_t(originY) * std::ptrdiff_t(row);
         std::vector<std::vector<std::uint32_t>> uints;  // uint channels: read as stored, normalised below
         for (int c = 0; c < n; ++c) {
             const Channel& ch = channels[std::size_t(c)];
             if (ch.type == Imf::UINT && h.integer) {
-                uints.emplace_back(std::size_t(h.width) * std::size_t(h.height));
+                uints.emplace_back(targetPixels);
+                const std::size_t urow = sizeof(std::uint32_t) * std::size_t(stageWidth);
                 char* ub = reinterpret_cast<char*>(uints.back().data()) -
-                           std::ptrdiff_t(dw.min.x) * std::ptrdiff_t(sizeof(std::uint32_t)) -
-                           std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(sizeof(std::uint32_t) * std::size_t(h.width));
-                fb.insert(ch.name, Imf::Slice(Imf::UINT, ub, sizeof(std::uint32_t), sizeof(std::uint32_t) * std::size_t(h.width)));
+                           std::ptrdiff_t(originX) * std::ptrdiff_t(sizeof(std::uint32_t)) -
+                           std::ptrdiff_t(originY) * std::ptrdiff_t(urow);
+                fb.insert(ch.name, Imf::Slice(Imf::UINT, ub, sizeof(std::uint32_t), urow));
             } else {
                 fb.insert(ch.name, Imf::Slice(Imf::FLOAT, base + sizeof(float) * std::size_t(c), px, row));
             }
         }
         part.setFrameBuffer(fb);
-        part.readPixels(dw.min.y, dw.max.y);
+        part.readPixels(in.min.y, in.max.y);
         // OpenImageIO reads uint channels as normalised values (x / (2^32 - 1)).
         for (int c = 0, u = 0; c < n && h.integer; ++c, ++u)
             for (std::size_t i = 0; i < uints[std::size_t(u)].size(); ++i)
-                data[i * std::size_t(n) + std::size_t(c)] = float(double(uints[std::size_t(u)][i]) / 4294967295.0);
+                target[i * std::size_t(n) + std::size_t(c)] = float(double(uints[std::size_t(u)][i]) / 4294967295.0);
+        if (!direct) {
+            std::fill(data, data + std::size_t(h.width) * std::size_t(h.height) * std::size_t(n), 0.0f);
+            const std::size_t span = std::size_t(in.max.x - in.min.x + 1) * std::size_t(n);
+            for (int y = in.min.y; y <= in.max.y; ++y)
+                std::copy_n(stage.data() + (std::size_t(y - originY) * std::size_t(stageWidth) + std::size_t(in.min.x - originX)) * std::size_t(n),
+                            span,
+                            data + (std::size_t(y - disp.min.y) * std::size_t(h.width) + std::size_t(in.min.x - disp.min.x)) * std::size_t(n));
+        }
         return true;
     } catch (const Error&) {
-        throw;  // from `allocate`: the header's own checks
+        throw;  // from `allocate` (the header's own checks) or from the choice of part
     } catch (const std::bad_alloc&) {
         throw;  // the caller knows what the memory was for; the file is not to blame
     } catch (const std::exception& e) {
@@ -248,10 +357,13 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
                 header.dwaCompressionLevel() = float(options.compressionLevel);
         }
         header.setType(Imf::SCANLINEIMAGE);
-        // OpenImageIO's default channel names (ImageSpec::default_channel_names): Y for one
-        // channel, else R, G, B, A.
+        // OpenEXR's channel names (Technical Introduction, "Channel Names"): Y for grey, Y and A
+        // for grey and alpha, else R, G, B, A. (OpenImageIO names two channels R, G, which
+        // OpenEXR's readers take for red and green.)
         static const char* const kNames[] = {"R", "G", "B", "A"};
-        const auto name = [&](int c) { return r.channels == 1 ? std::string("Y") : std::string(kNames[c]); };
+        const auto name = [&](int c) {
+            return r.channels <= 2 ? std::string(c == 0 ? "Y" : "A") : std::string(kNames[c]);
+        };
         const Imf::PixelType type = r.type == oiio::PixelType::Half ? Imf::HALF : Imf::FLOAT;
         for (int c = 0; c < r.channels; ++c) header.channels().insert(name(c), Imf::Channel(type));
         for (const auto& [k, v] : r.attributes) {

@@ -4,9 +4,10 @@
 // an OpenEXR file is recognised by its magic number on read and by the extension .exr on
 // write. Both back-ends fill the same oiio::Header, so the checks below see one shape.
 //
-// Channels: 1 to 4 are kept as they are (grey, grey+alpha, RGB, RGBA). A file with more
-// channels is read as its first four when they are R, G, B, A (or its first three when they
-// are R, G, B) — OpenImageIO lists those first for EXR — and is refused otherwise.
+// Channels: OpenEXR's are taken by name (planChannels: R, G, B, A, Y; a missing colour channel
+// is 0, other channels are left out, each with a warning); other formats' 1 to 4 channels are
+// grey, grey+alpha, RGB, RGBA, and more are read as their first four when they are R, G, B, A
+// (or three when R, G, B) and refused otherwise.
 // Alpha is carried as a plain channel: never premultiplied or divided (OIIO is asked to keep
 // PNG/TIFF alpha unassociated), never colour-transformed. Formats that cannot store alpha
 // (JPEG, Radiance HDR) get the colour channels only (WriteReport::alphaDropped); HDR, which
@@ -109,7 +110,7 @@ std::string formatWord(const std::string& path) {
 // Reads a file's header and, if `allocate` asks for them, its pixels, through OpenEXR or the
 // OpenImageIO module. Every failure is Error(Input) naming the file and the reason (or
 // Error(Unsupported) when a file that is not OpenEXR meets a missing module).
-oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, int threads) {
+oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, int threads, const std::string& part = "") {
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
     if (ec || !fs::exists(st)) throw Error(Error::Kind::Input, quoted(path) + ": no such file");
@@ -123,7 +124,9 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
     bool opened = false;
     std::string error;
     const bool exr = io::isOpenExr(path);
-    const bool ok = exr ? io::readExr(path, h, allocate, threads, opened, error)
+    if (!exr && !part.empty())
+        throw Error(Error::Kind::Usage, quoted(path) + ": a part (" + part + ") is chosen in multi-part OpenEXR files only");
+    const bool ok = exr ? io::readExr(path, h, allocate, threads, opened, error, part)
                         : oiio::module("reading " + quoted(path) + " (" + formatWord(path) + " file)")
                               .read(path, h, allocate, opened, error);
     if (ok) return h;
@@ -135,35 +138,130 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
                                         "); the file is truncated or corrupt");
 }
 
-// Which of the file's channels to read: [0, count).
-int channelsToRead(const std::string& path, const oiio::Header& spec) {
+// Which of the file's channels become the image's: the leading `read` channels (in
+// OpenImageIO's order) are decoded, and channel k of the image is decoded channel source[k],
+// or 0 where source[k] < 0.
+struct ChannelPlan {
+    int read = 0, channels = 0;
+    int source[4] = {0, 1, 2, 3};
+    std::vector<std::string> notes;
+    bool identity() const {
+        if (read != channels) return false;
+        for (int k = 0; k < channels; ++k)
+            if (source[k] != k) return false;
+        return true;
+    }
+};
+
+std::string joined(const std::vector<std::string>& names, std::size_t most = 8) {
+    std::string s;
+    for (std::size_t i = 0; i < names.size() && i < most; ++i) s += (i ? "," : "") + names[i];
+    return s + (names.size() > most ? ",..." : "");
+}
+
+// OpenEXR names its channels (Technical Introduction, "Channel Names"; "Interpreting OpenEXR
+// Images", "Channel Names"): R, G, B are red, green and blue, A is alpha, Y is luminance, and a
+// layer's channels are "layer.R", ...; other names (Z, X, U, ...) are not colour. The image is
+// read from the channels without a layer, or from the one layer when every channel has it:
+//   R, G and/or B (and A): RGB(A); a colour channel the file lacks is 0, with a note (as
+//     OpenEXR's RGBA interface, ImfRgbaFile, fills it);
+//   Y (and A) without R, G, B: grey (and alpha); X, Y, Z together are CIE XYZ and refused;
+//   a file of one channel, whatever its name: grey;
+//   R, G in a file carrying this library's envmap:format tag: grey and alpha, as its writer
+//     named them before it wrote Y, A;
+//   anything else is refused, naming the channels.
+// Channels left out are named in a note. Alpha is only a channel named A: R,G,B,Z reads as RGB.
+// Other formats' channels are positional: 1 to 4 are grey, grey+alpha, RGB, RGBA; more are
+// read as their first four when they are R, G, B, A (or three when R, G, B), else refused.
+ChannelPlan planChannels(const std::string& path, const oiio::Header& spec) {
     const int n = int(spec.channelNames.size());
     auto name = [&](int i) { return spec.channelNames[std::size_t(i)]; };
-    const auto list = [&]() {
-        std::string names;
-        for (int i = 0; i < n && i < 8; ++i) names += (i ? "," : "") + name(i);
-        return names + (n > 8 ? ",..." : "");
-    };
-    // OpenEXR names its channels (Technical Introduction, "Channel names"): the 4th of 4 is read
-    // as alpha only when its name says so; R,G,B with another 4th (Z, depth) are read as R,G,B.
-    // (2 channels stay grey and alpha whatever their names: this library's writer names them
-    // R,G, as OpenImageIO's does.) Other formats' channels carry no such names.
-    const auto suffix = [&](int i) {
+    const std::vector<std::string>& all = spec.channelNames;
+    ChannelPlan plan;
+    if (spec.fileFormat != "openexr") {
+        if (n >= 1 && n <= 4) {
+            plan.read = plan.channels = n;
+            return plan;
+        }
+        if (n > 4 && name(0) == "R" && name(1) == "G" && name(2) == "B") {
+            plan.read = plan.channels = name(3) == "A" ? 4 : 3;
+            return plan;
+        }
+        throw Error(Error::Kind::Input, quoted(path) + ": " + std::to_string(n) + " channels (" + joined(all) +
+                                            "); expected 1 to 4 channels, or R,G,B[,A] first");
+    }
+    if (n == 0) throw Error(Error::Kind::Input, quoted(path) + ": the file has no channels");
+    const auto layerOf = [&](int i) {
         const std::string s = name(i);
         const auto dot = s.find_last_of('.');
-        return dot == std::string::npos ? s : s.substr(dot + 1);
+        return dot == std::string::npos ? std::string() : s.substr(0, dot + 1);
     };
-    const auto alpha = [&](int i) { return suffix(i) == "A" || suffix(i) == "Alpha"; };
-    if (spec.fileFormat == "openexr" && n == 4 && !alpha(3)) {
-        if (suffix(0) == "R" && suffix(1) == "G" && suffix(2) == "B") return 3;
-        throw Error(Error::Kind::Input, quoted(path) + ": channels " + list() +
-                                            ": 4 channels are read as R,G,B and alpha, but " + name(3) +
-                                            " is not alpha (A); expected R,G,B[,A] first, or 1 to 3 channels");
+    const auto suffixOf = [&](int i) { return name(i).substr(layerOf(i).size()); };
+    std::string layer = layerOf(0);  // OpenImageIO's order puts channels without a layer first
+    for (int i = 1; i < n && !layer.empty(); ++i)
+        if (layerOf(i) != layer) {
+            std::vector<std::string> layers;
+            for (int j = 0; j < n; ++j)
+                if (std::find(layers.begin(), layers.end(), layerOf(j)) == layers.end()) layers.push_back(layerOf(j));
+            throw Error(Error::Kind::Input, quoted(path) + ": channels " + joined(all) + ": every channel is in a layer (" +
+                                                joined(layers) + ") and none is the image's; expected R,G,B[,A] or "
+                                                                 "Y[,A] without a layer, or a file of one layer");
+        }
+    const auto find = [&](const char* suffix) {
+        for (int i = 0; i < n; ++i)
+            if (layerOf(i) == layer && suffixOf(i) == suffix) return i;
+        return -1;
+    };
+    const int r = find("R"), g = find("G"), b = find("B"), a = find("A"), y = find("Y");
+    const int x = find("X"), z = find("Z");
+    const std::string what = quoted(path) + ": channels " + joined(all);
+    if (n == 2 && r == 0 && g == 1 && !spec.get("envmap:format").empty()) {
+        plan.read = plan.channels = 2;  // grey and alpha as this library wrote them before
+        return plan;
     }
-    if (n >= 1 && n <= 4) return n;
-    if (n > 4 && name(0) == "R" && name(1) == "G" && name(2) == "B") return name(3) == "A" ? 4 : 3;
-    throw Error(Error::Kind::Input, quoted(path) + ": " + std::to_string(n) + " channels (" + list() +
-                                        "); expected 1 to 4 channels, or R,G,B[,A] first");
+    std::vector<int> used;
+    if (n == 1) {
+        plan.channels = 1;
+        plan.source[0] = 0;
+        used.push_back(0);
+    } else if (r >= 0 || g >= 0 || b >= 0) {
+        plan.channels = a >= 0 ? 4 : 3;
+        const int src[4] = {r, g, b, a};
+        std::vector<std::string> missing;
+        for (int k = 0; k < plan.channels; ++k) {
+            plan.source[k] = src[k];
+            if (src[k] >= 0) used.push_back(src[k]);
+            else missing.push_back(std::string(1, "RGB"[k]));
+        }
+        if (!missing.empty())
+            plan.notes.push_back(what + ": no " + joined(missing) + " channel" + (missing.size() > 1 ? "s" : "") +
+                                 ", read as 0 (R,G,B" + (a >= 0 ? ",A" : "") + " with " + joined(missing) + " = 0)");
+    } else if (y >= 0 && x >= 0 && z >= 0) {
+        throw Error(Error::Kind::Input, what + ": X,Y,Z are CIE XYZ, not RGB; convert to R,G,B first (expected "
+                                               "R,G,B[,A] or Y[,A])");
+    } else if (y >= 0) {
+        plan.channels = a >= 0 ? 2 : 1;
+        plan.source[0] = y;
+        plan.source[1] = a;
+        used.push_back(y);
+        if (a >= 0) used.push_back(a);
+    } else {
+        throw Error(Error::Kind::Input, what + ": neither R,G,B (colour) nor Y (luminance)" +
+                                            (a < 0 && n == 4 ? std::string(", and ") + name(3) + " is not alpha (A)" : "") +
+                                            "; expected R,G,B[,A], Y[,A] or one channel");
+    }
+    for (int k = 0; k < plan.channels; ++k) plan.read = std::max(plan.read, plan.source[k] + 1);
+    std::vector<std::string> left;
+    for (int i = 0; i < n; ++i)
+        if (std::find(used.begin(), used.end(), i) == used.end()) left.push_back(name(i));
+    if (!left.empty()) {
+        std::vector<std::string> taken;
+        for (int k = 0; k < plan.channels; ++k)
+            if (plan.source[k] >= 0) taken.push_back(name(plan.source[k]));
+        plan.notes.push_back(what + ": read " + joined(taken) + "; left out " + joined(left) +
+                             (a < 0 && (r >= 0 || g >= 0 || b >= 0 || y >= 0) ? " (alpha is only a channel named A)" : ""));
+    }
+    return plan;
 }
 
 // How many times its size a file's pixels can be, stored at the header's pixel type, at most:
@@ -215,12 +313,15 @@ void checkHeader(const std::string& path, const oiio::Header& spec, int channels
     } catch (const Error& e) {
         throw Error(Error::Kind::Input, quoted(path) + ": " + e.what());
     }
-    const double stored = double(spec.width) * double(spec.height) * double(spec.channelNames.size()) *
-                          storedBytesPerChannel(spec);
+    const double stored = double(spec.storedWidth > 0 ? spec.storedWidth : spec.width) *
+                          double(spec.storedHeight > 0 ? spec.storedHeight : spec.height) *
+                          double(spec.channelNames.size()) * storedBytesPerChannel(spec);
     const double bound = compressionBound(spec);
     if (fileSize > 0 && stored > double(fileSize) * bound)
-        throw Error(Error::Kind::Input, quoted(path) + ": the header claims " + std::to_string(spec.width) + "x" +
-                                            std::to_string(spec.height) + " pixels (" + byteCount(stored) +
+        throw Error(Error::Kind::Input, quoted(path) + ": the header claims " +
+                                            std::to_string(spec.storedWidth > 0 ? spec.storedWidth : spec.width) + "x" +
+                                            std::to_string(spec.storedHeight > 0 ? spec.storedHeight : spec.height) +
+                                            " pixels (" + byteCount(stored) +
                                             " of data) but the file has " + byteCount(double(fileSize)) +
                                             ", more than " + (spec.compression.empty() ? std::string("its format")
                                                                                        : spec.compression + " compression") +
@@ -420,6 +521,12 @@ FileInfo readFileInfo(const std::string& path) {
     const oiio::Header spec = readFile(path, [](const oiio::Header&, int&) -> float* { return nullptr; }, 0);
     FileInfo fi = infoFrom(path, spec);
     fi.colorspace = decodeSpace(spec, readTags(spec), "", path);
+    for (const std::string& note : spec.notes) fi.warnings.push_back(quoted(path) + ": " + note);
+    try {
+        for (std::string& note : planChannels(path, spec).notes) fi.warnings.push_back(std::move(note));
+    } catch (const Error&) {
+        // a description, not a read: the channels that cannot be read are refused by readImage
+    }
     return fi;
 }
 
@@ -427,22 +534,37 @@ Image readImage(const std::string& path, const std::string& colorspace, FileInfo
     return io::readImageFile(path, colorspace, 0, info);
 }
 
-Image io::readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info) {
+Image io::readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info,
+                        const std::string& part) {
     Image img;
     FileInfo fi;
     std::string space;
+    ChannelPlan plan;
     const auto allocate = [&](const oiio::Header& spec, int& channels) -> float* {
-        channels = channelsToRead(path, spec);
+        plan = planChannels(path, spec);
+        channels = plan.read;
         std::error_code ec;
         const std::uintmax_t size = fs::file_size(path, ec);
-        checkHeader(path, spec, channels, ec ? 0 : size);
+        checkHeader(path, spec, std::max(plan.read, plan.channels), ec ? 0 : size);
         fi = infoFrom(path, spec);
         space = decodeSpace(spec, readTags(spec), colorspace, path);
         fi.colorspace = space;
         img = Image(spec.width, spec.height, channels);
         return img.data();
     };
-    readFile(path, allocate, threads);
+    const oiio::Header spec = readFile(path, allocate, threads, part);
+    for (const std::string& note : spec.notes) fi.warnings.push_back(quoted(path) + ": " + note);
+    for (std::string& note : plan.notes) fi.warnings.push_back(std::move(note));
+    if (!plan.identity()) {
+        Image mapped(img.width(), img.height(), plan.channels);
+        const std::size_t count = img.pixelCount();
+        const int from = img.channels(), to = plan.channels;
+        const float* s = img.data();
+        float* d = mapped.data();
+        for (std::size_t i = 0; i < count; ++i, s += from, d += to)
+            for (int k = 0; k < to; ++k) d[k] = plan.source[k] >= 0 ? s[plan.source[k]] : 0.0f;
+        img = std::move(mapped);
+    }
     io::transformColor(img.data(), img.pixelCount(), img.channels(), space, io::kLinear);
     if (info) *info = fi;
     return img;

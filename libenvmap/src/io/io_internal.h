@@ -34,8 +34,9 @@ using Attributes = std::vector<std::pair<std::string, std::string>>;
 // readExr and writeExr follow oiio::Api::read and oiio::Api::write; `threads` sizes OpenEXR's
 // thread pool (0 = all cores).
 bool isOpenExr(const std::string& path);
+// `part` names the part of a multi-part file to read (an index or a name; "" chooses one).
 bool readExr(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, int threads, bool& opened,
-             std::string& error);
+             std::string& error, const std::string& part = "");
 // writeExr writes to request.fd (request.name in messages); `options` give the thread count,
 // compression and its level (WriteOptions). The pixels are request.pixels, or where that is
 // null `rows` (converted to the file's pixel type a block of rows at a time).
@@ -43,8 +44,10 @@ struct RowSource;
 oiio::WriteStage writeExr(const oiio::WriteRequest& request, const WriteOptions& options, std::string& error,
                           const RowSource* rows = nullptr);
 
-// readImage with OpenEXR's thread count (ReadOptions::threads).
-Image readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info);
+// readImage with OpenEXR's thread count (ReadOptions::threads) and the part of a multi-part
+// OpenEXR file (ReadOptions::part).
+Image readImageFile(const std::string& path, const std::string& colorspace, int threads, FileInfo* info,
+                    const std::string& part = "");
 
 // A file written under a temporary name next to its final path, waiting for rename(2).
 // `final` is where it goes (symbolic links resolved), `name` the path as the caller gave it.

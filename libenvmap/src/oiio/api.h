@@ -11,7 +11,7 @@
 
 namespace envmap::oiio {
 
-inline constexpr int kAbi = 2;
+inline constexpr int kAbi = 3;
 inline constexpr const char* kEntryPoint = "envmap_oiio_api";  // extern "C" const Api* ()
 inline constexpr const char* kModuleName = "libenvmap_oiio.so";
 
@@ -22,6 +22,9 @@ using Strings = std::vector<std::pair<std::string, std::string>>;
 struct Header {
     std::string fileFormat;  // OpenImageIO's format name: "openexr", "png", ...
     int width = 0, height = 0, depth = 1;
+    // The stored pixels where they differ from width x height (an OpenEXR data window other
+    // than the display window); 0: the same.
+    int storedWidth = 0, storedHeight = 0;
     bool deep = false;
     std::vector<std::string> channelNames;
     std::string pixelType;  // "half", "float", "uint8", ...
@@ -30,6 +33,7 @@ struct Header {
     std::string compression;  // OpenEXR's compression ("zip", "dwaa", ...); "" for other formats
     int bitsPerSample = 0;    // oiio:BitsPerSample where the format stores fewer bits than pixelType
     Strings strings;        // string attributes (envmap:*, ImageDescription, oiio:ColorSpace, ...)
+    std::vector<std::string> notes;  // what the reader did that the caller should be told (warnings)
 
     std::string get(const std::string& key) const {
         for (const auto& [k, v] : strings)
