@@ -3,15 +3,16 @@
 #                       (synthetic.h), the binary128 solid-angle reference
 #                       (solid_angle_reference.h) and measureSolidAngleAccuracy; linked by the
 #                       tests and envmap-bench
-#   envmap_bench_peers  exrenvmap, ffmpeg v360 and cmgen run as processes (bench_peers.h);
-#                       linked by envmap-bench and the CLI tests
+#   envmap_bench_peers  exrenvmap, ffmpeg v360, cmgen and the envmap CLI run as processes
+#                       (bench_peers.h), and the scoring on each output's own grid
+#                       (bench_score.h); linked by envmap-bench and the CLI tests
 #   envmap-bench        accuracy, solid-angle, stability-report (ENVMAP_BUILD_BENCH; needs no
 #                       Google Benchmark)
 add_library(envmap_verify STATIC solid_angle_accuracy.cpp)
 target_include_directories(envmap_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(envmap_verify PUBLIC envmap_internal PRIVATE envmap_warnings)
 
-add_library(envmap_bench_peers STATIC bench_peers.cpp)
+add_library(envmap_bench_peers STATIC bench_peers.cpp bench_score.cpp)
 target_include_directories(envmap_bench_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(envmap_bench_peers PUBLIC envmap_internal PRIVATE envmap_warnings)
 

@@ -9,8 +9,8 @@
 // transform that moves texels without resampling (the 8 symmetries of a square; for a
 // lat-long the 4 flips times quarter-turn shifts of longitude) on both texel grids, and the
 // best fit is kept if it is exact to a fraction of a texel. Benchmark outputs are then moved
-// through that fit into an EnvMap in our conventions; only a node-grid output is resampled
-// (onto the cell grid the benchmark's truth uses).
+// through that fit into an EnvMap in our conventions on the peer's own texel grid, never
+// resampled: the benchmark scores each output against the truth on that grid (bench_score.h).
 //
 // Inputs other than lat-long are packed with the peer's own output convention for that format
 // (learnt from a lat-long -> format run first), so one learning serves both directions.
@@ -292,10 +292,12 @@ EnvMap unpackOutput(const std::vector<Image>& files, const Packing& p, const std
 
 // ---- running a peer ----------------------------------------------------------------------
 
+// One way of running a peer: its default settings, or a named non-default one.
 struct Variant {
-    std::string filter;  // the peer's name for it
+    std::string filter;  // the peer's filter as its options name it: v360's interp, exrenvmap's -f
     int threads = 1;     // threads it may use
     int cores = 0;       // > 0: pinned to that many CPUs
+    std::string label;   // the table's name: the options given, "(default)" where they are the peer's own
 };
 
 int allCores() { return int(allowedCpus().size()); }
@@ -304,17 +306,25 @@ std::vector<Variant> variantsOf(const std::string& peer) {
     const int n = allCores();
     std::vector<Variant> v;
     if (peer == "exrenvmap") {
-        v.push_back({"filtered-5x5-r1", 1, 1});  // its default -f 1 5; exrenvmap has no threads
+        // Its defaults (exrenvmap -h): a 5 x 5 sampled filter of radius 1 ("-f 1 5"), ZIP output;
+        // and point sampling ("-f 1 1", a single sample per texel), its sharpest. It has no
+        // threads.
+        v.push_back({"1 5", 1, 1, "-f 1 5 -z zip (default)"});
+        v.push_back({"1 1", 1, 1, "-f 1 1 -z zip"});
     } else if (peer == "ffmpeg-v360") {
-        for (const char* i : {"near", "line", "cubic"}) {
-            v.push_back({i, 1, 1});
-            if (n > 1) v.push_back({i, n, 0});
+        // interp: line (bilinear) is v360's default; -pix_fmt gbrpf32le is needed for a float
+        // EXR output (else it writes 16-bit integers).
+        for (const char* i : {"line", "near", "cubic", "lanc"}) {
+            const std::string label = std::string("interp=") + i + (std::string(i) == "line" ? " (default)" : "");
+            if (n > 1) v.push_back({i, n, 0, label});
+            v.push_back({i, 1, 1, label});
         }
     } else if (peer == "cmgen") {
-        // Filament's JobSystem starts a thread per core and has no option for fewer: the
-        // single-thread row pins the process to one CPU.
-        v.push_back({"hammersley-box", 1, 1});
-        if (n > 1) v.push_back({"hammersley-box", n, 0});
+        // --extract has no filter option: its box filter over Hammersley samples is the only
+        // setting. Filament's JobSystem starts a thread per core and has no option for fewer:
+        // the single-thread row pins the process to one CPU.
+        if (n > 1) v.push_back({"box", n, 0, "--extract (default; no filter option)"});
+        v.push_back({"box", 1, 1, "--extract (default; no filter option)"});
     }
     return v;
 }
@@ -347,9 +357,16 @@ std::string writeInput(const std::string& peer, const std::vector<Image>& files,
 std::vector<std::string> commandOf(const std::string& peer, const std::string& exe, Format from, Format to, int size,
                                    const Variant& v, const std::string& in, const TempDir& dir) {
     const FaceDims d = faceDims(to, size);
-    if (peer == "exrenvmap")
-        return {exe, from == Format::Cube ? "-ci" : "-li", to == Format::Cube ? "-c" : "-l", "-w",
-                std::to_string(d.width), "-f", "1", "5", "-z", "none", in, dir / "out.exr"};
+    if (peer == "exrenvmap") {
+        std::vector<std::string> c{exe, from == Format::Cube ? "-ci" : "-li", to == Format::Cube ? "-c" : "-l", "-w",
+                                   std::to_string(d.width)};
+        if (v.filter != "1 5") {  // the default filter is given as no option at all
+            const auto space = v.filter.find(' ');
+            c.insert(c.end(), {"-f", v.filter.substr(0, space), v.filter.substr(space + 1)});
+        }
+        c.insert(c.end(), {in, dir / "out.exr"});
+        return c;
+    }
     if (peer == "ffmpeg-v360") {
         const Packing p = packingOf(peer, to, size);
         const std::string t = std::to_string(v.threads);
@@ -360,8 +377,9 @@ std::vector<std::string> commandOf(const std::string& peer, const std::string& e
                 "-filter_threads", t, "-vf", vf.str(), "-pix_fmt", "gbrpf32le", "-frames:v", "1", "-update", "1",
                 dir / "out.exr"};
     }
-    return {exe, "-q", "--format=exr", "--compression=RAW", "--size=" + std::to_string(d.width), "--no-mirror",
-            "--extract=" + (dir / "cm"), in};
+    // --format=exr: an HDR output (its default is PNG); --no-mirror: the faces as they are (the
+    // learnt orientation would absorb a mirror too).
+    return {exe, "-q", "--format=exr", "--size=" + std::to_string(d.width), "--no-mirror", "--extract=" + (dir / "cm"), in};
 }
 
 std::vector<std::string> outputsOf(const std::string& peer, Format to, const TempDir& dir) {
@@ -669,11 +687,77 @@ std::string PeerConvention::describe() const {
     return os.str();
 }
 
+namespace {
+
+std::string envmapExe() {
+    if (const char* e = std::getenv("ENVMAP_CLI"); e && *e) return e;
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const fs::path beside = self.parent_path() / "envmap";
+        if (::access(beside.c_str(), X_OK) == 0) return beside.string();
+    }
+    return findOnPath("envmap");
+}
+
+}  // namespace
+
+PeerRun runEnvmapCli(const EnvMap& src, Format to, int size, Filter filter, int threads, int runs, double budget,
+                     const std::string& exe) {
+    const std::string bin = exe.empty() ? envmapExe() : exe;
+    if (bin.empty() || ::access(bin.c_str(), X_OK) != 0)
+        throw Error(Error::Kind::Unsupported, "the envmap CLI was not found (set ENVMAP_CLI)");
+    TempDir dir;
+    const std::string in = dir / "in.exr", out = dir / "out.exr";
+    writeEnvMap(src, in);  // float, tagged with its format, layout and grid: read back exactly
+    const int n = threads > 0 ? threads : allCores();
+    const std::vector<std::string> cmd{bin,          "convert", in,       out, "--to", std::string(toString(to)), "--size",
+                                       std::to_string(size), "--filter", std::string(toString(filter)), "--threads",
+                                       std::to_string(n), "--quiet"};
+    std::vector<double> wall, cpu;
+    ProcResult r;
+    budgetedRuns(
+        std::max(0, runs), budget,
+        [&] {
+            std::error_code ec;
+            fs::remove(out, ec);
+            r = runProcess(cmd, dir / "log.txt", 0);
+            if (r.code != 0)
+                throw Error(Error::Kind::Output, "envmap convert failed (exit " + std::to_string(r.code) + "): " + tail(dir / "log.txt"));
+            return r.wall;
+        },
+        [&] {
+            wall.push_back(r.wall);
+            cpu.push_back(r.cpu);
+        });
+    PeerRun pr;
+    pr.peer = "envmap";
+    pr.filter = std::string(toString(filter)) + (filter == Filter::Bilinear ? " (default)" : "");
+    pr.threads = n;
+    pr.seconds = median(wall);
+    pr.cpuSeconds = median(cpu);
+    pr.runs = int(wall.size());
+    pr.output = readEnvMap(out);
+    std::ostringstream note;
+    note << toString(pr.output.grid()) << " grid, " << toString(pr.output.layout())
+         << " layout (the CLI's choice for .exr); float output, ZIP (its defaults); cpu/wall " << std::setprecision(2)
+         << (pr.seconds > 0 ? pr.cpuSeconds / pr.seconds : 0.0) << "; time includes process start and EXR I/O";
+    pr.note = note.str();
+    return pr;
+}
+
 std::vector<std::string> installedPeers() {
     std::vector<std::string> v;
     for (const char* p : {"exrenvmap", "ffmpeg-v360", "cmgen"})
         if (!exeOf(p).empty()) v.push_back(p);
     return v;
+}
+
+std::size_t peerCaseCount(Format from, Format to, int size) {
+    std::size_t n = 0;
+    for (const std::string& peer : installedPeers())
+        if (peerSupports(peer, from, to, size)) n += variantsOf(peer).size();
+    return n;
 }
 
 PeerConvention learnPeer(const std::string& peer, Format from, Format to) {
@@ -712,24 +796,14 @@ std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs, 
                 Outcome o = execute(peer, from, to, size, v, input, std::max(0, runs), budget);
                 PeerRun r;
                 r.peer = peer;
-                r.filter = v.filter;
+                r.filter = v.label;
                 r.threads = v.threads;
                 r.seconds = median(o.wall);
                 r.runs = int(o.wall.size());
                 r.cpuSeconds = median(o.cpu);
-                r.native = unpackOutput(o.files, pout, L.orients, to, size, L.info.grid, e);
+                r.output = unpackOutput(o.files, pout, L.orients, to, size, L.info.grid, e);
                 std::ostringstream note;
-                if (r.native.grid() == Grid::Node) {
-                    ConvertOptions co;
-                    co.to = to;
-                    co.size = size;
-                    co.filter = Filter::Bicubic;
-                    co.grid = Grid::Cell;
-                    r.output = convert(r.native, co);
-                    note << "node-grid output resampled to cell (libenvmap bicubic); ";
-                } else {
-                    r.output = r.native;
-                }
+                note << toString(r.output.grid()) << " grid; ";
                 if (e.unit) {
                     std::ostringstream hi;
                     hi << e.hi;
@@ -737,7 +811,7 @@ std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs, 
                 } else if (!probe.beyondHalf) {
                     note << "HDR beyond 65504 lost (" << probe.text << "); ";
                 }
-                if (peer == "ffmpeg-v360") note << "16-bit integer pipeline; ";
+                if (peer == "ffmpeg-v360") note << "16-bit integer pipeline, -pix_fmt gbrpf32le; ";
                 if (peer == "exrenvmap" || peer == "cmgen") note << "half-float output; ";
                 note << "cpu/wall " << std::setprecision(2) << (r.seconds > 0 ? r.cpuSeconds / r.seconds : 0.0)
                      << "; time includes process start and EXR I/O";

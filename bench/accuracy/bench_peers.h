@@ -6,6 +6,7 @@
 #pragma once
 
 #include <envmap/envmap.h>
+#include <envmap/filter.h>
 
 #include <functional>
 #include <string>
@@ -14,17 +15,15 @@
 namespace envmap::bench {
 
 struct PeerRun {
-    std::string peer;    // "exrenvmap", "ffmpeg-v360", "cmgen"
-    std::string filter;  // the peer's own filter name
+    std::string peer;    // "exrenvmap", "ffmpeg-v360", "cmgen", or "envmap" (the CLI)
+    std::string filter;  // the options it ran with, as named in the tables ("(default)" marks its own)
     int threads = 1;     // threads the peer used (1 where it is single-threaded)
     double seconds = 0;  // median wall time of the runs, process start to output written
     int runs = 0;        // timed runs behind the median
-    EnvMap output;       // resampled into libenvmap's conventions (format `to`, the same size)
+    // The peer's texels moved (never resampled) into our format `to`, face order and
+    // orientation, on the peer's own texel grid (learnt: PeerConvention::grid).
+    EnvMap output;
     std::string note;    // e.g. "clips HDR to half", "single-threaded"
-    // Added by bench_peers.cpp (cmd_accuracy.cpp does not need them):
-    EnvMap native;           // the peer's texels moved (never resampled) into our face order and
-                             // orientation, on the peer's own grid; `output` is this map when
-                             // that grid is Cell, else this map resampled onto Cell
     double cpuSeconds = 0;   // median user+system CPU time of the process
 };
 
@@ -65,6 +64,18 @@ struct PeerConvention {
     std::string hdr;               // what a constant (-0.5, 2, 1e5) map came back as
     std::string describe() const;  // one paragraph for docs and test logs
 };
+
+// The envmap CLI as a process, timed as the peers are (process start, reading src from an EXR
+// file, converting, writing the EXR output): `envmap convert in.exr out.exr --to TO --size
+// SIZE --filter FILTER --threads THREADS`, its output read back as written (an OpenEXR cube or
+// lat-long on the node grid, as the CLI chooses for .exr). `exe` is the envmap binary; "" finds
+// it as $ENVMAP_CLI, else `envmap` beside this executable, else on PATH. Throws
+// Error(Unsupported) when there is none.
+PeerRun runEnvmapCli(const EnvMap& src, Format to, int size, Filter filter, int threads, int runs,
+                     double budget = 1e300, const std::string& exe = "");
+
+// How many peer runs (variants of installed peers) runPeers makes for from -> to at `size`.
+std::size_t peerCaseCount(Format from, Format to, int size);
 
 // Peers found on PATH among "exrenvmap", "ffmpeg-v360", "cmgen".
 std::vector<std::string> installedPeers();

@@ -4,6 +4,7 @@
 // Writes a TSV, a markdown table and a log-log plot under --out (./bench-results by default:
 // committed results under bench/results are only rewritten when --out names them).
 #include "bench_peers.h"
+#include "bench_score.h"
 #include "bench_tool.h"
 #include "cli.h"
 #include "options.h"
@@ -52,6 +53,7 @@ std::vector<OptionSpec> spec() {
          "its one timed run (default 10)",
          "S"},
         {"no-peers", false, "do not run exrenvmap, ffmpeg or cmgen"},
+        {"no-cli", false, "do not time the envmap CLI as a process beside the peers"},
         {"quick", false, "small smoke run: sizes 16,32, source 64, 3 runs"},
         {"out", true, "folder for accuracy.tsv, accuracy.md, accuracy.png (default ./bench-results)", "DIR"},
         {"replot", true, "no runs: rewrite the table and plot under --out from this accuracy.tsv", "TSV"},
@@ -69,118 +71,14 @@ AnalyticEnv benchEnv() {
     return env;
 }
 
-// Texel averages of the analytic environment: k x k midpoint rule weighted by each
-// sub-sample's solid angle (dOmega ~ density), k large enough to resolve the sun.
-EnvMap averagedTruth(Format f, int size, Grid g, const AnalyticEnv& env, int k) {
-    EnvMap m(f, size, 3, g);
-    const int fw = m.faceWidth(), fh = m.faceHeight();
-    parallelFor(std::int64_t(fh) * m.faceCount(), 0, [&](std::int64_t b, std::int64_t e, int) {
-        for (std::int64_t r = b; r < e; ++r) {
-            const int face = int(r / fh), y = int(r % fh);
-            const Vec2d bv = gridTexelBounds<double>(g, y, fh);
-            for (int x = 0; x < fw; ++x) {
-                const Vec2d bu = gridTexelBounds<double>(g, x, fw);
-                double acc[3] = {0, 0, 0}, wsum = 0;
-                for (int j = 0; j < k; ++j)
-                    for (int i = 0; i < k; ++i) {
-                        const double u = bu.x + (i + 0.5) / k * (bu.y - bu.x);
-                        const double v = bv.x + (j + 0.5) / k * (bv.y - bv.x);
-                        if (!uvInDomain(f, u, v)) continue;
-                        // Solid-angle weight of the sub-sample: the texel's measure is uniform
-                        // enough inside one texel that the direction's density suffices.
-                        const Vec3d d = faceToDirection(f, face, u, v);
-                        const double w = solidAngleDensity(f, u, v);
-                        const double lobe = env.lobe(d);  // shared by the channels
-                        for (int c = 0; c < 3; ++c) acc[c] += w * (AnalyticEnv::smooth(d, c) + lobe);
-                        wsum += w;
-                    }
-                float* p = m.face(face).at(x, y);
-                for (int c = 0; c < 3; ++c) p[c] = wsum > 0 ? float(acc[c] / wsum) : 0.0f;
-            }
-        }
-    });
-    return m;
-}
-
-struct Errors {
-    double rmseAvg = 0, maxRelAvg = 0;      // against texel averages
-    double rmsePoint = 0, maxRelPoint = 0;  // against the value at the texel centre
-    double lobeEnergy = 0;                  // relative error of the energy near the sun
-    double energy = 0;                      // relative error of the energy over the sphere
-};
-
-Errors measure(const EnvMap& out, const EnvMap& avgTruth, const AnalyticEnv& env) {
-    const Format f = out.format();
-    const Grid g = out.grid();
-    const int fw = out.faceWidth(), fh = out.faceHeight();
-    const double cosCone = std::cos(5 * env.lobeWidthDeg * kPi<double> / 180.0);
-    // Sums per output row, added in row order afterwards: the same result for any thread count.
-    struct Sums {
-        double se = 0, st = 0, sp = 0, stp = 0, lobeOut = 0, lobeTrue = 0, eOut = 0, eTrue = 0;
-        double maxRelAvg = 0, maxRelPoint = 0;
-    };
-    const std::int64_t rows = std::int64_t(fh) * out.faceCount();
-    std::vector<Sums> perRow(static_cast<std::size_t>(rows));
-    parallelFor(rows, 0, [&](std::int64_t b, std::int64_t e, int) {
-        for (std::int64_t r = b; r < e; ++r) {
-            const int face = int(r / fh), y = int(r % fh);
-            Sums& s = perRow[std::size_t(r)];
-            for (int x = 0; x < fw; ++x) {
-                const double omega = texelSolidAngle(f, g, out.size(), face, x, y);
-                if (omega <= 0) continue;
-                const Vec3d d = faceToDirection(f, face, gridCentre<double>(g, x, fw), gridCentre<double>(g, y, fh));
-                const bool nearSun = glm::dot(d, env.lobeDir) > cosCone;
-                const double lobe = env.lobe(d);
-                for (int c = 0; c < 3; ++c) {
-                    const double o = out.face(face).at(x, y)[c], t = avgTruth.face(face).at(x, y)[c];
-                    const double tp = AnalyticEnv::smooth(d, c) + lobe;
-                    s.se += omega * (o - t) * (o - t);
-                    s.st += omega * t * t;
-                    s.sp += omega * (o - tp) * (o - tp);
-                    s.stp += omega * tp * tp;
-                    if (t != 0) s.maxRelAvg = std::max(s.maxRelAvg, std::abs(o - t) / std::abs(t));
-                    s.maxRelPoint = std::max(s.maxRelPoint, std::abs(o - tp) / std::abs(tp));
-                    if (c == 0) {
-                        s.eOut += omega * o;
-                        s.eTrue += omega * t;
-                        if (nearSun) {
-                            s.lobeOut += omega * o;
-                            s.lobeTrue += omega * t;
-                        }
-                    }
-                }
-            }
-        }
-    });
-    Sums t;
-    for (const Sums& s : perRow) {
-        t.se += s.se;
-        t.st += s.st;
-        t.sp += s.sp;
-        t.stp += s.stp;
-        t.lobeOut += s.lobeOut;
-        t.lobeTrue += s.lobeTrue;
-        t.eOut += s.eOut;
-        t.eTrue += s.eTrue;
-        t.maxRelAvg = std::max(t.maxRelAvg, s.maxRelAvg);
-        t.maxRelPoint = std::max(t.maxRelPoint, s.maxRelPoint);
-    }
-    Errors e;
-    e.maxRelAvg = t.maxRelAvg;
-    e.maxRelPoint = t.maxRelPoint;
-    e.rmseAvg = std::sqrt(t.se / t.st);
-    e.rmsePoint = std::sqrt(t.sp / t.stp);
-    e.lobeEnergy = t.lobeTrue > 0 ? t.lobeOut / t.lobeTrue - 1 : 0;
-    e.energy = t.eTrue > 0 ? t.eOut / t.eTrue - 1 : 0;
-    return e;
-}
-
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0 : v[v.size() / 2];
 }
 
 struct Row {
+    // device: cpu or gpu (libenvmap's back-ends, timed in-process: the conversion kernel only),
+    // envmap (the CLI) or a peer (timed as processes: start, EXR decode, conversion, encode).
     std::string from, to, filter, device;
     int size = 0, threads = 0, runs = 0;
     std::int64_t texels = 0;
@@ -188,6 +86,7 @@ struct Row {
     double mtexelPerS = 0;  // output texels / seconds / 1e6, kept as measured (a replot does not recompute it)
     Errors err;
     std::string note;
+    std::string timing() const { return device == "cpu" || device == "gpu" ? "kernel" : "process"; }
 };
 
 std::string fmt(double v, int prec = 3) {
@@ -288,10 +187,10 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, const Ru
     {
         std::ofstream tsv(dir + "/accuracy.tsv.tmp");
         tsv << kTsvTag << ", " << date << ", " << cores << " cores, memcpy " << fmt(memcpyGBs) << " GB/s\n";
-        tsv << "from\tto\tfilter\tdevice\tsize\tthreads\ttexels\truns\tseconds\tmtexel_per_s\tupload_s\tdraw_s\treadback_s"
+        tsv << "from\tto\tfilter\tdevice\ttiming\tsize\tthreads\ttexels\truns\tseconds\tmtexel_per_s\tupload_s\tdraw_s\treadback_s"
                "\trmse_avg\tmax_rel_avg\trmse_point\tmax_rel_point\tlobe_energy_err\tenergy_err\tnote\n";
         for (const Row& r : rows)
-            tsv << r.from << '\t' << r.to << '\t' << r.filter << '\t' << r.device << '\t' << r.size << '\t'
+            tsv << r.from << '\t' << r.to << '\t' << r.filter << '\t' << r.device << '\t' << r.timing() << '\t' << r.size << '\t'
                 << r.threads << '\t' << r.texels << '\t' << r.runs << '\t' << r.seconds << '\t' << r.mtexelPerS << '\t'
                 << r.upload << '\t' << r.draw << '\t' << r.readback << '\t' << r.err.rmseAvg << '\t' << r.err.maxRelAvg
                 << '\t' << r.err.rmsePoint << '\t' << r.err.maxRelPoint << '\t' << r.err.lobeEnergy << '\t'
@@ -305,12 +204,16 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, const Ru
               "1000; the source holds texel averages at the source size. Errors are solid-angle weighted and "
               "relative: `rmse avg` against the true texel averages, `rmse point` against the value at texel "
               "centres, `sun` the error of the energy within 10 degrees of the sun, `energy` over the sphere. "
-              "Time: median of the runs after a warm-up (`runs`: how many; fewer than asked where a case's runs "
-              "passed the per-case budget); Mtexel/s counts output texels.\n\n";
-        md << "| from | to | filter | device | size | threads | runs | ms | Mtexel/s | rmse avg | max rel avg | rmse point | "
-              "sun | energy | note |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+              "Every output is scored on its own texel grid (the truth at its texel centres and over its texels), "
+              "never resampled. Time: median of the runs after a warm-up (`runs`: how many; fewer than asked "
+              "where a case's runs passed the per-case budget); `timing` says what it covers: `kernel` is "
+              "libenvmap's conversion in-process (devices cpu and gpu), `process` a whole process with its EXR "
+              "file I/O (the `envmap` CLI and the peers). Mtexel/s counts output texels.\n\n";
+        md << "| from | to | filter | device | timing | size | threads | runs | ms | Mtexel/s | rmse avg | max rel avg | "
+              "rmse point | sun | energy | note |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const Row& r : rows)
-            md << "| " << r.from << " | " << r.to << " | " << r.filter << " | " << r.device << " | " << r.size << " | "
+            md << "| " << r.from << " | " << r.to << " | " << r.filter << " | " << r.device << " | " << r.timing() << " | "
+               << r.size << " | "
                << r.threads << " | " << r.runs << " | " << fmt(r.seconds * 1e3) << " | " << fmt(r.mtexelPerS) << " | "
                << fmt(r.err.rmseAvg) << " | " << fmt(r.err.maxRelAvg) << " | " << fmt(r.err.rmsePoint) << " | "
                << fmt(r.err.lobeEnergy) << " | " << fmt(r.err.energy) << " | " << r.note << " |\n";
@@ -380,9 +283,14 @@ struct Matrix {
     std::vector<std::string> devices;
     int sourceSize = 0, runs = 0;
     double caseSeconds = 0;
-    bool peers = true;
+    bool peers = true, cli = true;
     std::string outDir;
-    std::size_t caseCount() const { return pairs.size() * filters.size() * sizes.size() * (threads.size() + 1); }
+    // libenvmap's cases (kernels per thread count and device, plus the CLI per filter).
+    std::size_t caseCount() const {
+        std::size_t perFilter = 0;
+        for (const auto& d : devices) perFilter += d == "gpu" ? 1 : threads.size();
+        return pairs.size() * filters.size() * sizes.size() * (perFilter + (cli ? 1 : 0));
+    }
 };
 
 std::vector<std::pair<Format, Format>> pairsFrom(const Args& a) {
@@ -423,6 +331,7 @@ Matrix matrixFrom(const Args& a) {
     for (const auto& d : m.devices)
         if (d != "cpu" && d != "gpu") throw Error(Error::Kind::Usage, "--devices: expected cpu or gpu, got '" + d + "'");
     m.peers = !a.has("no-peers");
+    m.cli = !a.has("no-cli");
     m.outDir = a.get("out", kDefaultOut);
     return m;
 }
@@ -482,27 +391,25 @@ std::optional<Row> runOurCase(const EnvMap& src, const ConvertOptions& o, const 
     return r;
 }
 
+// A process row (the envmap CLI or a peer), scored on the output's own texel grid against the
+// truth of quadrature order k there.
+Row processRow(const EnvMap& src, Format to, int size, int k, const PeerRun& pr, const AnalyticEnv& env) {
+    Row r{std::string(toString(src.format())), std::string(toString(to)), pr.filter, pr.peer, size, pr.threads};
+    r.seconds = pr.seconds;
+    r.runs = pr.runs;
+    r.texels = std::int64_t(pr.output.texelCount());
+    r.mtexelPerS = double(r.texels) / r.seconds * 1e-6;
+    r.err = scoreOnOwnGrid(pr.output, env, k);
+    r.note = pr.note;
+    return r;
+}
+
 // The peers on the same case (they take lat-long or cube sources). `k` is the truth's
-// quadrature order, for a peer measured on its own texel grid.
-void addPeerRows(const EnvMap& src, Format to, int size, int outSize, int k, const EnvMap& truth, const AnalyticEnv& env,
-                 const Matrix& m, std::vector<Row>& rows) {
-    for (const PeerRun& pr : runPeers(src, to, outSize, m.runs, {}, m.caseSeconds)) {
-        Row r{std::string(toString(src.format())), std::string(toString(to)), pr.filter, pr.peer, size, pr.threads};
-        r.seconds = pr.seconds;
-        r.runs = pr.runs;
-        r.texels = std::int64_t(pr.output.texelCount());
-        r.mtexelPerS = double(r.texels) / r.seconds * 1e-6;
-        // A peer on another texel grid (exrenvmap: node) is measured on its own grid,
-        // against truth on that grid, so no resampling of ours adds to its error.
-        if (!pr.native.empty() && pr.native.grid() != Grid::Cell) {
-            const EnvMap nodeTruth = averagedTruth(to, outSize, pr.native.grid(), env, k);
-            r.err = measure(pr.native, nodeTruth, env);
-        } else {
-            r.err = measure(pr.output, truth, env);
-        }
-        r.note = pr.note;
-        rows.push_back(r);
-    }
+// quadrature order.
+void addPeerRows(const EnvMap& src, Format to, int size, int outSize, int k, const AnalyticEnv& env, const Matrix& m,
+                 std::vector<Row>& rows) {
+    for (const PeerRun& pr : runPeers(src, to, outSize, m.runs, {}, m.caseSeconds))
+        rows.push_back(processRow(src, to, size, k, pr, env));
 }
 
 // Every case of the matrix, pair by pair; the outputs are rewritten after every pair, so a
@@ -529,7 +436,18 @@ std::vector<Row> runMatrix(const Matrix& m, const AnalyticEnv& env, double memcp
                         o.threads = threads;
                         if (auto r = runOurCase(src, o, device, size, truth, env, m)) rows.push_back(*r);
                     }
-            if (m.peers) addPeerRows(src, to, size, outSize, k, truth, env, m, rows);
+            if (m.cli)
+                for (Filter filter : m.filters) {
+                    progress(double(caseIndex++) / double(m.caseCount()));
+                    try {
+                        const PeerRun pr = runEnvmapCli(src, to, outSize, filter, 0, m.runs, m.caseSeconds);
+                        rows.push_back(processRow(src, to, size, k, pr, env));
+                    } catch (const Error& e) {
+                        if (e.kind() != Error::Kind::Unsupported) throw;
+                        std::cerr << "envmap-bench: the envmap CLI rows are left out: " << e.what() << "\n";
+                    }
+                }
+            if (m.peers) addPeerRows(src, to, size, outSize, k, env, m, rows);
         }
         writeOutputs(rows, m.outDir, thisRun(memcpyGBs));
     }
@@ -576,6 +494,20 @@ int cmdAccuracy(const std::vector<std::string>& argv) {
     if (a.has("replot")) return replot(a, quiet);
 
     const Matrix m = matrixFrom(a);
+    if (!quiet) {
+        // How long it will run: every case stops repeating once its timed runs pass
+        // --case-seconds, so the timed runs take at most about cases x S; each case adds one
+        // warm-up run, and each pair and size the truth's quadrature.
+        std::size_t peerCases = 0;
+        if (m.peers)
+            for (auto [from, to] : m.pairs)
+                for (int size : m.sizes) peerCases += peerCaseCount(from, to, defaultSize(Format::Cube, size, to));
+        const std::size_t cases = m.caseCount() + peerCases;
+        std::cerr << "envmap-bench accuracy: " << cases << " cases (" << m.caseCount() << " of libenvmap, " << peerCases
+                  << " of peers); each repeats until its timed runs pass " << fmt(m.caseSeconds)
+                  << " s, so the run takes up to about " << fmt(double(cases) * m.caseSeconds / 60.0, 2)
+                  << " min plus one warm-up per case; results go to " << m.outDir << "/\n";
+    }
     const AnalyticEnv env = benchEnv();
     const double memcpyGBs = memcpyBandwidthGBs();
     const std::vector<Row> rows = runMatrix(m, env, memcpyGBs, quiet);

@@ -53,9 +53,12 @@ TEST(BenchAccuracy, SmallMatrixWritesOrderedErrorsAndReplots) {
                                dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto rows = readRows(out + "/accuracy.tsv");
-    ASSERT_EQ(rows.size(), 2u * 2 * 3 * 2);  // pairs x sizes x filters x thread counts
-    std::map<std::string, double> rmse, energy;
+    // pairs x sizes x filters x (thread counts + the CLI as a process)
+    ASSERT_EQ(rows.size(), 2u * 2 * 3 * (2 + 1));
+    std::map<std::string, double> rmse, energy, cliRmse;
     for (const auto& row : rows) {
+        // Which time is which: libenvmap's kernels in-process, the CLI as a whole process.
+        EXPECT_EQ(row.at("timing"), row.at("device") == "envmap" ? "process" : "kernel") << row.at("device");
         const int runs = std::stoi(row.at("runs"));
         EXPECT_GE(runs, 1);
         EXPECT_LE(runs, 3);
@@ -64,7 +67,13 @@ TEST(BenchAccuracy, SmallMatrixWritesOrderedErrorsAndReplots) {
         const double e = std::stod(row.at("rmse_avg"));
         EXPECT_TRUE(e > 0 && std::isfinite(e)) << e;
         const std::string key = row.at("from") + ">" + row.at("to") + " " + row.at("size") + " " + row.at("filter");
-        if (row.at("threads") == "1") {
+        if (row.at("device") == "envmap") {
+            // Scored on its own grid: node for an OpenEXR cube (or a lat-long in .exr), cell
+            // for a sphere map.
+            const bool node = row.at("to") == "cube" || row.at("to") == "latlong";
+            EXPECT_NE(row.at("note").find(node ? "node grid" : "cell grid"), std::string::npos) << row.at("note");
+            cliRmse[key.substr(0, key.find(" (default)"))] = e;
+        } else if (row.at("threads") == "1") {
             rmse[key] = e;
             energy[key] = std::abs(std::stod(row.at("energy_err")));
         } else {
@@ -80,8 +89,17 @@ TEST(BenchAccuracy, SmallMatrixWritesOrderedErrorsAndReplots) {
         EXPECT_LT(energy.at(pair + "area"), 0.1 * energy.at(pair + "bilinear")) << pair;
         EXPECT_LT(energy.at(pair + "area"), 1e-3) << pair;
     }
+    // The CLI's errors on its node grid are of the kernel's order on the cell grid (the same
+    // filter, the same reduction; the grids' texels differ by half a texel).
+    for (const auto& [key, e] : cliRmse) {
+        ASSERT_TRUE(rmse.count(key)) << key;
+        EXPECT_LT(e, 3 * rmse.at(key)) << key;
+        EXPECT_GT(e, rmse.at(key) / 3) << key;
+    }
     const std::string md = readText(out + "/accuracy.md");
-    EXPECT_NE(md.find("| latlong | cube | area | cpu | 16 | 1 |"), std::string::npos) << md.substr(0, 2000);
+    EXPECT_NE(md.find("| latlong | cube | area | cpu | kernel | 16 | 1 |"), std::string::npos) << md.substr(0, 2000);
+    EXPECT_NE(md.find("| latlong | cube | bilinear (default) | envmap | process | 16 |"), std::string::npos)
+        << md.substr(0, 2000);
     ASSERT_TRUE(fs::exists(out + "/accuracy.png"));
 
     // --replot: the table and plot come back from the TSV alone; the TSV is unchanged.

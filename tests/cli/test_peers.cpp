@@ -3,6 +3,7 @@
 // as our own direction map, and a smooth analytic map agrees with libenvmap's conversion.
 // Each peer is skipped when it is not installed.
 #include "bench_peers.h"
+#include "bench_score.h"
 
 #include <envmap/convert.h>
 #include <envmap/io.h>
@@ -40,14 +41,14 @@ std::vector<Pair> pairsOf(const std::string& peer) {
             {Format::Sphere, Format::LatLong}, {Format::Cube, Format::Sphere}, {Format::Sphere, Format::Cube}};
 }
 
-// The direction map of a format: every texel its own centre direction.
-EnvMap directions(Format f, int size) {
-    EnvMap m(f, size, 3);
+// The direction map of a format: every texel its own centre direction on grid g.
+EnvMap directions(Format f, int size, Grid g = Grid::Cell) {
+    EnvMap m(f, size, 3, g);
     for (int face = 0; face < m.faceCount(); ++face)
         for (int y = 0; y < m.faceHeight(); ++y)
             for (int x = 0; x < m.faceWidth(); ++x) {
-                const Vec3d d = faceToDirection(f, face, gridCentre<double>(Grid::Cell, x, m.faceWidth()),
-                                                gridCentre<double>(Grid::Cell, y, m.faceHeight()));
+                const Vec3d d = faceToDirection(f, face, gridCentre<double>(g, x, m.faceWidth()),
+                                                gridCentre<double>(g, y, m.faceHeight()));
                 for (int c = 0; c < 3; ++c) m.face(face).at(x, y)[c] = float(d[c]);
             }
     return m;
@@ -82,9 +83,10 @@ TEST(PeerConventions, ExrenvmapFitsExactly) { checkConventions("exrenvmap"); }
 TEST(PeerConventions, FfmpegV360FitsExactly) { checkConventions("ffmpeg-v360"); }
 TEST(PeerConventions, CmgenFitsExactly) { checkConventions("cmgen"); }
 
-// A direction map through runPeers (the same path as the benchmark, including a node-grid
-// output's resampling) is our own direction map of the target format: median angle below half
-// an output texel, 99th percentile below one texel (sphere sources: median only). The numbers
+// A direction map through runPeers (the same path as the benchmark: the peer's texels moved,
+// never resampled, on the peer's own grid) is our own direction map of the target format on
+// that grid: median angle below half an output texel, 99th percentile below one texel (sphere
+// sources: median only). The numbers
 // are printed; docs/peers.md quotes them (ffmpeg's bilinear reads across cube-strip seams).
 void checkDirectionsComeBack(const std::string& peer) {
     if (!installed(peer)) GTEST_SKIP() << peer << " is not installed";
@@ -93,14 +95,14 @@ void checkDirectionsComeBack(const std::string& peer) {
         const EnvMap src = directions(p.from, defaultSize(Format::Cube, 64, p.from));
         const std::vector<PeerRun> runs = bench::runPeers(src, p.to, outSize, 0, {peer});
         ASSERT_FALSE(runs.empty()) << peer << " gave nothing for " << toString(p.from) << " -> " << toString(p.to);
-        const EnvMap want = directions(p.to, outSize);
         for (const PeerRun& r : runs) {
             if (r.peer != peer) continue;
             SCOPED_TRACE(peer + " " + r.filter + " " + std::string(toString(p.from)) + " -> " +
                          std::string(toString(p.to)));
             ASSERT_EQ(r.output.format(), p.to);
             ASSERT_EQ(r.output.size(), outSize);
-            ASSERT_EQ(r.output.grid(), Grid::Cell);
+            ASSERT_EQ(r.output.grid(), bench::learnPeer(peer, p.from, p.to).grid);
+            const EnvMap want = directions(p.to, outSize, r.output.grid());
             std::vector<double> err;
             for (int f = 0; f < want.faceCount(); ++f)
                 for (int y = 0; y < want.faceHeight(); ++y)
@@ -143,7 +145,7 @@ double relRmse(const EnvMap& a, const EnvMap& b) {
         for (int y = 0; y < a.faceHeight(); ++y)
             for (int x = 0; x < a.faceWidth(); ++x) {
                 if (!a.texelInDomain(f, x, y) || !usable(a, f, x, y)) continue;
-                const double v = gridCentre<double>(Grid::Cell, y, a.faceHeight());
+                const double v = gridCentre<double>(a.grid(), y, a.faceHeight());
                 const double w = a.format() == Format::LatLong ? std::cos(kPi<double> * (0.5 - v)) : 1.0;
                 for (int c = 0; c < 3; ++c) {
                     const double d = a.face(f).at(x, y)[c] - b.face(f).at(x, y)[c];
@@ -160,16 +162,18 @@ void checkAgreement(const std::string& peer) {
     for (const Pair& p : pairsOf(peer)) {
         const int outSize = p.to == Format::Cube ? 32 : 128;
         const EnvMap src = makeAnalytic(p.from, defaultSize(Format::Cube, 64, p.from), env);
-        const EnvMap truth = makeAnalytic(p.to, outSize, env);
-        ConvertOptions o;
-        o.to = p.to;
-        o.size = outSize;
-        const EnvMap ours = convert(src, o);
-        const double oursErr = relRmse(ours, truth);
         const std::vector<PeerRun> runs = bench::runPeers(src, p.to, outSize, 0, {peer});
         ASSERT_FALSE(runs.empty());
         for (const PeerRun& r : runs) {
             if (r.peer != peer) continue;
+            // Truth and libenvmap on the peer's own grid.
+            const EnvMap truth = makeAnalytic(p.to, outSize, env, 3, r.output.grid());
+            ConvertOptions o;
+            o.to = p.to;
+            o.size = outSize;
+            o.grid = r.output.grid();
+            const EnvMap ours = convert(src, o);
+            const double oursErr = relRmse(ours, truth);
             SCOPED_TRACE(peer + " " + r.filter + " " + std::string(toString(p.from)) + " -> " +
                          std::string(toString(p.to)));
             const double eTruth = relRmse(r.output, truth), eOurs = relRmse(r.output, ours);
@@ -240,6 +244,57 @@ TEST(PeerOctahedral, PeersShowFixedRelabellingsOfOurTexelDirections) {
         EXPECT_LT(median, c.median);
         EXPECT_LT(p99, 4 * c.median);
     }
+}
+
+// The scoring (bench_score.h) judges a map on its own texel grid: a map holding the truth on
+// its grid, cell or node, scores zero (its texel averages: rmse avg, energy and sun exactly 0;
+// its centre values: rmse point within float rounding), and the same truth resampled onto the other grid does not, which is the error a
+// benchmark that resampled a peer's output would have charged to the peer.
+TEST(PeerScoring, TheTruthOnItsOwnGridScoresZero) {
+    AnalyticEnv env;
+    env.lobePeak = 1000.0;
+    env.lobeWidthDeg = 2.0;
+    const int k = 4;
+    for (const Format f : {Format::Cube, Format::LatLong, Format::Sphere})
+        for (const Grid g : {Grid::Cell, Grid::Node}) {
+            SCOPED_TRACE(std::string(toString(f)) + " " + std::string(toString(g)));
+            const int size = f == Format::Cube ? 24 : 64;
+            const EnvMap avg = bench::averagedTruth(f, size, g, env, k);
+            const bench::Errors e = bench::scoreOnOwnGrid(avg, env, k);
+            EXPECT_EQ(e.rmseAvg, 0.0);
+            EXPECT_EQ(e.maxRelAvg, 0.0);
+            EXPECT_EQ(e.energy, 0.0);
+            EXPECT_EQ(e.lobeEnergy, 0.0);
+            EXPECT_LT(bench::scoreOnOwnGrid(makeAnalytic(f, size, env, 3, g), env, k).rmsePoint, 1e-7);  // float rounding
+            ConvertOptions o;
+            o.to = f;
+            o.size = size;
+            o.filter = Filter::Bicubic;
+            o.grid = g == Grid::Cell ? Grid::Node : Grid::Cell;
+            EXPECT_GT(bench::scoreOnOwnGrid(convert(avg, o), env, k).rmseAvg, 1e-4);
+        }
+}
+
+// The envmap CLI as the benchmark runs it: a process on EXR files whose output, read back on
+// the grid the CLI chose for .exr (node: OpenEXR's cube), is exactly libenvmap's in-process
+// conversion onto that grid; the time is the whole process's.
+TEST(PeerScoring, TheCliAsAProcessIsTheKernelOnItsGrid) {
+    const AnalyticEnv env;
+    const EnvMap src = makeAnalytic(Format::LatLong, 128, env);
+    const PeerRun r = bench::runEnvmapCli(src, Format::Cube, 16, Filter::Bilinear, 1, 0, 1e300, ENVMAP_CLI);
+    EXPECT_EQ(r.peer, "envmap");
+    EXPECT_EQ(r.filter, "bilinear (default)");
+    EXPECT_EQ(r.runs, 1);
+    EXPECT_GT(r.seconds, 0.0);
+    ASSERT_EQ(r.output.grid(), Grid::Node);
+    ConvertOptions o;
+    o.to = Format::Cube;
+    o.size = 16;
+    o.grid = Grid::Node;
+    const EnvMap kernel = convert(src, o);
+    ASSERT_EQ(r.output.storage().pixels().size(), kernel.storage().pixels().size());
+    EXPECT_EQ(r.output.storage().pixels(), kernel.storage().pixels());
+    EXPECT_NE(r.note.find("time includes process start and EXR I/O"), std::string::npos) << r.note;
 }
 
 }  // namespace
