@@ -4,7 +4,9 @@
      those pairs it is on the error/time Pareto frontier of that pair (like with like: a
      frontier is computed among the methods that ran the same pair);
   2. each peer against libenvmap on exactly the pairs the peer supports: median ratios of time
-     and of error to libenvmap's bilinear and area filters (all CPU threads).
+     and of error to the envmap CLI's bilinear and area filters, both timed as processes with
+     their EXR file I/O and scored on their own texel grids (like with like; the kernel-only
+     rows of libenvmap's back-ends are in table 1, marked `kernel`).
     python3 bench/pareto.py [bench/results/accuracy.tsv] > summary.md"""
 import csv
 import statistics
@@ -16,7 +18,11 @@ with open(path) as f:
     header = f.readline().strip()
     rows = list(csv.DictReader(f, delimiter="\t"))
 
-OURS = ("cpu", "gpu")
+OURS = ("cpu", "gpu")  # libenvmap's back-ends, timed in-process: the kernel only
+
+
+def timing(r):
+    return r.get("timing") or ("kernel" if r["device"] in OURS else "process")
 
 
 def label(r):
@@ -35,7 +41,8 @@ def dominated(a, b):
 
 med = statistics.median
 print(f"Summary of `{path}` ({header.lstrip('# ')}).\n")
-print("Times are medians of each case's runs; `rmse` is the solid-angle-weighted relative RMSE against the "
+print("Times are medians of each case's runs: `kernel` rows time libenvmap's conversion in-process, "
+      "`process` rows a whole process with its EXR file I/O (the envmap CLI and the peers); `rmse` is the solid-angle-weighted relative RMSE against the "
       "true texel averages; `sun` and `energy` are relative errors of the energy within 10 degrees of the "
       "sun and over the sphere. `frontier` counts the pairs on which the method is on the error/time "
       "Pareto frontier among all methods that ran that pair (errors within 1% count as equal).\n")
@@ -54,30 +61,32 @@ for size in sorted({int(r["size"]) for r in rows}):
     for r in at:
         methods[label(r)].append(r)
     print(f"### Output size {size} (cube-face equivalent)\n")
-    print("| method | pairs | ms | Mtexel/s | rmse | |sun| | |energy| | frontier |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| method | timing | pairs | ms | Mtexel/s | rmse | |sun| | |energy| | frontier |")
+    print("|---|---|---|---|---|---|---|---|---|")
     summary = []
     for m, rs in methods.items():
         summary.append((med(float(r["seconds"]) for r in rs), m, rs))
     for ms, m, rs in sorted(summary, key=lambda x: x[0]):
-        print(f"| {m} | {len(rs)} | {ms * 1e3:.3g} | {med(float(r['mtexel_per_s']) for r in rs):.3g} | "
+        print(f"| {m} | {timing(rs[0])} | {len(rs)} | {ms * 1e3:.3g} | {med(float(r['mtexel_per_s']) for r in rs):.3g} | "
               f"{med(float(r['rmse_avg']) for r in rs):.3g} | {med(abs(float(r['lobe_energy_err'])) for r in rs):.2g} | "
               f"{med(abs(float(r['energy_err'])) for r in rs):.2g} | {frontier[m]}/{len(rs)} |")
     print()
-    # Peers against ours on the same pairs.
+    # Peers against the envmap CLI on the same pairs: processes against a process.
     ours = {}
     for r in at:
-        if r["device"] == "cpu" and int(r["threads"]) == maxthreads and r["filter"] in ("bilinear", "area"):
-            ours[(r["from"], r["to"], r["filter"])] = r
+        base = r["filter"].split(" ")[0]
+        if r["device"] == "envmap" and base in ("bilinear", "area"):
+            ours[(r["from"], r["to"], base)] = r
     peers = defaultdict(list)
     for r in at:
-        if r["device"] not in OURS:
+        if r["device"] not in OURS and r["device"] != "envmap":
             peers[label(r)].append(r)
-    if peers:
-        print(f"Peers against libenvmap on the pairs each peer ran (CPU, {maxthreads} threads; ratios > 1: "
-              "the peer is slower or less accurate). A peer's time includes its process start and EXR file "
-              "I/O, which dominate at small sizes; the `note` column of accuracy.tsv says more.\n")
-        print("| peer | pairs | time / bilinear | rmse / bilinear | time / area | rmse / area | note |")
+    if peers and ours:
+        print("Peers against the envmap CLI on the pairs each peer ran (ratios > 1: the peer is slower or less "
+              "accurate). Both sides are whole processes with their EXR file I/O, scored on their own texel "
+              "grids; the `note` column of accuracy.tsv says more.\n")
+        print("| peer | pairs | time / envmap bilinear | rmse / envmap bilinear | time / envmap area | "
+              "rmse / envmap area | note |")
         print("|---|---|---|---|---|---|---|")
         for m, rs in sorted(peers.items()):
             tb, eb, ta, ea = [], [], [], []

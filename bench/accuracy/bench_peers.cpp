@@ -764,13 +764,23 @@ PeerConvention learnPeer(const std::string& peer, Format from, Format to) {
     return learnCached(peer, from, to).info;
 }
 
-std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs, const std::vector<std::string>& only,
-                              double budget) {
+Grid peerInputGrid(const std::string& peer, Format from) {
+    if (peer == "exrenvmap") return Grid::Node;
+    if (peer == "ffmpeg-v360") return from == Format::LatLong ? Grid::Node : Grid::Cell;
+    return Grid::Cell;
+}
+
+std::vector<PeerRun> runPeers(const EnvMap& given, Format to, int size, int runs, const std::vector<std::string>& only,
+                              double budget, const std::function<EnvMap(Grid)>& sourceOn) {
     std::vector<PeerRun> out;
-    const Format from = src.format();
+    const Format from = given.format();
     for (const std::string& peer : installedPeers()) {
         if (!only.empty() && std::find(only.begin(), only.end(), peer) == only.end()) continue;
         if (!peerSupports(peer, from, to, size)) continue;
+        EnvMap onGrid;
+        const bool regrid = sourceOn && peerInputGrid(peer, from) != given.grid();
+        if (regrid) onGrid = sourceOn(peerInputGrid(peer, from));
+        const EnvMap& src = regrid ? onGrid : given;
         try {
             const Learnt& L = learnCached(peer, from, to);
             if (!L.info.ok) throw Error(Error::Kind::Unsupported, L.info.error);
@@ -804,6 +814,7 @@ std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs, 
                 r.output = unpackOutput(o.files, pout, L.orients, to, size, L.info.grid, e);
                 std::ostringstream note;
                 note << toString(r.output.grid()) << " grid; ";
+                note << "input on the " << toString(src.grid()) << " grid; ";
                 if (e.unit) {
                     std::ostringstream hi;
                     hi << e.hi;

@@ -47,8 +47,21 @@ inline void budgetedRuns(int runs, double budget, const std::function<double()>&
 // tests), stopping early once the timed runs add up to `budget` seconds (a warm-up that alone
 // takes longer is the one timed run). `only`, when not empty, names the peers to run. A peer
 // that fails on a case is left out (a line on stderr says why).
+// `sourceOn`, when given, returns the same source on another texel grid: a peer that reads its
+// input on a grid other than src's (peerInputGrid) is given the source on that grid, so that
+// it is not charged for a misregistration of the input.
 std::vector<PeerRun> runPeers(const EnvMap& src, Format to, int size, int runs,
-                              const std::vector<std::string>& only = {}, double budget = 1e300);
+                              const std::vector<std::string>& only = {}, double budget = 1e300,
+                              const std::function<EnvMap(Grid)>& sourceOn = {});
+
+// The texel grid of the source a peer is given, reading `from`: the one on which it reads its
+// input best, as measured (relative RMSE with a cell / a node source, lat-long 4096 -> cube 256
+// and cube 1024 -> lat-long 1024 wide): exrenvmap node for both (OpenEXR's ImfEnvmap places
+// texel k at k / (size - 1); -f 1 1: 0.018 / 0.0016 from a lat-long); ffmpeg's v360 node for a
+// lat-long (interp=line 0.018 / 0.0019) and cell for a cube (0.0020 / 0.014); cmgen cell (0.023
+// / 0.038 from a lat-long; Filament truncates node positions to the texel below, which neither
+// grid matches).
+Grid peerInputGrid(const std::string& peer, Format from);
 
 // What was learnt about one peer converting `from` into `to` (cached per process).
 struct PeerConvention {

@@ -406,9 +406,16 @@ Row processRow(const EnvMap& src, Format to, int size, int k, const PeerRun& pr,
 
 // The peers on the same case (they take lat-long or cube sources). `k` is the truth's
 // quadrature order.
+// `regridded` caches the source on other grids, for every size of the pair.
 void addPeerRows(const EnvMap& src, Format to, int size, int outSize, int k, const AnalyticEnv& env, const Matrix& m,
-                 std::vector<Row>& rows) {
-    for (const PeerRun& pr : runPeers(src, to, outSize, m.runs, {}, m.caseSeconds))
+                 std::map<Grid, EnvMap>& regridded, std::vector<Row>& rows) {
+    // A peer that reads its input on another grid gets the truth's texel averages on that grid.
+    const auto sourceOn = [&](Grid g) {
+        auto it = regridded.find(g);
+        if (it == regridded.end()) it = regridded.emplace(g, averagedTruth(src.format(), src.size(), g, env, 4)).first;
+        return it->second;
+    };
+    for (const PeerRun& pr : runPeers(src, to, outSize, m.runs, {}, m.caseSeconds, sourceOn))
         rows.push_back(processRow(src, to, size, k, pr, env));
 }
 
@@ -418,9 +425,12 @@ std::vector<Row> runMatrix(const Matrix& m, const AnalyticEnv& env, double memcp
     std::vector<Row> rows;
     std::size_t caseIndex = 0;
     Progress progress("bench", !quiet);
+    const auto start = std::chrono::steady_clock::now();
+    std::size_t pairsDone = 0;
     for (auto [from, to] : m.pairs) {
         // Source: texel averages of the environment at the source size.
         const EnvMap src = averagedTruth(from, defaultSize(Format::Cube, m.sourceSize, from), Grid::Cell, env, 4);
+        std::map<Grid, EnvMap> regridded;  // the source on the grid a peer reads, where that is not cell
         for (int size : m.sizes) {
             const int outSize = defaultSize(Format::Cube, size, to);
             const int k = std::clamp(int(std::ceil(512.0 / size)), 2, 8);
@@ -447,9 +457,16 @@ std::vector<Row> runMatrix(const Matrix& m, const AnalyticEnv& env, double memcp
                         std::cerr << "envmap-bench: the envmap CLI rows are left out: " << e.what() << "\n";
                     }
                 }
-            if (m.peers) addPeerRows(src, to, size, outSize, k, env, m, rows);
+            if (m.peers) addPeerRows(src, to, size, outSize, k, env, m, regridded, rows);
         }
         writeOutputs(rows, m.outDir, thisRun(memcpyGBs));
+        ++pairsDone;
+        if (!quiet && pairsDone < m.pairs.size()) {
+            const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::cerr << "\renvmap-bench accuracy: " << pairsDone << " of " << m.pairs.size() << " pairs in "
+                      << fmt(spent / 60.0, 2) << " min; about "
+                      << fmt(spent / double(pairsDone) * double(m.pairs.size() - pairsDone) / 60.0, 2) << " min left\n";
+        }
     }
     progress.finish();
     return rows;
@@ -505,8 +522,9 @@ int cmdAccuracy(const std::vector<std::string>& argv) {
         const std::size_t cases = m.caseCount() + peerCases;
         std::cerr << "envmap-bench accuracy: " << cases << " cases (" << m.caseCount() << " of libenvmap, " << peerCases
                   << " of peers); each repeats until its timed runs pass " << fmt(m.caseSeconds)
-                  << " s, so the run takes up to about " << fmt(double(cases) * m.caseSeconds / 60.0, 2)
-                  << " min plus one warm-up per case; results go to " << m.outDir << "/\n";
+                  << " s after one warm-up run, so the run takes at least " << fmt(double(cases) * m.caseSeconds / 60.0, 2)
+                  << " min, more where one run is longer than that (the time left is said after each pair); results go to "
+                  << m.outDir << "/\n";
     }
     const AnalyticEnv env = benchEnv();
     const double memcpyGBs = memcpyBandwidthGBs();

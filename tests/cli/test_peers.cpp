@@ -297,4 +297,36 @@ TEST(PeerScoring, TheCliAsAProcessIsTheKernelOnItsGrid) {
     EXPECT_NE(r.note.find("time includes process start and EXR I/O"), std::string::npos) << r.note;
 }
 
+// runPeers hands a peer the source on the grid it reads (peerInputGrid): exrenvmap reads a
+// lat-long on OpenEXR's node grid, and given the same map on that grid its output is several
+// times closer to the truth than from the cell-grid source, half a source texel off for it.
+TEST(PeerScoring, EachPeerIsGivenTheSourceOnTheGridItReads) {
+    if (!installed("exrenvmap")) GTEST_SKIP() << "exrenvmap is not installed";
+    const AnalyticEnv env;  // smooth only
+    const EnvMap src = makeAnalytic(Format::LatLong, 256, env);
+    std::vector<Grid> asked;
+    const auto sourceOn = [&](Grid g) {
+        asked.push_back(g);
+        return makeAnalytic(Format::LatLong, 256, env, 3, g);
+    };
+    const std::vector<PeerRun> fair = bench::runPeers(src, Format::Cube, 32, 0, {"exrenvmap"}, 1e300, sourceOn);
+    const std::vector<PeerRun> off = bench::runPeers(src, Format::Cube, 32, 0, {"exrenvmap"});
+    EXPECT_EQ(asked, std::vector<Grid>{Grid::Node});
+    ASSERT_EQ(fair.size(), off.size());
+    ASSERT_FALSE(fair.empty());
+    for (std::size_t i = 0; i < fair.size(); ++i) {
+        SCOPED_TRACE(fair[i].filter);
+        EXPECT_NE(fair[i].note.find("input on the node grid"), std::string::npos) << fair[i].note;
+        const EnvMap truth = makeAnalytic(Format::Cube, 32, env, 3, fair[i].output.grid());
+        const double eFair = relRmse(fair[i].output, truth), eOff = relRmse(off[i].output, truth);
+        std::cout << "[ grid     ] exrenvmap " << fair[i].filter << ": rmse from a node-grid source " << eFair
+                  << ", from a cell-grid one " << eOff << "\n";
+        EXPECT_LT(eFair, 0.5 * eOff);
+    }
+    EXPECT_EQ(bench::peerInputGrid("exrenvmap", Format::Cube), Grid::Node);
+    EXPECT_EQ(bench::peerInputGrid("ffmpeg-v360", Format::LatLong), Grid::Node);
+    EXPECT_EQ(bench::peerInputGrid("ffmpeg-v360", Format::Cube), Grid::Cell);
+    EXPECT_EQ(bench::peerInputGrid("cmgen", Format::LatLong), Grid::Cell);
+}
+
 }  // namespace
