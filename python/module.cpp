@@ -300,6 +300,7 @@ py::dict fileInfoDict(const FileInfo& fi) {
     d["format"] = fi.taggedFormat ? py::object(py::str(name(*fi.taggedFormat))) : py::object(py::none());
     d["layout"] = fi.taggedLayout ? py::object(py::str(name(*fi.taggedLayout))) : py::object(py::none());
     d["grid"] = fi.taggedGrid ? py::object(py::str(name(*fi.taggedGrid))) : py::object(py::none());
+    d["warnings"] = fi.warnings;
     return d;
 }
 
@@ -716,7 +717,9 @@ cpu or auto (gpu if a context can be made). skybox=False: black behind the objec
         [](const std::string& path) { return fileInfoDict(released([&] { return readFileInfo(path); })); },
         "path"_a,
         "A file's header, as a dict (no pixels read): file_format, width, height, channels, pixel_type, "
-        "colorspace, exr_envmap and the tagged format, layout and grid (None when untagged).");
+        "colorspace, exr_envmap, the tagged format, layout and grid (None when untagged), and warnings: what "
+        "reading the file takes that it does not say (the part of a multi-part OpenEXR file, a data window "
+        "other than the display window, channels filled in or left out).");
 
     m.def(
         "features",
