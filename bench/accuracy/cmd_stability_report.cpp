@@ -223,7 +223,8 @@ std::string report(std::vector<std::string>& violations) {
           "window (OpenEXR: the data window holds the stored pixels and may be smaller, larger or offset); the "
           "stored pixels are placed in it, 0 where none is stored and those outside it left out, with a warning "
           "naming both windows, so that a 64x64 crop of a 128x64 lat-long is read as that lat-long, not as a "
-          "sphere map. A data window outside the display window is refused (exit 3). The header's claim is "
+          "sphere map. A data window outside the display window, or covering less than 1/64 of it (a small "
+          "file claiming a huge image of zeros), is refused (exit 3). The header's claim is "
           "checked against the file size by the stored pixels, the memory by the display window.\n";
 
     md << "\n## Energy\n\n"

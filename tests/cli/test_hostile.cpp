@@ -721,11 +721,11 @@ void writeExrWindows(const std::string& path, const std::vector<std::string>& na
 
 }  // namespace
 
-// Inputs that were misread without a word: a crop (data window inside a larger display window)
-// of a 128 x 64 lat-long was read as a 64 x 64 sphere map, R,G as grey and alpha, R,G,B,Z with
-// Z as alpha, X,Y,Z,W as RGBA, and only part 0 of a multi-part file. Now the geometry follows
-// the display window, channels follow their OpenEXR names, and what was filled in, left out or
-// chosen is a warning on stderr and in --json's "warnings".
+// OpenEXR inputs are read as OpenEXR defines them: a crop (a data window inside a larger display
+// window) of a 128 x 64 lat-long is that lat-long, not a 64 x 64 sphere map; R,G is red and green
+// (not grey and alpha), R,G,B,Z is RGB (Z is not alpha), X,Y,Z,W is refused (not RGBA); of a
+// multi-part file the part with an envmap attribute is read, --part picks another. What was
+// filled in, left out or chosen is a warning on stderr and in --json's "warnings".
 TEST(MisreadInputs, WindowsChannelsAndPartsAreReadAsOpenExrDefinesThem) {
     TempDir dir;
     const std::string crop = dir / "crop.exr";

@@ -628,6 +628,18 @@ TEST(Exr, TheDisplayWindowIsTheImage) {
     EXPECT_EQ(p.at(3, 2)[0], 0.0f);
     EXPECT_NE(warningsOf(fi).find("left out and 0 where no pixel is stored"), std::string::npos) << warningsOf(fi);
 
+    // A display window more than 64 times its stored part (a small file claiming a huge image of
+    // zeros) is refused before anything is allocated.
+    const std::string huge = dir / "huge.exr";
+    write(huge, Imath::Box2i({0, 0}, {39999, 19999}), Imath::Box2i({0, 0}, {15, 7}));
+    try {
+        (void)readImage(huge);
+        ADD_FAILURE() << "a 40000 x 20000 display window over 16 x 8 stored pixels was read";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Input);
+        EXPECT_NE(std::string(e.what()).find("more than 64 times the stored pixels"), std::string::npos) << e.what();
+    }
+
     // No stored pixel in the image: refused.
     const std::string apart = dir / "apart.exr";
     write(apart, Imath::Box2i({0, 0}, {15, 7}), Imath::Box2i({100, 100}, {103, 101}));

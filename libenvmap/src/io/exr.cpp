@@ -230,6 +230,16 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
                 throw Error(Error::Kind::Input, "'" + path + "': the data window " + box(dw) +
                                                     " lies outside the display window " + box(disp) +
                                                     ": none of the stored pixels is part of the image");
+            // The display window's pixels outside the data window cost memory but hold no data:
+            // one whose stored part is less than 1/64 of it is refused, so that a small file with
+            // a huge display window cannot claim gigabytes of zeros.
+            const double shown = double(h.width) * double(h.height);
+            const double held = double(in.max.x - in.min.x + 1) * double(in.max.y - in.min.y + 1);
+            if (shown > 64.0 * held)
+                throw Error(Error::Kind::Input, "'" + path + "': the display window " + box(disp) + " (" +
+                                                    std::to_string(h.width) + "x" + std::to_string(h.height) +
+                                                    ") is more than 64 times the stored pixels inside it (data window " +
+                                                    box(dw) + "); refused as implausible");
             const bool inside = in == dw;
             h.notes.push_back("the data window " + box(dw) + " differs from the display window " + box(disp) +
                               ": read as the display window's " + std::to_string(h.width) + "x" +
