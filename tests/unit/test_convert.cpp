@@ -136,44 +136,59 @@ TEST(Convert, BrightLobeKeepsItsDirectionAndPeak) {
     }
 }
 
-// Texel centres map back onto themselves, so a conversion to the same format, size and grid
-// returns the source — except inside the two blend bands of the bilinear reconstruction
-// (sampler.h): the paraboloid's |z| < 1/N, where the two halves' estimates are mixed, and
-// the sphere map's outermost ring, which blends to the ring's mean. There the error is the
-// reconstruction error of the other estimate, bounded separately.
-TEST(Convert, SameFormatAndSizeIsTheIdentity) {
+// A conversion to the source's own format, size and grid without rotation is a copy, with
+// every filter: the texels inside the domain bit for bit; a disk format's texels outside it
+// are filled as resampling fills them (point filters with Outside::Zero: 0; the area filter
+// gives a texel whose footprint meets the disk that part's mean). Under NanPolicy::Repair a NaN texel becomes 0, under Keep
+// it stays; another grid, size or a rotation resamples.
+TEST(Convert, SameFormatSizeAndGridIsACopy) {
     const AnalyticEnv env;
     for (Format f : kFormats)
         for (Grid g : {Grid::Cell, Grid::Node})
-            for (Filter filter : {Filter::Nearest, Filter::Bilinear}) {
-                const EnvMap src = makeAnalytic(f, outputSize(f), env, 3, g);
+            for (Filter filter : {Filter::Nearest, Filter::Bilinear, Filter::Bicubic, Filter::Area}) {
+                EnvMap src = makeAnalytic(f, outputSize(f), env, 3, g);
+                src.face(0).at(src.faceWidth() / 2, src.faceHeight() / 2)[1] = std::nanf("");
                 ConvertOptions o;
                 o.to = f;
-                o.size = src.size();
                 o.grid = g;
                 o.filter = filter;
-                const EnvMap out = convert(src, o);
-                const int n = src.faceWidth();
-                double worst = 0, worstBand = 0;
+                o.outside = Outside::Zero;
+                ConvertStats stats;
+                const EnvMap out = convert(src, o, &stats);  // size 0: matched, the source's own
+                EXPECT_TRUE(stats.copied) << toString(f);
+                ASSERT_EQ(out.size(), src.size());
+                ASSERT_EQ(out.grid(), g);
                 for (int fc = 0; fc < src.faceCount(); ++fc)
                     for (int y = 0; y < src.faceHeight(); ++y)
-                        for (int x = 0; x < n; ++x) {
-                            if (!src.texelInDomain(fc, x, y)) continue;  // guard texels are filled, not copied
-                            const double u = gridCentre<double>(g, x, n), v = gridCentre<double>(g, y, n);
-                            const Vec3d d = faceToDirection(f, fc, u, v);
-                            const Vec2d disk(2 * u - 1, 1 - 2 * v);
-                            const bool band = filter == Filter::Bilinear &&
-                                              ((f == Format::Paraboloid && std::abs(d.z) < 1.0 / n) ||
-                                               (f == Format::Sphere && glm::length(disk) > 1.0 - 1.0 / n));
+                        for (int x = 0; x < src.faceWidth(); ++x)
                             for (int k = 0; k < 3; ++k) {
-                                const double a = src.face(fc).at(x, y)[k], b = out.face(fc).at(x, y)[k];
-                                (band ? worstBand : worst) = std::max(band ? worstBand : worst, std::abs(a - b) / std::abs(a));
+                                const float a = src.face(fc).at(x, y)[k], b = out.face(fc).at(x, y)[k];
+                                const bool inside = src.texelInDomain(fc, x, y);
+                                if (!inside && filter == Filter::Area) continue;  // the footprint's share of the disk
+                                const float want = !inside ? 0.0f : std::isnan(a) ? 0.0f : a;
+                                ASSERT_EQ(std::memcmp(&b, &want, sizeof b), 0)
+                                    << toString(f) << " " << toString(g) << " " << toString(filter) << " face " << fc
+                                    << " (" << x << ", " << y << ") " << a << " -> " << b;
                             }
+                if (filter != Filter::Nearest) continue;
+                o.nan = NanPolicy::Keep;
+                EXPECT_TRUE(std::isnan(convert(src, o).face(0).at(src.faceWidth() / 2, src.faceHeight() / 2)[1]));
+                o.nan = NanPolicy::Repair;
+                o.outside = Outside::Extend;
+                const EnvMap extended = convert(src, o, &stats);
+                EXPECT_TRUE(stats.copied);
+                for (int y = 0; y < src.faceHeight(); ++y)
+                    for (int x = 0; x < src.faceWidth(); ++x)
+                        if (!src.texelInDomain(0, x, y)) {
+                            ASSERT_TRUE(std::isfinite(extended.face(0).at(x, y)[0]));
                         }
-                EXPECT_LT(worst, 1e-5) << toString(f) << " " << toString(g) << " " << toString(filter);
-                // Paraboloid seam: bilinear error of the other half (O(h^2)); sphere ring: the
-                // data's variation over the ring, which spans ~4/sqrt(N) rad around -Z.
-                EXPECT_LT(worstBand, f == Format::Paraboloid ? 5e-4 : 0.05) << toString(f) << " " << toString(g);
+                o.grid = g == Grid::Cell ? Grid::Node : Grid::Cell;
+                convert(src, o, &stats);
+                EXPECT_FALSE(stats.copied) << "another grid";
+                o.grid = g;
+                o.rotation = rotationFromYawPitchRoll(1, 0, 0);
+                convert(src, o, &stats);
+                EXPECT_FALSE(stats.copied) << "a rotation";
             }
 }
 

@@ -38,6 +38,7 @@ struct ConvertOptions {
 struct ConvertStats {
     std::int64_t nonFiniteSource = -1;  // NaN/Inf values in the source; counted only under NanPolicy::Error (-1: not counted)
     double seconds = 0.0;
+    bool copied = false;  // the output is the source's texels (same format, size and grid, no rotation)
 };
 
 // The output --size that keeps the angular resolution at the centre of the source's faces:
@@ -47,6 +48,10 @@ ENVMAP_API int defaultSize(Format from, int fromSize, Format to);
 // Counts NaN/Inf values of an image (used by the CLI's report and NanPolicy::Error).
 ENVMAP_API std::int64_t countNonFinite(const Image& image);
 
+// A conversion to the source's own format, size and texel grid without rotation copies the
+// texels (any filter: each output texel is its source texel, bit for bit), applying the NaN
+// policy; a disk format's texels outside the disk are filled per `outside`, as resampling
+// fills them.
 // Throws Error(Usage) for invalid sizes, Error(Numeric) under NanPolicy::Error,
 // Error(Output) "cancelled" when progress returns false.
 ENVMAP_API EnvMap convert(const EnvMap& src, const ConvertOptions& options, ConvertStats* stats = nullptr);

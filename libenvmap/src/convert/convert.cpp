@@ -61,7 +61,13 @@ EnvMap detail::convertArea(const EnvMap& src, const ConvertOptions& o, bool rema
     const EnvSampler sampler(src, o.filter == Filter::Area ? Filter::Bilinear : o.filter, o.nan == NanPolicy::Repair);
     const detail::ConvertJob job{src, sampler, dst, o, glm::transpose(o.rotation), o.rotation != Mat3d(1.0)};
 
-    const detail::RowRange kernel = o.filter == Filter::Area ? detail::areaKernel(job, remap) : detail::pointKernel(job);
+    // The source's own format, size and grid, unrotated: each output texel is a source texel.
+    const bool copy = src.format() == o.to && src.size() == size && src.grid() == o.grid && o.rotation == Mat3d(1.0);
+    // Only a disk format's texels outside its disk are resampled then.
+    const bool resample = !copy || visit(o.to, [](auto m) { return decltype(m)::disk; });
+    detail::RowRange kernel;
+    if (resample) kernel = o.filter == Filter::Area ? detail::areaKernel(job, remap) : detail::pointKernel(job);
+    if (copy) kernel = detail::copyKernel(job, std::move(kernel));
     const std::int64_t rows = std::int64_t(dst.faceHeight()) * dst.faceCount();
     std::atomic<std::int64_t> done{0};
     std::atomic<bool> cancelled{false};
@@ -86,6 +92,7 @@ EnvMap detail::convertArea(const EnvMap& src, const ConvertOptions& o, bool rema
 
     if (stats) {
         stats->nonFiniteSource = bad;
+        stats->copied = copy;
         stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     return dst;

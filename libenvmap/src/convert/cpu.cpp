@@ -11,6 +11,7 @@
 #include "kernels.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace envmap::detail {
@@ -52,7 +53,39 @@ template <class M> RowRange pointRows(const ConvertJob& job) {
     };
 }
 
+template <class M> RowRange copyRows(const ConvertJob& job, RowRange outside) {
+    return [&job, outside = std::move(outside)](std::int64_t begin, std::int64_t end) {
+        const EnvMap& src = job.source;
+        EnvMap& dst = job.dst;
+        const Grid grid = job.options.grid;
+        const bool repair = job.options.nan == NanPolicy::Repair;
+        const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
+        for (std::int64_t r = begin; r < end; ++r) {
+            const int face = int(r / fh), y = int(r % fh);
+            const float* in = src.face(face).row(y);
+            float* out = dst.face(face).row(y);
+            const double v = gridCentre<double>(grid, y, fh);
+            bool whole = true;
+            if constexpr (M::disk) {
+                for (int x = 0; x < fw && whole; ++x) whole = M::inDomain(gridCentre<double>(grid, x, fw), v);
+                if (!whole) outside(r, r + 1);
+            }
+            for (int x = 0; x < fw; ++x) {
+                if (!whole && !M::inDomain(gridCentre<double>(grid, x, fw), v)) continue;
+                for (int c = 0; c < channels; ++c) {
+                    const float value = in[std::ptrdiff_t(x) * channels + c];
+                    out[std::ptrdiff_t(x) * channels + c] = repair && !std::isfinite(value) ? 0.0f : value;
+                }
+            }
+        }
+    };
+}
+
 }  // namespace
+
+RowRange copyKernel(const ConvertJob& job, RowRange outside) {
+    return visit(job.options.to, [&](auto m) { return copyRows<decltype(m)>(job, std::move(outside)); });
+}
 
 RowRange pointKernel(const ConvertJob& job) {
     return visit(job.options.to, [&](auto m) { return pointRows<decltype(m)>(job); });

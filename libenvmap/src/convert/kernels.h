@@ -29,6 +29,10 @@ struct ConvertJob {
 // made once per conversion, so what it precomputes is shared by every chunk.
 using RowRange = std::function<void(std::int64_t begin, std::int64_t end)>;
 RowRange pointKernel(const ConvertJob& job);
+// The source's texels copied (a conversion to its own format, size and grid without rotation),
+// non-finite values read as 0 under NanPolicy::Repair; a disk format's rows with texels outside
+// the disk are first filled by `outside` (the filter's kernel), then their texels inside it copied.
+RowRange copyKernel(const ConvertJob& job, RowRange outside);
 // `remap` false: the footprint integral for every texel (area.cpp), as the GPU computes it.
 RowRange areaKernel(const ConvertJob& job, bool remap = true);
 
