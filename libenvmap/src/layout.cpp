@@ -256,9 +256,15 @@ std::string expectedShapes(std::optional<Format> format) {
     return r + needsFrom;
 }
 
-std::vector<std::string> separateFaceNames(Format format) {
-    std::vector<std::string> names = visit(format, [](auto m) {
-        return std::vector<std::string>(decltype(m)::faceNames.begin(), decltype(m)::faceNames.end());
+std::vector<std::string> separateFaceNames(Format format, FaceNaming naming) {
+    std::vector<std::string> names = visit(format, [naming](auto m) {
+        using M = decltype(m);
+        if constexpr (requires { M::faceNamings; }) {
+            const auto& row = M::faceNamings[std::size_t(naming)];
+            return std::vector<std::string>(row.begin(), row.end());
+        } else {
+            return std::vector<std::string>(M::faceNames.begin(), M::faceNames.end());
+        }
     });
     if (names.empty())
         throw Error(Error::Kind::Usage, "a " + std::string(toString(format)) +

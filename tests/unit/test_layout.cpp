@@ -224,4 +224,15 @@ TEST(Layout, ExpectedShapesAndFaceNames) {
     EXPECT_EQ(separateFaceNames(Format::Paraboloid), (std::vector<std::string>{"front", "back"}));
     for (int f = 0; f < 6; ++f) EXPECT_EQ(separateFaceNames(Format::Cube)[std::size_t(f)], cube::faceName(f));
     EXPECT_THROW(separateFaceNames(Format::LatLong), Error);
+    // The other namings, in face order +X -X +Y -Y +Z -Z (three.js CubeTextureLoader's px, nx,
+    // py, ny, pz, nz); the equi-angular cube has the cube's, the paraboloid front/back in every one.
+    using V = std::vector<std::string>;
+    EXPECT_EQ(separateFaceNames(Format::Cube, FaceNaming::Short), (V{"px", "nx", "py", "ny", "pz", "nz"}));
+    EXPECT_EQ(separateFaceNames(Format::Cube, FaceNaming::Long), (V{"posx", "negx", "posy", "negy", "posz", "negz"}));
+    EXPECT_EQ(separateFaceNames(Format::Cube, FaceNaming::Words), (V{"right", "left", "top", "bottom", "front", "back"}));
+    for (const auto& n : modeNames(FaceNaming{})) {
+        EXPECT_EQ(separateFaceNames(Format::Eac, n.value), separateFaceNames(Format::Cube, n.value));
+        EXPECT_EQ(separateFaceNames(Format::Paraboloid, n.value), (V{"front", "back"}));
+    }
+    EXPECT_EQ(parseMode<FaceNaming>("words"), FaceNaming::Words);
 }

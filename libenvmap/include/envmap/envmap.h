@@ -37,6 +37,11 @@ inline constexpr ModeName<Layout> kLayoutNames[] = {
 constexpr std::span<const ModeName<Layout>> modeNames(Layout) { return kLayoutNames; }
 constexpr std::string_view modeKind(Layout) { return "layout"; }
 
+inline constexpr ModeName<FaceNaming> kFaceNamingNames[] = {
+    {"signed", FaceNaming::Signed}, {"short", FaceNaming::Short}, {"long", FaceNaming::Long}, {"words", FaceNaming::Words}};
+constexpr std::span<const ModeName<FaceNaming>> modeNames(FaceNaming) { return kFaceNamingNames; }
+constexpr std::string_view modeKind(FaceNaming) { return "face naming"; }
+
 ENVMAP_API std::string_view toString(Format f);
 ENVMAP_API std::string_view toString(Layout l);
 ENVMAP_API std::optional<Format> parseFormat(std::string_view s);  // cube, latlong (equirect), sphere (mirrorball), paraboloid (dualparaboloid)

@@ -45,7 +45,8 @@ ENVMAP_API std::optional<DetectedLayout> detectLayout(int width, int height, std
 // A one-line description of the shapes accepted for a format, for error messages.
 ENVMAP_API std::string expectedShapes(std::optional<Format> format);
 
-// Face names used in Separate file names: "+X".."-Z" for cubes, "front"/"back" for paraboloids.
-ENVMAP_API std::vector<std::string> separateFaceNames(Format format);
+// Face names used in Separate file names: for cubes "+X".."-Z" (FaceNaming::Signed), px..nz,
+// posx..negz or right left top bottom front back; "front"/"back" for paraboloids (every naming).
+ENVMAP_API std::vector<std::string> separateFaceNames(Format format, FaceNaming naming = FaceNaming::Signed);
 
 }  // namespace envmap

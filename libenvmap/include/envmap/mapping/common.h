@@ -66,6 +66,13 @@ enum class Layout : std::uint8_t {
                  // it, (3N + 4) x (2N + 8) with two texels of padding around each face row
 };
 
+// How the faces of a Layout::Separate set are named in its file names (a '%' in the path
+// becomes the face's name): a format's `faceNamings` rows, in this order. Signed: +X..-Z
+// (exrenvmap's); Short: px nx py ny pz nz (three.js); Long: posx negx ..; Words: right left
+// top bottom front back. A format with one set of names (the paraboloid's front, back) uses
+// it for every naming.
+enum class FaceNaming : std::uint8_t { Signed, Short, Long, Words };
+
 // How a format's faces continue past their edges and rims: which reconstruction rule the
 // sampler (sampler.h) and its GLSL mirror apply there.
 enum class Seams : std::uint8_t {

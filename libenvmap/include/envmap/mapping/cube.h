@@ -152,6 +152,14 @@ struct Mapping : SquareFaces {
     static constexpr bool detectedByShape = true;
     static Layout defaultLayout(bool exr) { return exr ? Layout::ExrCube : Layout::HCross; }
     static constexpr std::array<std::string_view, 6> faceNames{"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
+    // The names of separate face files per FaceNaming (signed, short, long, words): words name
+    // the faces as seen from inside with +Y up and +Z in front (three.js, Unity).
+    static constexpr std::array<std::array<std::string_view, 6>, 4> faceNamings{{
+        faceNames,
+        {"px", "nx", "py", "ny", "pz", "nz"},
+        {"posx", "negx", "posy", "negy", "posz", "negz"},
+        {"right", "left", "top", "bottom", "front", "back"},
+    }};
     static constexpr const char* shapes =
         "a cube map is 4N x 3N (hcross), 3N x 4N (vcross), 6N x N (hstrip), N x 6N (vstrip, or OpenEXR's cube "
         "with its envmap attribute) or six N x N files named with '%'";

@@ -115,6 +115,7 @@ struct Mapping : SquareFaces {
     static constexpr bool detectedByShape = false;
     static Layout defaultLayout(bool) { return Layout::HCross; }
     static constexpr std::array<std::string_view, 6> faceNames = cube::Mapping::faceNames;
+    static constexpr std::array<std::array<std::string_view, 6>, 4> faceNamings = cube::Mapping::faceNamings;
     static constexpr const char* shapes =
         "an equi-angular cube map is 4N x 3N (hcross), 3N x 4N (vcross), 6N x N (hstrip), N x 6N (vstrip), "
         "(3N + 4) x (2N + 8) (eac3x2: YouTube's and ffmpeg's) or six N x N files named with '%'";
