@@ -310,9 +310,10 @@ TEST(Cli, QuietWarningsNullsAndOptionsWithoutEffect) {
     const auto w = nlohmann::json::parse(quiet.out).at("warnings");
     ASSERT_EQ(w.size(), 1u) << quiet.out;
     EXPECT_NE(w[0].get<std::string>().find("clamped to the half-float range"), std::string::npos);
-    // No warning: an empty list, in every command's object.
-    for (const std::string& cmd : {"info " + q(kSample), std::string("analyze --format cube --size 8"),
-                                   "convert " + q(kSample) + " " + q(dir / "c.exr") + " --to cube --size 8"}) {
+    // No warning: an empty list, in every command's object (--from: the untagged sample's
+    // format is otherwise a guess from its shape, which warns).
+    for (const std::string& cmd : {"info " + q(kSample) + " --from latlong", std::string("analyze --format cube --size 8"),
+                                   "convert " + q(kSample) + " " + q(dir / "c.exr") + " --to cube --size 8 --from latlong"}) {
         const Result r = envmapRun(cmd + " --json", dir);
         ASSERT_EQ(r.code, 0) << cmd << r.err;
         const auto j = nlohmann::json::parse(r.out);

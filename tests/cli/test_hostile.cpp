@@ -459,8 +459,8 @@ TEST(RadianceOutput, ValuesRgbeCannotHoldAreWarnedAndClamped) {
         largest = std::max(largest, v);
     }
     EXPECT_GT(largest, 1e38f) << "the value beyond the range became " << largest;
-    // Within the range, nothing is said.
-    r = run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 16", dir);
+    // Within the range, nothing is said (--from: the untagged sample's format is not a guess).
+    r = run("convert " + q(kSample) + " " + q(out) + " --to latlong --size 16 --from latlong", dir);
     EXPECT_EQ(r.code, 0);
     EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
 }

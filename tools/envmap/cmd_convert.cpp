@@ -82,11 +82,12 @@ struct ConvertRun {
     double startup = 0, read = 0, convert = 0, write = 0;
 };
 
-void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& dst, const ConvertOptions& co,
-                      const WriteOptions& wo, const WriteReport& wr, const ConvertRun& run) {
+void printConvertJson(const std::string& in, const FileInfo& info, const EnvMap& src, const EnvMap& dst,
+                      const ConvertOptions& co, const WriteOptions& wo, const WriteReport& wr, const ConvertRun& run) {
     nlohmann::json j;
     j["input"] = {{"path", in}, {"format", toString(src.format())}, {"layout", toString(src.layout())},
-                  {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()}};
+                  {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()},
+                  {"decided", decidedJson(info)}};
     const bool exr = !wr.files.empty() && extensionOf(wr.files.front()) == ".exr";
     const bool ktx2 = !wr.files.empty() && isTextureContainer(wr.files.front());
     j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", ktx2 ? nlohmann::json(nullptr) : nlohmann::json(toString(wo.layout))},
@@ -95,6 +96,7 @@ void printConvertJson(const std::string& in, const EnvMap& src, const EnvMap& ds
                    {"mip_levels", ktx2 ? nlohmann::json(wo.mips ? mipLevels(dst.faceWidth()) : 1) : nlohmann::json(nullptr)},
                    {"compression", exr ? nlohmann::json(std::string(modeName(wo.compression))) : nlohmann::json(nullptr)}};
     j["filter"] = toString(co.filter);
+    j["copied"] = run.stats.copied;
     j["device"] = run.onGpu ? "gpu" : "cpu";
     if (run.onGpu) {
         const GpuInfo& gi = GpuContext::shared().info();
@@ -125,7 +127,8 @@ int cmdConvert(const std::vector<std::string>& argv) {
     if (a.has("help")) {
         std::cout << usageText("envmap convert IN OUT --to FORMAT [options]",
                                "Resample IN into FORMAT and write OUT (layout from --layout or the extension).\n"
-                               "A '%' in IN or OUT names one file per face (+X..-Z, or front/back).",
+                               "A '%' in IN or OUT names one file per face (+X..-Z or --face-names, or front/back).\n"
+                               "The same format, size and grid without rotation copies the texels.",
                                sp);
         return kOk;
     }
@@ -191,6 +194,15 @@ int cmdConvert(const std::vector<std::string>& argv) {
     run.write = clock.lap();
     progress(1.0);
     progress.finish();
+    // What the input was taken for, when its shape alone said; and a conversion that would
+    // have been a copy (the same format and size, unrotated) but for a grid nobody asked for.
+    warnIfGuessed(in, info, src, quiet);
+    if (co.to == src.format() && dst.size() == src.size() && co.rotation == Mat3d(1.0) && co.grid != src.grid() &&
+        a.get("grid", "auto") == "auto")
+        warn("the texel grid changes from " + std::string(modeName(src.grid())) + " (" + in + ") to " +
+                 std::string(modeName(co.grid)) + " (" + out + "): resampled; --grid " +
+                 std::string(modeName(src.grid())) + " keeps the texels",
+             quiet);
     WriteReport rest = wr;
     if (stats.nonFiniteSource > 0) {
         std::string what = " were set to 0";
@@ -206,7 +218,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     }
     warnWriteReport(rest, quiet, "--exposure or --tone reinhard|aces keeps them");
 
-    if (json) printConvertJson(in, src, dst, co, wo, wr, run);
+    if (json) printConvertJson(in, info, src, dst, co, wo, wr, run);
     else if (!quiet)
         printWritten(wr.files);
     return kOk;

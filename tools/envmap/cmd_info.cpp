@@ -92,6 +92,7 @@ void printInfoJson(const std::string& path, const FileInfo& fi, const EnvMap& m,
     j["grid"] = toString(m.grid());
     j["channels"] = st.c;
     j["exr_envmap"] = fi.exrEnvmap;
+    j["decided"] = decidedJson(fi);
     j["nan"] = st.nan;
     j["inf"] = st.inf;
     for (int k = 0; k < st.c; ++k) {
@@ -102,7 +103,8 @@ void printInfoJson(const std::string& path, const FileInfo& fi, const EnvMap& m,
     printJson(j);
 }
 
-void printInfoText(const std::string& path, const FileInfo& fi, const EnvMap& m, const ChannelStats& st) {
+void printInfoText(const std::string& path, const FileInfo& fi, const EnvMap& m, const ChannelStats& st,
+                   const ReadOptions& ro) {
     std::cout << path << "\n"
               << "  file:     " << fi.fileFormat << ", " << fi.width << "x" << fi.height << ", " << fi.channels
               << " channels, " << fi.pixelType << ", colour space " << fi.colorspace << "\n"
@@ -114,6 +116,7 @@ void printInfoText(const std::string& path, const FileInfo& fi, const EnvMap& m,
                                          : " (texel edges on the boundary, OpenGL)")
               << "\n";
     if (!fi.exrEnvmap.empty()) std::cout << "  envmap:   " << fi.exrEnvmap << " (OpenEXR attribute)\n";
+    std::cout << "  decided:  " << decidedText(fi, m, ro) << "\n";
     std::cout << std::setprecision(6);
     for (int k = 0; k < st.c; ++k) {
         std::cout << "  " << st.name(k) << ":        ";
@@ -131,7 +134,9 @@ int cmdInfo(const std::vector<std::string>& argv) {
     if (a.has("help")) {
         std::cout << usageText("envmap info FILE [options]",
                                "Describe an environment map file: format, layout, size, texel grid,\n"
-                               "colour space, and per-channel min/max/mean with the NaN/Inf count.",
+                               "colour space, how each was decided (option, tag, OpenEXR envmap attribute,\n"
+                               "file name, aspect ratio, default), and per-channel min/max/mean with the\n"
+                               "NaN/Inf count.",
                                sp);
         return kOk;
     }
@@ -140,10 +145,12 @@ int cmdInfo(const std::vector<std::string>& argv) {
     const std::string& path = a.positional()[0];
     FileInfo fi;
     chargeMemory(kInput, "reading " + path);
-    const EnvMap m = readEnvMap(path, readOptionsFrom(a), &fi);
+    const ReadOptions ro = readOptionsFrom(a);
+    const EnvMap m = readEnvMap(path, ro, &fi);
+    warnIfGuessed(path, fi, m, a.has("quiet"));
     const ChannelStats st(m);
     if (a.has("json")) printInfoJson(path, fi, m, st);
-    else printInfoText(path, fi, m, st);
+    else printInfoText(path, fi, m, st, ro);
     return kOk;
 }
 

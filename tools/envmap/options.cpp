@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <numeric>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -41,6 +42,57 @@ ReadOptions readOptionsFrom(const Args& a) {
     r.colorspace = a.get("in-colorspace");
     r.threads = a.getInt("threads", 0);  // OpenEXR's decoding threads, where the command has --threads
     return r;
+}
+
+namespace {
+
+// "2:1": the image's width to height in lowest terms.
+std::string aspectText(int w, int h) {
+    const int g = std::gcd(std::max(w, 1), std::max(h, 1));
+    return std::to_string(w / g) + ":" + std::to_string(h / g);
+}
+
+std::string decisionText(Decision d, const char* what, const std::string& option, const std::string& tag,
+                         const std::string& aspect, const std::string& value) {
+    std::string r = what;
+    switch (d) {
+    case Decision::Option: r += " by " + option; break;
+    case Decision::Tag: r += " by tag (" + tag + ")"; break;
+    case Decision::EnvmapAttribute: r += " by OpenEXR's envmap attribute"; break;
+    case Decision::FileName: r += " by file name ('%')"; break;
+    case Decision::AspectRatio: r += " by aspect ratio" + aspect; break;
+    case Decision::Default: r += " default (" + value + ")"; break;
+    }
+    return r;
+}
+
+}  // namespace
+
+nlohmann::json decidedJson(const FileInfo& info) {
+    return {{"format", std::string(modeName(info.decided.format))},
+            {"layout", std::string(modeName(info.decided.layout))},
+            {"grid", std::string(modeName(info.decided.grid))},
+            {"face_naming", info.faceNaming ? nlohmann::json(std::string(modeName(*info.faceNaming))) : nlohmann::json(nullptr)}};
+}
+
+std::string decidedText(const FileInfo& info, const EnvMap& map, const ReadOptions& read) {
+    const std::string aspect = " (" + aspectText(info.width, info.height) + ")";
+    std::string r = decisionText(info.decided.format, "format", read.format ? "--from" : "--in-layout", "envmap:format",
+                                 aspect, std::string(toString(map.format())));
+    r += ", " + decisionText(info.decided.layout, "layout", "--in-layout", "envmap:layout", "",
+                             std::string(toString(map.layout())));
+    r += ", " + decisionText(info.decided.grid, "grid", read.grid ? "--in-grid" : "--in-layout", "envmap:grid", "",
+                             std::string(toString(map.grid())));
+    if (info.faceNaming) r += ", face names " + std::string(modeName(*info.faceNaming));
+    return r;
+}
+
+void warnIfGuessed(const std::string& path, const FileInfo& info, const EnvMap& map, bool quiet) {
+    if (info.decided.format != Decision::AspectRatio) return;
+    warn(path + ": no option, tag or envmap attribute says what it holds; read as a " +
+             std::string(toString(map.format())) + " map (layout " + std::string(toString(map.layout())) +
+             ") from its " + aspectText(info.width, info.height) + " shape; --from and --in-layout say otherwise",
+         quiet);
 }
 
 std::vector<OptionSpec> rotationOptionSpecs() {
@@ -110,6 +162,8 @@ std::vector<OptionSpec> outputOptionSpecs() {
         {"compression", true, "EXR compression: none|rle|zips|zip (default)|piz|pxr24|b44|b44a|dwaa|dwab, with a level as zip:9 (zlib 0-9, default 4) or dwaa:45", "C[:L]"},
         {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
         {"mips", false, "KTX2 and DDS outputs: the full mip chain, each texel the solid-angle-weighted mean of its 2x2 children"},
+        {"face-names", true, "names that replace the '%' of one file per face: signed (+X..-Z, default) | short (px nx py ny pz nz) | "
+                             "long (posx negx ..) | words (right left top bottom front back)", "N"},
     };
 }
 
@@ -163,6 +217,15 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
     if (grid != "auto") g = parseModeOrThrow<Grid>(grid, "--grid");
     const envmap::OutputTarget r = outputTarget(to, path, layout, g);  // the library decides
     wo.layout = r.layout;
+    if (a.has("face-names")) {
+        wo.faceNaming = parseModeOrThrow<FaceNaming>(a.get("face-names"), "--face-names");
+        if (path.find('%') == std::string::npos || (wo.layout != Layout::Separate && wo.layout != Layout::ExrCube))
+            throw Error(Error::Kind::Usage, "--face-names has no effect on " + path + " (it names the files of a '%' output, one per face)");
+        if (separateFaceNames(to, FaceNaming::Signed) == separateFaceNames(to, FaceNaming::Short))
+            throw Error(Error::Kind::Usage, "--face-names has no effect on a " + std::string(toString(to)) +
+                                                " map (its faces are named " + separateFaceNames(to).front() + " and " +
+                                                separateFaceNames(to).back() + " in every naming)");
+    }
     t.grid = r.grid;
     return t;
 }

@@ -12,6 +12,16 @@ namespace envmap::cli {
 std::vector<OptionSpec> readOptionSpecs();
 ReadOptions readOptionsFrom(const Args& a);
 
+// How readEnvMap decided the input's format, layout and grid (FileInfo::decided, with `read`
+// the options it was given): {"format": "aspect-ratio", "layout": ..., "grid": ...,
+// "face_naming": "signed" or null} for --json, and one line for text ("format by aspect ratio
+// (2:1), layout by aspect ratio, grid default (cell)").
+nlohmann::json decidedJson(const FileInfo& info);
+std::string decidedText(const FileInfo& info, const EnvMap& map, const ReadOptions& read);
+// The warning for a format guessed from the aspect ratio (no option, tag or attribute), naming
+// --from and --in-layout; nothing otherwise.
+void warnIfGuessed(const std::string& path, const FileInfo& info, const EnvMap& map, bool quiet);
+
 // --rotate yaw,pitch,roll (degrees) or --matrix m00,m01,...,m22 (row-major)
 std::vector<OptionSpec> rotationOptionSpecs();
 Mat3d rotationFrom(const Args& a);

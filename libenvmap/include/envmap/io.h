@@ -23,6 +23,24 @@
 
 namespace envmap {
 
+// How readEnvMap decided a property of a map (its format, layout or grid): a ReadOptions
+// field (the CLI's --from, --in-layout, --in-grid), libenvmap's envmap:* tags, OpenEXR's
+// envmap attribute, the '%' pattern of the path (the face names of the files found), the
+// image's shape (a guess from the aspect ratio), or the default.
+enum class Decision : std::uint8_t { Option, Tag, EnvmapAttribute, FileName, AspectRatio, Default };
+inline constexpr ModeName<Decision> kDecisionNames[] = {
+    {"option", Decision::Option},           {"tag", Decision::Tag},
+    {"envmap-attribute", Decision::EnvmapAttribute}, {"file-name", Decision::FileName},
+    {"aspect-ratio", Decision::AspectRatio}, {"default", Decision::Default}};
+constexpr std::span<const ModeName<Decision>> modeNames(Decision) { return kDecisionNames; }
+constexpr std::string_view modeKind(Decision) { return "decision"; }
+
+struct Decided {
+    Decision format = Decision::Default;
+    Decision layout = Decision::Default;
+    Decision grid = Decision::Default;
+};
+
 struct FileInfo {
     std::string path;
     std::string fileFormat;   // OpenImageIO's format name: "openexr", "hdr", "png", ...
@@ -33,6 +51,12 @@ struct FileInfo {
     std::optional<Format> taggedFormat;  // from envmap:format / the EXR attribute
     std::optional<Layout> taggedLayout;
     std::optional<Grid> taggedGrid;
+    // readFileInfo, readImage: where the tagged values come from (Tag or EnvmapAttribute;
+    // Default for one that is unset). readEnvMap: how the map's format, layout and grid were
+    // decided.
+    Decided decided;
+    // readEnvMap of a '%' pattern: the naming of the face files found.
+    std::optional<FaceNaming> faceNaming;
 };
 
 struct ReadOptions {
@@ -69,6 +93,8 @@ struct WriteOptions {
     // stores half (VK_FORMAT_R16G16B16A16_SFLOAT) unless `half` is false and the caller asked
     // for float (R32G32B32A32_SFLOAT).
     bool mips = false;
+    // Layout::Separate: the names that replace the '%' (paraboloids keep front and back).
+    FaceNaming faceNaming = FaceNaming::Signed;
 };
 
 // Why `level` does not fit `compression` (WriteOptions::compressionLevel), or "" when it does.
@@ -99,9 +125,11 @@ ENVMAP_API Image readImage(const std::string& path, const std::string& colorspac
 ENVMAP_API FileInfo readFileInfo(const std::string& path);
 
 // Reads an environment map. A path containing '%' reads Layout::Separate files, unless a file
-// of that very name exists (and options.layout is not Separate): then that file. The layout
-// comes from (in order) options, the file's tags, the OpenEXR envmap attribute, the aspect
-// ratio; an ambiguous or impossible shape is Error(Input) saying what was expected.
+// of that very name exists (and options.layout is not Separate): then that file. The faces
+// are looked for under every FaceNaming (the one whose first face file exists; Error(Input)
+// when files of two namings exist). The layout comes from (in order) options, the file's
+// tags, the OpenEXR envmap attribute, the aspect ratio; an ambiguous or impossible shape is
+// Error(Input) saying what was expected. `info->decided` says which of these decided.
 ENVMAP_API EnvMap readEnvMap(const std::string& path, const ReadOptions& options = {}, FileInfo* info = nullptr);
 
 // How a map of `format` is stored at `path`: the one rule the CLI and library callers share.

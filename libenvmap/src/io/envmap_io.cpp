@@ -2,7 +2,8 @@
 // attribute on write, one file or one file per face.
 //
 // Read order (io.h): options > envmap:* tags > OpenEXR's envmap attribute > aspect ratio.
-// Separate faces: '%' in a path becomes +X..-Z (cube) or front/back (paraboloid). The faces
+// Separate faces: '%' in a path becomes a face name, +X..-Z (cube) or another FaceNaming's
+// (px..nz, posx..negz, right..back), or front/back (paraboloid). The faces
 // are GL-oriented (what glTexImage2D takes per face) unless the layout is exr: then the
 // path names exrenvmap's split output, i.e. OpenEXR-oriented faces on the node grid.
 //
@@ -17,6 +18,7 @@
 #include "envmap/io.h"
 #include "envmap/layout.h"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace envmap {
@@ -69,23 +71,64 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
                                                           "or exr for exrenvmap's split faces), not " +
                                             std::string(toString(options.layout)));
     const bool formatGiven = format.has_value();
-    if (!format) {
-        // The first format whose first face file exists (the file's own tag, read below,
-        // decides between formats with the same face names: cube and eac).
-        std::error_code ec;
-        std::string tried;
+    // The face files: under every naming, for the given format or each format with separate
+    // faces (registry order: the file's own tag, read below, decides between formats with the
+    // same face names, cube and eac). A set whose files all exist is found; one whose files
+    // are all among another's (a paraboloid's front and back among a cube's words) is not a
+    // set of its own.
+    struct Candidate {
+        Format format;
+        FaceNaming naming;
+        std::vector<std::string> names;
+    };
+    std::vector<Candidate> complete, started;
+    std::error_code ec;
+    std::string tried;
+    for (const auto& n : modeNames(FaceNaming{})) {
         for (Format f : kAllFormats) {
-            if (!hasSeparateFaces(f)) continue;
-            const std::string first = substitute(pattern, separateFaceNames(f)[0]);
-            if (fs::exists(first, ec)) {
-                format = f;
-                break;
+            if (!hasSeparateFaces(f) || (format && f != *format)) continue;
+            std::vector<std::string> names = separateFaceNames(f, n.value);
+            bool known = false;
+            for (const auto& c : started) known = known || c.names == names;
+            if (known) continue;
+            std::size_t found = 0;
+            for (const auto& name : names) found += fs::exists(substitute(pattern, name), ec) ? 1 : 0;
+            const std::string first = quoted(substitute(pattern, names[0]));
+            if (tried.find(first) == std::string::npos) {
+                if (!tried.empty()) tried += ", ";
+                tried += first;
             }
-            tried += (tried.empty() ? "" : " and ") + quoted(first);
+            if (found == 0) continue;
+            started.push_back({f, n.value, names});
+            if (found == names.size()) complete.push_back(started.back());
         }
-        if (!format) throw Error(Error::Kind::Input, quoted(pattern) + ": no face files found (tried " + tried + ")");
     }
-    const std::vector<std::string> names = separateFaceNames(*format);
+    auto within = [](const Candidate& a, const Candidate& b) {  // every name of a is one of b's
+        for (const auto& n : a.names)
+            if (std::find(b.names.begin(), b.names.end(), n) == b.names.end()) return false;
+        return true;
+    };
+    std::vector<Candidate> sets;
+    for (const auto& c : complete) {
+        bool inner = false;
+        for (const auto& d : complete) inner = inner || (&c != &d && d.names.size() > c.names.size() && within(c, d));
+        if (!inner) sets.push_back(c);
+    }
+    if (sets.size() > 1) {
+        std::string which;
+        for (const auto& c : sets) {
+            if (!which.empty()) which += " and ";
+            which += quoted(substitute(pattern, c.names[0])) + " (" + std::string(modeName(c.naming)) + ")";
+        }
+        throw Error(Error::Kind::Input, quoted(pattern) + ": face files of two namings exist, " + which +
+                                            "; name one set in the path or remove the other");
+    }
+    const std::optional<Candidate> chosen = !sets.empty()      ? std::optional<Candidate>(sets[0])
+                                            : !started.empty() ? std::optional<Candidate>(started[0])
+                                                               : std::nullopt;
+    if (!chosen) throw Error(Error::Kind::Input, quoted(pattern) + ": no face files found (tried " + tried + ")");
+    format = chosen->format;
+    const std::vector<std::string> names = chosen->names;
     std::vector<Image> faces;
     FileInfo first;
     for (std::size_t i = 0; i < names.size(); ++i) {
@@ -105,13 +148,19 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
                                                 std::to_string(faces[0].channels()) + " channels like " +
                                                 quoted(substitute(pattern, names[0])));
     }
+    Decided decided;
+    decided.format = formatGiven ? Decision::Option : Decision::FileName;
     if (!formatGiven && first.taggedFormat && *first.taggedFormat != *format && hasSeparateFaces(*first.taggedFormat) &&
-        separateFaceNames(*first.taggedFormat) == names)
+        separateFaceNames(*first.taggedFormat, chosen->naming) == names)
         format = first.taggedFormat;
+    if (!formatGiven && first.taggedFormat == format) decided.format = first.decided.format;
     const int n = faces[0].width(), c = faces[0].channels();
-    bool exr = exrFaces || (options.layout == Layout::Auto && first.taggedLayout == Layout::ExrCube);
+    const bool exrTagged = options.layout == Layout::Auto && first.taggedLayout == Layout::ExrCube;
+    bool exr = exrFaces || exrTagged;
+    decided.layout = options.layout != Layout::Auto ? Decision::Option : exrTagged ? first.decided.layout : Decision::FileName;
     Grid grid = options.grid ? *options.grid : first.taggedGrid ? *first.taggedGrid : Grid::Cell;
-    if (exr) grid = Grid::Node;
+    decided.grid = options.grid ? Decision::Option : first.taggedGrid ? first.decided.grid : Decision::Default;
+    if (exr) grid = Grid::Node, decided.grid = decided.layout;
 
     EnvMap map;
     if (exr) {
@@ -126,6 +175,11 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
     if (info) {
         *info = first;
         info->path = pattern;
+        info->decided = decided;
+        // A format with one set of names (the paraboloid's) has no naming to report.
+        info->faceNaming = separateFaceNames(*format, FaceNaming::Signed) == separateFaceNames(*format, FaceNaming::Short)
+                               ? std::nullopt
+                               : std::optional<FaceNaming>(chosen->naming);
     }
     return map;
 }
@@ -149,23 +203,28 @@ EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo*
     const Image img = io::readImageFile(path, options.colorspace, options.threads, &fi);
     const int w = img.width(), h = img.height();
 
+    const Decided tags = fi.decided;  // where the tagged values come from
+    Decided decided;
     std::optional<Format> format = options.format;
     std::optional<Layout> layout;
-    if (options.layout != Layout::Auto) layout = options.layout;
+    if (options.layout != Layout::Auto) layout = options.layout, decided.layout = Decision::Option;
     if (layout && !format) format = formatOfLayout(*layout);
+    if (format) decided.format = Decision::Option;
 
     // Tags (ours, or OpenEXR's envmap attribute, merged by readImage) where options leave a gap.
     const bool tagsAgree = !format || !fi.taggedFormat || *fi.taggedFormat == *format;
     if (tagsAgree) {
-        if (!format) format = fi.taggedFormat;
+        if (!format && fi.taggedFormat) format = fi.taggedFormat, decided.format = tags.format;
         if (!layout && fi.taggedLayout && format && layoutValidFor(*format, *fi.taggedLayout) &&
             *fi.taggedLayout != Layout::Separate)
-            layout = fi.taggedLayout;
+            layout = fi.taggedLayout, decided.layout = tags.layout;
     }
     if (!layout) {
         if (auto d = detectLayout(w, h, format)) {
+            if (!format) decided.format = Decision::AspectRatio;
             format = d->format;
             layout = d->layout;
+            decided.layout = Decision::AspectRatio;
         } else {
             throw Error(Error::Kind::Input, quoted(path) + ": a " + std::to_string(w) + "x" + std::to_string(h) +
                                                 " image is not " +
@@ -175,7 +234,7 @@ EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo*
         }
     }
     if (!format) {  // a Single layout forced without a format: take it from the aspect ratio
-        if (auto d = detectLayout(w, h); d && d->layout == Layout::Single) format = d->format;
+        if (auto d = detectLayout(w, h); d && d->layout == Layout::Single) format = d->format, decided.format = Decision::AspectRatio;
         else
             throw Error(Error::Kind::Input, quoted(path) + ": layout single needs a 2:1 (lat-long) or square "
                                                            "(sphere) image, got " + std::to_string(w) + "x" +
@@ -183,11 +242,12 @@ EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo*
     }
 
     Grid grid = Grid::Cell;
-    if (options.grid) grid = *options.grid;
-    else if (tagsAgree && fi.taggedGrid) grid = *fi.taggedGrid;
+    if (options.grid) grid = *options.grid, decided.grid = Decision::Option;
+    else if (tagsAgree && fi.taggedGrid) grid = *fi.taggedGrid, decided.grid = tags.grid;
     if (*layout == Layout::ExrCube) {
         if (options.grid && *options.grid != Grid::Node)
             throw Error(Error::Kind::Usage, quoted(path) + ": layout exr is OpenEXR's cube, whose grid is node");
+        if (!options.grid) decided.grid = decided.layout;  // the layout's grid
         grid = Grid::Node;
     }
 
@@ -198,7 +258,10 @@ EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo*
         if (e.kind() != Error::Kind::Input) throw;
         throw Error(Error::Kind::Input, quoted(path) + ": " + e.what() + " (" + expectedShapes(*format) + ")");
     }
-    if (info) *info = fi;
+    if (info) {
+        *info = fi;
+        info->decided = decided;
+    }
     return map;
 }
 
@@ -282,7 +345,7 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
                 pending.push_back(io::writeTemp(packed, path, options, attrs, report));
             }
         } else {
-            const std::vector<std::string> names = separateFaceNames(map.format());
+            const std::vector<std::string> names = separateFaceNames(map.format(), options.faceNaming);
             const int n = map.faceWidth(), c = map.channels();
             Image exrStrip;
             if (layout == Layout::ExrCube) exrStrip = packLayout(map, Layout::ExrCube);

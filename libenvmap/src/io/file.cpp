@@ -280,12 +280,16 @@ FileInfo infoFrom(const std::string& path, const oiio::Header& spec) {
         fi.taggedLayout.reset();
         fi.taggedGrid.reset();
     }
+    if (fi.taggedFormat) fi.decided.format = Decision::Tag;
+    if (fi.taggedLayout) fi.decided.layout = Decision::Tag;
+    if (fi.taggedGrid) fi.decided.grid = Decision::Tag;
     if (!fi.taggedFormat && !fi.taggedLayout && exrFormat) {
         // OpenEXR's own attribute: ImfEnvmap's conventions (its layout is the format's
         // default for .exr), node grid.
         fi.taggedFormat = exrFormat;
         fi.taggedLayout = defaultLayout(*exrFormat, ".exr");
-        if (!fi.taggedGrid) fi.taggedGrid = Grid::Node;
+        fi.decided.format = fi.decided.layout = Decision::EnvmapAttribute;
+        if (!fi.taggedGrid) fi.taggedGrid = Grid::Node, fi.decided.grid = Decision::EnvmapAttribute;
     }
     return fi;
 }
