@@ -365,9 +365,11 @@ MapPtr readMap(const std::string& path, const std::optional<std::string>& format
 }
 
 py::dict writeMap(const EnvMap& map, const std::string& path, const std::string& layout, bool half,
-                  const std::string& compression, const std::string& colorspace, int threads) {
+                  const std::string& compression, const std::string& colorspace, int threads,
+                  const std::string& faceNames) {
     WriteOptions wo;
     wo.layout = mode<Layout>(layout, "layout");
+    wo.faceNaming = mode<FaceNaming>(faceNames, "face_names");
     wo.half = half;
     wo.compression = mode<ExrCompression>(compression, "compression");
     wo.colorspace = colorspace;
@@ -625,13 +627,15 @@ come from the file's tags, the OpenEXR envmap attribute or the aspect ratio. 8/1
 decoded to scene-linear. Raises InputError for a missing or malformed file.)");
 
     m.def("write", &writeMap, "map"_a, "path"_a, py::kw_only(), "layout"_a = "auto", "half"_a = false,
-          "compression"_a = "zip", "colorspace"_a = "", "threads"_a = 0,
+          "compression"_a = "zip", "colorspace"_a = "", "threads"_a = 0, "face_names"_a = "signed",
           R"(Writes a map atomically (a temporary file, then rename), as `envmap convert` writes its output.
 
 layout auto is output_target's choice for the map's format and grid (OpenEXR's cube for a
 node-grid cube in .exr, hcross for other cube files, ...). half writes 16-bit EXR halves;
 compression is an OpenEXR method (none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab);
-colorspace the encoding of 8/16-bit outputs (default sRGB). Returns a dict: files, clamped_half,
+colorspace the encoding of 8/16-bit outputs (default sRGB); face_names the names a '%' becomes
+for one file per face: signed (+X..-Z), short (px..nz), long (posx..negz) or words (right left
+top bottom front back; paraboloids keep front and back). Returns a dict: files, clamped_half,
 clipped_ldr, alpha_dropped, stale_temps_removed, negative_zeroed, clamped_rgbe,
 nonfinite_zeroed. Raises OutputError if it cannot be written.)");
 

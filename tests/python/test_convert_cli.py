@@ -50,6 +50,16 @@ def test_separate_faces_round_trip(tmp_path, forest):
     assert same_bits(envmap.read(str(tmp_path / "face_%.exr")), m)
 
 
+def test_separate_faces_in_other_namings(tmp_path, forest):
+    m = envmap.convert(envmap.read(forest), to="cube", size=8)
+    for naming, first in (("short", "px"), ("long", "posx"), ("words", "right")):
+        folder = tmp_path / naming
+        folder.mkdir()
+        files = envmap.write(m, str(folder / "sky_%.exr"), face_names=naming)["files"]
+        assert files[0] == str(folder / ("sky_" + first + ".exr")) and len(files) == 6
+        assert same_bits(envmap.read(str(folder / "sky_%.exr")), m)
+
+
 def test_names_are_the_clis(forest):
     # Case, '-' and '_' are ignored and aliases parse, as on the command line.
     src = envmap.read(forest)
