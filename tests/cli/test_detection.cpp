@@ -124,6 +124,10 @@ TEST(Detection, AspectRatioGuessWarns) {
     const auto w = nlohmann::json::parse(quiet.out).at("warnings");
     ASSERT_EQ(w.size(), 1u) << quiet.out;
     EXPECT_NE(w[0].get<std::string>().find("--from and --in-layout"), std::string::npos);
+    // preview warns alike.
+    const Result pv = envmapRun("preview " + q(plain) + " " + q(dir / "p.exr") + " --size 8 --device cpu", dir);
+    ASSERT_EQ(pv.code, 0) << pv.err;
+    EXPECT_NE(pv.err.find("--from and --in-layout say otherwise"), std::string::npos) << pv.err;
     // convert: the same warning and the input's decisions; no warning for a tagged input
     // (libenvmap's OpenEXR cube carries both its tags and the envmap attribute: the tags decide).
     const Result c = envmapRun("convert " + q(plain) + " " + q(dir / "c.exr") + " --to cube --size 4 --json", dir);

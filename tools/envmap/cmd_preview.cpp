@@ -377,6 +377,7 @@ int cmdPreview(const std::vector<std::string>& argv) {
     FileInfo fi;
     chargeMemory(kInput, "reading " + r.envPath);
     const EnvMap env = readEnvMap(r.envPath, ro, &fi);
+    warnIfGuessed(r.envPath, fi, env, r.quiet || r.json);
     return a.has("compare") ? runCompare(a, r, env) : runFrames(a, r, env, ro);
 }
 
