@@ -82,6 +82,13 @@ TEST(Detection, InfoSaysHowFormatLayoutAndGridWereDecided) {
     EXPECT_NE(text.out.find("  decided:  format by aspect ratio (2:1), layout by aspect ratio, grid default (cell)\n"),
               std::string::npos)
         << text.out;
+    // The same for an untagged 2:1 PNG (OpenImageIO's reader).
+    const std::string png = dir / "plain.png";
+    writeImage(ramp(16, 8), png);
+    const auto jpng = infoJson(q(png), dir);
+    expectDecided(jpng, "aspect-ratio", "aspect-ratio", "default");
+    EXPECT_EQ(jpng.at("format"), "latlong");
+    ASSERT_EQ(jpng.at("warnings").size(), 1u) << jpng.dump(1);
     // Options.
     const auto jo = infoJson(q(plain) + " --from latlong --in-grid node", dir);
     expectDecided(jo, "option", "aspect-ratio", "option");
