@@ -254,6 +254,13 @@ TEST(Detection, FaceNamesForSeparateFiles) {
     const auto jd = infoJson(q(dp), dir);
     EXPECT_EQ(jd.at("format"), "paraboloid");
     EXPECT_TRUE(jd.at("decided").at("face_naming").is_null());
+    // Five of the words with one missing: a cube whose missing face is named, not a paraboloid;
+    // --from paraboloid reads the pair.
+    fs::remove(dir / "w_top.exr");
+    const Result five = envmapRun("info " + q(words), dir);
+    EXPECT_EQ(five.code, 3) << five.err;
+    EXPECT_NE(five.err.find(dir / "w_top.exr"), std::string::npos) << five.err;
+    EXPECT_EQ(infoJson(q(words) + " --from paraboloid", dir).at("format"), "paraboloid");
     // Two namings side by side: refused, naming both.
     const std::string two = dir / "two_%.exr";
     ASSERT_EQ(envmapRun("convert " + q(src) + " " + q(two) + " --to cube -q", dir).code, 0);

@@ -80,6 +80,7 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
         Format format;
         FaceNaming naming;
         std::vector<std::string> names;
+        std::size_t found = 0;  // of its files, those that exist
     };
     std::vector<Candidate> complete, started;
     std::error_code ec;
@@ -99,7 +100,7 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
                 tried += first;
             }
             if (found == 0) continue;
-            started.push_back({f, n.value, names});
+            started.push_back({f, n.value, names, found});
             if (found == names.size()) complete.push_back(started.back());
         }
     }
@@ -123,9 +124,17 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
         throw Error(Error::Kind::Input, quoted(pattern) + ": face files of two namings exist, " + which +
                                             "; name one set in the path or remove the other");
     }
-    const std::optional<Candidate> chosen = !sets.empty()      ? std::optional<Candidate>(sets[0])
-                                            : !started.empty() ? std::optional<Candidate>(started[0])
-                                                               : std::nullopt;
+    std::optional<Candidate> chosen = !sets.empty()      ? std::optional<Candidate>(sets[0])
+                                      : !started.empty() ? std::optional<Candidate>(started[0])
+                                                         : std::nullopt;
+    // A larger set with more of its files than the complete one holds (five of a cube's words
+    // beside its front and back) is that set with a face missing: read as such, the missing
+    // file is named, rather than the pair taken for a paraboloid.
+    for (const auto& d : started)
+        if (chosen && d.names.size() > chosen->names.size() && d.found > chosen->names.size() && within(*chosen, d)) {
+            chosen = d;
+            break;
+        }
     if (!chosen) throw Error(Error::Kind::Input, quoted(pattern) + ": no face files found (tried " + tried + ")");
     format = chosen->format;
     const std::vector<std::string> names = chosen->names;
