@@ -348,10 +348,10 @@ TEST(MemoryBudget, RequestsBeyondTheBudgetAreRefusedBeforeAllocating) {
          {"--size 12000", "the output 10.4 GB", "budget of 8.0 GB", "--max-memory 8G"}},
         {"convert " + q(kSample) + " " + q(out) + " --to cube --size 12000", "ENVMAP_MAX_MEMORY=8GiB ",
          {"--size 12000", "budget of 8.6 GB", "ENVMAP_MAX_MEMORY=8GiB"}},
-        {"preview --compare " + q(kSample) + " " + q(dir / "c.png") + " --budget 1e9 --device cpu --max-memory 8G", "",
+        {"preview --compare " + q(kSample) + " " + q(dir / "c.png") + " --from latlong --budget 1e9 --device cpu --max-memory 8G", "",
          {"--budget 1000000000", "budget of 8.0 GB"}},
         {"bake " + q(room) + " " + q(out) + " --at 0,1,0 --size 16384 --max-memory 8G", "", {"--size 16384", "the cube 19.3 GB"}},
-        {"preview " + q(kSample) + " " + q(dir / "p.png") + " --size 60000x60000 --device cpu --max-memory 8G", "",
+        {"preview " + q(kSample) + " " + q(dir / "p.png") + " --from latlong --size 60000x60000 --device cpu --max-memory 8G", "",
          {"--size 60000x60000", "a frame 57.6 GB"}},
     };
     for (const Case& c : cases) {
@@ -730,7 +730,7 @@ TEST(MisreadInputs, WindowsChannelsAndPartsAreReadAsOpenExrDefinesThem) {
     TempDir dir;
     const std::string crop = dir / "crop.exr";
     writeExrWindows(crop, {"R", "G", "B"}, Imath::Box2i({0, 0}, {127, 63}), Imath::Box2i({0, 0}, {63, 63}));
-    Result r = run("info " + q(crop) + " --json", dir);
+    Result r = run("info " + q(crop) + " --json --from latlong", dir);  // --from: no aspect-ratio guess to warn of
     ASSERT_EQ(r.code, 0) << r.err;
     const nlohmann::json info = nlohmann::json::parse(r.out);
     EXPECT_EQ(info["format"], "latlong") << r.out;
