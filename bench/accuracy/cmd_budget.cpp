@@ -147,7 +147,7 @@ int cmdBudget(const std::vector<std::string>& argv) {
         std::cout << usageText("envmap-bench budget [--budgets LIST] [--hdri FILES] [--out DIR] [--json]",
                                "Every format at the same texel budgets: reconstruction error on the analytic environment\n"
                                "(each point filter), round-trip error on bundled photographs (each filter) and conversion\n"
-                               "time. About 1 minute per budget of 1.5 M texels on 2 cores.",
+                               "time. About 6 minutes with the default budgets on 2 cores (it says its estimate first).",
                                sp);
         return kOk;
     }
@@ -161,15 +161,23 @@ int cmdBudget(const std::vector<std::string>& argv) {
     if (samples < 1000) throw Error(Error::Kind::Usage, "--samples must be at least 1000");
     const std::string out = a.get("out", "");
 
-    std::cerr << "envmap-bench budget: " << budgets.size() << " budgets x " << kAllFormats.size() << " formats, "
-              << hdris.size() << " photographs; about " << 1 + int(double(budgets.back()) / 1.5e6 * 60 * budgets.size() / 2)
-              << " s on 2 cores\n";
     std::vector<EnvMap> photos;
     for (const auto& p : hdris) {
         EnvMap m = readEnvMap(p);
         if (m.format() != Format::LatLong) throw Error(Error::Kind::Usage, "--hdri: " + p + " is not a lat-long map");
         photos.push_back(std::move(m));
     }
+    // Measured on 2 cores: about 40 s plus 0.3 s per thousand texels for a budget that the
+    // photographs are reduced to (four filters, timed three times, both ways), and 10 s plus
+    // 0.01 s per thousand for the analytic lookups alone.
+    double estimate = 0;
+    for (std::int64_t b : budgets) {
+        bool photo = false;
+        for (const EnvMap& p : photos) photo |= double(p.texelCount()) >= double(b);
+        estimate += photo ? 40 + 0.3 * double(b) / 1000 * double(photos.size()) / 2 : 10 + 0.01 * double(b) / 1000;
+    }
+    std::cerr << "envmap-bench budget: " << budgets.size() << " budgets x " << kAllFormats.size() << " formats, "
+              << photos.size() << " photographs; about " << int(std::lround(estimate)) << " s on 2 cores\n";
     const AnalyticEnv env;
     std::vector<Vec3d> dirs;
     std::mt19937_64 rng(2026);

@@ -1,10 +1,12 @@
 // `envmap-bench accuracy` end to end on a small matrix: the TSV's rows and columns, errors
 // that order the filters as they must on a 4:1 reduction, the markdown table and plot, and
 // --replot rewriting them from the TSV alone; `envmap-bench solid-angle`; and `envmap` itself
-// without the benchmark commands.
+// without the benchmark commands; `envmap-bench budget` on tiny budgets.
 #include "support/cli_run.h"
 
+#include <envmap/formats.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -148,4 +150,41 @@ TEST(BenchSolidAngle, EnvmapHasNoBenchmarkCommands) {
     const Result bench = runBench("--help", dir);
     EXPECT_EQ(bench.code, 0);
     EXPECT_NE(bench.out.find("solid-angle"), std::string::npos) << bench.out;
+}
+
+// envmap-bench budget: every format at the budget, the analytic errors ordered as the
+// filters' orders of accuracy (nearest > bilinear on a smooth environment), the photo columns
+// measured only where the photograph is reduced, and files only with --out.
+TEST(BenchBudget, EveryFormatAtTheBudgetWithOrderedErrors) {
+    TempDir dir;
+    // A 64 x 32 lat-long photograph (2048 texels): measured at budget 600, not at 6000.
+    ASSERT_EQ(runEnvmap("convert " + q(ENVMAP_SOURCE_DIR "/data/forest.exr") + " " + q(dir / "p.exr") +
+                            " --to latlong --size 64 --grid cell --quiet --from latlong",
+                        dir).code, 0);
+    const Result r = runBench("budget --budgets 600,6000 --samples 2000 --json --hdri " + q(dir / "p.exr"), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    std::map<std::string, int> perFormat;
+    for (const auto& row : j["budget"]) {
+        const std::string f = row["format"], filter = row["filter"];
+        ++perFormat[f];
+        const bool photo = row["budget"] == 600;
+        EXPECT_EQ(row["photo_median_rel"].is_null(), !photo) << row.dump();
+        if (photo) {
+            EXPECT_GT(row["photo_median_rel"].get<double>(), 0.0) << row.dump();
+            // The area filter keeps the energy (the point filters need not: a sun texel or two).
+            if (filter == "area") {
+                EXPECT_NEAR(row["photo_energy_ratio"].get<double>(), 1.0, 0.05) << row.dump();
+            }
+        }
+        EXPECT_EQ(row["analytic_mean_rel"].is_null(), filter == "area") << row.dump();
+    }
+    EXPECT_EQ(perFormat.size(), envmap::kAllFormats.size());
+    for (const auto& [f, n] : perFormat) EXPECT_EQ(n, 8) << f;  // 2 budgets x 4 filters
+    for (const auto& a : j["budget"])
+        for (const auto& b : j["budget"])
+            if (a["format"] == b["format"] && a["budget"] == b["budget"] && a["filter"] == "nearest" && b["filter"] == "bilinear") {
+                EXPECT_GT(a["analytic_mean_rel"].get<double>(), 2 * b["analytic_mean_rel"].get<double>()) << a["format"];
+            }
+    EXPECT_FALSE(fs::exists(dir / "budget.md"));
 }
