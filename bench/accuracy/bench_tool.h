@@ -14,9 +14,8 @@ int cmdBudget(const std::vector<std::string>& args);           // cmd_budget.cpp
 int cmdSolidAngle(const std::vector<std::string>& args);       // cmd_solid_angle.cpp
 int cmdStabilityReport(const std::vector<std::string>& args);  // cmd_stability_report.cpp
 
-// Comma-separated items (empty ones dropped), and as integers: Error(Usage) naming `option`
-// for an item that is not one.
-std::vector<std::string> splitList(const std::string& s);
+// Comma-separated integers (cli::splitList's items): Error(Usage) naming `option` for an item
+// that is not one.
 std::vector<int> intList(const std::string& s, const char* option);
 
 }  // namespace envmap::bench

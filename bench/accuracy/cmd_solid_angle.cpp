@@ -18,7 +18,7 @@ namespace {
 
 std::vector<OptionSpec> spec() {
     return {
-        {"format", true, "format to check: cube|latlong|sphere|paraboloid|octahedral-equal-area|octahedral (default: all)", "F"},
+        {"format", true, "format to check: " + modeChoices<Format>() + " (default: all)", "F"},
         {"grid", true, "texel grid: cell | node (default: both)", "G"},
         {"sizes", true, "comma-separated sizes (default 1,16,256,4096,65536)", "LIST"},
         {"threads", true, "worker threads (0 = all; results do not depend on it)", "N"},
@@ -78,7 +78,7 @@ int cmdSolidAngle(const std::vector<std::string>& argv) {
     else
         std::cout << "\nworst relative error per texel against a binary128 reference (one face: all texels up to 4096,\n"
                      "else a 64x64 grid of texels plus every rim texel of the sampled rows). textbook: cube four-corner\n"
-                     "atan antiderivative, lat-long sine difference, disks Green's theorem on the clipped texel,\n"
+                     "atan antiderivative (eac: the same at s = tan(pi a / 4)), lat-long sine difference, disks Green's theorem on the clipped texel,\n"
                      "equal-area 4 pi x the texel's (u, v) area, octahedral a fan of van Oosterom-Strackee triangles\n"
                      "between normalised corners of the texel's pieces on each octahedron face.\n";
     return kOk;

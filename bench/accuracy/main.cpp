@@ -3,22 +3,12 @@
 #include "cli.h"
 
 #include <iostream>
-#include <sstream>
 
 namespace envmap::bench {
 
-std::vector<std::string> splitList(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string item;
-    while (std::getline(ss, item, ','))
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
-
 std::vector<int> intList(const std::string& s, const char* option) {
     std::vector<int> out;
-    for (const auto& i : splitList(s)) {
+    for (const auto& i : cli::splitList(s)) {
         try {
             out.push_back(std::stoi(i));
         } catch (const std::exception&) {

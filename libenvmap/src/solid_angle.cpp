@@ -29,6 +29,14 @@ double triangle(const Vec3d& a, const Vec3d& b, const Vec3d& c, double det) {
     return 2.0 * std::atan2(det, den);
 }
 
+// The rectangle [x0, x1] x [y0, y1] of the plane z = 1 as two spherical triangles; `det`
+// is the triple product of either triangle's corners, (x1 - x0)(y1 - y0), given by the caller
+// without the cancellation of the differences.
+double planeRectangleSolidAngle(double x0, double x1, double y0, double y1, double det) {
+    const Vec3d p00(x0, y0, 1.0), p10(x1, y0, 1.0), p11(x1, y1, 1.0), p01(x0, y1, 1.0);
+    return triangle(p00, p10, p11, det) + triangle(p00, p11, p01, det);
+}
+
 // --- Gauss-Legendre ----------------------------------------------------------------------
 
 template <int M> struct GaussLegendre {
@@ -253,10 +261,7 @@ DiskCoverage diskCoverage(TexelSpan sx, TexelSpan sy) {
 namespace cube {
 
 double spanSolidAngle(TexelSpan sx, TexelSpan sy) {
-    const double x0 = sx.lo(), x1 = sx.hi(), y0 = sy.lo(), y1 = sy.hi();
-    const double det = sx.width() * sy.width();
-    const Vec3d p00(x0, y0, 1.0), p10(x1, y0, 1.0), p11(x1, y1, 1.0), p01(x0, y1, 1.0);
-    return triangle(p00, p10, p11, det) + triangle(p00, p11, p01, det);
+    return planeRectangleSolidAngle(sx.lo(), sx.hi(), sy.lo(), sy.hi(), sx.width() * sy.width());
 }
 
 double texelSolidAngle(Grid g, int n, int x, int y) {
@@ -279,9 +284,7 @@ double spanSolidAngle(TexelSpan sx, TexelSpan sy) {
     double x0, x1, wx, y0, y1, wy;
     corners(sx, x0, x1, wx);
     corners(sy, y0, y1, wy);
-    const double det = wx * wy;
-    const Vec3d p00(x0, y0, 1.0), p10(x1, y0, 1.0), p11(x1, y1, 1.0), p01(x0, y1, 1.0);
-    return triangle(p00, p10, p11, det) + triangle(p00, p11, p01, det);
+    return planeRectangleSolidAngle(x0, x1, y0, y1, wx * wy);
 }
 
 double texelSolidAngle(Grid g, int n, int x, int y) {

@@ -360,6 +360,15 @@ void emptyStringsToNull(nlohmann::json& j) {
 
 }  // namespace
 
+std::vector<std::string> splitList(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
 std::vector<std::string> takeWarnings() {
     std::vector<std::string> taken;
     taken.swap(runWarnings());

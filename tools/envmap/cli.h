@@ -117,6 +117,8 @@ void printWritten(const std::vector<std::string>& files);
 // false: an option that would have no effect is refused, not ignored ("--plot has no effect
 // without --compare").
 void refuseUnless(const Args& a, bool applies, std::initializer_list<const char*> options, const std::string& why);
+// The items of a comma-separated option value ("cube,latlong"), empty ones dropped.
+std::vector<std::string> splitList(const std::string& s);
 // "envmap: warning: ..." on stderr unless `silent` (--quiet); kept for --json's "warnings".
 void warn(const std::string& message, bool silent = false);
 // The warnings recorded since the last call (or the start), which are forgotten: `batch` takes

@@ -27,7 +27,7 @@ constexpr double kDeg = 180.0 / kPi<double>;
 
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
-        {"format", true, "format to analyse: " + formatChoices(), "F"},
+        {"format", true, "format to analyse: " + modeChoices<Format>(), "F"},
         {"size", true, "--size of the map (cube face edge; lat-long width; disk diameter)", "N"},
         {"layout", true, "layout of the maps written by --maps (default: hcross / sidebyside / single)", "L"},
         {"grid", true, "texel grid: cell (GL, default) | node (OpenEXR envmap)", "G"},

@@ -45,7 +45,7 @@ std::vector<OptionSpec> spec() {
                                  "libraries, textures, its background): for scenes from untrusted sources"},
         {"max-triangles", true, "the most triangles the scene may hold once glTF nodes instance their meshes "
                                 "(default 20000000; 0: no limit)", "N"},
-        {"to", true, "convert the baked cube to this format: " + formatChoices(), "F"},
+        {"to", true, "convert the baked cube to this format: " + modeChoices<Format>(), "F"},
         {"to-size", true, "size of the converted map (default: matched to the cube)", "N"},
         {"threads", true, "embree: worker threads (default 0 = all cores); output identical for any count", "N"},
         {"json", false, "print the result as JSON on stdout"},

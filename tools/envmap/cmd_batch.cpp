@@ -199,15 +199,6 @@ std::vector<Job> readManifest(const std::string& path) {
     return jobs;
 }
 
-std::vector<std::string> splitList(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string item;
-    while (std::getline(ss, item, ','))
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
-
 // TEMPLATE with {stem} {name} {ext} {dir} {format} {size} replaced ({{ and }} are braces).
 std::string expandTemplate(const std::string& t, const std::map<std::string, std::string>& values) {
     std::string out;

@@ -28,7 +28,7 @@ namespace {
 
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
-        {"to", true, "output format: " + formatChoices() + " (required)", "F"},
+        {"to", true, "output format: " + modeChoices<Format>() + " (required)", "F"},
         {"size", true, "cube face edge, lat-long width, sphere edge, paraboloid half edge (default: matched)", "N"},
         {"filter", true, "nearest | bilinear (default) | bicubic (enlarging) | area (reducing: solid-angle-weighted footprint mean)", "F"},
         {"outside", true, "texels outside a disk: extend (default; continuation/rim) | zero", "P"},

@@ -13,8 +13,8 @@ namespace envmap::cli {
 
 std::vector<OptionSpec> readOptionSpecs() {
     return {
-        {"from", true, "input format if it cannot be detected: " + formatChoices(), "F"},
-        {"in-layout", true, "input layout: auto|single|sidebyside|separate|hcross|vcross|hstrip|vstrip|exr|eac3x2", "L"},
+        {"from", true, "input format if it cannot be detected: " + modeChoices<Format>(), "F"},
+        {"in-layout", true, "input layout: " + modeChoices<Layout>(), "L"},
         {"in-grid", true, "input texel grid: cell (GL) | node (OpenEXR envmap)", "G"},
         {"in-colorspace", true, "colour space of an 8/16-bit input (default: from the file, else sRGB)", "CS"},
         {"part", true, "the part of a multi-part OpenEXR input: its index or name (default: the first with an "
@@ -24,14 +24,6 @@ std::vector<OptionSpec> readOptionSpecs() {
 
 Format parseFormatOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Format>(s, option); }
 
-std::string formatChoices() {
-    std::string r;
-    for (Format f : kAllFormats) {
-        if (!r.empty()) r += '|';
-        r += toString(f);
-    }
-    return r;
-}
 Layout parseLayoutOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Layout>(s, option); }
 Grid parseGridOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Grid>(s, option); }
 Filter parseFilterOrThrow(const std::string& s) { return parseModeOrThrow<Filter>(s, "--filter"); }

@@ -64,8 +64,6 @@ double mapTexels(Format format, int size);
 double writePeakBytes(double texels, int channels, Layout layout, const std::string& path);
 
 Format parseFormatOrThrow(const std::string& s, const char* option);
-// "cube|latlong|...": every format's canonical name, in registry order (for help texts).
-std::string formatChoices();
 Layout parseLayoutOrThrow(const std::string& s, const char* option);
 Grid parseGridOrThrow(const std::string& s, const char* option);
 Filter parseFilterOrThrow(const std::string& s);

@@ -56,14 +56,30 @@ template <class E> constexpr std::string_view modeName(E e) {
     return "?";
 }
 
-// "a, b, c or d": the canonical names, in table order.
-template <class E> std::string modeList() {
+// The canonical names, in table order.
+template <class E> std::vector<std::string_view> canonicalModeNames() {
     std::vector<std::string_view> names;
     for (const ModeName<E>& m : modeNames(E{}))
         if (modeName(m.value) == m.name) names.push_back(m.name);
+    return names;
+}
+
+// "a, b, c or d": the canonical names, in table order.
+template <class E> std::string modeList() {
+    const std::vector<std::string_view> names = canonicalModeNames<E>();
     std::string r;
     for (std::size_t i = 0; i < names.size(); ++i)
         r += std::string(i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + std::string(names[i]);
+    return r;
+}
+
+// "a|b|c|d": the canonical names, in table order (for help texts).
+template <class E> std::string modeChoices() {
+    std::string r;
+    for (std::string_view n : canonicalModeNames<E>()) {
+        if (!r.empty()) r += '|';
+        r += n;
+    }
     return r;
 }
 
