@@ -54,6 +54,34 @@ EnvMap directions(Format f, int size, Grid g = Grid::Cell) {
     return m;
 }
 
+// Degrees between the direction a texel of a direction map holds, encoded as (d + 1) / 2
+// (v360 clips to [0, 1]), and `want`.
+double encodedAngleDeg(const float* t, const Vec3d& want) {
+    const Vec3d got = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
+    return std::acos(std::clamp(glm::dot(got, want), -1.0, 1.0)) * 180 / kPi<double>;
+}
+
+struct Spread {
+    double median, p99;
+};
+Spread spreadOf(std::vector<double> e) {
+    std::sort(e.begin(), e.end());
+    return {e[e.size() / 2], e[e.size() * 99 / 100]};
+}
+
+// The median error of a direction-encoded lat-long against its own texel directions, over
+// every third texel of the rows 8 texels or more from the poles (where v360's clipped
+// encoding bends).
+double latLongMedianError(const EnvMap& m) {
+    const int w = m.faceWidth(), h = m.faceHeight();
+    std::vector<double> e;
+    for (int y = 8; y < h - 8; y += 3)
+        for (int x = 0; x < w; x += 3)
+            e.push_back(encodedAngleDeg(m.face(0).at(x, y), faceToDirection(Format::LatLong, 0, gridCentre<double>(m.grid(), x, w),
+                                                                           gridCentre<double>(m.grid(), y, h))));
+    return spreadOf(std::move(e)).median;
+}
+
 // Texels whose centre direction is well defined (sphere: away from the singular rim).
 bool usable(const EnvMap& m, int face, int x, int y) {
     if (m.format() != Format::Sphere) return true;
@@ -236,14 +264,10 @@ TEST(PeerOctahedral, PeersShowFixedRelabellingsOfOurTexelDirections) {
         ASSERT_EQ(got.faceWidth(), n);
         std::vector<double> err;
         for (int y = 0; y < n; y += 2)
-            for (int x = 0; x < n; x += 2) {
-                const float* t = got.face(0).at(x, y);
-                const Vec3d peer = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
-                const Vec3d ours = faceToDirection(Format::Octahedral, 0, (x + 0.5) / n, (y + 0.5) / n);
-                err.push_back(std::acos(std::clamp(glm::dot(peer, c.relabel(ours)), -1.0, 1.0)) * 180 / kPi<double>);
-            }
-        std::sort(err.begin(), err.end());
-        const double median = err[err.size() / 2], p99 = err[err.size() * 99 / 100];
+            for (int x = 0; x < n; x += 2)
+                err.push_back(encodedAngleDeg(got.face(0).at(x, y),
+                                              c.relabel(faceToDirection(Format::Octahedral, 0, (x + 0.5) / n, (y + 0.5) / n))));
+        const auto [median, p99] = spreadOf(std::move(err));
         std::cout << "[ octahedral ] " << c.peer << ": median " << median << " deg, 99th percentile " << p99 << " deg\n";
         EXPECT_LT(median, c.median);
         EXPECT_LT(p99, 4 * c.median);
@@ -254,18 +278,7 @@ TEST(PeerOctahedral, PeersShowFixedRelabellingsOfOurTexelDirections) {
                                                "' --from octahedral --to latlong --size 512 --quiet " + options,
                                            dir);
             EXPECT_EQ(r.code, 0) << r.err;
-            const EnvMap back = readEnvMap(dir / "back.exr");
-            std::vector<double> e;
-            for (int y = 8; y < 248; y += 3)  // away from the poles, where v360's clipped encoding bends
-                for (int x = 0; x < 512; x += 3) {
-                    const float* t = back.face(0).at(x, y);
-                    const Vec3d got3 = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
-                    const Vec3d want = faceToDirection(Format::LatLong, 0, gridCentre<double>(back.grid(), x, 512),
-                                                       gridCentre<double>(back.grid(), y, 256));
-                    e.push_back(std::acos(std::clamp(glm::dot(got3, want), -1.0, 1.0)) * 180 / kPi<double>);
-                }
-            std::sort(e.begin(), e.end());
-            return e[e.size() / 2];
+            return latLongMedianError(readEnvMap(dir / "back.exr"));
         };
         const double withMatrix = readBack(std::string("--matrix ") + c.matrix), without = readBack("");
         std::cout << "[ octahedral ] " << c.peer << " read back with --matrix " << c.matrix << ": median " << withMatrix
@@ -286,18 +299,9 @@ TEST(PeerOctahedral, PeersShowFixedRelabellingsOfOurTexelDirections) {
         ASSERT_EQ(std::system(back.c_str()), 0) << back;
         ReadOptions ll;
         ll.format = Format::LatLong;
-        const EnvMap fb = readEnvMap(dir / "ffback.exr", ll);
-        std::vector<double> e;
-        for (int y = 8; y < 248; y += 3)
-            for (int x = 0; x < 512; x += 3) {
-                const float* t = fb.face(0).at(x, y);
-                const Vec3d got3 = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
-                const Vec3d want = faceToDirection(Format::LatLong, 0, (x + 0.5) / 512, (y + 0.5) / 256);
-                e.push_back(std::acos(std::clamp(glm::dot(got3, want), -1.0, 1.0)) * 180 / kPi<double>);
-            }
-        std::sort(e.begin(), e.end());
-        std::cout << "[ octahedral ] written for ffmpeg, read by ffmpeg: median " << e[e.size() / 2] << " deg\n";
-        EXPECT_LT(e[e.size() / 2], 0.5);  // two bilinear resamplings (ours to 256, ffmpeg's to 512): measured 0.36
+        const double median2 = latLongMedianError(readEnvMap(dir / "ffback.exr", ll));
+        std::cout << "[ octahedral ] written for ffmpeg, read by ffmpeg: median " << median2 << " deg\n";
+        EXPECT_LT(median2, 0.5);  // two bilinear resamplings (ours to 256, ffmpeg's to 512): measured 0.36
     }
 }
 
@@ -416,14 +420,9 @@ TEST(PeerEac, FfmpegsEquiAngularCubeReadsAsOurs) {
     std::vector<double> err;
     for (int f = 0; f < 6; ++f)
         for (int y = 0; y < n; y += 2)
-            for (int x = 0; x < n; x += 2) {
-                const float* t = got.face(f).at(x, y);
-                const Vec3d peer = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
-                const Vec3d ours = faceToDirection(Format::Eac, f, (x + 0.5) / n, (y + 0.5) / n);
-                err.push_back(std::acos(std::clamp(glm::dot(peer, ours), -1.0, 1.0)) * 180 / kPi<double>);
-            }
-    std::sort(err.begin(), err.end());
-    const double median = err[err.size() / 2], p99 = err[err.size() * 99 / 100];
+            for (int x = 0; x < n; x += 2)
+                err.push_back(encodedAngleDeg(got.face(f).at(x, y), faceToDirection(Format::Eac, f, (x + 0.5) / n, (y + 0.5) / n)));
+    const auto [median, p99] = spreadOf(std::move(err));
     std::cout << "[ eac ] ffmpeg-v360 eac read as ours: median " << median << " deg, 99th percentile " << p99 << " deg\n";
     // A texel is 0.94 degrees at the face centre; the lat-long source's texels 0.35.
     EXPECT_LT(median, 0.2);
@@ -440,18 +439,9 @@ TEST(PeerEac, FfmpegsEquiAngularCubeReadsAsOurs) {
     ASSERT_EQ(std::system(back.c_str()), 0) << back;
     ReadOptions ll;
     ll.format = Format::LatLong;
-    const EnvMap fb = readEnvMap(dir / "ffback.exr", ll);
-    std::vector<double> e;
-    for (int y = 8; y < 248; y += 3)
-        for (int x = 0; x < 512; x += 3) {
-            const float* t = fb.face(0).at(x, y);
-            const Vec3d got3 = glm::normalize(Vec3d(2.0 * t[0] - 1, 2.0 * t[1] - 1, 2.0 * t[2] - 1));
-            const Vec3d want = faceToDirection(Format::LatLong, 0, (x + 0.5) / 512, (y + 0.5) / 256);
-            e.push_back(std::acos(std::clamp(glm::dot(got3, want), -1.0, 1.0)) * 180 / kPi<double>);
-        }
-    std::sort(e.begin(), e.end());
-    std::cout << "[ eac ] written as eac3x2, read by ffmpeg: median " << e[e.size() / 2] << " deg\n";
-    EXPECT_LT(e[e.size() / 2], 0.5);
+    const double back2 = latLongMedianError(readEnvMap(dir / "ffback.exr", ll));
+    std::cout << "[ eac ] written as eac3x2, read by ffmpeg: median " << back2 << " deg\n";
+    EXPECT_LT(back2, 0.5);
 }
 
 }  // namespace

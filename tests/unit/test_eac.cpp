@@ -11,6 +11,7 @@
 
 #include "solid_angle_reference.h"
 #include "support/analytic_env.h"
+#include "support/texel_integration.h"
 
 #include <gtest/gtest.h>
 
@@ -22,6 +23,7 @@
 using namespace envmap;
 using envmap::test::AnalyticEnv;
 using envmap::test::makeAnalytic;
+using envmap::test::integrateTexel;
 
 namespace {
 
@@ -114,26 +116,6 @@ TEST(Eac, ExtendedPointContinuesTheAngleAcrossEdges) {
         }
 }
 
-// Numerical integration of the mapping, each texel split into k x k geodesic quadrilaterals
-// between mapped corners (two van Oosterom-Strackee triangles each).
-double integrate(Grid g, int n, int x, int y, int k) {
-    const Vec2d bu = gridTexelBounds<double>(g, x, n), bv = gridTexelBounds<double>(g, y, n);
-    auto tri = [](const Vec3d& a, const Vec3d& b, const Vec3d& c) {
-        const double det = std::abs(glm::dot(a, glm::cross(b, c)));
-        return 2 * std::atan2(det, 1 + glm::dot(a, b) + glm::dot(a, c) + glm::dot(b, c));
-    };
-    double sum = 0;
-    for (int j = 0; j < k; ++j)
-        for (int i = 0; i < k; ++i) {
-            const double u0 = bu.x + (bu.y - bu.x) * i / k, u1 = bu.x + (bu.y - bu.x) * (i + 1) / k;
-            const double v0 = bv.x + (bv.y - bv.x) * j / k, v1 = bv.x + (bv.y - bv.x) * (j + 1) / k;
-            const Vec3d a = eac::toDirection(cube::PosZ, u0, v0), b = eac::toDirection(cube::PosZ, u1, v0),
-                        c = eac::toDirection(cube::PosZ, u1, v1), d = eac::toDirection(cube::PosZ, u0, v1);
-            sum += tri(a, b, c) + tri(a, c, d);
-        }
-    return sum;
-}
-
 TEST(Eac, TexelSolidAnglesMatchIntegrationAndTheReference) {
     for (Grid g : {Grid::Cell, Grid::Node})
         for (int n : {1, 2, 3, 5, 8, 64}) {
@@ -145,9 +127,8 @@ TEST(Eac, TexelSolidAnglesMatchIntegrationAndTheReference) {
                     // The same on every face.
                     EXPECT_EQ(texelSolidAngle(Format::Eac, g, n, 5, x, y), exact);
                     if (n <= 8 || (x % 7 == 0 && y % 5 == 0)) {
-                        // The quadrilaterals' chords lie on the texel's own great circles only
-                        // along its edges; inside they converge as O(1/k^2).
-                        EXPECT_NEAR(integrate(g, n, x, y, 64), exact, 1e-4 * exact)
+                        // support/texel_integration.h: converges as O(1/k^2).
+                        EXPECT_NEAR(integrateTexel(Format::Eac, g, n, x, y, 64, cube::PosZ), exact, 1e-4 * exact)
                             << toString(g) << " " << n << " (" << x << ", " << y << ")";
                     }
                     const double ref = double(reference::texelSolidAngle<reference::Quad>(Format::Eac, g, n, x, y));

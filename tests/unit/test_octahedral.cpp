@@ -9,6 +9,7 @@
 
 #include "solid_angle_reference.h"
 #include "support/analytic_env.h"
+#include "support/texel_integration.h"
 
 #include <gtest/gtest.h>
 
@@ -20,6 +21,7 @@
 using namespace envmap;
 using envmap::test::AnalyticEnv;
 using envmap::test::makeAnalytic;
+using envmap::test::integrateTexel;
 
 namespace {
 
@@ -135,28 +137,7 @@ TEST(Octahedral, EdgesFoldOntoThemselvesMirrored) {
 }
 
 // Every texel of the equal-area map has 4 pi / N^2 (the Jacobian is the constant 4 pi), and
-// numerical integration of the mapping agrees: each texel split into k x k sub-cells, each
-// sub-cell the geodesic quadrilateral between the mapped corners (two van Oosterom-Strackee
-// triangles). That sum converges as O(1/k^2) to the texel's solid angle and uses nothing but
-// toDirection.
-double integrate(Format f, Grid g, int n, int x, int y, int k) {
-    const Vec2d bu = gridTexelBounds<double>(g, x, n), bv = gridTexelBounds<double>(g, y, n);
-    auto tri = [](const Vec3d& a, const Vec3d& b, const Vec3d& c) {
-        const double det = std::abs(glm::dot(a, glm::cross(b, c)));
-        return 2 * std::atan2(det, 1 + glm::dot(a, b) + glm::dot(a, c) + glm::dot(b, c));
-    };
-    double sum = 0;
-    for (int j = 0; j < k; ++j)
-        for (int i = 0; i < k; ++i) {
-            const double u0 = bu.x + (bu.y - bu.x) * i / k, u1 = bu.x + (bu.y - bu.x) * (i + 1) / k;
-            const double v0 = bv.x + (bv.y - bv.x) * j / k, v1 = bv.x + (bv.y - bv.x) * (j + 1) / k;
-            const Vec3d a = faceToDirection(f, 0, u0, v0), b = faceToDirection(f, 0, u1, v0),
-                        c = faceToDirection(f, 0, u1, v1), d = faceToDirection(f, 0, u0, v1);
-            sum += tri(a, b, c) + tri(a, c, d);
-        }
-    return sum;
-}
-
+// numerical integration of the mapping agrees (support/texel_integration.h).
 TEST(Octahedral, EqualAreaTexelsAreExactlyFourPiOverNSquared) {
     for (int n : {1, 2, 3, 7, 64, 1000, 65536}) {
         const double expect = 4 * kPiD / (double(n) * double(n));
@@ -176,7 +157,7 @@ TEST(Octahedral, EqualAreaTexelsAreExactlyFourPiOverNSquared) {
             for (int y = 0; y < n; y += std::max(1, n / 8))
                 for (int x = 0; x <= y; ++x) {
                     const double exact = texelSolidAngle(Format::OctahedralEqualArea, g, n, 0, x, y);
-                    EXPECT_NEAR(integrate(Format::OctahedralEqualArea, g, n, x, y, 48), exact, 2e-4 * exact)
+                    EXPECT_NEAR(integrateTexel(Format::OctahedralEqualArea, g, n, x, y, 48), exact, 2e-4 * exact)
                         << toString(g) << " " << n << " (" << x << ", " << y << ")";
                 }
 }
@@ -190,7 +171,7 @@ TEST(Octahedral, OctahedralTexelsMatchIntegrationAndTheReference) {
                     const double exact = texelSolidAngle(Format::Octahedral, g, n, 0, x, y);
                     total += exact;
                     if (n <= 8 || (x % 7 == 0 && y % 5 == 0)) {
-                        EXPECT_NEAR(integrate(Format::Octahedral, g, n, x, y, 48), exact, 2e-4 * exact)
+                        EXPECT_NEAR(integrateTexel(Format::Octahedral, g, n, x, y, 48), exact, 2e-4 * exact)
                             << toString(g) << " " << n << " (" << x << ", " << y << ")";
                     }
                     // The 113-bit reference: independent clipping, normalised corners.
