@@ -18,6 +18,7 @@
 #include <envmap/plot.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -88,6 +89,15 @@ struct Row {
     std::string note;
     std::string timing() const { return device == "cpu" || device == "gpu" ? "kernel" : "process"; }
 };
+
+// The shortest text that reads back as the same double: the TSV keeps every value exactly, so
+// that a replot's table rounds the numbers the run measured, not their 6-digit copies (which
+// round differently where a value sits at a rounding boundary).
+std::string exact(double v) {
+    char buf[32];
+    const auto res = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, res.ptr);
+}
 
 std::string fmt(double v, int prec = 3) {
     std::ostringstream os;
@@ -191,10 +201,11 @@ void writeOutputs(const std::vector<Row>& rows, const std::string& dir, const Ru
                "\trmse_avg\tmax_rel_avg\trmse_point\tmax_rel_point\tlobe_energy_err\tenergy_err\tnote\n";
         for (const Row& r : rows)
             tsv << r.from << '\t' << r.to << '\t' << r.filter << '\t' << r.device << '\t' << r.timing() << '\t' << r.size << '\t'
-                << r.threads << '\t' << r.texels << '\t' << r.runs << '\t' << r.seconds << '\t' << r.mtexelPerS << '\t'
-                << r.upload << '\t' << r.draw << '\t' << r.readback << '\t' << r.err.rmseAvg << '\t' << r.err.maxRelAvg
-                << '\t' << r.err.rmsePoint << '\t' << r.err.maxRelPoint << '\t' << r.err.lobeEnergy << '\t'
-                << r.err.energy << '\t' << r.note << '\n';
+                << r.threads << '\t' << r.texels << '\t' << r.runs << '\t' << exact(r.seconds) << '\t'
+                << exact(r.mtexelPerS) << '\t' << exact(r.upload) << '\t' << exact(r.draw) << '\t' << exact(r.readback)
+                << '\t' << exact(r.err.rmseAvg) << '\t' << exact(r.err.maxRelAvg) << '\t' << exact(r.err.rmsePoint)
+                << '\t' << exact(r.err.maxRelPoint) << '\t' << exact(r.err.lobeEnergy) << '\t' << exact(r.err.energy)
+                << '\t' << r.note << '\n';
     }
     std::filesystem::rename(dir + "/accuracy.tsv.tmp", dir + "/accuracy.tsv");
     {
