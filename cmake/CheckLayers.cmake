@@ -52,7 +52,7 @@ foreach(f IN LISTS math)
 endforeach()
 
 # (file globs, forbidden include pattern, rule) of the other layers.
-set(dataFiles image envmap layout formats modes error filter parallel features)
+set(dataFiles image envmap layout formats modes error filter parallel features convention)
 set(data)
 foreach(n IN LISTS dataFiles)
   list(APPEND data "${ROOT}/libenvmap/include/envmap/${n}.h" "${ROOT}/libenvmap/src/${n}.cpp")

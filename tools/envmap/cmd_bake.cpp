@@ -282,15 +282,22 @@ struct Written {
 Written writeBaked(const Args& a, const EnvMap& cube, Format to, Grid outGrid, int threads, const std::string& out,
                    const WriteOptions& wo, bool quiet) {
     Written w;
-    if (to != Format::Cube) {
+    // The bake is in libenvmap's frame; another convention is a conversion (for a cube on its
+    // own size and grid, with nearest: a texel permutation).
+    const Convention convention =
+        a.has("convention") ? parseModeOrThrow<Convention>(a.get("convention"), "--convention") : Convention::OpenGl;
+    const bool converted = to != Format::Cube || convention != Convention::OpenGl;
+    if (converted) {
         ConvertOptions co;
         co.to = to;
-        co.size = a.getInt("to-size", 0);
+        co.size = to == Format::Cube ? cube.size() : a.getInt("to-size", 0);
         co.grid = outGrid;
         co.threads = threads;
+        co.convention = convention;
+        if (to == Format::Cube) co.filter = Filter::Nearest;
         w.converted = convert(cube, co, &w.stats);
     }
-    w.report = writeEnvMap(to != Format::Cube ? w.converted : cube, out, wo);
+    w.report = writeEnvMap(converted ? w.converted : cube, out, wo);
     warnWriteReport(w.report, quiet);
     return w;
 }
@@ -425,7 +432,7 @@ int cmdBake(const std::vector<std::string>& argv) {
     for (const auto& w : br.warnings) warn(w, quiet || json);
 
     const Written w = writeBaked(a, cube, to, outGrid, bo.threads, out, wo, quiet);
-    if (json) printBakeJson(scenePath, scene, sr, bo, br, w.report, to != Format::Cube ? w.converted : cube, wo, w.stats);
+    if (json) printBakeJson(scenePath, scene, sr, bo, br, w.report, w.converted.empty() ? cube : w.converted, wo, w.stats);
     else if (!quiet)
         printWritten(w.report.files);
     return kOk;

@@ -44,6 +44,7 @@ std::vector<OptionSpec> spec() {
     s.push_back(memoryOptionSpec());
     for (auto& o : outputOptionSpecs()) s.push_back(o);
     for (auto& o : readOptionSpecs()) s.push_back(o);
+    s.push_back(inConventionOptionSpec());
     for (auto& o : rotationOptionSpecs()) s.push_back(o);
     return s;
 }
@@ -87,11 +88,12 @@ void printConvertJson(const std::string& in, const FileInfo& info, const EnvMap&
     nlohmann::json j;
     j["input"] = {{"path", in}, {"format", toString(src.format())}, {"layout", toString(src.layout())},
                   {"size", src.size()}, {"grid", toString(src.grid())}, {"channels", src.channels()},
-                  {"decided", decidedJson(info)}};
+                  {"convention", std::string(modeName(src.convention()))}, {"decided", decidedJson(info)}};
     const bool exr = !wr.files.empty() && extensionOf(wr.files.front()) == ".exr";
     const bool ktx2 = !wr.files.empty() && isTextureContainer(wr.files.front());
     j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", ktx2 ? nlohmann::json(nullptr) : nlohmann::json(toString(wo.layout))},
                    {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()},
+                   {"convention", std::string(modeName(dst.convention()))},
                    {"pixel_type", exr || ktx2 ? nlohmann::json(wo.half ? "half" : "float") : nlohmann::json(nullptr)},
                    {"mip_levels", ktx2 ? nlohmann::json(wo.mips ? mipLevels(dst.faceWidth()) : 1) : nlohmann::json(nullptr)},
                    {"compression", exr ? nlohmann::json(std::string(modeName(wo.compression))) : nlohmann::json(nullptr)}};
@@ -130,7 +132,9 @@ int cmdConvert(const std::vector<std::string>& argv) {
         std::cout << usageText("envmap convert IN OUT --to FORMAT [options]",
                                "Resample IN into FORMAT and write OUT (layout from --layout or the extension).\n"
                                "A '%' in IN or OUT names one file per face (+X..-Z or --face-names, or front/back).\n"
-                               "The same format, size and grid without rotation copies the texels.",
+                               "The same format, size, grid and convention without rotation copies the texels.\n"
+                               "--in-convention and --convention say which engine's or tool's orientation the input\n"
+                               "and the output are stored in (docs/conventions.md).",
                                sp);
         return kOk;
     }
@@ -151,6 +155,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     const ToneCurve tone = a.has("tone") ? parseModeOrThrow<ToneCurve>(a.get("tone"), "--tone") : ToneCurve::Clamp;
     WriteOptions wo = target.write;
     co.grid = target.grid;
+    co.convention = target.convention;
     checkOutput(out, wo);  // before the input is read and resampled
 
     const bool json = a.has("json"), quiet = a.has("quiet");

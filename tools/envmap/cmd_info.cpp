@@ -2,6 +2,8 @@
 #include "cli.h"
 #include "options.h"
 
+#include <envmap/convention.h>
+
 #include <envmap/gpu.h>
 #include <envmap/io.h>
 
@@ -22,6 +24,7 @@ std::vector<OptionSpec> spec() {
         {"help", false, "this text"},
     };
     for (auto& o : readOptionSpecs()) s.push_back(o);
+    s.push_back(inConventionOptionSpec());
     return s;
 }
 
@@ -90,6 +93,7 @@ void printInfoJson(const std::string& path, const FileInfo& fi, const EnvMap& m,
     j["face_height"] = m.faceHeight();
     j["faces"] = m.faceCount();
     j["grid"] = toString(m.grid());
+    j["convention"] = std::string(modeName(m.convention()));
     j["channels"] = st.c;
     j["exr_envmap"] = fi.exrEnvmap;
     j["decided"] = decidedJson(fi);
@@ -115,6 +119,10 @@ void printInfoText(const std::string& path, const FileInfo& fi, const EnvMap& m,
               << (m.grid() == Grid::Node ? " (texel centres on the boundary, OpenEXR envmap)"
                                          : " (texel edges on the boundary, OpenGL)")
               << "\n";
+    if (m.convention() != Convention::OpenGl)
+        std::cout << "  convention: " << modeName(m.convention()) << " (" << conventionFacts(m.convention()).title
+                  << "; a texel whose direction is p in mapping/" << toString(m.format()) << " holds our direction "
+                  << requireConventionFormat(m.convention(), m.format()).texel.text() << " of p)\n";
     if (!fi.exrEnvmap.empty()) std::cout << "  envmap:   " << fi.exrEnvmap << " (OpenEXR attribute)\n";
     std::cout << "  decided:  " << decidedText(fi, m, ro) << "\n";
     std::cout << std::setprecision(6);

@@ -22,6 +22,13 @@ std::vector<OptionSpec> readOptionSpecs() {
     };
 }
 
+OptionSpec inConventionOptionSpec() {
+    return {"in-convention", true,
+            "the convention the input is stored in: " + modeChoices<Convention>() +
+                " (default: its envmap:convention tag, else opengl; docs/conventions.md)",
+            "C"};
+}
+
 Format parseFormatOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Format>(s, option); }
 
 Layout parseLayoutOrThrow(const std::string& s, const char* option) { return parseModeOrThrow<Layout>(s, option); }
@@ -33,6 +40,7 @@ ReadOptions readOptionsFrom(const Args& a) {
     if (a.has("from")) r.format = parseFormatOrThrow(a.get("from"), "--from");
     if (a.has("in-layout")) r.layout = parseLayoutOrThrow(a.get("in-layout"), "--in-layout");
     if (a.has("in-grid")) r.grid = parseModeOrThrow<Grid>(a.get("in-grid"), "--in-grid");
+    if (a.has("in-convention")) r.convention = parseModeOrThrow<Convention>(a.get("in-convention"), "--in-convention");
     r.colorspace = a.get("in-colorspace");
     r.part = a.get("part");
     r.threads = a.getInt("threads", 0);  // OpenEXR's decoding threads, where the command has --threads
@@ -75,6 +83,7 @@ nlohmann::json decidedJson(const FileInfo& info) {
     return {{"format", std::string(modeName(info.decided.format))},
             {"layout", std::string(modeName(info.decided.layout))},
             {"grid", std::string(modeName(info.decided.grid))},
+            {"convention", std::string(modeName(info.decided.convention))},
             {"face_naming", info.faceNaming ? nlohmann::json(std::string(modeName(*info.faceNaming))) : nlohmann::json(nullptr)}};
 }
 
@@ -87,6 +96,9 @@ std::string decidedText(const FileInfo& info, const EnvMap& map, const ReadOptio
     r += ", " + decisionText(info.decided.grid, "grid", read.grid ? "--in-grid" : "--in-layout", "envmap:grid", "",
                              std::string(toString(map.grid())));
     if (info.faceNaming) r += ", face names " + std::string(modeName(*info.faceNaming));
+    if (info.decided.convention != Decision::Default)
+        r += ", " + decisionText(info.decided.convention, "convention", "--in-convention", "envmap:convention", "",
+                                 std::string(modeName(map.convention())));
     return r;
 }
 
@@ -167,6 +179,9 @@ std::vector<OptionSpec> outputOptionSpecs() {
         {"mips", false, "KTX2 and DDS outputs: the full mip chain, each texel the solid-angle-weighted mean of its 2x2 children"},
         {"face-names", true, "names that replace the '%' of one file per face: signed (+X..-Z, default) | short (px nx py ny pz nz) | "
                              "long (posx negx ..) | words (right left top bottom front back)", "N"},
+        {"convention", true, "the convention the output is stored in: " + modeChoices<Convention>() +
+                                 " (default opengl): its texel axes, and its layout, grid and face names where --layout, "
+                                 "--grid and --face-names do not say (docs/conventions.md)", "C"},
     };
 }
 
@@ -218,8 +233,10 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
     const std::string grid = a.get("grid", "auto");
     std::optional<Grid> g;
     if (grid != "auto") g = parseModeOrThrow<Grid>(grid, "--grid");
-    const envmap::OutputTarget r = outputTarget(to, path, layout, g);  // the library decides
+    if (a.has("convention")) t.convention = parseModeOrThrow<Convention>(a.get("convention"), "--convention");
+    const envmap::OutputTarget r = outputTarget(to, path, layout, g, t.convention);  // the library decides
     wo.layout = r.layout;
+    wo.faceNaming = r.faceNaming;
     if (a.has("face-names")) {
         wo.faceNaming = parseModeOrThrow<FaceNaming>(a.get("face-names"), "--face-names");
         if (path.find('%') == std::string::npos || (wo.layout != Layout::Separate && wo.layout != Layout::ExrCube))

@@ -10,6 +10,9 @@ namespace envmap::cli {
 
 // --from, --in-layout, --in-grid, --in-colorspace, --part
 std::vector<OptionSpec> readOptionSpecs();
+// --in-convention (for the commands whose result depends on how the input's texels are
+// oriented: convert, info, preview)
+OptionSpec inConventionOptionSpec();
 ReadOptions readOptionsFrom(const Args& a);
 // readEnvMap, its FileInfo warnings (channels filled in or left out, the part read, the data
 // window) passed to warn(): on stderr unless `quiet`, and in --json's "warnings".
@@ -29,12 +32,13 @@ void warnIfGuessed(const std::string& path, const FileInfo& info, const EnvMap& 
 std::vector<OptionSpec> rotationOptionSpecs();
 Mat3d rotationFrom(const Args& a);
 
-// --layout, --grid, --half, --colorspace of an output map of format `to` written to `path`:
+// --layout, --grid, --half, --colorspace, --convention of an output map of format `to` written to `path`:
 // the layout defaults from the extension; the grid "auto" is node for OpenEXR envmaps (the
 // exr cube layout, or a lat-long written to .exr) and cell otherwise.
 struct OutputTarget {
     WriteOptions write;
     Grid grid = Grid::Cell;
+    Convention convention = Convention::OpenGl;  // --convention
     bool pixelTypeGiven = false;  // --pixel-type or --half; else a command may follow its input
 };
 std::vector<OptionSpec> outputOptionSpecs();

@@ -29,6 +29,9 @@ struct ConvertOptions {
     Filter filter = Filter::Bilinear;
     Grid grid = Grid::Cell;          // texel grid of the output
     Mat3d rotation{1.0};             // out(d) = in(rotation^T d): rotates the environment by `rotation`
+    // The convention the output is stored in (convention.h); the source's is src.convention().
+    // The conversion applies conventionRotation(src's, this, rotation) instead of `rotation`.
+    Convention convention = Convention::OpenGl;
     Outside outside = Outside::Extend;
     NanPolicy nan = NanPolicy::Repair;
     int threads = 0;                 // 0: all hardware threads; output is identical for any count
@@ -38,7 +41,7 @@ struct ConvertOptions {
 struct ConvertStats {
     std::int64_t nonFiniteSource = -1;  // NaN/Inf values in the source; counted only under NanPolicy::Error (-1: not counted)
     double seconds = 0.0;
-    bool copied = false;  // the output is the source's texels (same format, size and grid, no rotation)
+    bool copied = false;  // the output is the source's texels (same format, size, grid and texel axes, no rotation)
 };
 
 // The output --size that keeps the angular resolution at the centre of the source's faces:
@@ -48,11 +51,12 @@ ENVMAP_API int defaultSize(Format from, int fromSize, Format to);
 // Counts NaN/Inf values of an image (used by the CLI's report and NanPolicy::Error).
 ENVMAP_API std::int64_t countNonFinite(const Image& image);
 
-// A conversion to the source's own format, size and texel grid without rotation copies the
+// A conversion to the source's own format, size, texel grid and texel axes (conventions whose
+// rows for the format agree) without rotation copies the
 // texels (any filter: each output texel is its source texel, bit for bit), applying the NaN
 // policy; a disk format's texels outside the disk are filled per `outside`, as resampling
 // fills them.
-// Throws Error(Usage) for invalid sizes, Error(Numeric) under NanPolicy::Error,
+// Throws Error(Usage) for invalid sizes, a convention that defines no map of its format, Error(Numeric) under NanPolicy::Error,
 // Error(Output) "cancelled" when progress returns false.
 ENVMAP_API EnvMap convert(const EnvMap& src, const ConvertOptions& options, ConvertStats* stats = nullptr);
 

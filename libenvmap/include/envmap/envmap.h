@@ -42,6 +42,32 @@ inline constexpr ModeName<FaceNaming> kFaceNamingNames[] = {
 constexpr std::span<const ModeName<FaceNaming>> modeNames(FaceNaming) { return kFaceNamingNames; }
 constexpr std::string_view modeKind(FaceNaming) { return "face naming"; }
 
+// The convention a map's texels are stored in (convention.h has each one's facts).
+enum class Convention : std::uint8_t {
+    OpenGl,     // OpenGL 4.5 (today's default: mapping/*.h as they are)
+    OpenGlKtx,  // Khronos KTX 2.0 / Vulkan: the same cube face table and first row t = 0
+    Direct3d,   // Direct3D: left-handed, z negated against a right-handed scene
+    OpenExr,    // OpenEXR's ImfEnvmap (exrenvmap): node grid, its cube layout
+    Ffmpeg,     // ffmpeg's v360 filter (measured)
+    Filament,   // Filament and its cmgen (measured)
+    Three,      // three.js
+    Unity,      // Unity: left-handed, +Y up
+    Unreal,     // Unreal Engine: left-handed, +Z up
+    Blender,    // Blender (Cycles, EEVEE): right-handed, +Z up
+    Pbrt,       // pbrt-v4: its infinite lights' frame
+};
+inline constexpr ModeName<Convention> kConventionNames[] = {
+    {"opengl", Convention::OpenGl},     {"opengl-ktx", Convention::OpenGlKtx}, {"direct3d", Convention::Direct3d},
+    {"openexr", Convention::OpenExr},   {"ffmpeg", Convention::Ffmpeg},        {"filament", Convention::Filament},
+    {"three", Convention::Three},       {"unity", Convention::Unity},          {"unreal", Convention::Unreal},
+    {"blender", Convention::Blender},   {"pbrt", Convention::Pbrt},            {"gl", Convention::OpenGl},
+    {"vulkan", Convention::OpenGlKtx},  {"ktx", Convention::OpenGlKtx},        {"ktx2", Convention::OpenGlKtx},
+    {"d3d", Convention::Direct3d},      {"exr", Convention::OpenExr},          {"exrenvmap", Convention::OpenExr},
+    {"v360", Convention::Ffmpeg},       {"cmgen", Convention::Filament},       {"threejs", Convention::Three},
+    {"ue", Convention::Unreal},         {"cycles", Convention::Blender},       {"pbrt-v4", Convention::Pbrt}};
+constexpr std::span<const ModeName<Convention>> modeNames(Convention) { return kConventionNames; }
+constexpr std::string_view modeKind(Convention) { return "convention"; }
+
 ENVMAP_API std::string_view toString(Format f);
 ENVMAP_API std::string_view toString(Layout l);
 ENVMAP_API std::optional<Format> parseFormat(std::string_view s);  // cube, latlong (equirect), sphere (mirrorball), paraboloid (dualparaboloid)
@@ -68,6 +94,9 @@ public:
     void setGrid(Grid g) { grid_ = g; }
     Layout layout() const { return layout_; }  // the layout it was read with, or Auto
     void setLayout(Layout l) { layout_ = l; }
+    // The convention its texels are stored in (convention.h): what reader they are meant for.
+    Convention convention() const { return convention_; }
+    void setConvention(Convention c) { convention_ = c; }
     int size() const { return size_; }
     int channels() const { return storage_.channels(); }
     int faceCount() const { return envmap::faceCount(format_); }
@@ -88,6 +117,7 @@ private:
     Format format_ = Format::Cube;
     Grid grid_ = Grid::Cell;
     Layout layout_ = Layout::Auto;
+    Convention convention_ = Convention::OpenGl;
     int size_ = 0;
     Image storage_;
 };

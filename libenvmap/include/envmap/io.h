@@ -7,7 +7,7 @@
 // failed or killed run never leaves a half-written file or destroys an existing one.
 //
 // Files written by libenvmap carry string attributes envmap:format, envmap:layout and
-// envmap:grid, and EXR files OpenEXR's standard `envmap` attribute (latlong / cube), so that
+// envmap:grid (and envmap:convention for a map in a convention other than opengl), and EXR files OpenEXR's standard `envmap` attribute (latlong / cube), so that
 // every file reads back unambiguously. No OpenImageIO type appears in this header.
 #pragma once
 
@@ -39,6 +39,7 @@ struct Decided {
     Decision format = Decision::Default;
     Decision layout = Decision::Default;
     Decision grid = Decision::Default;
+    Decision convention = Decision::Default;  // Default: opengl
 };
 
 struct FileInfo {
@@ -51,6 +52,7 @@ struct FileInfo {
     std::optional<Format> taggedFormat;  // from envmap:format / the EXR attribute
     std::optional<Layout> taggedLayout;
     std::optional<Grid> taggedGrid;
+    std::optional<Convention> taggedConvention;  // from envmap:convention
     // What the reader did that the file does not say by itself, one sentence each naming the
     // file: the part of a multi-part OpenEXR file read and those left out, a data window other
     // than the display window, channels filled in or left out (docs/stability.md, "Inputs").
@@ -67,6 +69,9 @@ struct ReadOptions {
     std::optional<Format> format;  // force the format (needed for 2:1 paraboloids without tags)
     Layout layout = Layout::Auto;  // force the layout
     std::optional<Grid> grid;      // force the texel grid
+    // The convention the file's texels are stored in (convention.h); unset: its
+    // envmap:convention tag, else opengl. Error(Usage) when it defines no map of the format.
+    std::optional<Convention> convention;
     std::string colorspace;        // decode from this colour space ("" = from the file / its type)
     int threads = 0;               // OpenEXR decoding threads (0 = all cores)
     // The part of a multi-part OpenEXR file to read: its index or its name; "" takes the first
@@ -147,13 +152,18 @@ ENVMAP_API EnvMap readEnvMap(const std::string& path, const ReadOptions& options
 //           format's default for other files.
 //   grid    `grid`, or unset: node for OpenEXR envmaps (the exr cube layout, or a lat-long
 //           in .exr, as ImfEnvmap samples them) and cell otherwise.
-// Throws Error(Usage) when the layout does not suit the format or the grid the layout.
+//   convention  the convention the map is stored in (convention.h) sets what it defines: its
+//           layout for the format (ffmpeg's cube strip, OpenEXR's cube) where `layout` is Auto
+//           and the path names one image, its grid where `grid` is unset, and its face naming.
+// Throws Error(Usage) when the layout does not suit the format or the grid the layout, or the
+// convention defines no map of the format.
 struct OutputTarget {
     Layout layout = Layout::Auto;  // never Auto in a result
     Grid grid = Grid::Cell;
+    FaceNaming faceNaming = FaceNaming::Signed;  // for Layout::Separate (WriteOptions::faceNaming)
 };
 ENVMAP_API OutputTarget outputTarget(Format format, const std::string& path, Layout layout = Layout::Auto,
-                          std::optional<Grid> grid = std::nullopt);
+                          std::optional<Grid> grid = std::nullopt, Convention convention = Convention::OpenGl);
 
 // Writes an environment map atomically. Layout::Auto is outputTarget's layout for the map's
 // format and grid; Layout::Separate needs a '%' in the path.

@@ -2,6 +2,8 @@
 // the chosen filter (kernels.h).
 #include "envmap/convert.h"
 
+#include "envmap/convention.h"
+
 #include "envmap/error.h"
 #include "envmap/formats.h"
 #include "envmap/parallel.h"
@@ -42,11 +44,15 @@ EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) 
     return detail::convertArea(src, o, true, stats);
 }
 
-EnvMap detail::convertArea(const EnvMap& src, const ConvertOptions& o, bool remap, ConvertStats* stats) {
+EnvMap detail::convertArea(const EnvMap& src, const ConvertOptions& options, bool remap, ConvertStats* stats) {
     const auto t0 = std::chrono::steady_clock::now();
     if (src.empty()) throw Error(Error::Kind::Usage, "convert: the source map is empty");
+    // The conventions of the source and the output fold into the rotation (convention.h).
+    ConvertOptions o = options;
+    o.rotation = conventionRotation(src.convention(), src.format(), o.convention, o.to, o.rotation);
     const int size = o.size > 0 ? o.size : defaultSize(src.format(), src.size(), o.to);
     EnvMap dst(o.to, size, src.channels(), o.grid);
+    dst.setConvention(o.convention);
 
     // NaN/Inf policy, the same for every filter: Repair reads non-finite texels as 0 tap by
     // tap (no pass over the source, so the cost stays independent of its size); Error needs

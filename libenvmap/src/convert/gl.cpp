@@ -2,6 +2,7 @@
 // (gl/padded.h: EnvSampler::fetch, the very texels the CPU filter would read beyond each
 // face edge and outside each disk) so that the shader's lookups (shaders/sampler.glsl: texelFetch and
 // float weights, the same blends) reproduce EnvSampler::sample up to float rounding.
+#include "envmap/convention.h"
 #include "envmap/error.h"
 #include "envmap/gpu.h"
 #include "envmap/parallel.h"
@@ -122,12 +123,16 @@ gpu::Texture drawFaces(gpu::Context& ctx, GLuint prog, GLuint source, const Prep
 
 }  // namespace
 
-EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& o, GpuTimings* timings) {
+EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& options, GpuTimings* timings) {
     const auto t0 = Clock::now();
     GpuTimings t;
     if (src.empty()) throw Error(Error::Kind::Usage, "convert (gpu): the source map is empty");
+    // The conventions of the source and the output fold into the rotation, as on the CPU.
+    ConvertOptions o = options;
+    o.rotation = conventionRotation(src.convention(), src.format(), o.convention, o.to, o.rotation);
     const int size = o.size > 0 ? o.size : defaultSize(src.format(), src.size(), o.to);
     EnvMap dst(o.to, size, src.channels(), o.grid);
+    dst.setConvention(o.convention);
     auto progress = [&](double f) {
         if (o.progress && !o.progress(f)) throw Error(Error::Kind::Output, "convert: cancelled");
     };

@@ -14,6 +14,7 @@
 #include "io/io_internal.h"
 #include "layout_internal.h"
 
+#include "envmap/convention.h"
 #include "envmap/error.h"
 #include "envmap/io.h"
 #include "envmap/layout.h"
@@ -58,6 +59,16 @@ std::optional<Format> formatOfLayout(Layout l) {
 
 // Whether the format can be stored as one file per face.
 bool hasSeparateFaces(Format f) { return layoutValidFor(f, Layout::Separate); }
+
+// The convention of a map read from a file: the option, else the file's envmap:convention
+// tag, else opengl; Error(Usage) when it defines no map of the map's format.
+void decideConvention(EnvMap& map, const ReadOptions& options, const FileInfo& fi, Decided& decided) {
+    Convention c = Convention::OpenGl;
+    if (options.convention) c = *options.convention, decided.convention = Decision::Option;
+    else if (fi.taggedConvention) c = *fi.taggedConvention, decided.convention = Decision::Tag;
+    requireConventionFormat(c, map.format());
+    map.setConvention(c);
+}
 
 EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, FileInfo* info) {
     std::optional<Format> format = options.format;
@@ -182,6 +193,7 @@ EnvMap readSeparate(const std::string& pattern, const ReadOptions& options, File
         for (int i = 0; i < map.faceCount(); ++i) copyPixels(faces[std::size_t(i)].view(), map.face(i));
     }
     map.setLayout(exr ? Layout::ExrCube : Layout::Separate);
+    decideConvention(map, options, first, decided);
     if (info) {
         *info = first;
         info->path = pattern;
@@ -268,6 +280,7 @@ EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo*
         if (e.kind() != Error::Kind::Input) throw;
         throw Error(Error::Kind::Input, quoted(path) + ": " + e.what() + " (" + expectedShapes(*format) + ")");
     }
+    decideConvention(map, options, fi, decided);
     if (info) {
         *info = fi;
         info->decided = decided;
@@ -275,11 +288,21 @@ EnvMap readEnvMap(const std::string& path, const ReadOptions& options, FileInfo*
     return map;
 }
 
-OutputTarget outputTarget(Format format, const std::string& path, Layout layout, std::optional<Grid> grid) {
+OutputTarget outputTarget(Format format, const std::string& path, Layout layout, std::optional<Grid> grid,
+                          Convention convention) {
     const bool pattern = path.find('%') != std::string::npos;
     const std::string ext = extension(path);
+    const ConventionFormat& row = requireConventionFormat(convention, format);
+    const ConventionFacts& facts = conventionFacts(convention);
+    if (!grid && facts.grid) grid = facts.grid;
     OutputTarget t;
+    t.faceNaming = facts.faceNaming;
     t.layout = layout;
+    // The convention's layout, unless the grid asked for is one it cannot hold (OpenEXR's cube
+    // is node-grid).
+    if (t.layout == Layout::Auto && !pattern && row.layout != Layout::Auto &&
+        (row.layout != Layout::ExrCube || !grid || *grid == Grid::Node))
+        t.layout = row.layout;
     if (t.layout == Layout::Auto) {
         t.layout = pattern ? Layout::Separate : defaultLayout(format, ext);
         if (t.layout == Layout::ExrCube && grid && *grid != Grid::Node) t.layout = defaultLayout(format, "");
@@ -314,7 +337,7 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
     }
     if (options.mips) throw Error(Error::Kind::Usage, quoted(path) + ": mip levels are written to KTX2 and DDS outputs only");
     Layout layout = options.layout;
-    if (layout == Layout::Auto) layout = outputTarget(map.format(), path, Layout::Auto, map.grid()).layout;
+    if (layout == Layout::Auto) layout = outputTarget(map.format(), path, Layout::Auto, map.grid(), map.convention()).layout;
     if (!layoutValidFor(map.format(), layout))
         throw Error(Error::Kind::Usage, "layout " + std::string(toString(layout)) + " cannot hold a " +
                                             std::string(toString(map.format())) + " map");
@@ -332,6 +355,7 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
     io::Attributes attrs{{"envmap:format", std::string(toString(map.format()))},
                          {"envmap:layout", std::string(toString(layout))},
                          {"envmap:grid", std::string(toString(map.grid()))}};
+    if (map.convention() != Convention::OpenGl) attrs.push_back({"envmap:convention", std::string(modeName(map.convention()))});
     WriteReport report;
     std::vector<io::PendingFile> pending;
     try {

@@ -71,7 +71,7 @@ std::string extensionOf(const std::string& path) {
 
 // Tag values from the attributes themselves or, failing that, from ImageDescription.
 struct Tags {
-    std::string format, layout, grid, colorspace;
+    std::string format, layout, grid, colorspace, convention;
 };
 
 Tags readTags(const oiio::Header& spec) {
@@ -81,6 +81,7 @@ Tags readTags(const oiio::Header& spec) {
     t.layout = get("envmap:layout");
     t.grid = get("envmap:grid");
     t.colorspace = get("envmap:colorspace");
+    t.convention = get("envmap:convention");
     const std::string desc = get("ImageDescription");
     if (desc.find("envmap:") != std::string::npos) {
         std::istringstream in(desc);
@@ -93,6 +94,7 @@ Tags readTags(const oiio::Header& spec) {
             else if (key == "layout" && t.layout.empty()) t.layout = value;
             else if (key == "grid" && t.grid.empty()) t.grid = value;
             else if (key == "colorspace" && t.colorspace.empty()) t.colorspace = value;
+            else if (key == "convention" && t.convention.empty()) t.convention = value;
         }
     }
     return t;
@@ -371,6 +373,7 @@ FileInfo infoFrom(const std::string& path, const oiio::Header& spec) {
     fi.taggedLayout = parseLayout(t.layout);
     if (fi.taggedLayout == Layout::Auto) fi.taggedLayout.reset();
     fi.taggedGrid = parseGrid(t.grid);
+    fi.taggedConvention = parseMode<Convention>(t.convention);
     // OpenEXR tools (exrenvmap) copy every input attribute, ours included, into their output
     // and set their own envmap attribute: tags that contradict it describe the input of such
     // a conversion, not this file.
@@ -380,8 +383,10 @@ FileInfo infoFrom(const std::string& path, const oiio::Header& spec) {
         fi.taggedFormat.reset();
         fi.taggedLayout.reset();
         fi.taggedGrid.reset();
+        fi.taggedConvention.reset();
     }
     if (fi.taggedFormat) fi.decided.format = Decision::Tag;
+    if (fi.taggedConvention) fi.decided.convention = Decision::Tag;
     if (fi.taggedLayout) fi.decided.layout = Decision::Tag;
     if (fi.taggedGrid) fi.decided.grid = Decision::Tag;
     if (!fi.taggedFormat && !fi.taggedLayout && exrFormat) {
