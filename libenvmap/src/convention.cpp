@@ -34,9 +34,9 @@ constexpr ConventionFormat kFfmpeg[] = {{Format::LatLong, kSame},
                                         {Format::Eac, kSame, Layout::Eac3x2}};
 // cmgen 1.9.25 (Filament), measured with direction maps: its default output (mirrored, what
 // Filament's engine reads; --no-mirror skips the mirror) is our cube, and its octahedron
-// (z, y, -x); its equirect input is ours.
+// (-z, y, x); its equirect input is ours.
 constexpr ConventionFormat kFilament[] = {
-    {Format::LatLong, kSame}, {Format::Cube, kSame}, {Format::Octahedral, {{3, 2, -1}}}};
+    {Format::LatLong, kSame}, {Format::Cube, kSame}, {Format::Octahedral, {{-3, 2, 1}}}};
 // three.js: CubeTexture samples vec3(-x, y, z) (flipEnvMap, "cube maps are specified in a
 // left-handed coordinate system"), and equirectUv is u = atan(z, x) / 2pi + 1/2 with the
 // image's top at +Y: the centre looks along +X.

@@ -205,6 +205,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     // have been a copy (the same format and size, unrotated) but for a grid nobody asked for.
     warnIfGuessed(in, info, src, quiet);
     if (co.to == src.format() && dst.size() == src.size() && co.rotation == Mat3d(1.0) && co.grid != src.grid() &&
+        co.convention == src.convention() &&
         a.get("grid", "auto") == "auto")
         warn("the texel grid changes from " + std::string(modeName(src.grid())) + " (" + in + ") to " +
                  std::string(modeName(co.grid)) + " (" + out + "): resampled; --grid " +

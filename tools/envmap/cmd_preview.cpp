@@ -50,6 +50,7 @@ std::vector<OptionSpec> spec() {
     };
     s.push_back(memoryOptionSpec());
     for (auto& o : readOptionSpecs()) s.push_back(o);
+    s.push_back(inConventionOptionSpec());
     return s;
 }
 

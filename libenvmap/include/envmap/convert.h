@@ -60,6 +60,13 @@ ENVMAP_API std::int64_t countNonFinite(const Image& image);
 // Error(Output) "cancelled" when progress returns false.
 ENVMAP_API EnvMap convert(const EnvMap& src, const ConvertOptions& options, ConvertStats* stats = nullptr);
 
+// The map with its texels stored in convention `to` (convention.h), at its own format, size and
+// grid: the nearest filter, a texel permutation, wherever the two conventions' rows map the
+// format's texel centres onto each other (every pair of rows but ffmpeg's octahedron against the
+// others, at even sizes and lat-long widths divisible by 4), a bilinear resampling otherwise. What the library's consumers of a map (the preview, a bake's
+// background) do before they sample it in libenvmap's frame (Convention::OpenGl).
+ENVMAP_API EnvMap inConvention(const EnvMap& map, Convention to, int threads = 0);
+
 // Rotation from yaw (about +Y), pitch (about +X) and roll (about +Z), in degrees, applied
 // in that order: R = Ry(yaw) * Rx(pitch) * Rz(roll).
 ENVMAP_API Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg);

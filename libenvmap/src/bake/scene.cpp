@@ -1,6 +1,7 @@
 // Scene model: loading dispatch, mesh cleaning and normals, textures, named nodes.
 #include "bake/scene_build.h"
 
+#include "envmap/convert.h"
 #include "envmap/error.h"
 #include "envmap/io.h"
 
@@ -313,7 +314,10 @@ Scene loadScene(const std::string& path, const SceneOptions& options, SceneRepor
         // falls back to black with a warning.
         try {
             FileInfo fi;
-            scene.background = std::make_shared<const EnvMap>(readEnvMap(scene.backgroundPath, options.backgroundRead, &fi));
+            EnvMap bg = readEnvMap(scene.backgroundPath, options.backgroundRead, &fi);
+            // Rays look it up in libenvmap's frame.
+            if (bg.convention() != Convention::OpenGl) bg = inConvention(bg, Convention::OpenGl);
+            scene.background = std::make_shared<const EnvMap>(std::move(bg));
             report.warnings.insert(report.warnings.end(), fi.warnings.begin(), fi.warnings.end());
         } catch (const Error& e) {
             if (!options.background.empty()) throw;

@@ -40,6 +40,43 @@ Mat3d rotationFromYawPitchRoll(double yawDeg, double pitchDeg, double rollDeg) {
     return ry * rx * rz;
 }
 
+namespace {
+
+// Whether the relabelling `m` moves every texel centre (in its domain) of `map` onto a texel
+// centre of the same format, size and grid: then the nearest filter is a texel permutation.
+bool permutesTexels(const EnvMap& map, const Mat3d& m) {
+    const int w = map.faceWidth(), h = map.faceHeight();
+    for (int f = 0; f < map.faceCount(); ++f)
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                if (!map.texelInDomain(f, x, y)) continue;
+                const Vec3d d = m * faceToDirection(map.format(), f, gridCentre<double>(map.grid(), x, w),
+                                                    gridCentre<double>(map.grid(), y, h));
+                const FaceUV<double> t = directionToFace(map.format(), d);
+                const double tx = gridToTexel(map.grid(), t.u, w), ty = gridToTexel(map.grid(), t.v, h);
+                if (std::abs(tx - std::round(tx)) > 1e-6 || std::abs(ty - std::round(ty)) > 1e-6) return false;
+            }
+    return true;
+}
+
+}  // namespace
+
+EnvMap inConvention(const EnvMap& map, Convention to, int threads) {
+    ConvertOptions o;
+    o.to = map.format();
+    o.size = map.size();
+    o.grid = map.grid();
+    o.convention = to;
+    o.threads = threads;
+    // A permutation moves the texels as they are (bilinear at a texel centre is the texel only
+    // to rounding, and blends at a disk's rim); another unfolding is resampled.
+    const Mat3d m = conventionRotation(map.convention(), map.format(), to, map.format());
+    o.filter = permutesTexels(map, glm::transpose(m)) ? Filter::Nearest : Filter::Bilinear;
+    EnvMap r = convert(map, o);
+    r.setLayout(map.layout());
+    return r;
+}
+
 EnvMap convert(const EnvMap& src, const ConvertOptions& o, ConvertStats* stats) {
     return detail::convertArea(src, o, true, stats);
 }

@@ -106,7 +106,8 @@ void buildChain(EnvChain& chain, const EnvMap& map, int levels, int threads) {
     chain.levels.clear();
     chain.samplers.clear();
     chain.levels.reserve(std::size_t(levels));
-    if (map.grid() == Grid::Cell) {
+    // Sampled in libenvmap's frame: a map in another convention is brought into it first.
+    if (map.grid() == Grid::Cell && map.convention() == Convention::OpenGl) {
         chain.levels.push_back(map);
     } else {
         ConvertOptions co;
