@@ -444,4 +444,130 @@ TEST(PeerEac, FfmpegsEquiAngularCubeReadsAsOurs) {
     EXPECT_LT(back2, 0.5);
 }
 
+
+// The ffmpeg, filament and openexr rows of convention.h against the installed tools, both ways:
+// a direction-encoded lat-long converted by the tool reads, with --in-convention, as the
+// environment it was made from (converted back to a lat-long, every texel holds its own
+// direction), and a map written with --convention is read by the tool as that environment.
+// Without the convention the same files read tens of degrees off, so the rows are what the
+// tools do.
+struct ToolRun {
+    test::TempDir& dir;
+    // Converts the tool's (or our) file to a lat-long with `args` and returns the median angle
+    // of its texels against their own directions.
+    double oursToLatLong(const std::string& in, const std::string& args) const {
+        const auto r = test::runEnvmap("convert '" + in + "' '" + (dir / "back.exr") +
+                                           "' --to latlong --size 512 --filter bilinear --quiet " + args,
+                                       dir);
+        EXPECT_EQ(r.code, 0) << r.err;
+        return r.code == 0 ? latLongMedianError(readEnvMap(dir / "back.exr")) : 180.0;
+    }
+    void run(const std::string& cmd) const { ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd; }
+    std::string encodedDirections() const {
+        EnvMap src = directions(Format::LatLong, 1024);
+        for (float& v : src.storage().pixels()) v = 0.5f * (v + 1.0f);
+        writeEnvMap(src, dir / "dirs.exr");
+        return dir / "dirs.exr";
+    }
+};
+
+std::string ffmpegCmd(const std::string& in, const std::string& filter, const std::string& out) {
+    return "ffmpeg -hide_banner -nostdin -loglevel error -y -i '" + in + "' -vf v360=" + filter +
+           ":interp=line -pix_fmt gbrpf32le -frames:v 1 -update 1 '" + out + "'";
+}
+
+TEST(PeerConventionOption, FfmpegV360ReadsAndWritesTheFfmpegConvention) {
+    if (!installed("ffmpeg-v360")) GTEST_SKIP() << "ffmpeg is not installed";
+    test::TempDir dir;
+    const ToolRun t{dir};
+    const std::string dirs = t.encodedDirections();
+    struct Case {
+        Format format;
+        const char* v360;
+        int n;             // our --size
+        std::string wh;    // v360's w and h
+        bool mirrored;     // whether reading without the convention is wrong
+    };
+    const Case cases[] = {{Format::Cube, "c6x1", 64, "w=384:h=64", true},
+                          {Format::Sphere, "ball", 256, "w=256:h=256", true},
+                          {Format::Octahedral, "octahedron", 256, "w=256:h=256", true},
+                          {Format::Eac, "eac", 96, "w=292:h=200", false}};
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.v360);
+        const std::string from = " --from " + std::string(toString(c.format));
+        // ffmpeg's output, read in its convention.
+        t.run(ffmpegCmd(dirs, std::string("input=e:output=") + c.v360 + ":" + c.wh, dir / "ff.exr"));
+        const double read = t.oursToLatLong(dir / "ff.exr", from + " --in-convention ffmpeg");
+        const double plain = t.oursToLatLong(dir / "ff.exr", from);
+        // Ours in its convention, read by ffmpeg.
+        const auto w = test::runEnvmap("convert '" + dirs + "' '" + (dir / "ours.exr") + "' --to " +
+                                           std::string(toString(c.format)) + " --size " + std::to_string(c.n) +
+                                           " --convention ffmpeg --quiet",
+                                       dir);
+        ASSERT_EQ(w.code, 0) << w.err;
+        t.run(ffmpegCmd(dir / "ours.exr", std::string("input=") + c.v360 + ":output=e:w=512:h=256", dir / "ffback.exr"));
+        ReadOptions ll;
+        ll.format = Format::LatLong;
+        const double written = latLongMedianError(readEnvMap(dir / "ffback.exr", ll));
+        std::cout << "[ ffmpeg ] " << c.v360 << ": ffmpeg's read with --in-convention ffmpeg " << read
+                  << " deg (without: " << plain << "), ours with --convention ffmpeg read by ffmpeg " << written << " deg\n";
+        EXPECT_LT(read, 0.5);
+        EXPECT_LT(written, 0.6);  // two bilinear resamplings
+        if (c.mirrored) {
+            EXPECT_GT(plain, 20.0);
+        }
+    }
+}
+
+TEST(PeerConventionOption, CmgenOutputsReadInTheFilamentConvention) {
+    if (!installed("cmgen")) GTEST_SKIP() << "cmgen is not installed";
+    test::TempDir dir;
+    const ToolRun t{dir};
+    const std::string dirs = t.encodedDirections();
+    // cmgen's default output (mirrored for Filament; no --no-mirror): cube faces px..nz and
+    // the octahedral skybox.
+    t.run("cmgen -q --format=exr --size=64 --extract='" + (dir / "cube") + "' '" + dirs + "' > /dev/null 2>&1");
+    t.run("cmgen -q --format=exr --type=octahedron --size=256 --extract='" + (dir / "oct") + "' '" + dirs +
+          "' > /dev/null 2>&1");
+    const std::string faces = dir / "cube/dirs/%.exr", oct = dir / "oct/dirs/skybox.exr";
+    const double cube = t.oursToLatLong(faces, "--in-convention filament");
+    const double cubePlain = t.oursToLatLong(faces, "--in-convention ffmpeg");  // the --no-mirror cube's convention
+    const double octa = t.oursToLatLong(oct, "--from octahedral --in-convention filament");
+    const double octaPlain = t.oursToLatLong(oct, "--from octahedral");
+    std::cout << "[ cmgen ] cube faces read with --in-convention filament " << cube << " deg (as ffmpeg's: " << cubePlain
+              << "); octahedron " << octa << " deg (as opengl's: " << octaPlain << ")\n";
+    EXPECT_LT(cube, 0.6);
+    EXPECT_LT(octa, 0.6);
+    EXPECT_GT(cubePlain, 20.0);
+    EXPECT_GT(octaPlain, 20.0);
+}
+
+TEST(PeerConventionOption, ExrenvmapReadsAndWritesTheOpenExrConvention) {
+    if (!installed("exrenvmap")) GTEST_SKIP() << "exrenvmap is not installed";
+    test::TempDir dir;
+    const ToolRun t{dir};
+    const std::string dirs = t.encodedDirections();
+    // exrenvmap's cube, read in its convention (its envmap attribute says the same).
+    t.run("exrenvmap -li -c -w 64 '" + dirs + "' '" + (dir / "exr_cube.exr") + "' > /dev/null 2>&1");
+    const double read = t.oursToLatLong(dir / "exr_cube.exr", "--in-convention openexr");
+    // Ours in the convention (its node grid and cube layout, in a PNG-free float file named
+    // .exr), read by exrenvmap as a cube.
+    const auto w = test::runEnvmap("convert '" + dirs + "' '" + (dir / "ours.exr") +
+                                       "' --to cube --size 64 --convention openexr --quiet",
+                                   dir);
+    ASSERT_EQ(w.code, 0) << w.err;
+    const auto info = test::runEnvmap("info '" + (dir / "ours.exr") + "'", dir);
+    EXPECT_NE(info.out.find("layout exr"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("grid:     node"), std::string::npos) << info.out;
+    t.run("exrenvmap -ci -l -w 512 '" + (dir / "ours.exr") + "' '" + (dir / "exr_ll.exr") + "' > /dev/null 2>&1");
+    ReadOptions ll;
+    ll.format = Format::LatLong;
+    ll.grid = Grid::Node;  // exrenvmap's lat-long
+    const double written = latLongMedianError(readEnvMap(dir / "exr_ll.exr", ll));
+    std::cout << "[ exrenvmap ] its cube read with --in-convention openexr " << read
+              << " deg; ours with --convention openexr read by exrenvmap " << written << " deg\n";
+    EXPECT_LT(read, 0.5);
+    EXPECT_LT(written, 0.5);
+}
+
 }  // namespace
