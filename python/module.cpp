@@ -19,6 +19,7 @@
 
 #include <envmap/analyze.h>
 #include <envmap/bake.h>
+#include <envmap/convention.h>
 #include <envmap/convert.h>
 #include <envmap/envmap.h>
 #include <envmap/error.h>
@@ -355,9 +356,11 @@ Vec3d vec3(const std::vector<double>& v, const char* what) {
 // The functions
 
 MapPtr readMap(const std::string& path, const std::optional<std::string>& format, const std::string& layout,
-               const std::optional<std::string>& grid, const std::string& colorspace, int threads) {
+               const std::optional<std::string>& grid, const std::string& colorspace, int threads,
+               const std::optional<std::string>& convention) {
     ReadOptions ro;
     if (format) ro.format = mode<Format>(*format, "format");
+    if (convention) ro.convention = mode<Convention>(*convention, "convention");
     ro.layout = mode<Layout>(layout, "layout");
     ro.grid = optionalGrid(grid, "grid");
     ro.colorspace = colorspace;
@@ -367,10 +370,11 @@ MapPtr readMap(const std::string& path, const std::optional<std::string>& format
 
 py::dict writeMap(const EnvMap& map, const std::string& path, const std::string& layout, bool half,
                   const std::string& compression, const std::string& colorspace, int threads,
-                  const std::string& faceNames) {
+                  const std::optional<std::string>& faceNames) {
     WriteOptions wo;
     wo.layout = mode<Layout>(layout, "layout");
-    wo.faceNaming = mode<FaceNaming>(faceNames, "face_names");
+    // Unset: the names of the map's convention (its --convention's, as the CLI writes them).
+    wo.faceNaming = faceNames ? mode<FaceNaming>(*faceNames, "face_names") : conventionFacts(map.convention()).faceNaming;
     wo.half = half;
     wo.compression = mode<ExrCompression>(compression, "compression");
     wo.colorspace = colorspace;
@@ -385,9 +389,11 @@ py::dict writeMap(const EnvMap& map, const std::string& path, const std::string&
 MapPtr convertMap(const EnvMap& src, const std::string& to, int size, const std::string& filter,
                   const std::string& outside, const std::string& nan, const std::string& device, int threads,
                   const std::optional<std::vector<double>>& rotate, const py::object& matrix,
-                  const std::string& grid, const std::string& layout, const py::object& progress) {
+                  const std::string& grid, const std::string& layout, const std::string& convention,
+                  const py::object& progress) {
     if (src.empty()) throw Error(Error::Kind::Usage, "convert: the map is empty");
     ConvertOptions co;
+    co.convention = mode<Convention>(convention, "convention");
     co.to = mode<Format>(to, "to");
     if (size < 0) throw Error(Error::Kind::Usage, "size must be positive (or 0: matched to the source)");
     co.size = size;
@@ -523,6 +529,8 @@ nan: repair, keep or error (NumericError). device: cpu, gpu or auto. threads: 0 
 output is identical for any count). rotate=(yaw, pitch, roll) in degrees or matrix (9 numbers
 row-major, or 3x3) rotate the environment. grid: the output's texel grid (cell or node; the CLI
 takes node for OpenEXR envmaps, see output_target). layout: stored on the result for write().
+convention: the convention the result is stored in, as the CLI's --convention: )" + modeList<Convention>() +
+                                          R"(; the source's is map.convention (docs/conventions.md).
 progress: called with the fraction done from the library's threads (holding the GIL); returning
 False cancels with CancelledError, an exception it raises cancels and is raised. The GIL is
 released while converting.)";
@@ -599,6 +607,12 @@ float32.)")
             "layout", [](const EnvMap& e) { return name(e.layout()); },
             [](EnvMap& e, const std::string& l) { e.setLayout(mode<Layout>(l, "layout")); },
             "The layout the map was read with (auto if none); write() decides its own from the path.")
+        .def_property(
+            "convention", [](const EnvMap& e) { return name(e.convention()); },
+            [](EnvMap& e, const std::string& c) { e.setConvention(mode<Convention>(c, "convention")); },
+            "The convention its texels are stored in (opengl, three, unity, ...; docs/conventions.md): read() "
+            "takes it from the convention keyword or the file's envmap:convention tag, convert() from its own "
+            "convention keyword; setting it relabels the texels without moving them.")
         .def_property_readonly("size", &EnvMap::size, "The --size of the map.")
         .def_property_readonly("channels", &EnvMap::channels, "Channels per texel (1 to 4).")
         .def_property_readonly("faces", &EnvMap::faceCount, "Number of faces (cube 6, paraboloid 2, else 1).")
@@ -619,16 +633,17 @@ float32.)")
         });
 
     m.def("read", &readMap, "path"_a, py::kw_only(), "format"_a = py::none(), "layout"_a = "auto",
-          "grid"_a = py::none(), "colorspace"_a = "", "threads"_a = 0,
+          "grid"_a = py::none(), "colorspace"_a = "", "threads"_a = 0, "convention"_a = py::none(),
           R"(Reads an environment map file (OpenEXR, and through OpenImageIO HDR, PNG, JPEG, TIFF, ...).
 
-A '%' in the path reads one file per face. The CLI's --from, --in-layout, --in-grid and
---in-colorspace are format, layout, grid and colorspace here: each forces what would otherwise
-come from the file's tags, the OpenEXR envmap attribute or the aspect ratio. 8/16-bit files are
+A '%' in the path reads one file per face. The CLI's --from, --in-layout, --in-grid,
+--in-colorspace and --in-convention are format, layout, grid, colorspace and convention here: each
+forces what would otherwise come from the file's tags, the OpenEXR envmap attribute or the
+aspect ratio. 8/16-bit files are
 decoded to scene-linear. Raises InputError for a missing or malformed file.)");
 
     m.def("write", &writeMap, "map"_a, "path"_a, py::kw_only(), "layout"_a = "auto", "half"_a = false,
-          "compression"_a = "zip", "colorspace"_a = "", "threads"_a = 0, "face_names"_a = "signed",
+          "compression"_a = "zip", "colorspace"_a = "", "threads"_a = 0, "face_names"_a = py::none(),
           R"(Writes a map atomically (a temporary file, then rename), as `envmap convert` writes its output.
 
 layout auto is output_target's choice for the map's format and grid (OpenEXR's cube for a
@@ -636,26 +651,28 @@ node-grid cube in .exr, hcross for other cube files, ...). half writes 16-bit EX
 compression is an OpenEXR method (none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab);
 colorspace the encoding of 8/16-bit outputs (default sRGB); face_names the names a '%' becomes
 for one file per face: signed (+X..-Z), short (px..nz), long (posx..negz) or words (right left
-top bottom front back; paraboloids keep front and back). Returns a dict: files, clamped_half,
+top bottom front back; paraboloids keep front and back); unset, the naming of the map's
+convention (short for three and filament, else signed). Returns a dict: files, clamped_half,
 clipped_ldr, alpha_dropped, stale_temps_removed, negative_zeroed, clamped_rgbe,
 nonfinite_zeroed. Raises OutputError if it cannot be written.)");
 
     m.def(
         "output_target",
         [](const std::string& format, const std::string& path, const std::string& layout,
-           const std::optional<std::string>& grid) {
+           const std::optional<std::string>& grid, const std::string& convention) {
             const OutputTarget t = outputTarget(mode<Format>(format, "format"), path, mode<Layout>(layout, "layout"),
-                                                optionalGrid(grid, "grid"));
+                                                optionalGrid(grid, "grid"), mode<Convention>(convention, "convention"));
             return py::make_tuple(name(t.layout), name(t.grid));
         },
-        "format"_a, "path"_a, "layout"_a = "auto", "grid"_a = "auto",
-        R"(The (layout, grid) that `envmap convert --to FORMAT ... PATH` gives its output: convert with
-grid=that grid and write with layout=that layout to get the CLI's file.)");
+        "format"_a, "path"_a, "layout"_a = "auto", "grid"_a = "auto", "convention"_a = "opengl",
+        R"(The (layout, grid) that `envmap convert --to FORMAT ... PATH [--convention C]` gives its
+output: convert with grid=that grid (and convention=C) and write with layout=that layout to get
+the CLI's file.)");
 
     m.def("convert", &convertMap, "map"_a, py::kw_only(), "to"_a, "size"_a = 0, "filter"_a = "bilinear",
           "outside"_a = "extend", "nan"_a = "repair", "device"_a = "cpu", "threads"_a = 0,
           "rotate"_a = py::none(), "matrix"_a = py::none(), "grid"_a = "cell", "layout"_a = "auto",
-          "progress"_a = py::none(),
+          "convention"_a = "opengl", "progress"_a = py::none(),
           convertDoc().c_str());
 
     m.def("analyze", &analyzeFormat, "format"_a, "size"_a, py::kw_only(), "grid"_a = "cell", "threads"_a = 0,
@@ -783,9 +800,10 @@ cpu or auto (gpu if a context can be made). skybox=False: black behind the objec
             if (kind == "method") return list(BakeMethod{});
             if (kind == "material") return list(PreviewMaterial{});
             if (kind == "quantity") return list(SamplingQuantity{});
+            if (kind == "convention") return list(Convention{});
             throw Error(Error::Kind::Usage, "mode_names: unknown option '" + kind +
                                                 "'; expected format, layout, grid, filter, outside, nan, device, "
-                                                "compression, method, material or quantity");
+                                                "compression, method, material, quantity or convention");
         },
         "option"_a, "The canonical names an option accepts (aliases also parse), e.g. mode_names('filter').");
 }

@@ -1,5 +1,7 @@
 # The module computes what the CLI computes: the same files read the same, converted with the
 # same options, give bit-identical pixels.
+import pathlib
+
 import numpy as np
 import pytest
 
@@ -85,3 +87,37 @@ def test_gpu_device_agrees_with_cpu(forest):
     assert gpu.shape == cpu.shape
     # docs/gpu.md: the GPU and CPU agree to ~1e-4 relative; a loose bound on the whole map.
     assert np.abs(gpu.pixels - cpu.pixels).max() <= 1e-3 * np.abs(cpu.pixels).max()
+
+
+@pytest.mark.parametrize("convention, to", [("three", "cube"), ("ffmpeg", "cube"), ("blender", "latlong"),
+                                            ("unity", "latlong"), ("openexr", "cube")])
+def test_convention_matches_cli(tmp_path, forest, cli, convention, to):
+    # The convention keyword is the CLI's --convention: the same texels, the same layout and
+    # grid, the same envmap:convention tag; reading the file back gives the map in that
+    # convention, and converting it into the same convention copies it.
+    out_cli = tmp_path / f"cli_{convention}.exr"
+    cli("convert", forest, out_cli, "--from", "latlong", "--to", to, "--size", 32, "--quiet", "--convention", convention)
+    layout, grid = envmap.output_target(to, str(out_cli), convention=convention)
+    m = envmap.convert(envmap.read(forest, format="latlong"), to=to, size=32, grid=grid, convention=convention)
+    assert m.convention == convention
+    from_cli = envmap.read(str(out_cli))
+    assert from_cli.convention == convention and from_cli.layout == layout
+    assert same_bits(from_cli, m)
+    back = envmap.convert(from_cli, to=to, size=32, grid=grid, convention=convention, filter="nearest")
+    assert same_bits(back, m)
+    as_gl = envmap.convert(from_cli, to=to, size=32, grid=grid, filter="nearest")
+    assert as_gl.convention == "opengl"
+    if convention != "openexr":  # its texels are OpenGL's
+        assert not same_bits(as_gl, m)
+
+
+def test_convention_face_names_and_errors(tmp_path, forest):
+    m = envmap.convert(envmap.read(forest, format="latlong"), to="cube", size=8, convention="three")
+    report = envmap.write(m, str(tmp_path / "sky_%.exr"))
+    assert [pathlib.Path(f).name for f in report["files"]] == [f"sky_{n}.exr" for n in ("px", "nx", "py", "ny", "pz", "nz")]
+    assert envmap.read(str(tmp_path / "sky_%.exr")).convention == "three"
+    with pytest.raises(envmap.UsageError, match="convention pbrt defines no cube maps"):
+        envmap.convert(m, to="cube", convention="pbrt")
+    assert envmap.mode_names("convention")[:2] == ["opengl", "opengl-ktx"]
+    with pytest.raises(envmap.UsageError, match="unknown convention"):
+        envmap.read(str(tmp_path / "sky_%.exr"), convention="maya")
