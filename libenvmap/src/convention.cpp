@@ -16,11 +16,12 @@ constexpr ConventionFormat kOpenGl[] = {
     {Format::Cube, kSame},       {Format::LatLong, kSame},    {Format::Sphere, kSame},
     {Format::Paraboloid, kSame}, {Format::OctahedralEqualArea, kSame}, {Format::Octahedral, kSame},
     {Format::Eac, kSame}};
-// Vulkan's cube map face selection table (Vulkan 1.3) is OpenGL's, and KTX 2.0 stores
-// cube faces +X..-Z with the first row at t = 0 (KTXorientation "rd"): OpenGL's texels.
+// KTX 2.0 stores cube faces +X..-Z with the first row at t = 0 (KTXorientation "rd"), and
+// Vulkan's face selection table is taken to be OpenGL's (not re-read here): OpenGL's texels.
 constexpr ConventionFormat kKtx[] = {{Format::Cube, kSame}};
-// Direct3D samples a TextureCube with the same face table, in its left-handed frame; a
-// right-handed scene is ported by negating z (Microsoft, "Coordinate Systems (Direct3D 9)").
+// Direct3D's world is left-handed (+z away from the viewer); its TextureCube face table is
+// taken to be OpenGL's (not verified here), and a right-handed scene is taken to be ported by
+// negating z.
 constexpr ConventionFormat kDirect3d[] = {{Format::Cube, {{1, 2, -3}}}};
 // OpenEXR's ImfEnvmap: LatLongMap is mapping/latlong.h, CubeMap our cube in its own layout.
 constexpr ConventionFormat kOpenExr[] = {{Format::LatLong, kSame}, {Format::Cube, kSame, Layout::ExrCube}};
@@ -62,9 +63,10 @@ constexpr ConventionFacts kConventions[] = {
     {Convention::OpenGl, "OpenGL 4.5", "+Y", true, kSame, std::nullopt, FaceNaming::Signed, kOpenGl,
      "OpenGL 4.5 core, 8.13 table 8.19; OpenEXR ImfEnvmap for the lat-long (mapping/*.h)"},
     {Convention::OpenGlKtx, "Khronos KTX 2.0 / Vulkan", "+Y", true, kSame, Grid::Cell, FaceNaming::Signed, kKtx,
-     "Vulkan 1.3, Cube Map Face Selection (OpenGL's table); KTX 2.0 (cube faces +X..-Z, KTXorientation)"},
+     "KTX 2.0 (cube faces +X..-Z, KTXorientation rd); Vulkan's face table as OpenGL's is not verified here"},
     {Convention::Direct3d, "Direct3D", "+Y", false, {{1, 2, -3}}, Grid::Cell, FaceNaming::Signed, kDirect3d,
-     "Direct3D 11.3 functional specification (TextureCube face selection); Microsoft, Coordinate Systems (Direct3D 9)"},
+     "Microsoft, How to: Move and Target the Camera (left-handed world); the face table as OpenGL's and the "
+     "port by negating z are not verified here"},
     {Convention::OpenExr, "OpenEXR (exrenvmap)", "+Y", true, kSame, Grid::Node, FaceNaming::Signed, kOpenExr,
      "OpenEXR ImfEnvmap.cpp (LatLongMap, CubeMap); measured with exrenvmap 3.1.5 (docs/peers.md)"},
     {Convention::Ffmpeg, "ffmpeg v360", "+Y", true, kSame, Grid::Cell, FaceNaming::Signed, kFfmpeg,

@@ -172,4 +172,46 @@ TEST(CliConvention, TheReadmesEngineLinesRun) {
     EXPECT_GE(run, 12);
 }
 
+
+// Consumers sample a map in libenvmap's frame: a bake written with --convention is the opengl
+// bake converted into it texel for texel, and the preview of a map in another convention is
+// the preview of the same environment in opengl, pixel for pixel.
+TEST(CliConvention, BakeWritesAndPreviewReadsInTheConvention) {
+    TempDir dir;
+    const std::string room = std::string(ENVMAP_SOURCE_DIR) + "/data/scenes/room/room.obj";
+    const std::string forest = std::string(ENVMAP_SOURCE_DIR) + "/data/forest.exr";
+    // Off-centre, with the sample as the background the room's openings show: no symmetry.
+    const std::string bake = "bake '" + room + "' '%s' --at 0.3,1,0.2 --size 16 --grid cell --background '" + forest + "' --quiet";
+    auto run = [&](const std::string& args) {
+        const auto r = runEnvmap(args, dir);
+        EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
+        return r.code == 0;
+    };
+    auto withOut = [&](const std::string& out) {
+        std::string s = bake;
+        s.replace(s.find("%s"), 2, dir / out);
+        return s;
+    };
+    ASSERT_TRUE(run(withOut("gl.exr")));
+    ASSERT_TRUE(run(withOut("three.exr") + " --convention three"));
+    ASSERT_TRUE(run("convert '" + (dir / "gl.exr") + "' '" + (dir / "gl_three.exr") +
+                    "' --to cube --convention three --filter nearest --quiet"));
+    const EnvMap baked = readEnvMap(dir / "three.exr"), converted = readEnvMap(dir / "gl_three.exr");
+    EXPECT_EQ(baked.convention(), Convention::Three);
+    EXPECT_EQ(baked.grid(), converted.grid());
+    EXPECT_TRUE(sameInDomain(baked, converted));
+    EXPECT_FALSE(sameInDomain(baked, readEnvMap(dir / "gl.exr")));
+
+    const std::string preview = " --size 24 --device cpu --quiet";
+    ASSERT_TRUE(run("preview '" + (dir / "gl.exr") + "' '" + (dir / "p_gl.exr") + "'" + preview));
+    ASSERT_TRUE(run("preview '" + (dir / "three.exr") + "' '" + (dir / "p_three.exr") + "'" + preview));
+    const Image a = readImage(dir / "p_gl.exr"), b = readImage(dir / "p_three.exr");
+    ASSERT_EQ(a.pixels().size(), b.pixels().size());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.pixels().size() * sizeof(float)), 0);
+    // Read as opengl (the option over the tag), it is another environment.
+    ASSERT_TRUE(run("preview '" + (dir / "three.exr") + "' '" + (dir / "p_wrong.exr") + "' --in-convention opengl" + preview));
+    const Image c = readImage(dir / "p_wrong.exr");
+    EXPECT_NE(std::memcmp(a.data(), c.data(), a.pixels().size() * sizeof(float)), 0);
+}
+
 }  // namespace
