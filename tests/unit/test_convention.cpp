@@ -5,6 +5,7 @@
 // itself.
 #include <envmap/convention.h>
 #include <envmap/convert.h>
+#include <envmap/gpu.h>
 #include <envmap/io.h>
 
 #include "support/cli_run.h"
@@ -13,6 +14,7 @@
 
 #include <iostream>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -244,6 +246,32 @@ TEST(Convention, TheOutputTargetTakesTheConventionsLayoutGridAndNames) {
     EXPECT_EQ(outputTarget(Format::Cube, "c.exr", Layout::Auto, std::nullopt, Convention::Three).layout, Layout::HCross);
     EXPECT_EQ(outputTarget(Format::Cube, "c_%.png", Layout::Auto, std::nullopt, Convention::Three).faceNaming, FaceNaming::Short);
     EXPECT_EQ(outputTarget(Format::Cube, "c_%.png", Layout::Auto, std::nullopt, Convention::Ffmpeg).layout, Layout::Separate);
+}
+
+}  // namespace
+
+namespace {
+
+// The GPU path folds the conventions into its rotation as the CPU path does: the nearest filter
+// through a relabelling that permutes texels gives the CPU's texels.
+TEST(Convention, TheGpuPathAppliesTheConventionsAsTheCpuDoes) {
+    if (!gpuAvailable()) GTEST_SKIP() << "no GPU context: " << gpuInfo().reason;
+    const EnvMap src = directions(Format::Cube, 16);
+    for (Convention c : {Convention::Three, Convention::Unreal, Convention::Direct3d}) {
+        SCOPED_TRACE(std::string(modeName(c)));
+        ConvertOptions o;
+        o.to = Format::Cube;
+        o.size = 16;
+        o.filter = Filter::Nearest;
+        o.convention = c;
+        const EnvMap cpu = convert(src, o), gpu = convertGpu(src, o);
+        EXPECT_EQ(gpu.convention(), c);
+        double worst = 0;
+        for (std::size_t i = 0; i < cpu.storage().pixels().size(); ++i)
+            worst = std::max(worst, double(std::abs(cpu.storage().pixels()[i] - gpu.storage().pixels()[i])));
+        EXPECT_LT(worst, 1e-6);
+        EXPECT_FALSE(sameTexels(cpu, src));
+    }
 }
 
 }  // namespace
