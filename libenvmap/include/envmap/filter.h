@@ -43,8 +43,14 @@ inline std::optional<NanPolicy> parseNanPolicy(std::string_view s) { return pars
 enum class Outside : std::uint8_t {
     Extend,  // paraboloid: the continuation of the mapping; sphere: the rim's direction (-Z)
     Zero,    // zero in every channel
+    // Zero colour outside, and alpha = the texel's coverage: the exact fraction of its area
+    // inside the disk, multiplied into the map's own alpha or added as a channel (1 -> 2, 3 -> 4
+    // channels). Straight alpha: a rim texel's colour is that of its inside. Other formats have
+    // no outside and get no channel.
+    Alpha,
 };
-inline constexpr ModeName<Outside> kOutsideNames[] = {{"extend", Outside::Extend}, {"zero", Outside::Zero}};
+inline constexpr ModeName<Outside> kOutsideNames[] = {
+    {"extend", Outside::Extend}, {"zero", Outside::Zero}, {"alpha", Outside::Alpha}};
 constexpr std::span<const ModeName<Outside>> modeNames(Outside) { return kOutsideNames; }
 constexpr std::string_view modeKind(Outside) { return "outside policy"; }
 inline std::string_view toString(Outside o) { return modeName(o); }

@@ -90,6 +90,7 @@ EnvMap detail::convertArea(const EnvMap& src, const ConvertOptions& o, bool rema
     if (cancelled) throw Error(Error::Kind::Output, "convert: cancelled");
     if (o.progress) o.progress(1.0);
 
+    if (o.outside == Outside::Alpha) dst = withCoverageAlpha(dst);
     if (stats) {
         stats->nonFiniteSource = bad;
         stats->copied = copy;

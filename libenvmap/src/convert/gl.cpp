@@ -8,6 +8,7 @@
 #include "envmap/sampler.h"
 #include "gl/context.h"
 #include "gl/padded.h"
+#include "kernels.h"
 #include "shared_constants.h"
 
 #include <chrono>
@@ -182,6 +183,7 @@ EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& 
 
     t.total = since(t0);
     if (timings) *timings = t;
+    if (o.outside == Outside::Alpha) return detail::withCoverageAlpha(dst);
     return dst;
 }
 

@@ -36,6 +36,13 @@ RowRange copyKernel(const ConvertJob& job, RowRange outside);
 // `remap` false: the footprint integral for every texel (area.cpp), as the GPU computes it.
 RowRange areaKernel(const ConvertJob& job, bool remap = true);
 
+// Outside::Alpha, after the conversion on either device (coverage.cpp): `map` of a disk format
+// with an alpha channel of each texel's coverage of the disk (the map's own alpha multiplied by
+// it, or a channel added); zero colour where the coverage is 0. Maps of other formats as given.
+EnvMap withCoverageAlpha(const EnvMap& map);
+// The exact fraction of texel (x, y) of a disk format's n x n face on `grid` inside the disk.
+double diskCoverage(Grid grid, int n, int x, int y);
+
 // convert() with the area filter's choice between its two methods made by `remap` (true: as
 // convert() does), so that the tests can compare them.
 EnvMap convertArea(const EnvMap& src, const ConvertOptions& o, bool remap, ConvertStats* stats = nullptr);
