@@ -302,6 +302,11 @@ py::dict fileInfoDict(const FileInfo& fi) {
     d["layout"] = fi.taggedLayout ? py::object(py::str(name(*fi.taggedLayout))) : py::object(py::none());
     d["grid"] = fi.taggedGrid ? py::object(py::str(name(*fi.taggedGrid))) : py::object(py::none());
     d["warnings"] = fi.warnings;
+    // How each was decided: option, tag, envmap-attribute, file-name, aspect-ratio or default
+    // (for info(), what the header says; for read(..., with_info=True), the map's own).
+    d["decided"] = py::dict("format"_a = name(fi.decided.format), "layout"_a = name(fi.decided.layout),
+                            "grid"_a = name(fi.decided.grid),
+                            "face_naming"_a = fi.faceNaming ? py::object(py::str(name(*fi.faceNaming))) : py::object(py::none()));
     return d;
 }
 
@@ -354,15 +359,18 @@ Vec3d vec3(const std::vector<double>& v, const char* what) {
 // ---------------------------------------------------------------------------------------------
 // The functions
 
-MapPtr readMap(const std::string& path, const std::optional<std::string>& format, const std::string& layout,
-               const std::optional<std::string>& grid, const std::string& colorspace, int threads) {
+py::object readMap(const std::string& path, const std::optional<std::string>& format, const std::string& layout,
+                   const std::optional<std::string>& grid, const std::string& colorspace, int threads, bool withInfo) {
     ReadOptions ro;
     if (format) ro.format = mode<Format>(*format, "format");
     ro.layout = mode<Layout>(layout, "layout");
     ro.grid = optionalGrid(grid, "grid");
     ro.colorspace = colorspace;
     ro.threads = nonNegativeThreads(threads);
-    return released([&] { return std::make_shared<EnvMap>(readEnvMap(path, ro)); });
+    FileInfo fi;
+    MapPtr m = released([&] { return std::make_shared<EnvMap>(readEnvMap(path, ro, &fi)); });
+    if (!withInfo) return py::cast(m);
+    return py::make_tuple(m, fileInfoDict(fi));
 }
 
 py::dict writeMap(const EnvMap& map, const std::string& path, const std::string& layout, bool half,
@@ -619,13 +627,15 @@ float32.)")
         });
 
     m.def("read", &readMap, "path"_a, py::kw_only(), "format"_a = py::none(), "layout"_a = "auto",
-          "grid"_a = py::none(), "colorspace"_a = "", "threads"_a = 0,
-          R"(Reads an environment map file (OpenEXR, and through OpenImageIO HDR, PNG, JPEG, TIFF, ...).
+          "grid"_a = py::none(), "colorspace"_a = "", "threads"_a = 0, "with_info"_a = false,
+          R"(Reads an environment map file (OpenEXR, KTX2, DDS, and through OpenImageIO HDR, PNG, JPEG, TIFF, ...).
 
 A '%' in the path reads one file per face. The CLI's --from, --in-layout, --in-grid and
 --in-colorspace are format, layout, grid and colorspace here: each forces what would otherwise
 come from the file's tags, the OpenEXR envmap attribute or the aspect ratio. 8/16-bit files are
-decoded to scene-linear. Raises InputError for a missing or malformed file.)");
+decoded to scene-linear. Raises InputError for a missing or malformed file. With with_info=True it
+returns (map, info): info() of the file, its "decided" saying how the map's format, layout and grid
+were decided (option, tag, envmap-attribute, file-name, aspect-ratio or default).)");
 
     m.def("write", &writeMap, "map"_a, "path"_a, py::kw_only(), "layout"_a = "auto", "half"_a = false,
           "compression"_a = "zip", "colorspace"_a = "", "threads"_a = 0, "face_names"_a = "signed",

@@ -85,3 +85,18 @@ def test_gpu_device_agrees_with_cpu(forest):
     assert gpu.shape == cpu.shape
     # docs/gpu.md: the GPU and CPU agree to ~1e-4 relative; a loose bound on the whole map.
     assert np.abs(gpu.pixels - cpu.pixels).max() <= 1e-3 * np.abs(cpu.pixels).max()
+
+
+def test_read_says_how_the_map_was_decided(tmp_path, forest):
+    # The bundled sample is untagged 2:1: its format is the aspect ratio's guess.
+    m, info = envmap.read(forest, with_info=True)
+    assert m.format == "latlong"
+    assert info["decided"]["format"] == "aspect-ratio"
+    m, info = envmap.read(forest, format="latlong", with_info=True)
+    assert info["decided"]["format"] == "option"
+    path = str(tmp_path / "c.exr")
+    envmap.write(envmap.convert(m, to="cube", size=8), path)
+    _, info = envmap.read(path, with_info=True)
+    assert (info["decided"]["format"], info["decided"]["layout"], info["decided"]["grid"]) == ("tag", "tag", "tag")
+    assert envmap.info(path)["decided"]["format"] == "tag"
+    assert isinstance(envmap.read(path), envmap.EnvMap)
