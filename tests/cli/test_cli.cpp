@@ -545,3 +545,28 @@ TEST(Cli, MirrorAndReflectionMatricesAreExact) {
         EXPECT_FALSE(fs::exists(dir / "bad.exr")) << bad;
     }
 }
+
+// --outside alpha: a sphere map PNG with an alpha channel of each texel's coverage of the disk
+// (0 in the corners, 1 at the centre, between on the rim), refused where there is no outside.
+TEST(Cli, OutsideAlphaGivesDiskOutputsTheirCoverage) {
+    TempDir dir;
+    const std::string png = dir / "ball.png", exr = dir / "ball.exr";
+    const Result r = envmapRun("convert " + q(kSample) + " " + q(png) + " --from latlong --to sphere --size 64 --outside alpha "
+                               "--filter area --tone aces",
+                               dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_EQ(envmapRun("convert " + q(kSample) + " " + q(exr) + " --from latlong --to sphere --size 64 --outside alpha", dir).code, 0);
+    for (const std::string& out : {png, exr}) {
+        const Image img = readImage(out);
+        ASSERT_EQ(img.channels(), 4) << out;
+        EXPECT_EQ(img.at(0, 0)[3], 0.0f);
+        EXPECT_EQ(img.at(0, 0)[0], 0.0f);
+        EXPECT_EQ(img.at(32, 32)[3], 1.0f);
+        int rim = 0;
+        for (int x = 0; x < 64; ++x) rim += img.at(x, 32)[3] > 0 && img.at(x, 32)[3] < 1;
+        EXPECT_GE(rim, 2) << out;  // the two ends of the middle row
+    }
+    const Result cube = envmapRun("convert " + q(kSample) + " " + q(dir / "c.exr") + " --from latlong --to cube --outside alpha", dir);
+    EXPECT_EQ(cube.code, 2);
+    EXPECT_NE(cube.err.find("no outside"), std::string::npos) << cube.err;
+}

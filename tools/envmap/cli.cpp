@@ -419,8 +419,11 @@ void warnWriteReport(const WriteReport& wr, bool quiet, const char* clipHint) {
         warn(std::to_string(wr.clampedLdr) + " values outside [0,1] were clipped by the 8-bit encode" +
                  (clipHint ? std::string(" (") + clipHint + ")" : std::string()),
              quiet);
+    if (wr.clampedPacked > 0)
+        warn(std::to_string(wr.clampedPacked) + " values were clamped to the packed float's largest (65024, 64512 or 65408)",
+             quiet);
     if (wr.negativeZeroed > 0)
-        warn(std::to_string(wr.negativeZeroed) + " negative values were written as 0 (Radiance RGBE holds none)", quiet);
+        warn(std::to_string(wr.negativeZeroed) + " negative values were written as 0 (the output format holds none)", quiet);
     if (wr.clampedRgbe > 0)
         warn(std::to_string(wr.clampedRgbe) + " values were clamped to the Radiance RGBE range (1.7e38)", quiet);
     if (wr.nonFiniteZeroed > 0)

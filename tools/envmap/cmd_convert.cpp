@@ -3,6 +3,7 @@
 #include "options.h"
 
 #include <envmap/features.h>
+#include <envmap/formats.h>
 
 #include <envmap/convert.h>
 #include <envmap/gpu.h>
@@ -31,7 +32,8 @@ std::vector<OptionSpec> spec() {
         {"to", true, "output format: " + modeChoices<Format>() + " (required)", "F"},
         {"size", true, "cube face edge, lat-long width, sphere edge, paraboloid half edge (default: matched)", "N"},
         {"filter", true, "nearest | bilinear (default) | bicubic (enlarging) | area (reducing: solid-angle-weighted footprint mean)", "F"},
-        {"outside", true, "texels outside a disk: extend (default; continuation/rim) | zero", "P"},
+        {"outside", true, "texels outside a disk: extend (default; continuation/rim) | zero | alpha (zero, and an alpha "
+                          "channel holding each texel's exact coverage of the disk)", "P"},
         {"nan", true, "NaN/Inf source texels: repair (default, counted and set to 0) | keep | error", "P"},
         {"device", true, "cpu (default) | gpu (headless OpenGL 4.5) | auto (gpu if a context can be made, else cpu)", "D"},
         {"threads", true, "worker threads (default 0 = all cores); output is identical for any count", "N"},
@@ -59,6 +61,9 @@ ConvertOptions convertOptionsFrom(const Args& a) {
     co.threads = a.getInt("threads", 0);
     if (co.threads < 0) throw Error(Error::Kind::Usage, "--threads must be 0 (all cores) or positive");
     co.outside = parseModeOrThrow<Outside>(a.get("outside", "extend"), "--outside");
+    if (co.outside == Outside::Alpha && !visit(co.to, [](auto m) { return decltype(m)::disk; }))
+        throw Error(Error::Kind::Usage, "--outside alpha applies to the disk formats (sphere, paraboloid); a " +
+                                            std::string(toString(co.to)) + " map has no outside");
     co.nan = parseModeOrThrow<NanPolicy>(a.get("nan", "repair"), "--nan");
     return co;
 }
@@ -92,7 +97,9 @@ void printConvertJson(const std::string& in, const FileInfo& info, const EnvMap&
     const bool ktx2 = !wr.files.empty() && isTextureContainer(wr.files.front());
     j["output"] = {{"files", wr.files}, {"format", toString(dst.format())}, {"layout", ktx2 ? nlohmann::json(nullptr) : nlohmann::json(toString(wo.layout))},
                    {"size", dst.size()}, {"grid", toString(dst.grid())}, {"texels", dst.texelCount()},
-                   {"pixel_type", exr || ktx2 ? nlohmann::json(wo.half ? "half" : "float") : nlohmann::json(nullptr)},
+                   {"pixel_type", wo.packed != PackedFloat::None ? nlohmann::json(std::string(modeName(wo.packed)))
+                                  : exr || ktx2 ? nlohmann::json(wo.half ? "half" : "float")
+                                                : nlohmann::json(nullptr)},
                    {"mip_levels", ktx2 ? nlohmann::json(wo.mips ? mipLevels(dst.faceWidth()) : 1) : nlohmann::json(nullptr)},
                    {"compression", exr ? nlohmann::json(std::string(modeName(wo.compression))) : nlohmann::json(nullptr)}};
     j["filter"] = toString(co.filter);
@@ -116,6 +123,8 @@ void printConvertJson(const std::string& in, const FileInfo& info, const EnvMap&
     j["negative_zeroed"] = wr.negativeZeroed;
     j["clamped_rgbe"] = wr.clampedRgbe;
     j["nonfinite_zeroed"] = wr.nonFiniteZeroed;
+    j["clamped_packed"] = wr.clampedPacked;
+    j["packed_max_rel_error"] = wo.packed != PackedFloat::None ? nlohmann::json(wr.packedMaxRelError) : nlohmann::json(nullptr);
     printJson(j);
 }
 

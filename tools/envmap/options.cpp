@@ -65,6 +65,7 @@ std::string decisionText(Decision d, const char* what, const std::string& option
     case Decision::FileName: r += " by file name ('%')"; break;
     case Decision::AspectRatio: r += " by aspect ratio" + aspect; break;
     case Decision::Default: r += " default (" + value + ")"; break;
+    case Decision::Container: r += " by the texture container (a cube map's six faces)"; break;
     }
     return r;
 }
@@ -160,7 +161,9 @@ std::vector<OptionSpec> outputOptionSpecs() {
     return {
         {"layout", true, "output layout (default: exr for cubes in .exr, hcross otherwise; sidebyside)", "L"},
         {"grid", true, "output texel grid: auto|cell|node (auto: node for OpenEXR envmaps)", "G"},
-        {"pixel-type", true, "EXR pixel type: half|float (default: the input's, float without one; half clamps to +-65504 and counts)", "T"},
+        {"pixel-type", true, "pixel type: half|float (EXR: default the input's, float without one; KTX2, DDS: default half; "
+                             "half clamps to +-65504 and counts), or for KTX2 and DDS the packed floats b10g11r11|e5b9g9r9 "
+                             "(no alpha, no negatives)", "T"},
         {"half", false, "the same as --pixel-type half"},
         {"compression", true, "EXR compression: none|rle|zips|zip (default)|piz|pxr24|b44|b44a|dwaa|dwab, with a level as zip:9 (zlib 0-9, default 4) or dwaa:45", "C[:L]"},
         {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
@@ -178,11 +181,17 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
         const std::string type = a.has("pixel-type") ? a.get("pixel-type") : "half";
         if (a.has("pixel-type") && a.has("half") && type != "half")
             throw Error(Error::Kind::Usage, "--half and --pixel-type " + type + " contradict each other");
-        if (type != "half" && type != "float")
-            throw Error(Error::Kind::Usage, "--pixel-type must be half or float, not '" + type + "'");
+        const std::optional<PackedFloat> packed = parseMode<PackedFloat>(type);
+        if (type != "half" && type != "float" && !packed)
+            throw Error(Error::Kind::Usage, "--pixel-type must be half, float or (KTX2, DDS) " + modeList<PackedFloat>() +
+                                                ", not '" + type + "'");
         if (!exr && !ktx2)
             throw Error(Error::Kind::Usage, "--pixel-type and --half apply to OpenEXR, KTX2 and DDS outputs, not " + path);
+        if (packed && !ktx2)
+            throw Error(Error::Kind::Usage, "--pixel-type " + type + " is a texture container's packed float: it applies "
+                                                "to KTX2 and DDS outputs, not " + path);
         wo.half = type == "half";
+        if (packed) wo.packed = *packed;
         t.pixelTypeGiven = true;
     }
     if (a.has("compression")) {

@@ -26,12 +26,13 @@ namespace envmap {
 // How readEnvMap decided a property of a map (its format, layout or grid): a ReadOptions
 // field (the CLI's --from, --in-layout, --in-grid), libenvmap's envmap:* tags, OpenEXR's
 // envmap attribute, the '%' pattern of the path (the face names of the files found), the
-// image's shape (a guess from the aspect ratio), or the default.
-enum class Decision : std::uint8_t { Option, Tag, EnvmapAttribute, FileName, AspectRatio, Default };
+// image's shape (a guess from the aspect ratio), the default, or a texture container's own
+// structure (a KTX2 or DDS cube map: six faces on the cell grid).
+enum class Decision : std::uint8_t { Option, Tag, EnvmapAttribute, FileName, AspectRatio, Default, Container };
 inline constexpr ModeName<Decision> kDecisionNames[] = {
     {"option", Decision::Option},           {"tag", Decision::Tag},
     {"envmap-attribute", Decision::EnvmapAttribute}, {"file-name", Decision::FileName},
-    {"aspect-ratio", Decision::AspectRatio}, {"default", Decision::Default}};
+    {"aspect-ratio", Decision::AspectRatio}, {"default", Decision::Default}, {"container", Decision::Container}};
 constexpr std::span<const ModeName<Decision>> modeNames(Decision) { return kDecisionNames; }
 constexpr std::string_view modeKind(Decision) { return "decision"; }
 
@@ -85,6 +86,17 @@ inline constexpr ModeName<ExrCompression> kExrCompressionNames[] = {
 constexpr std::span<const ModeName<ExrCompression>> modeNames(ExrCompression) { return kExrCompressionNames; }
 constexpr std::string_view modeKind(ExrCompression) { return "EXR compression"; }
 
+// The packed unsigned-float texel formats of KTX2 and DDS outputs (WriteOptions::packed): three
+// channels in 32 bits, no alpha, nothing below 0. B10G11R11 keeps 6 (R, G) and 5 (B) mantissa
+// bits with its own exponent each, up to 65024 (B: 64512); E5B9G9R9 keeps 9 bits each under one
+// shared exponent, up to 65408 (its error is relative to the texel's brightest channel).
+enum class PackedFloat : std::uint8_t { None, B10G11R11, E5B9G9R9 };
+inline constexpr ModeName<PackedFloat> kPackedFloatNames[] = {
+    {"b10g11r11", PackedFloat::B10G11R11}, {"r11g11b10", PackedFloat::B10G11R11},
+    {"e5b9g9r9", PackedFloat::E5B9G9R9},   {"rgb9e5", PackedFloat::E5B9G9R9}, {"r9g9b9e5", PackedFloat::E5B9G9R9}};
+constexpr std::span<const ModeName<PackedFloat>> modeNames(PackedFloat) { return kPackedFloatNames; }
+constexpr std::string_view modeKind(PackedFloat) { return "packed texel format"; }
+
 struct WriteOptions {
     Layout layout = Layout::Auto;  // Auto: defaultLayout(format, extension); .ktx2 stores faces, no layout
     bool half = false;             // EXR: 16-bit half floats (values clamped to +-65504)
@@ -100,6 +112,10 @@ struct WriteOptions {
     // stores half (VK_FORMAT_R16G16B16A16_SFLOAT) unless `half` is false and the caller asked
     // for float (R32G32B32A32_SFLOAT).
     bool mips = false;
+    // KTX2 and DDS outputs: a packed format instead of RGBA half or float (`half` is then
+    // ignored): VK_FORMAT_B10G11R11_UFLOAT_PACK32 / DXGI_FORMAT_R11G11B10_FLOAT or
+    // VK_FORMAT_E5B9G9R9_UFLOAT_PACK32 / DXGI_FORMAT_R9G9B9E5_SHAREDEXP. Error(Usage) for other files.
+    PackedFloat packed = PackedFloat::None;
     // Layout::Separate: the names that replace the '%' (paraboloids keep front and back).
     FaceNaming faceNaming = FaceNaming::Signed;
 };
@@ -113,10 +129,16 @@ struct WriteReport {
     std::int64_t clampedLdr = 0;      // texel channels outside [0,1] clipped by an 8-bit encode
     // Radiance RGBE (.hdr) holds neither negative values nor values from 2^127 up: negatives
     // are written as 0, values beyond as the largest code (about 1.7e38), and counted.
-    std::int64_t negativeZeroed = 0;  // .hdr: negative texel channels written as 0
+    std::int64_t negativeZeroed = 0;  // .hdr, packed floats: negative texel channels written as 0
     std::int64_t clampedRgbe = 0;     // .hdr: texel channels beyond the RGBE range clamped to it
-    std::int64_t nonFiniteZeroed = 0; // NaN/Inf channels a .hdr or 8-bit file stores as 0
-    bool alphaDropped = false;        // the file format holds no alpha (JPEG, HDR): it was left out
+    std::int64_t nonFiniteZeroed = 0; // NaN/Inf channels a .hdr, 8-bit or E5B9G9R9 file cannot store
+    bool alphaDropped = false;        // the file format holds no alpha (JPEG, HDR, packed floats): it was left out
+    // Packed KTX2/DDS outputs (WriteOptions::packed): channels beyond the format's largest
+    // finite value written as it (negatives and NaN are counted in negativeZeroed and
+    // nonFiniteZeroed), and the largest rounding error of the map's own level, relative to
+    // its texel's brightest channel (texels of at least 2^-14).
+    std::int64_t clampedPacked = 0;
+    double packedMaxRelError = 0;
     // Hidden temporaries of earlier writes of the same files that were killed mid-write
     // (".NAME.tmpPID-N.ext" whose process is gone and that nothing touched for 10 minutes),
     // removed after this write was published.

@@ -1,6 +1,7 @@
 // DDS cube maps with the DX10 header, written to Microsoft's "DDS" programming guide
 // (DDS_HEADER, DDS_PIXELFORMAT with the 'DX10' FourCC, DDS_HEADER_DXT10): DXGI_FORMAT_
-// R16G16B16A16_FLOAT, or R32G32B32A32_FLOAT for float; the cube-map caps and miscFlag
+// R16G16B16A16_FLOAT, R32G32B32A32_FLOAT for float, R11G11B10_FLOAT or R9G9B9E5_SHAREDEXP for
+// the packed floats (io/packed_float.h); the cube-map caps and miscFlag
 // D3D10_RESOURCE_MISC_TEXTURECUBE; faces +X, -X, +Y, -Y, +Z, -Z, each followed by its mip
 // chain, rows top first. Direct3D selects cube faces and their texel axes as OpenGL does
 // ("Cubic Environment Mapping (Direct3D 9)", the same face table as OpenGL 4.5 table 8.19 with
@@ -9,11 +10,10 @@
 
 #include "envmap/error.h"
 
-#include <Imath/half.h>
-
-#include <cmath>
+#include <algorithm>
 #include <cstdint>
-#include <cstring>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +21,26 @@ namespace envmap::io {
 
 namespace {
 
-constexpr std::uint32_t kDxgiR32G32B32A32Float = 2, kDxgiR16G16B16A16Float = 10;
+// DXGI_FORMAT values ("DXGI_FORMAT enumeration") and the legacy D3DFMT FourCCs of the same texels.
+constexpr std::uint32_t kDxgiR32G32B32A32Float = 2, kDxgiR32G32B32Float = 6, kDxgiR16G16B16A16Float = 10,
+                        kDxgiR11G11B10Float = 26, kDxgiR9G9B9E5SharedExp = 67;
+constexpr std::uint32_t kD3dfmtA16B16G16R16F = 113, kD3dfmtA32B32G32R32F = 116;
+
+std::uint32_t dxgiFormatOf(ContainerTexel t) {
+    switch (t) {
+        case ContainerTexel::Rgba16f: return kDxgiR16G16B16A16Float;
+        case ContainerTexel::Rgba32f: return kDxgiR32G32B32A32Float;
+        case ContainerTexel::Rgb32f: return kDxgiR32G32B32Float;
+        case ContainerTexel::B10G11R11: return kDxgiR11G11B10Float;
+        case ContainerTexel::E5B9G9R9: return kDxgiR9G9B9E5SharedExp;
+        case ContainerTexel::Rgb16f: return 0;  // DXGI has no three-channel half format
+    }
+    return 0;
+}
+
+std::uint32_t le32(const unsigned char* p) {
+    return std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) | (std::uint32_t(p[3]) << 24);
+}
 
 }  // namespace
 
@@ -29,8 +48,9 @@ std::vector<unsigned char> encodeDds(const EnvMap& map, const std::string& path,
                                      WriteReport& report) {
     const int levels = cubeMipLevels(map, path, options.mips);
     const int n = map.faceWidth();
-    const bool half = options.half;
-    const std::uint32_t texelBytes = half ? 8 : 16;
+    const ContainerTexel type = containerTexelOf(options);
+    TexelEncoder encoder(type);
+    const std::uint32_t texelBytes = std::uint32_t(encoder.bytes());
     const std::vector<CubeLevel> chain = cubeMipChain(map, levels);
 
     std::vector<unsigned char> b;
@@ -60,30 +80,136 @@ std::vector<unsigned char> encodeDds(const EnvMap& map, const std::string& path,
     u32(0);                 // dwCaps4
     u32(0);                 // dwReserved2
     // DDS_HEADER_DXT10
-    u32(half ? kDxgiR16G16B16A16Float : kDxgiR32G32B32A32Float);
+    u32(dxgiFormatOf(type));
     u32(3);    // D3D10_RESOURCE_DIMENSION_TEXTURE2D
     u32(0x4);  // D3D10_RESOURCE_MISC_TEXTURECUBE
     u32(1);    // arraySize: one cube
     u32(1);    // miscFlags2: DDS_ALPHA_MODE_STRAIGHT
 
     for (int f = 0; f < 6; ++f)
-        for (int l = 0; l < levels; ++l)
-            for (float v : chain[std::size_t(l)][std::size_t(f)]) {
-                if (half) {
-                    if (std::isfinite(v) && std::abs(v) > 65504.0f) {
-                        report.clampedHalf += l == 0;  // counted once, at the map's own level
-                        v = std::copysign(65504.0f, v);
-                    }
-                    const std::uint16_t h = ::half(v).bits();
-                    b.push_back(static_cast<unsigned char>(h & 0xff));
-                    b.push_back(static_cast<unsigned char>(h >> 8));
-                } else {
-                    std::uint32_t bits;
-                    std::memcpy(&bits, &v, 4);
-                    u32(bits);
-                }
-            }
+        for (int l = 0; l < levels; ++l) {
+            const std::vector<float>& face = chain[std::size_t(l)][std::size_t(f)];
+            const std::size_t texels = face.size() / 4, at = b.size();
+            b.resize(at + texels * texelBytes);
+            for (std::size_t t = 0; t < texels; ++t) encoder.put(&face[4 * t], l == 0, &b[at + t * texelBytes]);
+        }
+    encoder.report(report, map.channels() == 2 || map.channels() == 4);
     return b;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading: the DX10 header's float formats above, or the legacy FourCCs 113 and 116
+// (D3DFMT_A16B16G16R16F, D3DFMT_A32B32G32R32F: the same texels); level 0 of the first array
+// element. Mip levels follow dwMipMapCount (0 read as 1, as Microsoft's DDSTextureLoader does).
+
+bool isDds(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char m[4];
+    return in.read(reinterpret_cast<char*>(m), 4) && le32(m) == 0x20534444u;
+}
+
+bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
+             std::string& error, bool& handled) {
+    opened = false;
+    handled = true;
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(0, std::ios::end);
+    const std::uint64_t fileSize = std::uint64_t(std::max<std::streamoff>(in.tellg(), 0));
+    in.seekg(0);
+    unsigned char h[148] = {};
+    if (fileSize < 128 || !in.read(reinterpret_cast<char*>(h), 128) || le32(h) != 0x20534444u || le32(h + 4) != 124 ||
+        le32(h + 76) != 32) {
+        error = "not a DDS file (magic, DDS_HEADER or DDS_PIXELFORMAT size wrong, or shorter than its header)";
+        return false;
+    }
+    opened = true;
+    const std::uint32_t height = le32(h + 12), width = le32(h + 16), mips = std::max(le32(h + 28), 1u),
+                        pfFlags = le32(h + 80), fourCC = le32(h + 84), caps2 = le32(h + 112);
+    const bool dx10 = (pfFlags & 0x4) && fourCC == 0x30315844u;
+    std::uint64_t dataStart = 128;
+    std::optional<ContainerTexel> type;
+    bool cube = (caps2 & 0x200) != 0;
+    std::uint32_t arraySize = 1;
+    if (dx10) {
+        if (fileSize < 148 || !in.read(reinterpret_cast<char*>(h + 128), 20)) {
+            error = "the file ends inside its DDS_HEADER_DXT10";
+            return false;
+        }
+        dataStart = 148;
+        const std::uint32_t dxgi = le32(h + 128), dimension = le32(h + 132);
+        for (ContainerTexel t : {ContainerTexel::Rgba16f, ContainerTexel::Rgba32f, ContainerTexel::Rgb32f,
+                                 ContainerTexel::B10G11R11, ContainerTexel::E5B9G9R9})
+            if (dxgiFormatOf(t) == dxgi) type = t;
+        if (dimension == 4) {
+            error = "a 3D texture (D3D10_RESOURCE_DIMENSION_TEXTURE3D); expected a 2D texture or a cube map";
+            return false;
+        }
+        cube = cube || (le32(h + 136) & 0x4);
+        arraySize = std::max(le32(h + 140), 1u);
+    } else if (pfFlags & 0x4) {
+        if (fourCC == kD3dfmtA16B16G16R16F) type = ContainerTexel::Rgba16f;
+        if (fourCC == kD3dfmtA32B32G32R32F) type = ContainerTexel::Rgba32f;
+    }
+    if (!type) {  // block-compressed and 8-bit formats: OpenImageIO's reader
+        handled = false;
+        return false;
+    }
+    if (caps2 & 0x200000) {
+        error = "a volume texture (DDSCAPS2_VOLUME); expected a 2D texture or a cube map";
+        return false;
+    }
+    if (cube && !dx10 && (caps2 & 0xFC00) != 0xFC00) {
+        error = "a cube map without all six faces (dwCaps2 " + std::to_string(caps2) + "); expected all six";
+        return false;
+    }
+    const std::uint32_t faces = cube ? 6 : 1;
+    if (width == 0 || height == 0 || width > (1u << 20) || height > (1u << 20) || (cube && width != height) || mips > 32) {
+        error = "size " + std::to_string(width) + "x" + std::to_string(height) + " with " + std::to_string(mips) +
+                " mip levels" + (cube ? "; a cube map's faces are square" : "; expected 1 to 2^20 per side");
+        return false;
+    }
+    const std::uint64_t texel = std::uint64_t(texelBytes(*type));
+    std::uint64_t chain = 0;  // one face (array element) with its mip levels
+    for (std::uint32_t l = 0; l < mips; ++l)
+        chain += std::uint64_t(std::max(width >> l, 1u)) * std::max(height >> l, 1u) * texel;
+    if (fileSize < dataStart + chain * faces) {
+        error = "the header gives " + std::to_string(faces) + " face(s) of " + std::to_string(width) + "x" +
+                std::to_string(height) + " with " + std::to_string(mips) + " mip level(s), " +
+                std::to_string(chain * faces) + " bytes, but the file holds " + std::to_string(fileSize - dataStart) +
+                " after its header; it is truncated or corrupt";
+        return false;
+    }
+
+    header.fileFormat = "dds";
+    header.width = int(width);
+    header.height = int(height * faces);
+    header.pixelType = texelTypeName(*type);
+    header.compression = "none";
+    header.channelNames = texelChannels(*type) == 4 ? std::vector<std::string>{"R", "G", "B", "A"}
+                                                    : std::vector<std::string>{"R", "G", "B"};
+    if (cube) header.strings = {{"envmap:format", "cube"}, {"envmap:layout", "vstrip"}, {"envmap:grid", "cell"}};
+    if (arraySize > 1)
+        header.notes.push_back("an array of " + std::to_string(arraySize) + (cube ? " cube maps" : " textures") +
+                               ": the first read");
+    int channels = 0;
+    float* out = allocate(header, channels);
+    if (!out) return true;
+    std::vector<unsigned char> row(std::size_t(width) * texel);
+    float rgba[4];
+    for (std::uint32_t f = 0; f < faces; ++f)
+        for (std::uint32_t y = 0; y < height; ++y) {
+            in.seekg(std::streamoff(dataStart + f * chain + std::uint64_t(y) * width * texel));
+            if (!in.read(reinterpret_cast<char*>(row.data()), std::streamsize(row.size()))) {
+                error = "the file ends inside level 0";
+                return false;
+            }
+            float* d = out + (std::size_t(f) * height + y) * width * std::size_t(channels);
+            for (std::uint32_t x = 0; x < width; ++x, d += channels) {
+                decodeTexel(*type, &row[std::size_t(x) * texel], rgba);
+                std::copy_n(rgba, channels, d);
+            }
+        }
+    return true;
 }
 
 }  // namespace envmap::io

@@ -313,6 +313,9 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
         return report;
     }
     if (options.mips) throw Error(Error::Kind::Usage, quoted(path) + ": mip levels are written to KTX2 and DDS outputs only");
+    if (options.packed != PackedFloat::None)
+        throw Error(Error::Kind::Usage, quoted(path) + ": packed floats (" + std::string(modeName(options.packed)) +
+                                            ") are written to KTX2 and DDS outputs only");
     Layout layout = options.layout;
     if (layout == Layout::Auto) layout = outputTarget(map.format(), path, Layout::Auto, map.grid()).layout;
     if (!layoutValidFor(map.format(), layout))

@@ -126,14 +126,30 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
     const bool exr = io::isOpenExr(path);
     if (!exr && !part.empty())
         throw Error(Error::Kind::Usage, quoted(path) + ": a part (" + part + ") is chosen in multi-part OpenEXR files only");
-    const bool ok = exr ? io::readExr(path, h, allocate, threads, opened, error, part)
-                        : oiio::module("reading " + quoted(path) + " (" + formatWord(path) + " file)")
-                              .read(path, h, allocate, opened, error);
+    // The texture containers by their magic numbers (io/ktx2.cpp, io/dds.cpp); a DDS of a texel
+    // format that reader leaves out goes to OpenImageIO.
+    const char* container = nullptr;
+    bool ok = false, handled = false;
+    if (exr) {
+        ok = io::readExr(path, h, allocate, threads, opened, error, part);
+    } else if (io::isKtx2(path)) {
+        container = "KTX2 file";
+        ok = io::readKtx2(path, h, allocate, opened, error);
+    } else if (io::isDds(path)) {
+        ok = io::readDds(path, h, allocate, opened, error, handled);
+        if (handled) container = "DDS file";
+        else h = {};
+    }
+    if (!exr && !container)
+        ok = oiio::module("reading " + quoted(path) + " (" + formatWord(path) + " file)").read(path, h, allocate, opened, error);
     if (ok) return h;
+    if (container)
+        throw Error(Error::Kind::Input, quoted(path) + ": " + (opened ? "cannot read this " : "not a readable ") +
+                                            container + " (" + trimMessage(error) + ")");
     if (!opened)
         throw Error(Error::Kind::Input, quoted(path) + ": not a readable " + (exr ? "OpenEXR file" : "image") + " (" +
                                             trimMessage(error) +
-                                            "); expected EXR, HDR, PNG, JPEG, TIFF or another format OpenImageIO reads");
+                                            "); expected EXR, HDR, PNG, JPEG, TIFF, KTX2, DDS or another format OpenImageIO reads");
     throw Error(Error::Kind::Input, quoted(path) + ": cannot read the pixels (" + trimMessage(error) +
                                         "); the file is truncated or corrupt");
 }
@@ -287,6 +303,7 @@ double storedBytesPerChannel(const oiio::Header& spec) {
     const std::string& t = spec.pixelType;
     if (t == "uint8" || t == "int8") return 1;
     if (t == "half" || t == "uint16" || t == "int16") return 2;
+    if (t == "b10g11r11" || t == "e5b9g9r9") return 4.0 / 3.0;  // three channels in 32 bits
     if (t == "double") return 8;
     return 4;
 }
@@ -384,6 +401,11 @@ FileInfo infoFrom(const std::string& path, const oiio::Header& spec) {
     if (fi.taggedFormat) fi.decided.format = Decision::Tag;
     if (fi.taggedLayout) fi.decided.layout = Decision::Tag;
     if (fi.taggedGrid) fi.decided.grid = Decision::Tag;
+    if (spec.fileFormat == "ktx2" || spec.fileFormat == "dds") {  // the reader's tags say what the container holds
+        if (fi.taggedFormat) fi.decided.format = Decision::Container;
+        if (fi.taggedLayout) fi.decided.layout = Decision::Container;
+        if (fi.taggedGrid) fi.decided.grid = Decision::Container;
+    }
     if (!fi.taggedFormat && !fi.taggedLayout && exrFormat) {
         // OpenEXR's own attribute: ImfEnvmap's conventions (its layout is the format's
         // default for .exr), node grid.

@@ -88,6 +88,45 @@ int cubeMipLevels(const EnvMap& map, const std::string& path, bool mips);
 // Levels 0 .. levels - 1, each the solid-angle-weighted 2 x 2 reduction of the one before.
 std::vector<CubeLevel> cubeMipChain(const EnvMap& map, int levels);
 
+// How a texture container stores a texel (io/container_texels.cpp): RGBA or RGB half or float,
+// or a packed float, little-endian.
+enum class ContainerTexel { Rgba16f, Rgba32f, Rgb16f, Rgb32f, B10G11R11, E5B9G9R9 };
+int texelBytes(ContainerTexel t);
+int texelChannels(ContainerTexel t);  // 4 for RGBA, 3 otherwise
+const char* texelTypeName(ContainerTexel t);  // FileInfo::pixelType: "half", "float", "b10g11r11", "e5b9g9r9"
+// The texel of a write: `packed`, else RGBA half or float.
+ContainerTexel containerTexelOf(const WriteOptions& options);
+
+// Encodes container texels from RGBA floats, counting what the type cannot hold; counts and
+// the rounding error are taken from the map's own level only (`level0`), as a half write
+// counts its clamps once.
+class TexelEncoder {
+public:
+    explicit TexelEncoder(ContainerTexel type) : type_(type) {}
+    int bytes() const { return texelBytes(type_); }
+    void put(const float* rgba, bool level0, unsigned char* out);
+    void report(WriteReport& report, bool hadAlpha) const;
+
+private:
+    ContainerTexel type_;
+    std::int64_t clampedHalf_ = 0, clamped_ = 0, negative_ = 0, nonFinite_ = 0;
+    double maxRel_ = 0;
+};
+// RGBA floats from a stored texel (alpha 1 where the type has none).
+void decodeTexel(ContainerTexel type, const unsigned char* in, float* rgba);
+
+// The texture containers as readers: the pixels of level 0, a cube map's six faces stacked as a
+// vertical strip (+X .. -Z, each face as stored) with the tags envmap:format cube, layout
+// vstrip, grid cell, or a 2D texture as its image. They follow oiio::Api::read. readDds returns
+// false with `handled` false for a DDS whose texel format is not one of those above (block
+// compressed and 8-bit ones), for the OpenImageIO module to read.
+bool isKtx2(const std::string& path);
+bool isDds(const std::string& path);
+bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
+              std::string& error);
+bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
+             std::string& error, bool& handled);
+
 // The DDS file (DX10 header) of a cube map (io/dds.cpp); Error(Usage) for other maps.
 std::vector<unsigned char> encodeDds(const EnvMap& map, const std::string& path, const WriteOptions& options,
                                      WriteReport& report);
