@@ -8,7 +8,8 @@
 // sanitizers' business.
 //
 //   readEnvMapInput   byte 0 picks the file extension (.exr .hdr .png .tif) and read options,
-//                     the rest is the file. Files whose header asks for more than 4 Mi pixels
+//                     the rest is the file (KTX2 and DDS files are found by their magic
+//                     numbers under any extension). Files whose header asks for more than 4 Mi pixels
 //                     are only opened, not decoded (the decoder would allocate first).
 //   layoutInput       shapes, format/layout/grid and pixel bits from the bytes: detectLayout on
 //                     raw ints, unpack/pack round trip, sampler lookups on raw directions.

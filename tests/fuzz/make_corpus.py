@@ -30,7 +30,7 @@ def put(target, name, data):
 
 
 def image_seeds(envmap):
-    ext_sel = {".exr": 0, ".hdr": 1, ".png": 2, ".tif": 3}
+    ext_sel = {".exr": 0, ".hdr": 1, ".png": 2, ".tif": 3, ".ktx2": 3, ".dds": 3}
     tmp = tempfile.mkdtemp()
     try:
         def add(name, path, option=0):
@@ -62,6 +62,11 @@ def image_seeds(envmap):
             ("tagged_sphere", ["--to", "sphere", "--size", "6"], ".png"),
             ("tagged_vcross", ["--to", "cube", "--size", "2", "--layout", "vcross"], ".tif"),
             ("tagged_latlong_hdr", ["--to", "latlong", "--size", "8"], ".hdr"),
+            # The texture containers, read by their magic numbers under the .tif selector.
+            ("ktx2_cube_mips_half", ["--to", "cube", "--size", "4", "--mips"], ".ktx2"),
+            ("ktx2_cube_e5b9g9r9", ["--to", "cube", "--size", "2", "--pixel-type", "e5b9g9r9"], ".ktx2"),
+            ("dds_cube_mips_float", ["--to", "cube", "--size", "2", "--mips", "--pixel-type", "float"], ".dds"),
+            ("dds_cube_b10g11r11", ["--to", "cube", "--size", "2", "--pixel-type", "b10g11r11"], ".dds"),
         ]
         for name, args, ext in cases:
             p = os.path.join(tmp, name + ext)
