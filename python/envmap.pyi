@@ -1,5 +1,5 @@
 # Type stubs of the extension module `envmap` (python/module.cpp; docs/python.md).
-from typing import Callable, Optional, Sequence, Tuple, Union
+from typing import Callable, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -50,8 +50,14 @@ class EnvMap:
     def copy(self) -> EnvMap: ...
     def texel_in_domain(self, face: int, x: int, y: int) -> bool: ...
 
+@overload
 def read(path: str, *, format: Optional[str] = None, layout: str = "auto", grid: Optional[str] = None,
-         colorspace: str = "", threads: int = 0, convention: Optional[str] = None) -> EnvMap: ...
+         colorspace: str = "", threads: int = 0, with_info: Literal[False] = False,
+         convention: Optional[str] = None) -> EnvMap: ...
+@overload
+def read(path: str, *, format: Optional[str] = None, layout: str = "auto", grid: Optional[str] = None,
+         colorspace: str = "", threads: int = 0, with_info: Literal[True],
+         convention: Optional[str] = None) -> Tuple[EnvMap, dict]: ...
 def write(map: EnvMap, path: str, *, layout: str = "auto", half: bool = False, compression: str = "zip",
           colorspace: str = "", threads: int = 0, face_names: Optional[str] = None) -> dict: ...
 def output_target(format: str, path: str, layout: str = "auto", grid: Optional[str] = "auto",

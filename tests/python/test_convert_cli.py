@@ -89,6 +89,21 @@ def test_gpu_device_agrees_with_cpu(forest):
     assert np.abs(gpu.pixels - cpu.pixels).max() <= 1e-3 * np.abs(cpu.pixels).max()
 
 
+def test_read_says_how_the_map_was_decided(tmp_path, forest):
+    # The bundled sample is untagged 2:1: its format is the aspect ratio's guess.
+    m, info = envmap.read(forest, with_info=True)
+    assert m.format == "latlong"
+    assert info["decided"]["format"] == "aspect-ratio"
+    m, info = envmap.read(forest, format="latlong", with_info=True)
+    assert info["decided"]["format"] == "option"
+    path = str(tmp_path / "c.exr")
+    envmap.write(envmap.convert(m, to="cube", size=8), path)
+    _, info = envmap.read(path, with_info=True)
+    assert (info["decided"]["format"], info["decided"]["layout"], info["decided"]["grid"]) == ("tag", "tag", "tag")
+    assert envmap.info(path)["decided"]["format"] == "tag"
+    assert isinstance(envmap.read(path), envmap.EnvMap)
+
+
 @pytest.mark.parametrize("convention, to", [("three", "cube"), ("ffmpeg", "cube"), ("blender", "latlong"),
                                             ("unity", "latlong"), ("openexr", "cube")])
 def test_convention_matches_cli(tmp_path, forest, cli, convention, to):
@@ -116,6 +131,10 @@ def test_convention_face_names_and_errors(tmp_path, forest):
     report = envmap.write(m, str(tmp_path / "sky_%.exr"))
     assert [pathlib.Path(f).name for f in report["files"]] == [f"sky_{n}.exr" for n in ("px", "nx", "py", "ny", "pz", "nz")]
     assert envmap.read(str(tmp_path / "sky_%.exr")).convention == "three"
+    info = envmap.info(str(tmp_path / "sky_px.exr"))
+    assert info["convention"] == "three" and info["decided"]["convention"] == "tag"
+    m2, info2 = envmap.read(str(tmp_path / "sky_%.exr"), with_info=True, convention="opengl")
+    assert m2.convention == "opengl" and info2["decided"]["convention"] == "option"
     with pytest.raises(envmap.UsageError, match="convention pbrt defines no cube maps"):
         envmap.convert(m, to="cube", convention="pbrt")
     assert envmap.mode_names("convention")[:2] == ["opengl", "opengl-ktx"]
