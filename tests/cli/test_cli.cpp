@@ -570,3 +570,21 @@ TEST(Cli, OutsideAlphaGivesDiskOutputsTheirCoverage) {
     EXPECT_EQ(cube.code, 2);
     EXPECT_NE(cube.err.find("no outside"), std::string::npos) << cube.err;
 }
+
+// --mips on an OpenEXR output: a tiled mip-mapped file on the cell grid (chosen when --grid is
+// not given), its level count in --json; the node grid is refused.
+TEST(Cli, MipsOnAnExrOutputWriteATiledMipMappedFile) {
+    TempDir dir;
+    const std::string out = dir / "m.exr";
+    const Result r = envmapRun("convert " + q(kSample) + " " + q(out) + " --from latlong --to latlong --size 64 --mips --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["output"]["grid"], "cell");
+    EXPECT_EQ(j["output"]["mip_levels"], 7);  // 64x32 .. 1x1
+    const Result info = envmapRun("info " + q(out) + " --json", dir);
+    ASSERT_EQ(info.code, 0) << info.err;
+    EXPECT_EQ(nlohmann::json::parse(info.out)["grid"], "cell");
+    const Result node = envmapRun("convert " + q(kSample) + " " + q(dir / "n.exr") + " --from latlong --to latlong --size 64 --mips --grid node", dir);
+    EXPECT_EQ(node.code, 2);
+    EXPECT_NE(node.err.find("cell grid"), std::string::npos) << node.err;
+}

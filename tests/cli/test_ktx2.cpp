@@ -277,9 +277,12 @@ TEST(Ktx2, WhatAKtx2CubeCannotHoldIsRefused) {
         EXPECT_EQ(r.code, 2) << args << ": " << r.err;
         EXPECT_FALSE(fs::exists(out)) << args;
     }
-    const Result exr = envmapRun("convert " + q(sample) + " " + q(dir / "o.exr") + " --to cube --size 16 --mips", dir);
-    EXPECT_EQ(exr.code, 2);
-    EXPECT_NE(exr.err.find("--mips"), std::string::npos) << exr.err;
+    // Mip chains go to KTX2, DDS and single OpenEXR files: not to a PNG or one EXR per face.
+    for (const std::string& other : {std::string(dir / "o.png"), std::string(dir / "o_%.exr")}) {
+        const Result r = envmapRun("convert " + q(sample) + " " + q(other) + " --to cube --size 16 --mips", dir);
+        EXPECT_EQ(r.code, 2) << other;
+        EXPECT_NE(r.err.find("--mips"), std::string::npos) << r.err;
+    }
 }
 
 // ktx-parse reads the same structure: format, faces, levels and their sizes, the descriptor,

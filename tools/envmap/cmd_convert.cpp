@@ -100,7 +100,9 @@ void printConvertJson(const std::string& in, const FileInfo& info, const EnvMap&
                    {"pixel_type", wo.packed != PackedFloat::None ? nlohmann::json(std::string(modeName(wo.packed)))
                                   : exr || ktx2 ? nlohmann::json(wo.half ? "half" : "float")
                                                 : nlohmann::json(nullptr)},
-                   {"mip_levels", ktx2 ? nlohmann::json(wo.mips ? mipLevels(dst.faceWidth()) : 1) : nlohmann::json(nullptr)},
+                   {"mip_levels", ktx2 ? nlohmann::json(wo.mips ? mipLevels(dst.faceWidth()) : 1)
+                                  : exr ? nlohmann::json(wo.mips ? wr.mipLevels : 1)
+                                        : nlohmann::json(nullptr)},
                    {"compression", exr ? nlohmann::json(std::string(modeName(wo.compression))) : nlohmann::json(nullptr)}};
     j["filter"] = toString(co.filter);
     j["copied"] = run.stats.copied;

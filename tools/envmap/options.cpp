@@ -167,7 +167,9 @@ std::vector<OptionSpec> outputOptionSpecs() {
         {"half", false, "the same as --pixel-type half"},
         {"compression", true, "EXR compression: none|rle|zips|zip (default)|piz|pxr24|b44|b44a|dwaa|dwab, with a level as zip:9 (zlib 0-9, default 4) or dwaa:45", "C[:L]"},
         {"colorspace", true, "colour space to encode 8/16-bit outputs in (default sRGB)", "CS"},
-        {"mips", false, "KTX2 and DDS outputs: the full mip chain, each texel the solid-angle-weighted mean of its 2x2 children"},
+        {"mips", false, "KTX2, DDS and OpenEXR outputs: the full mip chain, each texel the solid-angle-weighted mean of its "
+                        "2x2 children (OpenEXR: tiled MIPMAP_LEVELS ROUND_DOWN on the cell grid; levels below the smallest "
+                        "map hold its mean)"},
         {"face-names", true, "names that replace the '%' of one file per face: signed (+X..-Z, default) | short (px nx py ny pz nz) | "
                              "long (posx negx ..) | words (right left top bottom front back)", "N"},
     };
@@ -217,8 +219,9 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
             throw Error(Error::Kind::Usage, "--layout has no effect on a KTX2 or DDS output (its cube faces are stored as faces)");
     }
     if (a.has("mips")) {
-        if (!ktx2)
-            throw Error(Error::Kind::Usage, "--mips has no effect on " + path + " (mip chains are written to .ktx2 and .dds outputs)");
+        if (!ktx2 && (!exr || path.find('%') != std::string::npos))
+            throw Error(Error::Kind::Usage, "--mips has no effect on " + path +
+                                                " (mip chains are written to .ktx2, .dds and .exr outputs, one file)");
         wo.mips = true;
     }
     wo.colorspace = a.get("colorspace");
@@ -227,6 +230,9 @@ OutputTarget outputTargetFrom(const Args& a, Format to, const std::string& path)
     const std::string grid = a.get("grid", "auto");
     std::optional<Grid> g;
     if (grid != "auto") g = parseModeOrThrow<Grid>(grid, "--grid");
+    // A mip-mapped OpenEXR file is on the cell grid, whose texels nest (OpenEXR's own envmaps
+    // sample on the node grid, whose texels do not).
+    if (wo.mips && exr && !g) g = Grid::Cell;
     const envmap::OutputTarget r = outputTarget(to, path, layout, g);  // the library decides
     wo.layout = r.layout;
     if (a.has("face-names")) {

@@ -107,8 +107,11 @@ struct WriteOptions {
     // 0-9 (OpenEXR's default 4); DWAA, DWAB: the quantisation level, > 0 (default 45, larger
     // is smaller and lossier). Error(Usage) from a write for other methods or levels.
     double compressionLevel = -1;
-    // KTX2 outputs: the full mip chain (face size a power of two), each level's texel the mean
-    // of its 2 x 2 children weighted by their exact solid angles; else level 0 alone. KTX2
+    // KTX2 and DDS outputs: the full mip chain (face size a power of two), each level's texel
+    // the mean of its 2 x 2 children weighted by their exact solid angles; else level 0 alone.
+    // OpenEXR outputs (one file, a single-image layout, the cell grid): a tiled file of OpenEXR's
+    // MIPMAP_LEVELS, ROUND_DOWN, its levels by the same rule while the map's faces halve and
+    // the map's mean over the sphere below that (io/map_mips.cpp). KTX2
     // stores half (VK_FORMAT_R16G16B16A16_SFLOAT) unless `half` is false and the caller asked
     // for float (R32G32B32A32_SFLOAT).
     bool mips = false;
@@ -139,6 +142,8 @@ struct WriteReport {
     // its texel's brightest channel (texels of at least 2^-14).
     std::int64_t clampedPacked = 0;
     double packedMaxRelError = 0;
+    // A mip-mapped OpenEXR output (WriteOptions::mips): the levels written, level 0 included.
+    int mipLevels = 0;
     // Hidden temporaries of earlier writes of the same files that were killed mid-write
     // (".NAME.tmpPID-N.ext" whose process is gone and that nothing touched for 10 minutes),
     // removed after this write was published.

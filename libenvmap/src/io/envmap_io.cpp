@@ -312,7 +312,8 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
         report.files.push_back(pending[0].name);
         return report;
     }
-    if (options.mips) throw Error(Error::Kind::Usage, quoted(path) + ": mip levels are written to KTX2 and DDS outputs only");
+    if (options.mips && (ext != ".exr" || pattern))
+        throw Error(Error::Kind::Usage, quoted(path) + ": mip levels are written to KTX2, DDS and OpenEXR outputs (one file) only");
     if (options.packed != PackedFloat::None)
         throw Error(Error::Kind::Usage, quoted(path) + ": packed floats (" + std::string(modeName(options.packed)) +
                                             ") are written to KTX2 and DDS outputs only");
@@ -337,6 +338,12 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
                          {"envmap:grid", std::string(toString(map.grid()))}};
     WriteReport report;
     std::vector<io::PendingFile> pending;
+    // A tiled, mip-mapped OpenEXR file: its levels 1, 2, ... (io/map_mips.cpp).
+    std::vector<Image> mipLevels;
+    if (options.mips) {
+        mipLevels = io::exrMipLevels(map, layout, path);
+        report.mipLevels = int(mipLevels.size()) + 1;
+    }
     try {
         if (!pattern) {
             if (ext == ".exr") {
@@ -352,10 +359,13 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
                 rows.channels = map.channels();
                 rows.row = [&map, layout](int y, std::ptrdiff_t& step) { return detail::packedRow(map, layout, y, step); };
                 if (layout == Layout::Single || layout == Layout::VStrip) rows.contiguous = map.storage().data();
+                if (options.mips) rows.mipLevels = &mipLevels;
                 pending.push_back(io::writeTemp(rows, path, options, attrs, report));
             } else {
                 const Image packed = packLayout(map, layout);
-                pending.push_back(io::writeTemp(packed, path, options, attrs, report));
+                io::RowSource rows = io::rowsOf(packed);
+                if (options.mips) rows.mipLevels = &mipLevels;
+                pending.push_back(io::writeTemp(rows, path, options, attrs, report));
             }
         } else {
             const std::vector<std::string> names = separateFaceNames(map.format(), options.faceNaming);

@@ -24,6 +24,7 @@
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
+#include <ImfTiledOutputFile.h>
 #include <Imath/half.h>
 
 #include <ImfIO.h>
@@ -344,8 +345,60 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
     }
 }
 
+namespace {
+
+// The levels of a tiled MIPMAP_LEVELS file: level 0 from the request's pixels (or `rows`), then
+// `levels`, each converted to the file's pixel type whole (halves rounded to nearest even,
+// finite values beyond the half range clamped to +-65504, as the scanline writer does).
+template <class Name>
+void writeMipmapped(Imf::OStream& stream, const Imf::Header& header, const oiio::WriteRequest& r,
+                    const std::vector<Image>& levels, const RowSource* rows, const Name& name, bool& created) {
+    Imf::TiledOutputFile out(stream, header, Imf::globalThreadCount());
+    created = true;
+    if (out.numLevels() != int(levels.size()) + 1)
+        throw std::logic_error("writeExr: " + std::to_string(levels.size() + 1) + " mip levels for a file of " +
+                               std::to_string(out.numLevels()));
+    const bool toHalf = r.type == oiio::PixelType::Half;
+    const std::size_t size = toHalf ? sizeof(half) : sizeof(float);
+    std::vector<char> buffer;
+    for (int l = 0; l < out.numLevels(); ++l) {
+        const int w = out.levelWidth(l), h = out.levelHeight(l);
+        const Image* level = l > 0 ? &levels[std::size_t(l - 1)] : nullptr;
+        if (level && (level->width() != w || level->height() != h || level->channels() != r.channels))
+            throw std::logic_error("writeExr: mip level " + std::to_string(l) + " is not " + std::to_string(w) + "x" +
+                                   std::to_string(h));
+        const std::size_t px = size * std::size_t(r.channels), row = px * std::size_t(w);
+        buffer.resize(row * std::size_t(h));
+        for (int y = 0; y < h; ++y) {
+            std::ptrdiff_t step = r.channels;
+            const float* s = level ? level->at(0, y)
+                             : r.pixels ? static_cast<const float*>(r.pixels) + std::ptrdiff_t(y) * w * r.channels
+                                        : rows->row(y, step);
+            char* d = buffer.data() + row * std::size_t(y);
+            for (int x = 0; x < w; ++x, s += step)
+                for (int c = 0; c < r.channels; ++c) {
+                    const float v = s[c];
+                    if (toHalf) {
+                        const half hv(std::isfinite(v) && std::abs(v) > 65504.0f ? std::copysign(65504.0f, v) : v);
+                        std::memcpy(d, &hv, sizeof hv);
+                    } else {
+                        std::memcpy(d, &v, sizeof v);
+                    }
+                    d += size;
+                }
+        }
+        Imf::FrameBuffer fb;
+        for (int c = 0; c < r.channels; ++c)
+            fb.insert(name(c), Imf::Slice(toHalf ? Imf::HALF : Imf::FLOAT, buffer.data() + size * std::size_t(c), px, row));
+        out.setFrameBuffer(fb);
+        out.writeTiles(0, out.numXTiles(l) - 1, 0, out.numYTiles(l) - 1, l);
+    }
+}
+
+}  // namespace
+
 oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& options, std::string& error,
-                          const RowSource* rows) {
+                          const RowSource* rows, const std::vector<Image>* mipLevels) {
     bool created = false;
     FdOStream stream(r.fd, r.name);
     try {
@@ -367,7 +420,10 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
             else
                 header.dwaCompressionLevel() = float(options.compressionLevel);
         }
-        header.setType(Imf::SCANLINEIMAGE);
+        header.setType(mipLevels ? Imf::TILEDIMAGE : Imf::SCANLINEIMAGE);
+        // Mip-mapped files are tiled (OpenEXR's mip levels live in tiled files only), in the
+        // 64 x 64 tiles maketx writes for texture caches.
+        if (mipLevels) header.setTileDescription(Imf::TileDescription(64, 64, Imf::MIPMAP_LEVELS, Imf::ROUND_DOWN));
         // OpenEXR's channel names (Technical Introduction, "Channel Names"): Y for grey, Y and A
         // for grey and alpha, else R, G, B, A. (OpenImageIO names two channels R, G, which
         // OpenEXR's readers take for red and green.)
@@ -403,6 +459,14 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
         std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
         Imf::addCapDate(header, date);
 
+        if (mipLevels) {
+            writeMipmapped(stream, header, r, *mipLevels, rows, name, created);
+            if (stream.error()) {
+                error = std::strerror(stream.error());
+                return oiio::WriteStage::Finish;
+            }
+            return oiio::WriteStage::Done;
+        }
         Imf::OutputFile out(stream, header, Imf::globalThreadCount());
         created = true;
         // OpenEXR's writer converts no pixel types: halves are made here (round to nearest even),

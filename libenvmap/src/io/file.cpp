@@ -847,7 +847,8 @@ PendingFile writeTemp(const RowSource& image, const std::string& path, const Wri
     request.wroteFd = &wroteFd;
     oiio::WriteStage stage = oiio::WriteStage::Done;
     try {
-        stage = exr ? writeExr(request, options, error, byRows ? &image : nullptr) : module->write(temp, request, error);
+        stage = exr ? writeExr(request, options, error, byRows ? &image : nullptr, image.mipLevels)
+                    : module->write(temp, request, error);
         // A writer without an I/O proxy wrote the file by its name, unchecked: it must read back.
         if (stage == oiio::WriteStage::Done && !wroteFd) {
             std::vector<float> scratch;

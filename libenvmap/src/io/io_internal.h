@@ -41,8 +41,9 @@ bool readExr(const std::string& path, oiio::Header& header, const oiio::Allocate
 // compression and its level (WriteOptions). The pixels are request.pixels, or where that is
 // null `rows` (converted to the file's pixel type a block of rows at a time).
 struct RowSource;
+// `mipLevels` (RowSource::mipLevels): a tiled file of those levels after level 0.
 oiio::WriteStage writeExr(const oiio::WriteRequest& request, const WriteOptions& options, std::string& error,
-                          const RowSource* rows = nullptr);
+                          const RowSource* rows = nullptr, const std::vector<Image>* mipLevels = nullptr);
 
 // readImage with OpenEXR's thread count (ReadOptions::threads) and the part of a multi-part
 // OpenEXR file (ReadOptions::part).
@@ -64,6 +65,10 @@ struct RowSource {
     int width = 0, height = 0, channels = 0;
     std::function<const float*(int y, std::ptrdiff_t& step)> row;
     const float* contiguous = nullptr;
+    // OpenEXR outputs: mip levels 1, 2, ... of the image, written with it as a tiled file of
+    // OpenEXR's MIPMAP_LEVELS, ROUND_DOWN (level l is max(1, floor(size / 2^l)) on each axis;
+    // every level OpenEXR's rule gives must be here). Null: one level, scanlines.
+    const std::vector<Image>* mipLevels = nullptr;
 };
 RowSource rowsOf(const Image& image);
 
@@ -78,6 +83,14 @@ inline PendingFile writeTemp(const Image& image, const std::string& path, const 
 // Writes `bytes` (an encoded file) to a temporary sibling of `path`, every write checked; on
 // failure the temporary is removed and Error(Output) thrown.
 PendingFile writeBytesTemp(const std::vector<unsigned char>& bytes, const std::string& path, WriteReport& report);
+
+// The mip levels 1, 2, ... of `map` packed in `layout` for a tiled OpenEXR file (io/map_mips.cpp):
+// while the map's faces halve, each level's texel the mean of its 2 x 2 children weighted by
+// their exact solid angles (Mapping::texelSolidAngle); the levels OpenEXR's ROUND_DOWN rule
+// continues with below the smallest map (a lat-long of 2 x 1, a cube of 1 x 1 faces) hold the
+// map's mean over the sphere. Error(Usage) unless the map is on the cell grid with face sizes
+// that halve down to that smallest map (powers of two).
+std::vector<Image> exrMipLevels(const EnvMap& map, Layout layout, const std::string& path);
 
 // One level of a cube map for the texture containers: [face][(y * n + x) * 4 + channel], RGBA
 // (grey replicated, alpha 1 where the map has none).
