@@ -651,3 +651,22 @@ TEST(Exr, TheDisplayWindowIsTheImage) {
         EXPECT_NE(std::string(e.what()).find("lies outside the display window"), std::string::npos) << e.what();
     }
 }
+
+// A header attribute whose declared size passes the end of the file (a fuzzer's find: OpenEXR
+// 3.1 allocates such a string before reading it) is an input error naming the attribute, not
+// gigabytes of memory.
+TEST(ExrRead, AnAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesIt) {
+    TempDir dir;
+    std::ifstream in(ENVMAP_SOURCE_DIR "/tests/data/regress/read_envmap-exr-string-attribute-size.bin", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 1u);
+    const std::string path = dir / "big.exr";
+    std::ofstream(path, std::ios::binary) << bytes.substr(1);  // the fuzzer's selector byte off
+    try {
+        (void)readImage(path);
+        FAIL() << "read";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Input);
+        EXPECT_NE(std::string(e.what()).find("claims"), std::string::npos) << e.what();
+    }
+}

@@ -199,11 +199,67 @@ bool isOpenExr(const std::string& path) {
     return f.read(reinterpret_cast<char*>(m), 4) && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01;
 }
 
+namespace {
+
+// Walks the headers of an OpenEXR file ("OpenEXR File Layout": the magic number and version,
+// then per part a list of attributes, each a name, a type name, an int32 size and that many
+// bytes, ended by an empty name; a multi-part file ends its list of headers with one more empty
+// name) and returns "" when every attribute's size fits within the file, else what does not.
+// OpenEXR 3.1 allocates a string attribute of the size the file declares before reading it
+// (TypedAttribute<std::string>::readValueFrom), so a few corrupt bytes would make it ask for
+// gigabytes; this refuses such files first.
+std::string headerSizesProblem(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    f.seekg(0, std::ios::end);
+    const std::streamoff fileSize = f.tellg();
+    f.seekg(0);
+    unsigned char start[8];
+    if (!f.read(reinterpret_cast<char*>(start), 8)) return "";  // OpenEXR says what is wrong
+    const std::uint32_t version = std::uint32_t(start[4]) | std::uint32_t(start[5]) << 8 | std::uint32_t(start[6]) << 16 |
+                                  std::uint32_t(start[7]) << 24;
+    const bool multiPart = version & 0x1000;
+    auto readName = [&](std::string& name) {
+        name.clear();
+        for (char ch; f.get(ch);) {
+            if (ch == '\0') return true;
+            if (name.size() >= 255) return false;
+            name += ch;
+        }
+        return false;
+    };
+    std::string name, type;
+    for (int part = 0; part < 1 << 16; ++part) {
+        for (;;) {
+            if (!readName(name)) return "";  // truncated: OpenEXR reports it
+            if (name.empty()) break;         // the end of this header
+            if (!readName(type)) return "";
+            unsigned char b[4];
+            if (!f.read(reinterpret_cast<char*>(b), 4)) return "";
+            const std::int32_t size = std::int32_t(std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 |
+                                                   std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24);
+            const std::streamoff left = fileSize - f.tellg();
+            if (size < 0 || size > left)
+                return "attribute '" + name + "' (" + type + ") claims " + std::to_string(size) + " bytes where the file has " +
+                       std::to_string(left) + " left";
+            f.seekg(size, std::ios::cur);
+        }
+        if (!multiPart) return "";
+        if (f.peek() == 0) return "";  // the empty header that ends a multi-part file's headers
+    }
+    return "";
+}
+
+}  // namespace
+
 bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& allocate, int threads, bool& opened,
              std::string& error, const std::string& wantedPart) {
     opened = false;
     try {
         Imf::setGlobalThreadCount(poolSize(threads));
+        if (const std::string problem = headerSizesProblem(path); !problem.empty()) {
+            error = "a corrupt header: " + problem;
+            return false;
+        }
         Imf::MultiPartInputFile file(path.c_str());
         opened = true;
         const int partIndex = choosePart(file, path, wantedPart, h.notes);
