@@ -588,3 +588,26 @@ TEST(Cli, MipsOnAnExrOutputWriteATiledMipMappedFile) {
     EXPECT_EQ(node.code, 2);
     EXPECT_NE(node.err.find("cell grid"), std::string::npos) << node.err;
 }
+
+// --exposure and --tone are one thing in convert and bake: a bake written to PNG with them is
+// the same bake written to EXR, then converted to PNG with them (a copy: same format, size and
+// grid); on an HDR output they are usage errors, before anything is baked.
+TEST(Cli, BakeAppliesExposureAndToneAsConvertDoes) {
+    TempDir dir;
+    const std::string room = ENVMAP_SOURCE_DIR "/data/scenes/room/room.obj";
+    const std::string tone = " --exposure -1.5 --tone aces";
+    ASSERT_EQ(envmapRun("bake " + q(room) + " " + q(dir / "b.png") + " --at 0,1,0 --size 8 --method embree" + tone, dir).code, 0);
+    ASSERT_EQ(envmapRun("bake " + q(room) + " " + q(dir / "b.exr") + " --at 0,1,0 --size 8 --method embree --grid cell", dir).code, 0);
+    ASSERT_EQ(envmapRun("convert " + q(dir / "b.exr") + " " + q(dir / "c.png") + " --to cube --size 8" + tone, dir).code, 0);
+    const Image baked = readImage(dir / "b.png"), converted = readImage(dir / "c.png");
+    ASSERT_EQ(baked.width(), converted.width());
+    EXPECT_EQ(baked.pixels(), converted.pixels());
+    const Image plain = [&] {
+        EXPECT_EQ(envmapRun("bake " + q(room) + " " + q(dir / "p.png") + " --at 0,1,0 --size 8 --method embree", dir).code, 0);
+        return readImage(dir / "p.png");
+    }();
+    EXPECT_NE(plain.pixels(), baked.pixels());  // the options did something
+    const Result hdr = envmapRun("bake " + q(room) + " " + q(dir / "h.exr") + " --at 0,1,0 --size 8 --method embree" + tone, dir);
+    EXPECT_EQ(hdr.code, 2);
+    EXPECT_NE(hdr.err.find("--exposure"), std::string::npos) << hdr.err;
+}

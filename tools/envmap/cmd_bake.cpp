@@ -54,6 +54,7 @@ std::vector<OptionSpec> spec() {
     };
     s.push_back(memoryOptionSpec());
     for (auto& o : outputOptionSpecs()) s.push_back(o);
+    for (auto& o : toneOptionSpecs()) s.push_back(o);
     return s;
 }
 
@@ -290,8 +291,17 @@ Written writeBaked(const Args& a, const EnvMap& cube, Format to, Grid outGrid, i
         co.threads = threads;
         w.converted = convert(cube, co, &w.stats);
     }
-    w.report = writeEnvMap(to != Format::Cube ? w.converted : cube, out, wo);
-    warnWriteReport(w.report, quiet);
+    // Exposure and tone curve for outputs that clip to [0, 1], as convert and preview apply them.
+    const ToneOptions tone = toneOptionsFrom(a, out);
+    const EnvMap& baked = to != Format::Cube ? w.converted : cube;
+    if (tone.active()) {
+        EnvMap toned = baked;
+        toneMap(toned.storage(), tone.exposure, tone.tone);
+        w.report = writeEnvMap(toned, out, wo);
+    } else {
+        w.report = writeEnvMap(baked, out, wo);
+    }
+    warnWriteReport(w.report, quiet, kClipHint);
     return w;
 }
 
@@ -377,6 +387,7 @@ int cmdBake(const std::vector<std::string>& argv) {
     BakeOptions bo = bakeOptionsFrom(a);
     const Format to = a.has("to") ? parseFormatOrThrow(a.get("to"), "--to") : Format::Cube;
     const OutputTarget target = outputTargetFrom(a, to, out);
+    (void)toneOptionsFrom(a, out);  // its usage errors before the scene is baked
     const WriteOptions& wo = target.write;
     const Grid outGrid = target.grid;
     // A cube is baked directly on its output grid; other formats are converted from a cell-grid cube.

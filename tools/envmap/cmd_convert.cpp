@@ -37,12 +37,11 @@ std::vector<OptionSpec> spec() {
         {"nan", true, "NaN/Inf source texels: repair (default, counted and set to 0) | keep | error", "P"},
         {"device", true, "cpu (default) | gpu (headless OpenGL 4.5) | auto (gpu if a context can be made, else cpu)", "D"},
         {"threads", true, "worker threads (default 0 = all cores); output is identical for any count", "N"},
-        {"exposure", true, "8-bit outputs (PNG, JPEG...): exposure in stops before the encode (default 0)", "EV"},
-        {"tone", true, "8-bit outputs: tone curve clamp (default: the values as they are) | reinhard | aces", "T"},
         {"json", false, "print the result as JSON on stdout"},
         {"quiet", false, "no progress bar or warnings"},
         {"help", false, "this text"},
     };
+    for (auto& o : toneOptionSpecs()) s.push_back(o);
     s.push_back(memoryOptionSpec());
     for (auto& o : outputOptionSpecs()) s.push_back(o);
     for (auto& o : readOptionSpecs()) s.push_back(o);
@@ -153,13 +152,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     ConvertOptions co = convertOptionsFrom(a);
     const OutputTarget target = outputTargetFrom(a, co.to, out);
     // Exposure and tone curve, as preview applies them, for outputs that clip to [0, 1].
-    const std::string outExt = extensionOf(out);
-    const bool clipsToUnit = !(outExt == ".exr" || outExt == ".hdr" || outExt == ".tif" || outExt == ".tiff" ||
-                               isTextureContainer(out) || outExt == ".fits");
-    refuseUnless(a, clipsToUnit, {"exposure", "tone"}, "on " + out + " (it stores HDR values as they are)");
-    const double exposure = a.getDouble("exposure", 0.0);
-    if (!std::isfinite(exposure)) throw Error(Error::Kind::Usage, "--exposure must be a finite number of stops");
-    const ToneCurve tone = a.has("tone") ? parseModeOrThrow<ToneCurve>(a.get("tone"), "--tone") : ToneCurve::Clamp;
+    const ToneOptions tone = toneOptionsFrom(a, out);
     WriteOptions wo = target.write;
     co.grid = target.grid;
     checkOutput(out, wo);  // before the input is read and resampled
@@ -196,7 +189,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
     } else {
         dst = convert(src, co, &run.stats);
     }
-    if (exposure != 0.0 || tone != ToneCurve::Clamp) toneMap(dst.storage(), exposure, tone);
+    if (tone.active()) toneMap(dst.storage(), tone.exposure, tone.tone);
     run.convert = clock.lap();
     // The CLI counts what the library's per-tap repair does not need to.
     ConvertStats& stats = run.stats;
@@ -229,7 +222,7 @@ int cmdConvert(const std::vector<std::string>& argv) {
         }
         warn(std::to_string(stats.nonFiniteSource) + " NaN/Inf values in " + in + what, quiet);
     }
-    warnWriteReport(rest, quiet, "--exposure or --tone reinhard|aces keeps them");
+    warnWriteReport(rest, quiet, kClipHint);
 
     if (json) printConvertJson(in, info, src, dst, co, wo, wr, run);
     else if (!quiet)

@@ -157,6 +157,25 @@ Mat3d rotationOrMatrixFrom(const Args& a) {
 
 Mat3d rotationFrom(const Args& a) { return rotationOrMatrixFrom(a) * mirrorFrom(a); }
 
+std::vector<OptionSpec> toneOptionSpecs() {
+    return {
+        {"exposure", true, "8-bit outputs (PNG, JPEG...): exposure in stops before the encode (default 0)", "EV"},
+        {"tone", true, "8-bit outputs: tone curve clamp (default: the values as they are) | reinhard | aces", "T"},
+    };
+}
+
+ToneOptions toneOptionsFrom(const Args& a, const std::string& out) {
+    const std::string ext = extensionOf(out);
+    const bool clipsToUnit =
+        !(ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff" || isTextureContainer(out) || ext == ".fits");
+    refuseUnless(a, clipsToUnit, {"exposure", "tone"}, "on " + out + " (it stores HDR values as they are)");
+    ToneOptions t;
+    t.exposure = a.getDouble("exposure", 0.0);
+    if (!std::isfinite(t.exposure)) throw Error(Error::Kind::Usage, "--exposure must be a finite number of stops");
+    if (a.has("tone")) t.tone = parseModeOrThrow<ToneCurve>(a.get("tone"), "--tone");
+    return t;
+}
+
 std::vector<OptionSpec> outputOptionSpecs() {
     return {
         {"layout", true, "output layout (default: exr for cubes in .exr, hcross otherwise; sidebyside)", "L"},

@@ -5,6 +5,7 @@
 
 #include <envmap/convert.h>
 #include <envmap/io.h>
+#include <envmap/preview.h>
 
 namespace envmap::cli {
 
@@ -24,6 +25,19 @@ std::string decidedText(const FileInfo& info, const EnvMap& map, const ReadOptio
 // The warning for a format guessed from the aspect ratio (no option, tag or attribute), naming
 // --from and --in-layout; nothing otherwise.
 void warnIfGuessed(const std::string& path, const FileInfo& info, const EnvMap& map, bool quiet);
+
+// --exposure EV and --tone CURVE for outputs that clip to [0, 1] (8-bit and 16-bit integer
+// files: PNG, JPEG...), as preview applies them; usage errors on HDR outputs, which store the
+// values as they are. The same in convert and bake.
+struct ToneOptions {
+    double exposure = 0.0;
+    ToneCurve tone = ToneCurve::Clamp;
+    bool active() const { return exposure != 0.0 || tone != ToneCurve::Clamp; }
+};
+std::vector<OptionSpec> toneOptionSpecs();
+ToneOptions toneOptionsFrom(const Args& a, const std::string& out);
+// The hint for an 8-bit write that clipped HDR values.
+inline constexpr const char* kClipHint = "--exposure or --tone reinhard|aces keeps them";
 
 // --rotate yaw,pitch,roll (degrees) or --matrix m00,m01,...,m22 (row-major)
 std::vector<OptionSpec> rotationOptionSpecs();
