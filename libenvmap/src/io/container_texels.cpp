@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <vector>
 
 namespace envmap::io {
 
@@ -132,6 +134,42 @@ void decodeTexel(ContainerTexel type, const unsigned char* in, float* rgba) {
         case ContainerTexel::B10G11R11: packed::decodeB10G11R11(get32(in), rgba); return;
         case ContainerTexel::E5B9G9R9: packed::decodeE5B9G9R9(get32(in), rgba); return;
     }
+}
+
+void containerHeader(oiio::Header& header, const char* fileFormat, std::uint32_t width, std::uint32_t height,
+                     std::uint32_t faces, ContainerTexel type) {
+    header.fileFormat = fileFormat;
+    header.width = int(width);
+    header.height = int(height * faces);
+    header.pixelType = texelTypeName(type);
+    header.compression = "none";
+    header.channelNames = texelChannels(type) == 4 ? std::vector<std::string>{"R", "G", "B", "A"}
+                                                   : std::vector<std::string>{"R", "G", "B"};
+    if (faces == 6) header.strings = {{"envmap:format", "cube"}, {"envmap:layout", "vstrip"}, {"envmap:grid", "cell"}};
+}
+
+bool readContainerRows(std::istream& in, ContainerTexel type, std::uint32_t width, std::uint32_t height,
+                       std::uint32_t faces, int channels, float* out,
+                       const std::function<std::uint64_t(std::uint32_t face, std::uint32_t y)>& rowOffset, bool flipRows,
+                       std::string& error) {
+    const std::size_t texel = std::size_t(texelBytes(type));
+    std::vector<unsigned char> row(std::size_t(width) * texel);
+    float rgba[4];
+    for (std::uint32_t f = 0; f < faces; ++f)
+        for (std::uint32_t y = 0; y < height; ++y) {
+            in.seekg(std::streamoff(rowOffset(f, y)));
+            if (!in.read(reinterpret_cast<char*>(row.data()), std::streamsize(row.size()))) {
+                error = "the file ends inside level 0";
+                return false;
+            }
+            const std::uint32_t outY = f * height + (flipRows ? height - 1 - y : y);
+            float* d = out + std::size_t(outY) * width * std::size_t(channels);
+            for (std::uint32_t x = 0; x < width; ++x, d += channels) {
+                decodeTexel(type, &row[std::size_t(x) * texel], rgba);
+                std::copy_n(rgba, channels, d);
+            }
+        }
+    return true;
 }
 
 }  // namespace envmap::io

@@ -180,36 +180,17 @@ bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate
         return false;
     }
 
-    header.fileFormat = "dds";
-    header.width = int(width);
-    header.height = int(height * faces);
-    header.pixelType = texelTypeName(*type);
-    header.compression = "none";
-    header.channelNames = texelChannels(*type) == 4 ? std::vector<std::string>{"R", "G", "B", "A"}
-                                                    : std::vector<std::string>{"R", "G", "B"};
-    if (cube) header.strings = {{"envmap:format", "cube"}, {"envmap:layout", "vstrip"}, {"envmap:grid", "cell"}};
+    containerHeader(header, "dds", width, height, faces, *type);
     if (arraySize > 1)
         header.notes.push_back("an array of " + std::to_string(arraySize) + (cube ? " cube maps" : " textures") +
                                ": the first read");
     int channels = 0;
     float* out = allocate(header, channels);
     if (!out) return true;
-    std::vector<unsigned char> row(std::size_t(width) * texel);
-    float rgba[4];
-    for (std::uint32_t f = 0; f < faces; ++f)
-        for (std::uint32_t y = 0; y < height; ++y) {
-            in.seekg(std::streamoff(dataStart + f * chain + std::uint64_t(y) * width * texel));
-            if (!in.read(reinterpret_cast<char*>(row.data()), std::streamsize(row.size()))) {
-                error = "the file ends inside level 0";
-                return false;
-            }
-            float* d = out + (std::size_t(f) * height + y) * width * std::size_t(channels);
-            for (std::uint32_t x = 0; x < width; ++x, d += channels) {
-                decodeTexel(*type, &row[std::size_t(x) * texel], rgba);
-                std::copy_n(rgba, channels, d);
-            }
-        }
-    return true;
+    return readContainerRows(
+        in, *type, width, height, faces, channels, out,
+        [&](std::uint32_t f, std::uint32_t y) { return dataStart + f * chain + std::uint64_t(y) * width * texel; }, false,
+        error);
 }
 
 }  // namespace envmap::io

@@ -7,7 +7,9 @@
 #include "oiio/api.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <istream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -133,6 +135,15 @@ void decodeTexel(ContainerTexel type, const unsigned char* in, float* rgba);
 // vstrip, grid cell, or a 2D texture as its image. They follow oiio::Api::read. readDds returns
 // false with `handled` false for a DDS whose texel format is not one of those above (block
 // compressed and 8-bit ones), for the OpenImageIO module to read.
+// What the two readers share: the header of the image they make, and level 0 read row by row
+// (row y of face f at rowOffset(f, y) in the file, stored as image row f * height + y, or
+// f * height + height - 1 - y with `flipRows`), decoded to the first `channels` of RGBA.
+void containerHeader(oiio::Header& header, const char* fileFormat, std::uint32_t width, std::uint32_t height,
+                     std::uint32_t faces, ContainerTexel type);
+bool readContainerRows(std::istream& in, ContainerTexel type, std::uint32_t width, std::uint32_t height,
+                       std::uint32_t faces, int channels, float* out,
+                       const std::function<std::uint64_t(std::uint32_t face, std::uint32_t y)>& rowOffset, bool flipRows,
+                       std::string& error);
 bool isKtx2(const std::string& path);
 bool isDds(const std::string& path);
 bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,

@@ -291,38 +291,17 @@ bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocat
             }
     }
 
-    header.fileFormat = "ktx2";
-    header.width = int(width);
-    header.height = int(height * faces);
-    header.pixelType = texelTypeName(*type);
-    header.compression = "none";
-    header.channelNames = texelChannels(*type) == 4 ? std::vector<std::string>{"R", "G", "B", "A"}
-                                                    : std::vector<std::string>{"R", "G", "B"};
-    if (faces == 6) {
-        header.strings = {{"envmap:format", "cube"}, {"envmap:layout", "vstrip"}, {"envmap:grid", "cell"}};
-        if (rowsUp) header.notes.push_back("KTXorientation says rows go up; cube faces are read as stored (KTX and Vulkan's face table)");
-    }
+    containerHeader(header, "ktx2", width, height, faces, *type);
+    if (faces == 6 && rowsUp)
+        header.notes.push_back("KTXorientation says rows go up; cube faces are read as stored (KTX and Vulkan's face table)");
     if (layers > 1) header.notes.push_back("an array of " + std::to_string(layers) + " layers: layer 0 read");
     int channels = 0;
     float* out = allocate(header, channels);
     if (!out) return true;
-    std::vector<unsigned char> row(std::size_t(width) * texel);
-    float rgba[4];
-    for (std::uint32_t f = 0; f < faces; ++f)
-        for (std::uint32_t y = 0; y < height; ++y) {
-            in.seekg(std::streamoff(offset + (std::uint64_t(f) * height + y) * width * texel));
-            if (!in.read(reinterpret_cast<char*>(row.data()), std::streamsize(row.size()))) {
-                error = "the file ends inside level 0";
-                return false;
-            }
-            const std::uint32_t outY = f * height + (faces == 1 && rowsUp ? height - 1 - y : y);
-            float* d = out + std::size_t(outY) * width * std::size_t(channels);
-            for (std::uint32_t x = 0; x < width; ++x, d += channels) {
-                decodeTexel(*type, &row[std::size_t(x) * texel], rgba);
-                std::copy_n(rgba, channels, d);
-            }
-        }
-    return true;
+    return readContainerRows(
+        in, *type, width, height, faces, channels, out,
+        [&](std::uint32_t f, std::uint32_t y) { return offset + (std::uint64_t(f) * height + y) * width * texel; },
+        faces == 1 && rowsUp, error);
 }
 
 }  // namespace envmap::io
