@@ -652,21 +652,37 @@ TEST(Exr, TheDisplayWindowIsTheImage) {
     }
 }
 
-// A header attribute whose declared size passes the end of the file (a fuzzer's find: OpenEXR
-// 3.1 allocates such a string before reading it) is an input error naming the attribute, not
-// gigabytes of memory.
-TEST(ExrRead, AnAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesIt) {
-    TempDir dir;
-    std::ifstream in(ENVMAP_SOURCE_DIR "/tests/data/regress/read_envmap-exr-string-attribute-size.bin", std::ios::binary);
+// Headers whose declared sizes pass the end of the file (a fuzzer's finds: OpenEXR 3.1 allocates
+// a string attribute, libpng a text chunk, of its declared size before reading it) are input
+// errors naming what claims too much, not gigabytes of memory.
+namespace {
+std::string regressInput(const char* name) {
+    std::ifstream in(std::string(ENVMAP_SOURCE_DIR "/tests/data/regress/") + name, std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    ASSERT_GT(bytes.size(), 1u);
-    const std::string path = dir / "big.exr";
-    std::ofstream(path, std::ios::binary) << bytes.substr(1);  // the fuzzer's selector byte off
-    try {
-        (void)readImage(path);
-        FAIL() << "read";
-    } catch (const Error& e) {
-        EXPECT_EQ(e.kind(), Error::Kind::Input);
-        EXPECT_NE(std::string(e.what()).find("claims"), std::string::npos) << e.what();
+    return bytes.empty() ? bytes : bytes.substr(1);  // the fuzzer's selector byte off
+}
+}  // namespace
+
+TEST(CorruptHeaders, SizesPastTheEndOfTheFileAreRefusedBeforeTheDecoderAllocates) {
+    TempDir dir;
+    const struct {
+        const char* input;
+        const char* file;
+        const char* says;
+    } cases[] = {{"read_envmap-exr-string-attribute-size.bin", "big.exr", "claims"},
+                 {"read_envmap-png-text-chunk-length.bin", "big.png", "chunk 'tEXt' claims"}};
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.input);
+        const std::string bytes = regressInput(c.input);
+        ASSERT_GT(bytes.size(), 8u);
+        const std::string path = dir / c.file;
+        std::ofstream(path, std::ios::binary) << bytes;
+        try {
+            (void)readImage(path);
+            ADD_FAILURE() << "read";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), Error::Kind::Input);
+            EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+        }
     }
 }

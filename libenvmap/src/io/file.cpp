@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <filesystem>
@@ -107,6 +108,31 @@ std::string formatWord(const std::string& path) {
     return e;
 }
 
+// PNG's chunks ("PNG Specification", 5.3: a 4-byte big-endian length, a type, the data and a
+// CRC) walked to IEND: "" when every chunk's length fits within the file, else what does not.
+// libpng allocates a text chunk of its declared length before reading it (png_read_info), so a
+// few corrupt bytes would make it ask for gigabytes; such files are refused first.
+std::string pngChunksProblem(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    unsigned char sig[8];
+    if (!f.read(reinterpret_cast<char*>(sig), 8) || std::memcmp(sig, kSignature, 8) != 0) return "";
+    f.seekg(0, std::ios::end);
+    const std::streamoff size = f.tellg();
+    f.seekg(8);
+    for (unsigned char c[8]; f.read(reinterpret_cast<char*>(c), 8);) {
+        const std::uint32_t length = std::uint32_t(c[0]) << 24 | std::uint32_t(c[1]) << 16 | std::uint32_t(c[2]) << 8 | c[3];
+        const std::string type(reinterpret_cast<const char*>(c + 4), 4);
+        const std::streamoff left = size - f.tellg();
+        if (std::streamoff(length) + 4 > left)
+            return "the PNG chunk '" + type + "' claims " + std::to_string(length) + " bytes where the file has " +
+                   std::to_string(std::max<std::streamoff>(left - 4, 0)) + " left";
+        if (type == "IEND") return "";
+        f.seekg(std::streamoff(length) + 4, std::ios::cur);
+    }
+    return "";
+}
+
 // Reads a file's header and, if `allocate` asks for them, its pixels, through OpenEXR or the
 // OpenImageIO module. Every failure is Error(Input) naming the file and the reason (or
 // Error(Unsupported) when a file that is not OpenEXR meets a missing module).
@@ -140,8 +166,11 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
         if (handled) container = "DDS file";
         else h = {};
     }
-    if (!exr && !container)
+    if (!exr && !container) {
+        if (const std::string problem = pngChunksProblem(path); !problem.empty())
+            throw Error(Error::Kind::Input, quoted(path) + ": a corrupt PNG file: " + problem);
         ok = oiio::module("reading " + quoted(path) + " (" + formatWord(path) + " file)").read(path, h, allocate, opened, error);
+    }
     if (ok) return h;
     if (container)
         throw Error(Error::Kind::Input, quoted(path) + ": " + (opened ? "cannot read this " : "not a readable ") +
