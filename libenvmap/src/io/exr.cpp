@@ -24,6 +24,7 @@
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
+#include <ImfTiledOutputFile.h>
 #include <Imath/half.h>
 
 #include <ImfIO.h>
@@ -198,11 +199,67 @@ bool isOpenExr(const std::string& path) {
     return f.read(reinterpret_cast<char*>(m), 4) && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01;
 }
 
+namespace {
+
+// Walks the headers of an OpenEXR file ("OpenEXR File Layout": the magic number and version,
+// then per part a list of attributes, each a name, a type name, an int32 size and that many
+// bytes, ended by an empty name; a multi-part file ends its list of headers with one more empty
+// name) and returns "" when every attribute's size fits within the file, else what does not.
+// OpenEXR 3.1 allocates a string attribute of the size the file declares before reading it
+// (TypedAttribute<std::string>::readValueFrom), so a few corrupt bytes would make it ask for
+// gigabytes; this refuses such files first.
+std::string headerSizesProblem(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    f.seekg(0, std::ios::end);
+    const std::streamoff fileSize = f.tellg();
+    f.seekg(0);
+    unsigned char start[8];
+    if (!f.read(reinterpret_cast<char*>(start), 8)) return "";  // OpenEXR says what is wrong
+    const std::uint32_t version = std::uint32_t(start[4]) | std::uint32_t(start[5]) << 8 | std::uint32_t(start[6]) << 16 |
+                                  std::uint32_t(start[7]) << 24;
+    const bool multiPart = version & 0x1000;
+    auto readName = [&](std::string& name) {
+        name.clear();
+        for (char ch; f.get(ch);) {
+            if (ch == '\0') return true;
+            if (name.size() >= 255) return false;
+            name += ch;
+        }
+        return false;
+    };
+    std::string name, type;
+    for (int part = 0; part < 1 << 16; ++part) {
+        for (;;) {
+            if (!readName(name)) return "";  // truncated: OpenEXR reports it
+            if (name.empty()) break;         // the end of this header
+            if (!readName(type)) return "";
+            unsigned char b[4];
+            if (!f.read(reinterpret_cast<char*>(b), 4)) return "";
+            const std::int32_t size = std::int32_t(std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 |
+                                                   std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24);
+            const std::streamoff left = fileSize - f.tellg();
+            if (size < 0 || size > left)
+                return "attribute '" + name + "' (" + type + ") claims " + std::to_string(size) + " bytes where the file has " +
+                       std::to_string(left) + " left";
+            f.seekg(size, std::ios::cur);
+        }
+        if (!multiPart) return "";
+        if (f.peek() == 0) return "";  // the empty header that ends a multi-part file's headers
+    }
+    return "";
+}
+
+}  // namespace
+
 bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& allocate, int threads, bool& opened,
              std::string& error, const std::string& wantedPart) {
     opened = false;
     try {
         Imf::setGlobalThreadCount(poolSize(threads));
+        if (const std::string problem = headerSizesProblem(path); !problem.empty()) {
+            error = "a corrupt header: " + problem;
+            return false;
+        }
         Imf::MultiPartInputFile file(path.c_str());
         opened = true;
         const int partIndex = choosePart(file, path, wantedPart, h.notes);
@@ -344,8 +401,60 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
     }
 }
 
+namespace {
+
+// The levels of a tiled MIPMAP_LEVELS file: level 0 from the request's pixels (or `rows`), then
+// `levels`, each converted to the file's pixel type whole (halves rounded to nearest even,
+// finite values beyond the half range clamped to +-65504, as the scanline writer does).
+template <class Name>
+void writeMipmapped(Imf::OStream& stream, const Imf::Header& header, const oiio::WriteRequest& r,
+                    const std::vector<Image>& levels, const RowSource* rows, const Name& name, bool& created) {
+    Imf::TiledOutputFile out(stream, header, Imf::globalThreadCount());
+    created = true;
+    if (out.numLevels() != int(levels.size()) + 1)
+        throw std::logic_error("writeExr: " + std::to_string(levels.size() + 1) + " mip levels for a file of " +
+                               std::to_string(out.numLevels()));
+    const bool toHalf = r.type == oiio::PixelType::Half;
+    const std::size_t size = toHalf ? sizeof(half) : sizeof(float);
+    std::vector<char> buffer;
+    for (int l = 0; l < out.numLevels(); ++l) {
+        const int w = out.levelWidth(l), h = out.levelHeight(l);
+        const Image* level = l > 0 ? &levels[std::size_t(l - 1)] : nullptr;
+        if (level && (level->width() != w || level->height() != h || level->channels() != r.channels))
+            throw std::logic_error("writeExr: mip level " + std::to_string(l) + " is not " + std::to_string(w) + "x" +
+                                   std::to_string(h));
+        const std::size_t px = size * std::size_t(r.channels), row = px * std::size_t(w);
+        buffer.resize(row * std::size_t(h));
+        for (int y = 0; y < h; ++y) {
+            std::ptrdiff_t step = r.channels;
+            const float* s = level ? level->at(0, y)
+                             : r.pixels ? static_cast<const float*>(r.pixels) + std::ptrdiff_t(y) * w * r.channels
+                                        : rows->row(y, step);
+            char* d = buffer.data() + row * std::size_t(y);
+            for (int x = 0; x < w; ++x, s += step)
+                for (int c = 0; c < r.channels; ++c) {
+                    const float v = s[c];
+                    if (toHalf) {
+                        const half hv(std::isfinite(v) && std::abs(v) > 65504.0f ? std::copysign(65504.0f, v) : v);
+                        std::memcpy(d, &hv, sizeof hv);
+                    } else {
+                        std::memcpy(d, &v, sizeof v);
+                    }
+                    d += size;
+                }
+        }
+        Imf::FrameBuffer fb;
+        for (int c = 0; c < r.channels; ++c)
+            fb.insert(name(c), Imf::Slice(toHalf ? Imf::HALF : Imf::FLOAT, buffer.data() + size * std::size_t(c), px, row));
+        out.setFrameBuffer(fb);
+        out.writeTiles(0, out.numXTiles(l) - 1, 0, out.numYTiles(l) - 1, l);
+    }
+}
+
+}  // namespace
+
 oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& options, std::string& error,
-                          const RowSource* rows) {
+                          const RowSource* rows, const std::vector<Image>* mipLevels) {
     bool created = false;
     FdOStream stream(r.fd, r.name);
     try {
@@ -367,7 +476,10 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
             else
                 header.dwaCompressionLevel() = float(options.compressionLevel);
         }
-        header.setType(Imf::SCANLINEIMAGE);
+        header.setType(mipLevels ? Imf::TILEDIMAGE : Imf::SCANLINEIMAGE);
+        // Mip-mapped files are tiled (OpenEXR's mip levels live in tiled files only), in the
+        // 64 x 64 tiles maketx writes for texture caches.
+        if (mipLevels) header.setTileDescription(Imf::TileDescription(64, 64, Imf::MIPMAP_LEVELS, Imf::ROUND_DOWN));
         // OpenEXR's channel names (Technical Introduction, "Channel Names"): Y for grey, Y and A
         // for grey and alpha, else R, G, B, A. (OpenImageIO names two channels R, G, which
         // OpenEXR's readers take for red and green.)
@@ -403,6 +515,14 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
         std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
         Imf::addCapDate(header, date);
 
+        if (mipLevels) {
+            writeMipmapped(stream, header, r, *mipLevels, rows, name, created);
+            if (stream.error()) {
+                error = std::strerror(stream.error());
+                return oiio::WriteStage::Finish;
+            }
+            return oiio::WriteStage::Done;
+        }
         Imf::OutputFile out(stream, header, Imf::globalThreadCount());
         created = true;
         // OpenEXR's writer converts no pixel types: halves are made here (round to nearest even),

@@ -7,7 +7,9 @@
 #include "oiio/api.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <istream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,8 +43,9 @@ bool readExr(const std::string& path, oiio::Header& header, const oiio::Allocate
 // compression and its level (WriteOptions). The pixels are request.pixels, or where that is
 // null `rows` (converted to the file's pixel type a block of rows at a time).
 struct RowSource;
+// `mipLevels` (RowSource::mipLevels): a tiled file of those levels after level 0.
 oiio::WriteStage writeExr(const oiio::WriteRequest& request, const WriteOptions& options, std::string& error,
-                          const RowSource* rows = nullptr);
+                          const RowSource* rows = nullptr, const std::vector<Image>* mipLevels = nullptr);
 
 // readImage with OpenEXR's thread count (ReadOptions::threads) and the part of a multi-part
 // OpenEXR file (ReadOptions::part).
@@ -64,6 +67,10 @@ struct RowSource {
     int width = 0, height = 0, channels = 0;
     std::function<const float*(int y, std::ptrdiff_t& step)> row;
     const float* contiguous = nullptr;
+    // OpenEXR outputs: mip levels 1, 2, ... of the image, written with it as a tiled file of
+    // OpenEXR's MIPMAP_LEVELS, ROUND_DOWN (level l is max(1, floor(size / 2^l)) on each axis;
+    // every level OpenEXR's rule gives must be here). Null: one level, scanlines.
+    const std::vector<Image>* mipLevels = nullptr;
 };
 RowSource rowsOf(const Image& image);
 
@@ -78,6 +85,14 @@ inline PendingFile writeTemp(const Image& image, const std::string& path, const 
 // Writes `bytes` (an encoded file) to a temporary sibling of `path`, every write checked; on
 // failure the temporary is removed and Error(Output) thrown.
 PendingFile writeBytesTemp(const std::vector<unsigned char>& bytes, const std::string& path, WriteReport& report);
+
+// The mip levels 1, 2, ... of `map` packed in `layout` for a tiled OpenEXR file (io/map_mips.cpp):
+// while the map's faces halve, each level's texel the mean of its 2 x 2 children weighted by
+// their exact solid angles (Mapping::texelSolidAngle); the levels OpenEXR's ROUND_DOWN rule
+// continues with below the smallest map (a lat-long of 2 x 1, a cube of 1 x 1 faces) hold the
+// map's mean over the sphere. Error(Usage) unless the map is on the cell grid with face sizes
+// that halve down to that smallest map (powers of two).
+std::vector<Image> exrMipLevels(const EnvMap& map, Layout layout, const std::string& path);
 
 // One level of a cube map for the texture containers: [face][(y * n + x) * 4 + channel], RGBA
 // (grey replicated, alpha 1 where the map has none).
@@ -120,6 +135,15 @@ void decodeTexel(ContainerTexel type, const unsigned char* in, float* rgba);
 // vstrip, grid cell, or a 2D texture as its image. They follow oiio::Api::read. readDds returns
 // false with `handled` false for a DDS whose texel format is not one of those above (block
 // compressed and 8-bit ones), for the OpenImageIO module to read.
+// What the two readers share: the header of the image they make, and level 0 read row by row
+// (row y of face f at rowOffset(f, y) in the file, stored as image row f * height + y, or
+// f * height + height - 1 - y with `flipRows`), decoded to the first `channels` of RGBA.
+void containerHeader(oiio::Header& header, const char* fileFormat, std::uint32_t width, std::uint32_t height,
+                     std::uint32_t faces, ContainerTexel type);
+bool readContainerRows(std::istream& in, ContainerTexel type, std::uint32_t width, std::uint32_t height,
+                       std::uint32_t faces, int channels, float* out,
+                       const std::function<std::uint64_t(std::uint32_t face, std::uint32_t y)>& rowOffset, bool flipRows,
+                       std::string& error);
 bool isKtx2(const std::string& path);
 bool isDds(const std::string& path);
 bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
