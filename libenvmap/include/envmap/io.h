@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -158,6 +159,20 @@ ENVMAP_API OutputTarget outputTarget(Format format, const std::string& path, Lay
 // Writes an environment map atomically. Layout::Auto is outputTarget's layout for the map's
 // format and grid; Layout::Separate needs a '%' in the path.
 ENVMAP_API WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options = {});
+
+// The mip chain of a cell-grid cube map: level 0 is `cube`, each texel of level l + 1 the mean
+// of its 2 x 2 children at level l weighted by their exact solid angles, so that every level
+// keeps the map's integral over each of its texels (a constant map stays constant). `levels`
+// 0: while the face size is even (a power of two: down to 1 x 1). Error(Usage) for other maps
+// or more levels than the face size halves to. What KTX2 and DDS outputs write with `mips`.
+ENVMAP_API std::vector<EnvMap> cubeMipPyramid(const EnvMap& cube, int levels = 0);
+
+// Writes a cube map whose mip levels are given, level by level (`levels[l]` a cell-grid cube
+// with faces of levels[0]'s size >> l: the prefiltered chains of ibl.h), to a .ktx2 or .dds
+// file, atomically, with `options.half` as for writeEnvMap. Error(Usage) for other extensions
+// (a mip-mapped OpenEXR file is not written) or levels that do not form a chain.
+ENVMAP_API WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string& path,
+                                         const WriteOptions& options = {});
 
 // Throws the Error a write of `path` with `options` would, for what is known before the pixels:
 // no image writer for the extension, a folder that does not exist or that this process cannot

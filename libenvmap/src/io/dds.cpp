@@ -25,13 +25,11 @@ constexpr std::uint32_t kDxgiR32G32B32A32Float = 2, kDxgiR16G16B16A16Float = 10;
 
 }  // namespace
 
-std::vector<unsigned char> encodeDds(const EnvMap& map, const std::string& path, const WriteOptions& options,
+std::vector<unsigned char> encodeDds(const std::vector<CubeLevel>& chain, int n, const WriteOptions& options,
                                      WriteReport& report) {
-    const int levels = cubeMipLevels(map, path, options.mips);
-    const int n = map.faceWidth();
+    const int levels = int(chain.size());
     const bool half = options.half;
     const std::uint32_t texelBytes = half ? 8 : 16;
-    const std::vector<CubeLevel> chain = cubeMipChain(map, levels);
 
     std::vector<unsigned char> b;
     auto u32 = [&](std::uint32_t v) {

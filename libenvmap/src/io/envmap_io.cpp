@@ -299,18 +299,38 @@ OutputTarget outputTarget(Format format, const std::string& path, Layout layout,
     return t;
 }
 
+namespace {
+
+// A KTX2 or DDS file of a cube's levels (chain[0] has n0 x n0 faces), written atomically.
+WriteReport writeTextureContainer(const std::vector<io::CubeLevel>& chain, int n0, const std::string& path,
+                                  const WriteOptions& options) {
+    WriteReport report;
+    std::vector<io::PendingFile> pending{io::writeBytesTemp(
+        extension(path) == ".ktx2" ? io::encodeKtx2(chain, n0, options, report) : io::encodeDds(chain, n0, options, report),
+        path, report)};
+    io::commit(pending, &report);
+    report.files.push_back(pending[0].name);
+    return report;
+}
+
+}  // namespace
+
+WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string& path, const WriteOptions& options) {
+    const std::string ext = extension(path);
+    if (ext != ".ktx2" && ext != ".dds")
+        throw Error(Error::Kind::Usage, quoted(path) + ": a cube map with its own mip levels is written to .ktx2 or .dds "
+                                                       "(mip-mapped OpenEXR is not written)");
+    const std::vector<io::CubeLevel> chain = io::cubeLevelsOf(levels, path);
+    return writeTextureContainer(chain, levels[0].faceWidth(), path, options);
+}
+
 WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options) {
     if (map.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": the map to write is empty");
     const bool pattern = path.find('%') != std::string::npos;
     const std::string ext = extension(path);
     if ((ext == ".ktx2" || ext == ".dds") && !pattern) {  // containers of their own: six faces and their mips
-        WriteReport report;
-        std::vector<io::PendingFile> pending{io::writeBytesTemp(
-            ext == ".ktx2" ? io::encodeKtx2(map, path, options, report) : io::encodeDds(map, path, options, report), path,
-            report)};
-        io::commit(pending, &report);
-        report.files.push_back(pending[0].name);
-        return report;
+        const std::vector<io::CubeLevel> chain = io::cubeMipChain(map, io::cubeMipLevels(map, path, options.mips));
+        return writeTextureContainer(chain, map.faceWidth(), path, options);
     }
     if (options.mips) throw Error(Error::Kind::Usage, quoted(path) + ": mip levels are written to KTX2 and DDS outputs only");
     Layout layout = options.layout;

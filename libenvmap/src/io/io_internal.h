@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -85,14 +86,18 @@ using CubeLevel = std::vector<std::vector<float>>;
 // The levels to write: 1, or with `mips` the full chain (Error(Usage) unless the face size is
 // a power of two); Error(Usage) for maps other than cell-grid cubes (io/cube_mips.cpp).
 int cubeMipLevels(const EnvMap& map, const std::string& path, bool mips);
-// Levels 0 .. levels - 1, each the solid-angle-weighted 2 x 2 reduction of the one before.
+// Levels 0 .. levels - 1, each the solid-angle-weighted 2 x 2 reduction of the one before
+// (cubeMipPyramid, io.h), as RGBA.
 std::vector<CubeLevel> cubeMipChain(const EnvMap& map, int levels);
+// A chain given level by level (writeCubeMipChain, io.h) as RGBA: Error(Usage) unless every
+// level is a cell-grid cube with the channels of level 0 and faces half the size of the one above.
+std::vector<CubeLevel> cubeLevelsOf(std::span<const EnvMap> levels, const std::string& path);
 
-// The DDS file (DX10 header) of a cube map (io/dds.cpp); Error(Usage) for other maps.
-std::vector<unsigned char> encodeDds(const EnvMap& map, const std::string& path, const WriteOptions& options,
+// The DDS file (DX10 header) of a cube map's levels (io/dds.cpp): `chain[0]` has n0 x n0 faces.
+std::vector<unsigned char> encodeDds(const std::vector<CubeLevel>& chain, int n0, const WriteOptions& options,
                                      WriteReport& report);
-// The KTX 2.0 file of a cube map (io/ktx2.cpp); Error(Usage) for other maps.
-std::vector<unsigned char> encodeKtx2(const EnvMap& map, const std::string& path, const WriteOptions& options,
+// The KTX 2.0 file of a cube map's levels (io/ktx2.cpp).
+std::vector<unsigned char> encodeKtx2(const std::vector<CubeLevel>& chain, int n0, const WriteOptions& options,
                                       WriteReport& report);
 
 // Renames every pending file into place, in order. If a rename fails, the temporaries not

@@ -8,7 +8,8 @@
 // Vulkan "Cube Map Face Selection"), which is what a loader that uploads the rows as they
 // come expects ("KTXorientation" "rd": s to the right, t down).
 //
-// Mip levels (WriteOptions::mips) come from cubeMipChain (io/cube_mips.cpp).
+// Mip levels come from cubeMipChain (WriteOptions::mips, io/cube_mips.cpp) or are given level by
+// level (writeCubeMipChain: the prefiltered chains of src/ibl/).
 #include "io/io_internal.h"
 
 #include "envmap/error.h"
@@ -62,14 +63,11 @@ void keyValue(Bytes& b, const std::string& key, const std::string& value) {
 
 }  // namespace
 
-std::vector<unsigned char> encodeKtx2(const EnvMap& map, const std::string& path, const WriteOptions& options,
+std::vector<unsigned char> encodeKtx2(const std::vector<CubeLevel>& chain, int n0, const WriteOptions& options,
                                       WriteReport& report) {
-    const int n0 = map.faceWidth();
-    const int levels = cubeMipLevels(map, path, options.mips);
+    const int levels = int(chain.size());
     const bool half = options.half;
     const std::uint32_t typeSize = half ? 2 : 4, texelBytes = 4 * typeSize;
-
-    const std::vector<CubeLevel> chain = cubeMipChain(map, levels);
 
     Bytes b;
     static const unsigned char kIdentifier[12] = {0xAB, 0x4B, 0x54, 0x58, 0x20, 0x32, 0x30, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A};
