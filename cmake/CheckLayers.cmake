@@ -1,6 +1,6 @@
 # Layer rules of libenvmap (docs/architecture.md), checked on the #include lines:
 #   * infrastructure (libenvmap/src/gl/, libenvmap/src/embree/) includes no feature:
-#     nothing from src/bake/, src/preview/, src/convert/ (features include infrastructure,
+#     nothing from src/bake/, src/preview/, src/convert/, src/ibl/ (features include infrastructure,
 #     never the reverse);
 #   * the math layer (libenvmap/include/envmap/mapping/) includes only mapping/ headers, GLM,
 #     the standard library and the generated export macro (envmap/export.h);
@@ -30,7 +30,7 @@ foreach(f IN LISTS infra)
   file(RELATIVE_PATH rel "${ROOT}" "${f}")
   envmap_includes("${f}" lines)
   foreach(l IN LISTS lines)
-    if(l MATCHES "#[ \t]*include[ \t]*[\"<](bake|preview|convert)/")
+    if(l MATCHES "#[ \t]*include[ \t]*[\"<](bake|preview|convert|ibl)/")
       list(APPEND broken "${rel}: infrastructure includes a feature: ${l}")
     endif()
   endforeach()
@@ -57,7 +57,7 @@ set(data)
 foreach(n IN LISTS dataFiles)
   list(APPEND data "${ROOT}/libenvmap/include/envmap/${n}.h" "${ROOT}/libenvmap/src/${n}.cpp")
 endforeach()
-set(upper "envmap/(sampler|convert|analyze|io|bake|scene|preview|gpu|plot)\\.h")
+set(upper "envmap/(sampler|convert|analyze|io|bake|scene|preview|gpu|plot|ibl)\\.h")
 function(envmap_forbid files pattern rule)
   foreach(f IN LISTS files)
     if(NOT EXISTS "${f}")
@@ -75,10 +75,10 @@ function(envmap_forbid files pattern rule)
 endfunction()
 envmap_forbid("${data}" "${upper}" "the data layer includes an upper layer")
 envmap_forbid("${ROOT}/libenvmap/include/envmap/sampler.h;${ROOT}/libenvmap/src/sampler.cpp"
-              "envmap/(convert|analyze|io|bake|scene|preview|gpu|plot)\\.h" "the sampler includes an upper layer")
+              "envmap/(convert|analyze|io|bake|scene|preview|gpu|plot|ibl)\\.h" "the sampler includes an upper layer")
 file(GLOB_RECURSE public "${ROOT}/libenvmap/include/*.h")
 envmap_forbid("${public}" "(OpenImageIO|OpenEXR|Imath|OpenColorIO|EGL|GL|embree3)/" "a public header includes a dependency")
-envmap_forbid("${public}" "(gl|embree|io|bake|preview|convert)/" "a public header includes the library's sources")
+envmap_forbid("${public}" "(gl|embree|io|bake|preview|convert|ibl)/" "a public header includes the library's sources")
 file(GLOB_RECURSE lib "${ROOT}/libenvmap/*.h" "${ROOT}/libenvmap/*.cpp")
 envmap_forbid("${lib}" "(\\.\\./)*(tools|tests|bench|support)/" "the library includes the tools, tests or benchmarks")
 # OpenImageIO only in its module (src/oiio/module.cpp, loaded on first use): the library

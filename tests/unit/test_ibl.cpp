@@ -1,0 +1,448 @@
+// Prefiltered image-based lighting (envmap/ibl.h): the white furnace at every roughness and
+// for irradiance and SH, SH of known functions against their analytic coefficients, the
+// exact lobe of one bright texel against GGX, the fast chain against the exact one, seams
+// at every level, a small bright sun (no fireflies, no energy lost), the DFG table against
+// an independent quadrature, and the mip-mapped KTX2 file of a chain.
+#include "support/analytic_env.h"
+#include "support/cli_run.h"
+
+#include "ibl/ibl_internal.h"
+
+#include <envmap/formats.h>
+#include <envmap/ibl.h>
+#include <envmap/io.h>
+#include <envmap/mapping/cube.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+using namespace envmap;
+
+namespace {
+
+EnvMap constantMap(Format f, int size, float value) {
+    EnvMap m(f, size, 3);
+    std::fill(m.storage().pixels().begin(), m.storage().pixels().end(), value);
+    return m;
+}
+
+// Largest |texel / value - 1| over every channel of a map.
+double maxRelativeDeviation(const EnvMap& m, double value) {
+    double worst = 0;
+    for (float v : m.storage().pixels()) worst = std::max(worst, std::abs(v / value - 1.0));
+    return worst;
+}
+
+// ∫ channel `k` over the sphere with the exact texel solid angles of a cell-grid cube.
+double integral(const EnvMap& cube, int k = 0) {
+    const int n = cube.faceWidth();
+    double s = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) s += cube.face(f).at(x, y)[k] * cube::texelSolidAngle(Grid::Cell, n, x, y);
+    return s;
+}
+
+// Seams: the RMS difference between each face's edge texels and the texel on the adjacent
+// face beyond the edge, over the RMS difference between the edge texels and their inward
+// neighbours (the same step inside the face). A face edge the reconstruction or the
+// prefilter breaks makes the first much larger than the second.
+double seamRatio(const EnvMap& cube) {
+    const int n = cube.faceWidth();
+    double across = 0, inside = 0;
+    int count = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int e = 0; e < 4; ++e)
+            for (int i = 0; i < n; ++i) {
+                const int x = e == 0 ? 0 : e == 1 ? n - 1 : i, y = e == 2 ? 0 : e == 3 ? n - 1 : i;
+                const int ix = e == 0 ? 1 : e == 1 ? n - 2 : x, iy = e == 2 ? 1 : e == 3 ? n - 2 : y;
+                // The texel centre one texel beyond the edge, on the face plane continued.
+                const double u = (x + 0.5 + (e == 0 ? -1 : e == 1 ? 1 : 0)) / n;
+                const double v = (y + 0.5 + (e == 2 ? -1 : e == 3 ? 1 : 0)) / n;
+                const FaceUV<double> p = cube::toFace(cube::toCubePoint(f, u, v));
+                const int gx = std::clamp(int(p.u * n), 0, n - 1), gy = std::clamp(int(p.v * n), 0, n - 1);
+                const float* a = cube.face(f).at(x, y);
+                const float* b = cube.face(p.face).at(gx, gy);
+                const float* c = cube.face(f).at(ix, iy);
+                for (int k = 0; k < 3; ++k) {
+                    across += double(a[k] - b[k]) * double(a[k] - b[k]);
+                    inside += double(a[k] - c[k]) * double(a[k] - c[k]);
+                }
+                ++count;
+            }
+    return std::sqrt(across / std::max(inside, 1e-300));
+}
+
+// The RMS of each interior texel minus the mean of its four neighbours, over the RMS of the
+// map: how rough a map is from texel to texel (a firefly is a texel far from its neighbours).
+double roughnessOfTexels(const EnvMap& cube) {
+    const int n = cube.faceWidth();
+    double lap = 0, sum = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int y = 1; y + 1 < n; ++y)
+            for (int x = 1; x + 1 < n; ++x)
+                for (int k = 0; k < 3; ++k) {
+                    const auto v = [&](int i, int j) { return double(cube.face(f).at(i, j)[k]); };
+                    const double d = v(x, y) - 0.25 * (v(x - 1, y) + v(x + 1, y) + v(x, y - 1) + v(x, y + 1));
+                    lap += d * d;
+                    sum += v(x, y) * v(x, y);
+                }
+    return std::sqrt(lap / std::max(sum, 1e-300));
+}
+
+// ∫ D(h) (n.l)+ dl over texel (x, y) of face f of an n x n cube, by a 16 x 16 rule on the
+// cube's solid-angle density scaled to the exact solid angle.
+double lobeOverTexel(double alpha, const Vec3d& nrm, int f, int x, int y, int n) {
+    const int k = 16;
+    double w = 0, density = 0;
+    for (int j = 0; j < k; ++j)
+        for (int i = 0; i < k; ++i) {
+            const double u = (x + (i + 0.5) / k) / n, v = (y + (j + 0.5) / k) / n;
+            const double rho = cube::Mapping::solidAngleDensity(u, v);
+            w += rho * ibl::lobeWeight(alpha, glm::dot(nrm, cube::toDirection(f, u, v)));
+            density += rho;
+        }
+    return w / density * cube::texelSolidAngle(Grid::Cell, n, x, y);
+}
+
+SpecularOptions smallChain(PrefilterMethod method) {
+    SpecularOptions o;
+    o.size = 32;
+    o.levels = 4;  // roughness 0, 1/3, 2/3, 1 on faces of 32, 16, 8, 4
+    o.method = method;
+    return o;
+}
+
+}  // namespace
+
+// ---- white furnace ------------------------------------------------------------------------
+
+TEST(Ibl, WhiteFurnaceSpecularEveryLevelBothMethods) {
+    const EnvMap src = constantMap(Format::LatLong, 128, 0.7f);
+    for (PrefilterMethod method : {PrefilterMethod::Exact, PrefilterMethod::Importance}) {
+        const SpecularChain chain = prefilterSpecular(src, smallChain(method));
+        ASSERT_EQ(chain.levels.size(), 4u);
+        for (std::size_t l = 0; l < chain.levels.size(); ++l)
+            EXPECT_LT(maxRelativeDeviation(chain.levels[l], 0.7), 5e-4)
+                << modeName(method) << " level " << l << " roughness " << chain.info[l].roughness;
+    }
+}
+
+TEST(Ibl, WhiteFurnaceIrradianceExactAndFromShEveryFormat) {
+    IrradianceOptions o;
+    o.size = 16;
+    o.sourceSize = 16;
+    EXPECT_LT(maxRelativeDeviation(irradianceCube(constantMap(Format::Cube, 16, 2.5f), o), 2.5), 5e-4);
+    for (Format f : kAllFormats) {
+        const EnvMap src = constantMap(f, 128, 2.5f);
+        EXPECT_LT(maxRelativeDeviation(irradianceCubeFromSh(projectSh(src), 16), 2.5), 5e-4) << toString(f);
+    }
+}
+
+// ---- spherical harmonics ------------------------------------------------------------------
+
+TEST(Ibl, ShOfConstantIsExactToRounding) {
+    // Every other coefficient vanishes by the cube's symmetries (mirror texels have equal solid
+    // angles; x^2, y^2, z^2 sum alike), L00 = L sqrt(4 pi): only rounding remains.
+    const ShCoefficients sh = projectSh(constantMap(Format::Cube, 64, 1.0f));
+    EXPECT_NEAR(sh.c[0].x, std::sqrt(4.0 * kPi<double>), 1e-12);
+    for (int i = 1; i < 9; ++i) EXPECT_NEAR(sh.c[std::size_t(i)].y, 0.0, 1e-12) << i;
+    // And the solid angles of every format add up to 4 pi to rounding.
+    for (Format f : kAllFormats)
+        EXPECT_NEAR(projectSh(constantMap(f, 64, 1.0f)).c[0].x, std::sqrt(4.0 * kPi<double>), 1e-11) << toString(f);
+}
+
+TEST(Ibl, ShOfCosineLobeAgainstAnalyticCoefficients) {
+    // L = max(0, z): L00 = sqrt(pi) / 2, L10 = sqrt(pi / 3), L20 = sqrt(5 pi) / 8, the others 0
+    // (odd in x or y). The projection is a midpoint rule over texels (the kink z = 0 lies on
+    // texel edges): its error falls as 1 / n^2, which the two sizes check.
+    auto lobeMap = [](int n) {
+        EnvMap m(Format::Cube, n, 3);
+        for (int f = 0; f < 6; ++f)
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const Vec3d d = cube::toDirection(f, (x + 0.5) / n, (y + 0.5) / n);
+                    std::fill_n(m.face(f).at(x, y), 3, float(std::max(0.0, d.z)));
+                }
+        return m;
+    };
+    const double truth[9] = {std::sqrt(kPi<double>) / 2, 0, std::sqrt(kPi<double> / 3), 0, 0, 0,
+                             std::sqrt(5 * kPi<double>) / 8, 0, 0};
+    double err[2] = {0, 0};
+    const int sizes[2] = {128, 256};
+    for (int s = 0; s < 2; ++s) {
+        const ShCoefficients sh = projectSh(lobeMap(sizes[s]));
+        for (int i = 0; i < 9; ++i) {
+            err[s] = std::max(err[s], std::abs(sh.c[std::size_t(i)].x - truth[i]));
+            // Odd coefficients cancel by symmetry, to rounding.
+            if (truth[i] == 0) {
+                EXPECT_NEAR(sh.c[std::size_t(i)].x, 0.0, 1e-7) << i;
+            }
+        }
+    }
+    EXPECT_LT(err[1], 2e-5);
+    EXPECT_NEAR(err[0] / err[1], 4.0, 0.5);  // second order: halving the texels quarters the error
+}
+
+TEST(Ibl, ShIrradianceMatchesExactIrradianceForSmoothMaps) {
+    // A smooth map (degree <= 2 polynomial of the direction) lies in the span of the nine
+    // functions: SH irradiance is then exact up to the quadratures.
+    const AnalyticEnv env;
+    const EnvMap src = makeAnalytic(Format::LatLong, 256, env);
+    IrradianceOptions o;
+    o.size = 16;
+    o.sourceSize = 32;
+    const EnvMap exact = irradianceCube(src, o);
+    const EnvMap fromSh = irradianceCubeFromSh(projectSh(src), 16);
+    EXPECT_LT(relativeRmse(fromSh, exact), 2e-3);
+    // Windowing flattens the bands: less like the truth, never negative for a positive map.
+    const EnvMap hann = irradianceCubeFromSh(windowSh(projectSh(src), ShWindow::Hann), 16);
+    EXPECT_GT(relativeRmse(hann, exact), relativeRmse(fromSh, exact));
+    const std::array<double, 3> w = shWindowFactors(ShWindow::Lanczos);
+    EXPECT_NEAR(w[1], std::sin(kPi<double> / 3) / (kPi<double> / 3), 1e-15);
+}
+
+// ---- specular -----------------------------------------------------------------------------
+
+TEST(Ibl, ExactLobeOfOneBrightTexelIsTheGgxLobe) {
+    const int n = 32;
+    EnvMap src(Format::Cube, n, 3);
+    const int bx = 13, by = 18;  // a texel of +Z off its centre
+    std::fill_n(src.face(cube::PosZ).at(bx, by), 3, 1000.0f);
+    const Vec3d d0 = cube::toDirection(cube::PosZ, (bx + 0.5) / n, (by + 0.5) / n);
+    const SpecularChain chain = prefilterSpecular(src, smallChain(PrefilterMethod::Exact));
+    for (std::size_t l = 1; l < chain.levels.size(); ++l) {
+        const SpecularLevel& s = chain.info[l];
+        // The kept lobe's energy: the normaliser every texel divides by.
+        const double kept = ibl::lobeEnergy(s.alpha, s.cutoffAngle);
+        const EnvMap& m = chain.levels[l];
+        const int size = m.faceWidth();
+        double worst = 0, peak = 0;
+        int compared = 0;
+        for (int f = 0; f < 6; ++f)
+            for (int y = 0; y < size; ++y)
+                for (int x = 0; x < size; ++x) {
+                    const Vec3d nrm = cube::toDirection(f, (x + 0.5) / size, (y + 0.5) / size);
+                    const double c = glm::dot(nrm, d0);
+                    if (c <= std::cos(s.cutoffAngle)) continue;
+                    const double expected = 1000.0 * lobeOverTexel(s.alpha, nrm, cube::PosZ, bx, by, n) / kept;
+                    peak = std::max(peak, expected);
+                    if (expected < 1e-2 * peak) continue;
+                    worst = std::max(worst, std::abs(m.face(f).at(x, y)[0] / expected - 1.0));
+                    ++compared;
+                }
+        EXPECT_GT(compared, 4) << "level " << l;
+        EXPECT_LT(worst, 0.02) << "level " << l << " alpha " << s.alpha;
+        EXPECT_GT(s.droppedEnergy, 0.0);
+        EXPECT_LT(s.droppedEnergy, 1.01e-3);
+    }
+}
+
+TEST(Ibl, LobeEnergyAndCutoff) {
+    // alpha = 1: D = 1 / pi, ∫ (n.l)+ / pi dl = 1.
+    EXPECT_NEAR(ibl::lobeEnergy(1.0, kPi<double> / 2), 1.0, 1e-12);
+    // alpha -> 0: ∫ D (n.h) dh = 1, dl = 4 (n.h) dh, n.l = 2 (n.h)^2 - 1 -> 4, less
+    // 8 E[sin^2 theta_h] ~ 8 alpha^2 ln(1 / alpha^2) (GGX's tail).
+    EXPECT_NEAR(ibl::lobeEnergy(1e-3, kPi<double> / 2), 4.0 - 8e-6 * std::log(1e6), 2e-5);
+    EXPECT_NEAR(ibl::lobeEnergy(1e-4, kPi<double> / 2), 4.0 - 8e-8 * std::log(1e8), 3e-7);
+    for (double alpha : {0.01, 0.1, 0.5}) {
+        const double theta = ibl::lobeCutoffAngle(alpha, 1e-2);
+        EXPECT_NEAR(1.0 - ibl::lobeEnergy(alpha, theta) / ibl::lobeEnergy(alpha, kPi<double> / 2), 1e-2, 1e-9) << alpha;
+    }
+}
+
+TEST(Ibl, FastAgainstExactWithinStatedBounds) {
+    // Relative RMSE of filtered importance sampling (lod bias 1) against the exact sum, per
+    // level, on the smooth analytic map with a 3-degree lobe, with 64 and 256 samples (the
+    // rough levels take more: SpecularLevel::samples). Bounds: measured (docs/ibl.md) plus
+    // a margin.
+    AnalyticEnv env;
+    env.lobePeak = 50.0;
+    const EnvMap src = makeAnalytic(Format::LatLong, 256, env);
+    const SpecularChain exact = prefilterSpecular(src, smallChain(PrefilterMethod::Exact));
+    SpecularOptions o = smallChain(PrefilterMethod::Importance);
+    o.samples = 64;
+    const SpecularChain fast = prefilterSpecular(src, o);
+    o.samples = 256;
+    const SpecularChain fast256 = prefilterSpecular(src, o);
+    EXPECT_EQ(relativeRmse(fast.levels[0], exact.levels[0]), 0.0);  // the mirror level is the same resampling
+    for (std::size_t l = 1; l < exact.levels.size(); ++l) {
+        const double e64 = relativeRmse(fast.levels[l], exact.levels[l]);
+        const double e256 = relativeRmse(fast256.levels[l], exact.levels[l]);
+        EXPECT_LT(e64, 0.01) << "level " << l;
+        EXPECT_LT(e256, 0.008) << "level " << l;
+        EXPECT_LE(e256, e64) << "level " << l;  // equal where the lobe's width raised both counts
+    }
+}
+
+TEST(Ibl, SeamsContinuousAtEveryLevel) {
+    AnalyticEnv env;
+    env.lobePeak = 20.0;
+    env.lobeWidthDeg = 10.0;
+    env.lobeDir = glm::normalize(Vec3d(1, 1, 1));  // on a cube corner: three faces share it
+    const EnvMap src = makeAnalytic(Format::LatLong, 256, env);
+    for (PrefilterMethod method : {PrefilterMethod::Exact, PrefilterMethod::Importance}) {
+        const SpecularChain chain = prefilterSpecular(src, smallChain(method));
+        for (std::size_t l = 0; l < chain.levels.size(); ++l)
+            EXPECT_LT(seamRatio(chain.levels[l]), 2.0) << modeName(method) << " level " << l;
+    }
+    IrradianceOptions io;
+    EXPECT_LT(seamRatio(irradianceCube(src, io)), 2.0);
+}
+
+TEST(Ibl, SmallBrightSunKeepsEnergyWithoutFireflies) {
+    // A 0.5-degree sun of radiance 1e5 over a sky of 1: its energy goes into the texel of a
+    // 1024-wide lat-long that holds its direction.
+    EnvMap src = constantMap(Format::LatLong, 1024, 1.0f);
+    const Vec3d sun = glm::normalize(Vec3d(0.4, 0.6, -0.7));
+    const FaceUV<double> p = directionToFace(Format::LatLong, sun);
+    const int sx = int(p.u * 1024), sy = int(p.v * 512);
+    const double sunOmega = 2 * kPi<double> * (1 - std::cos(0.25 * kPi<double> / 180));
+    const double texel = latlong::Mapping::texelSolidAngle(Grid::Cell, 1024, sx, sy);
+    std::fill_n(src.face(0).at(sx, sy), 3, float(1.0 + 1e5 * sunOmega / texel));
+    const SpecularChain exact = prefilterSpecular(src, smallChain(PrefilterMethod::Exact));
+    SpecularOptions o = smallChain(PrefilterMethod::Importance);
+    o.samples = 256;
+    const SpecularChain fast = prefilterSpecular(src, o);
+    const double total = integral(exact.levels[0]);
+    EXPECT_NEAR(total, 4 * kPi<double> + 1e5 * sunOmega, 1e-4 * total);
+    for (std::size_t l = 1; l < exact.levels.size(); ++l) {
+        // Energy: the convolution's kernel depends on n.l only and is normalised, so it keeps
+        // the integral; the exact one to its cutoff and the output's quadrature, the fast one
+        // to its sampling (measured: 2.7% more at roughness 1 on 4 x 4 faces).
+        EXPECT_NEAR(integral(exact.levels[l]) / total, 1.0, 2e-3) << "exact level " << l;
+        EXPECT_NEAR(integral(fast.levels[l]) / total, 1.0, 0.035) << "fast level " << l;
+        // Fireflies: texel-to-texel roughness of the fast chain no worse than 1.5 x the exact one's.
+        EXPECT_LT(roughnessOfTexels(fast.levels[l]), 1.5 * roughnessOfTexels(exact.levels[l]) + 1e-6) << "level " << l;
+        // A point-like source is the hard case of filtered importance sampling: measured 0.045
+        // to 0.09 at 256 samples (docs/ibl.md).
+        EXPECT_LT(relativeRmse(fast.levels[l], exact.levels[l]), 0.15) << "level " << l;
+    }
+}
+
+TEST(Ibl, SameResultForAnyThreadCount) {
+    AnalyticEnv env;
+    env.lobePeak = 10.0;
+    const EnvMap src = makeAnalytic(Format::Cube, 16, env);
+    for (PrefilterMethod method : {PrefilterMethod::Exact, PrefilterMethod::Importance}) {
+        SpecularOptions o = smallChain(method);
+        o.size = 16;
+        o.levels = 3;
+        o.threads = 1;
+        const SpecularChain one = prefilterSpecular(src, o);
+        o.threads = 3;
+        const SpecularChain three = prefilterSpecular(src, o);
+        for (std::size_t l = 0; l < one.levels.size(); ++l)
+            EXPECT_EQ(one.levels[l].storage().pixels(), three.levels[l].storage().pixels()) << l;
+    }
+    EXPECT_EQ(projectSh(src, 1).c[4].x, projectSh(src, 3).c[4].x);
+}
+
+TEST(Ibl, OptionsOutOfRangeAreUsageErrors) {
+    const EnvMap src = constantMap(Format::Cube, 8, 1.0f);
+    auto expectUsage = [&](SpecularOptions o) {
+        try {
+            prefilterSpecular(src, o);
+            ADD_FAILURE() << "no error";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), Error::Kind::Usage) << e.what();
+        }
+    };
+    SpecularOptions o;
+    o.size = 24;
+    expectUsage(o);
+    o = {};
+    o.size = 16;
+    o.levels = 6;
+    expectUsage(o);
+    o.levels = 2;
+    o.roughness = {0, 1.5};
+    expectUsage(o);
+    o.roughness = {0, 0.5, 1};
+    expectUsage(o);
+    o = {};
+    o.size = 16;
+    EXPECT_EQ(specularRoughness(o), (std::vector<double>{0, 1.0 / 2, 1}));
+}
+
+// ---- DFG ----------------------------------------------------------------------------------
+
+TEST(Ibl, DfgTableAgainstIndependentQuadrature) {
+    DfgOptions o;
+    o.size = 16;
+    o.samples = 4096;
+    const Image lut = dfgTable(o);
+    // The directional albedo for F = 1 by a midpoint rule over the hemisphere of l:
+    // ∫ D G2 / (4 (n.v)) dl with the height-correlated G2.
+    auto albedo = [](double mu, double alpha) {
+        const Vec3d v{std::sqrt(1 - mu * mu), 0, mu};
+        auto lambda = [&](double c) { return 0.5 * (std::sqrt(1 + alpha * alpha * (1 - c * c) / (c * c)) - 1); };
+        const int nt = 2000, np = 400;
+        double s = 0;
+        for (int i = 0; i < nt; ++i) {
+            const double t = (i + 0.5) / nt * kPi<double> / 2;
+            for (int j = 0; j < np; ++j) {
+                const double ph = (j + 0.5) / np * 2 * kPi<double>;
+                const Vec3d l{std::sin(t) * std::cos(ph), std::sin(t) * std::sin(ph), std::cos(t)};
+                const Vec3d h = glm::normalize(l + v);
+                const double g2 = 1 / (1 + lambda(mu) + lambda(l.z));
+                s += ibl::ggxD(alpha, h.z) * g2 / (4 * mu) * std::sin(t);
+            }
+        }
+        return s * (kPi<double> / 2 / nt) * (2 * kPi<double> / np);
+    };
+    for (int i : {3, 8, 15})
+        for (int j : {4, 10, 15}) {
+            const double mu = (i + 0.5) / 16, r = (j + 0.5) / 16;
+            const float* p = lut.at(i, j);
+            EXPECT_NEAR(p[2], albedo(mu, r * r), 0.01) << "n.v " << mu << " roughness " << r;
+            EXPECT_NEAR(p[0] + p[1], p[2], 1e-6);
+            EXPECT_GE(p[1], 0.0f);
+            EXPECT_LE(p[2], 1.0f + 1e-3f);
+        }
+}
+
+// ---- files --------------------------------------------------------------------------------
+
+TEST(Ibl, SpecularChainWritesItsOwnLevelsToKtx2) {
+    AnalyticEnv env;
+    env.lobePeak = 5.0;
+    SpecularOptions o = smallChain(PrefilterMethod::Importance);
+    o.size = 16;
+    o.levels = 3;
+    const SpecularChain chain = prefilterSpecular(makeAnalytic(Format::LatLong, 64, env), o);
+    test::TempDir dir;
+    WriteOptions w;
+    w.half = false;
+    writeCubeMipChain(chain.levels, dir / "s.ktx2", w);
+    const std::string bytes = test::readText(dir / "s.ktx2");
+    auto u32 = [&](std::size_t at) {
+        std::uint32_t v;
+        std::memcpy(&v, bytes.data() + at, 4);
+        return v;
+    };
+    auto u64 = [&](std::size_t at) {
+        std::uint64_t v;
+        std::memcpy(&v, bytes.data() + at, 8);
+        return v;
+    };
+    ASSERT_GT(bytes.size(), 80u);
+    EXPECT_EQ(u32(12 + 4 * 7), 3u);  // levelCount
+    for (int l = 0; l < 3; ++l) {
+        const std::size_t offset = std::size_t(u64(80 + 24 * std::size_t(l)));
+        const int n = 16 >> l;
+        ASSERT_EQ(u64(80 + 24 * std::size_t(l) + 8), std::uint64_t(6 * n * n * 16));
+        // Face +Y, texel (1, 0), green: the prefiltered level, not a box mip of level 0.
+        float g;
+        std::memcpy(&g, bytes.data() + offset + (std::size_t(2 * n * n) + 1) * 16 + 4, 4);
+        EXPECT_EQ(g, chain.levels[std::size_t(l)].face(2).at(1, 0)[1]) << l;
+    }
+    try {
+        writeCubeMipChain(chain.levels, dir / "s.exr");
+        ADD_FAILURE() << "an EXR chain was written";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Usage);
+    }
+}
