@@ -177,6 +177,7 @@ int cmdAnalyze(const std::vector<std::string>& args);
 int cmdBake(const std::vector<std::string>& args);
 int cmdPreview(const std::vector<std::string>& args);
 int cmdBatch(const std::vector<std::string>& args);
+int cmdIbl(const std::vector<std::string>& args);
 // Their options (the spec each parses its arguments with).
 std::vector<OptionSpec> convertOptions();
 std::vector<OptionSpec> infoOptions();
@@ -184,5 +185,6 @@ std::vector<OptionSpec> analyzeOptions();
 std::vector<OptionSpec> bakeOptions();
 std::vector<OptionSpec> previewOptions();
 std::vector<OptionSpec> batchOptions();
+std::vector<OptionSpec> iblOptions();
 
 }  // namespace envmap::cli

@@ -19,6 +19,7 @@ const std::vector<Command>& commands() {
         {"analyze", "per-texel solid angle and distortion of a format", cmdAnalyze, analyzeOptions},
         {"bake", "bake a cube map from a scene (raster on the GPU or Embree rays)", cmdBake, bakeOptions},
         {"preview", "render a reflective object lit by a map", cmdPreview, previewOptions},
+        {"ibl", "prefiltered lighting: GGX specular mip chain, irradiance, SH, DFG table", cmdIbl, iblOptions},
         {"batch", "run many jobs from a manifest or a glob, resumable and sharded (Slurm, GNU parallel)", cmdBatch,
          batchOptions},
     };

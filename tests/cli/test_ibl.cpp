@@ -1,0 +1,86 @@
+// envmap ibl: the files and the --json report of a run, and the usage errors that refuse a
+// request before the input is read.
+#include "support/analytic_env.h"
+#include "support/cli_run.h"
+
+#include <envmap/io.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+using namespace envmap;
+using test::q;
+using test::TempDir;
+
+namespace {
+
+std::string smallInput(const TempDir& dir) {
+    AnalyticEnv env;
+    env.lobePeak = 30.0;
+    const std::string path = dir / "in.exr";
+    writeEnvMap(makeAnalytic(Format::LatLong, 64, env), path);
+    return path;
+}
+
+}  // namespace
+
+TEST(CliIbl, WritesEveryOutputAndReportsEachLevel) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const auto r = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "s.ktx2") + " --irradiance " + q(dir / "i.exr") +
+                                       " --dfg " + q(dir / "d.exr") + " --sh --size 16 --levels 3 --error --dfg-size 8 "
+                                       "--dfg-samples 64 --irradiance-size 8 --irradiance-source 16 --json",
+                                   dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(std::filesystem::exists(dir / "s.ktx2"));
+    const auto& levels = j["specular"]["levels"];
+    ASSERT_EQ(levels.size(), 3u);
+    EXPECT_EQ(levels[1]["size"], 8);
+    EXPECT_DOUBLE_EQ(levels[1]["roughness"].get<double>(), 0.5);
+    EXPECT_EQ(levels[0]["rmse_fast_vs_exact"].get<double>(), 0.0);  // both resample the mirror level
+    for (int l = 1; l < 3; ++l) {
+        EXPECT_GT(levels[l]["rmse_fast_vs_exact"].get<double>(), 0.0) << l;
+        EXPECT_LT(levels[l]["rmse_fast_vs_exact"].get<double>(), 0.05) << l;
+        EXPECT_TRUE(levels[l]["dropped_energy"].is_null()) << l;  // the written chain is the fast one
+    }
+    ASSERT_EQ(j["sh"]["coefficients"].size(), 9u);
+    EXPECT_EQ(j["sh"]["coefficients"][0].size(), 3u);
+    EXPECT_NE(j["sh"]["basis"].get<std::string>().find("Ramamoorthi"), std::string::npos);
+    const EnvMap irr = readEnvMap(dir / "i.exr");
+    EXPECT_EQ(irr.format(), Format::Cube);
+    EXPECT_EQ(irr.faceWidth(), 8);
+    const Image lut = readImage(dir / "d.exr");
+    EXPECT_EQ(lut.width(), 8);
+}
+
+TEST(CliIbl, ExactChainReportsItsDroppedEnergy) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const auto r = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "s.dds") + " --size 8 --levels 3 --exact --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["specular"]["method"], "exact");
+    EXPECT_GT(j["specular"]["levels"][1]["dropped_energy"].get<double>(), 0.0);
+    EXPECT_LE(j["specular"]["levels"][1]["dropped_energy"].get<double>(), 1.001e-3);
+}
+
+TEST(CliIbl, UsageErrorsBeforeReading) {
+    TempDir dir;
+    const std::string missing = dir / "missing.exr";
+    // Each is refused with exit 2 although the input does not exist (it is never read).
+    // (arguments, what the message names)
+    const std::vector<std::pair<std::string, std::string>> requests{
+        {"", "writes nothing"},
+        {" --specular " + q(dir / "s.exr"), ".ktx2 or .dds"},
+        {" --specular " + q(dir / "s.ktx2") + " --size 24", "power of two"},
+        {" --sh --samples 8", "--samples"},
+        {" --sh --sh-window box", "SH window"}};
+    for (const auto& [args, what] : requests) {
+        const auto r = test::runEnvmap("ibl " + q(missing) + args, dir);
+        EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+        EXPECT_NE(r.err.find(what), std::string::npos) << args << ": " << r.err;
+    }
+}

@@ -1,0 +1,281 @@
+// envmap ibl IN [--specular S.ktx2] [--irradiance I.exr] [--dfg D.exr] [--sh]: prefiltered
+// image-based lighting (envmap/ibl.h, docs/ibl.md).
+#include "cli.h"
+#include "options.h"
+
+#include <envmap/ibl.h>
+#include <envmap/io.h>
+#include <envmap/parallel.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace envmap::cli {
+
+namespace {
+
+std::vector<OptionSpec> spec() {
+    std::vector<OptionSpec> s{
+        {"specular", true, "write the GGX-prefiltered cube, one mip level per roughness, to FILE (.ktx2 or .dds)", "FILE"},
+        {"irradiance", true, "write the irradiance cube (E/pi, cell grid) to FILE", "FILE"},
+        {"dfg", true, "write the split-sum DFG table (R: scale A, G: bias B, B: A + B) to FILE", "FILE"},
+        {"sh", false, "print the 9 order-2 SH coefficients per channel (radiance projection; --json: \"sh\")"},
+        {"size", true, "face size of the specular cube's level 0, a power of two (default 128)", "N"},
+        {"levels", true, "specular mip levels (default: down to 4 x 4 faces)", "L"},
+        {"roughness", true, "perceptual roughness of each level, comma-separated (default: level / (levels - 1))", "R,.."},
+        {"alpha", true, "GGX alpha from perceptual roughness r: squared (default, alpha = r^2) | linear (alpha = r)", "M"},
+        {"exact", false, "the exact convolution over the source texels instead of filtered importance sampling"},
+        {"samples", true, "importance samples per texel (default 256)", "S"},
+        {"lod-bias", true, "importance: added to each sample's mip level (default 1, Krivanek and Colbert 2008)", "B"},
+        {"cutoff", true, "exact: the share of the GGX lobe's energy dropped beyond its cutoff cone (default 0.001)", "E"},
+        {"source-size", true, "face size of the source cube both methods read (default: --size)", "N"},
+        {"error", false, "also compute the other method and report each level's relative RMSE against the exact one"},
+        {"irradiance-size", true, "face size of the irradiance cube (default 32)", "N"},
+        {"irradiance-source", true, "face size of the source cube the irradiance sums (default 32)", "N"},
+        {"sh-window", true, "window of the SH bands against ringing: none (default) | hann | lanczos", "W"},
+        {"dfg-size", true, "edge of the DFG table (default 128)", "N"},
+        {"dfg-samples", true, "samples per DFG texel (default 1024)", "S"},
+        {"pixel-type", true, "half | float (default: half for .ktx2 and .dds, float for .exr)", "T"},
+        {"threads", true, "worker threads (default 0 = all cores); output is identical for any count", "N"},
+        {"json", false, "print the result as JSON on stdout"},
+        {"quiet", false, "no progress bar or warnings"},
+        {"help", false, "this text"},
+    };
+    for (auto& o : readOptionSpecs()) s.push_back(o);
+    return s;
+}
+
+int positiveInt(const Args& a, const char* name, int fallback) {
+    const int v = a.getInt(name, fallback);
+    if (v <= 0) throw Error(Error::Kind::Usage, std::string("--") + name + " must be positive");
+    return v;
+}
+
+// The write options of one output: the pixel type of --pixel-type, else half for texture
+// containers and float for the rest.
+WriteOptions writeOptionsFor(const Args& a, const std::string& path) {
+    WriteOptions w;
+    w.threads = a.getInt("threads", 0);
+    const std::string type = a.get("pixel-type", isTextureContainer(path) ? "half" : "float");
+    if (type != "half" && type != "float")
+        throw Error(Error::Kind::Usage, "--pixel-type must be half or float, not '" + type + "'");
+    w.half = type == "half";
+    if (isTextureContainer(path)) return w;
+    // A cell-grid cube in any other file: the layout outputTarget gives for that grid.
+    w.layout = outputTarget(Format::Cube, path, Layout::Auto, Grid::Cell).layout;
+    return w;
+}
+
+nlohmann::json shJson(const ShCoefficients& raw, const ShCoefficients& irradiance, ShWindow window) {
+    auto triples = [](const ShCoefficients& c) {
+        nlohmann::json t = nlohmann::json::array();
+        for (const Vec3d& v : c.c) t.push_back({v.x, v.y, v.z});
+        return t;
+    };
+    return {{"basis", "real SH of order 2, Ramamoorthi & Hanrahan 2001 eq. 3 (three.js SphericalHarmonics3 order and "
+                      "signs, no Condon-Shortley phase): index l(l+1)+m, y0..y8 = 1, y, z, x, xy, yz, 3z^2-1, xz, "
+                      "x^2-y^2 times their constants; libenvmap frame, +Y up"},
+            {"scaling", "radiance: L_lm = integral of L y_lm over the sphere (three.js SphericalHarmonics3)"},
+            {"window", std::string(modeName(window))},
+            {"coefficients", triples(raw)},
+            {"irradiance_scaling", "A_l L_lm / pi, A = (pi, 2pi/3, pi/4): sum c_lm y_lm(n) = E(n)/pi"},
+            {"irradiance_coefficients", triples(irradiance)}};
+}
+
+}  // namespace
+
+std::vector<OptionSpec> iblOptions() { return spec(); }
+
+int cmdIbl(const std::vector<std::string>& argv) {
+    const auto sp = spec();
+    Args a(argv, sp);
+    if (a.has("help")) {
+        std::cout << usageText("envmap ibl IN [--specular FILE] [--irradiance FILE] [--dfg FILE] [--sh] [options]",
+                               "Prefiltered image-based lighting from IN (any format): a GGX specular cube with one mip\n"
+                               "level per roughness (split sum, n = v = r), the irradiance cube (E/pi), the nine SH\n"
+                               "coefficients and the DFG table. docs/ibl.md has the math and the measured errors.",
+                               sp);
+        return kOk;
+    }
+    if (a.positional().size() != 1) throw Error(Error::Kind::Usage, "ibl needs one input IN (see --help)");
+    const std::string& in = a.positional()[0];
+    const std::string specularPath = a.get("specular"), irradiancePath = a.get("irradiance"), dfgPath = a.get("dfg");
+    const bool wantSh = a.has("sh");
+    if (specularPath.empty() && irradiancePath.empty() && dfgPath.empty() && !wantSh)
+        throw Error(Error::Kind::Usage, "ibl writes nothing without --specular, --irradiance, --dfg or --sh");
+    const bool json = a.has("json"), quiet = a.has("quiet");
+    refuseUnless(a, !specularPath.empty(), {"size", "levels", "roughness", "alpha", "exact", "samples", "lod-bias", "cutoff", "source-size", "error"},
+                 "without --specular");
+    refuseUnless(a, !irradiancePath.empty(), {"irradiance-size", "irradiance-source"}, "without --irradiance");
+    refuseUnless(a, wantSh, {"sh-window"}, "without --sh");
+    refuseUnless(a, !dfgPath.empty(), {"dfg-size", "dfg-samples"}, "without --dfg");
+
+    SpecularOptions so;
+    so.size = positiveInt(a, "size", 128);
+    so.levels = a.has("levels") ? positiveInt(a, "levels", 1) : 0;
+    for (const std::string& r : splitList(a.get("roughness"))) {
+        char* end = nullptr;
+        const double v = std::strtod(r.c_str(), &end);
+        if (r.empty() || *end != '\0') throw Error(Error::Kind::Usage, "--roughness: '" + r + "' is not a number");
+        so.roughness.push_back(v);
+    }
+    const std::string alpha = a.get("alpha", "squared");
+    if (alpha != "squared" && alpha != "linear")
+        throw Error(Error::Kind::Usage, "--alpha must be squared or linear, not '" + alpha + "'");
+    so.squareRoughness = alpha == "squared";
+    so.method = a.has("exact") ? PrefilterMethod::Exact : PrefilterMethod::Importance;
+    so.samples = positiveInt(a, "samples", 256);
+    so.cutoff = a.getDouble("cutoff", 1e-3);
+    so.lodBias = a.getDouble("lod-bias", 1.0);
+    if (!std::isfinite(so.lodBias)) throw Error(Error::Kind::Usage, "--lod-bias must be a finite number");
+    so.sourceSize = a.has("source-size") ? positiveInt(a, "source-size", 1) : 0;
+    so.threads = a.getInt("threads", 0);
+    if (so.threads < 0) throw Error(Error::Kind::Usage, "--threads must be 0 (all cores) or positive");
+    if (!specularPath.empty()) {
+        specularRoughness(so);  // the option errors before the input is read
+        if (!isTextureContainer(specularPath))
+            throw Error(Error::Kind::Usage, "--specular " + specularPath + ": the mip-mapped cube is written to .ktx2 or .dds "
+                                                "(mip-mapped OpenEXR is not written)");
+    }
+    IrradianceOptions io;
+    io.size = positiveInt(a, "irradiance-size", 32);
+    io.sourceSize = positiveInt(a, "irradiance-source", 32);
+    io.threads = so.threads;
+    const ShWindow window = parseModeOrThrow<ShWindow>(a.get("sh-window", "none"), "--sh-window");
+    DfgOptions dop;
+    dop.size = positiveInt(a, "dfg-size", 128);
+    dop.samples = positiveInt(a, "dfg-samples", 1024);
+    dop.squareRoughness = so.squareRoughness;
+    dop.threads = so.threads;
+
+    for (const std::string& p : {specularPath, irradiancePath, dfgPath})
+        if (!p.empty()) checkOutput(p, writeOptionsFor(a, p));
+
+    Stopwatch clock;
+    Progress progress("reading", !json && !quiet);
+    progress(0.0);
+    FileInfo info;
+    chargeMemory(kInput, "reading " + in);
+    const EnvMap src = readInput(in, readOptionsFrom(a), quiet, &info);
+    const double readSeconds = clock.lap();
+    chargeMemory(kUsage, "the prefiltered maps of --size " + std::to_string(so.size));
+
+    nlohmann::json j;
+    j["input"] = {{"path", in}, {"format", toString(src.format())}, {"size", src.size()}, {"grid", toString(src.grid())},
+                  {"decided", decidedJson(info)}};
+    j["threads"] = resolveThreads(so.threads);
+    std::vector<std::string> written;
+    WriteReport reports;
+    auto note = [&](const WriteReport& r) {
+        for (const auto& f : r.files) written.push_back(f);
+        reports.clampedHalf += r.clampedHalf;
+        reports.clampedLdr += r.clampedLdr;
+        reports.negativeZeroed += r.negativeZeroed;
+        reports.clampedRgbe += r.clampedRgbe;
+        reports.nonFiniteZeroed += r.nonFiniteZeroed;
+        for (const auto& s : r.staleTempsRemoved) reports.staleTempsRemoved.push_back(s);
+    };
+    nlohmann::json seconds = {{"read", readSeconds}};
+
+    if (!specularPath.empty()) {
+        progress.phase("specular");
+        so.progress = progress.callback();
+        const SpecularChain chain = prefilterSpecular(src, so);
+        seconds["specular"] = clock.lap();
+        std::vector<double> error(chain.levels.size(), std::nan(""));
+        std::vector<double> otherSeconds(chain.levels.size(), std::nan(""));
+        if (a.has("error")) {
+            progress.phase("reference");
+            SpecularOptions other = so;
+            other.method = so.method == PrefilterMethod::Exact ? PrefilterMethod::Importance : PrefilterMethod::Exact;
+            const SpecularChain ref = prefilterSpecular(src, other);
+            for (std::size_t l = 0; l < chain.levels.size(); ++l) {
+                const bool thisExact = so.method == PrefilterMethod::Exact;
+                error[l] = relativeRmse(thisExact ? ref.levels[l] : chain.levels[l], thisExact ? chain.levels[l] : ref.levels[l]);
+                otherSeconds[l] = ref.info[l].seconds;
+            }
+            seconds["reference"] = clock.lap();
+        }
+        progress.phase("writing");
+        note(writeCubeMipChain(chain.levels, specularPath, writeOptionsFor(a, specularPath)));
+        seconds["write_specular"] = clock.lap();
+        nlohmann::json levels = nlohmann::json::array();
+        for (std::size_t l = 0; l < chain.info.size(); ++l) {
+            const SpecularLevel& s = chain.info[l];
+            const bool exact = so.method == PrefilterMethod::Exact && s.alpha > 0;
+            levels.push_back({{"level", l}, {"size", s.size}, {"roughness", s.roughness}, {"alpha", s.alpha},
+                              {"seconds", s.seconds},
+                              {"samples", s.samples > 0 ? nlohmann::json(s.samples) : nlohmann::json(nullptr)},
+                              {"cutoff_degrees", exact ? nlohmann::json(s.cutoffAngle * 180.0 / kPi<double>) : nlohmann::json(nullptr)},
+                              {"dropped_energy", exact ? nlohmann::json(s.droppedEnergy) : nlohmann::json(nullptr)},
+                              {"rmse_fast_vs_exact", std::isnan(error[l]) ? nlohmann::json(nullptr) : nlohmann::json(error[l])},
+                              {"reference_seconds", std::isnan(otherSeconds[l]) ? nlohmann::json(nullptr) : nlohmann::json(otherSeconds[l])}});
+        }
+        j["specular"] = {{"file", specularPath}, {"method", std::string(modeName(so.method))},
+                         {"samples", so.method == PrefilterMethod::Importance ? nlohmann::json(so.samples) : nlohmann::json(nullptr)},
+                         {"lod_bias", so.method == PrefilterMethod::Importance ? nlohmann::json(so.lodBias) : nlohmann::json(nullptr)},
+                         {"cutoff", so.method == PrefilterMethod::Exact ? nlohmann::json(so.cutoff) : nlohmann::json(nullptr)},
+                         {"source_size", so.sourceSize ? so.sourceSize : so.size},
+                         {"alpha", so.squareRoughness ? "roughness^2" : "roughness"},
+                         {"weighting", "split sum, n = v = r: sum L D(h) (n.l) / sum D(h) (n.l) (Karis 2013)"},
+                         {"levels", levels}};
+        if (!json && !quiet && a.has("error"))
+            for (std::size_t l = 0; l < chain.info.size(); ++l)
+                std::cerr << "level " << l << " roughness " << chain.info[l].roughness << ": relative RMSE fast vs exact "
+                          << error[l] << "\n";
+    } else {
+        j["specular"] = nullptr;
+    }
+    if (!irradiancePath.empty()) {
+        progress.phase("irradiance");
+        io.progress = progress.callback();
+        const EnvMap e = irradianceCube(src, io);
+        seconds["irradiance"] = clock.lap();
+        note(writeEnvMap(e, irradiancePath, writeOptionsFor(a, irradiancePath)));
+        seconds["write_irradiance"] = clock.lap();
+        j["irradiance"] = {{"file", irradiancePath}, {"size", io.size}, {"source_size", io.sourceSize},
+                           {"scaling", "E(n)/pi"}};
+    } else {
+        j["irradiance"] = nullptr;
+    }
+    if (wantSh) {
+        const ShCoefficients raw = windowSh(projectSh(src, so.threads), window);
+        seconds["sh"] = clock.lap();
+        j["sh"] = shJson(raw, shIrradianceCoefficients(raw), window);
+        if (!json) {
+            std::ostringstream o;
+            o << std::setprecision(9);
+            o << "sh (radiance L_lm, Ramamoorthi-Hanrahan basis, window " << modeName(window) << "):\n";
+            for (int i = 0; i < 9; ++i)
+                o << "  " << i << "  " << raw.c[std::size_t(i)].x << " " << raw.c[std::size_t(i)].y << " "
+                  << raw.c[std::size_t(i)].z << "\n";
+            std::cout << o.str();
+        }
+    } else {
+        j["sh"] = nullptr;
+    }
+    if (!dfgPath.empty()) {
+        const Image lut = dfgTable(dop);
+        seconds["dfg"] = clock.lap();
+        note(writeImage(lut, dfgPath, writeOptionsFor(a, dfgPath)));
+        j["dfg"] = {{"file", dfgPath}, {"size", dop.size}, {"samples", dop.samples},
+                    {"channels", "R: A (scale of F0), G: B (bias), B: A + B"},
+                    {"axes", "x: n.v = (i + 0.5) / size, y: perceptual roughness (j + 0.5) / size, top row first"}};
+    } else {
+        j["dfg"] = nullptr;
+    }
+    progress(1.0);
+    progress.finish();
+    warnIfGuessed(in, info, src, quiet);
+    warnWriteReport(reports, quiet);
+    j["files"] = written;
+    j["seconds"] = seconds;
+    if (json) printJson(j);
+    else if (!quiet)
+        printWritten(written);
+    return kOk;
+}
+
+}  // namespace envmap::cli
