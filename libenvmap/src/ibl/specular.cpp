@@ -213,7 +213,8 @@ SpecularChain prefilterSpecular(const EnvMap& src, const SpecularOptions& o) {
         info.size = size;
         EnvMap level(Format::Cube, size, 3, Grid::Cell);
         if (info.alpha <= 0) {
-            level = ibl::rgbCube(src, size, o.threads);  // the mirror: the source resampled
+            // The mirror: the source resampled (the source cube itself at its own size).
+            level = size == sourceSize ? source : ibl::rgbCube(src, size, o.threads);
             info.cutoffAngle = 0;
         } else if (exact) {
             info.cutoffAngle = ibl::lobeCutoffAngle(info.alpha, o.cutoff);
