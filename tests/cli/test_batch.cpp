@@ -82,7 +82,7 @@ TEST(Batch, ManifestErrorsNameTheLineAndRunNothing) {
         {"{\"args\": [\"info\", \"x.exr\"]}\n", "needs an \"id\""},
         {"{\"id\": \"b\"}\n", "needs \"args\""},
         {"{\"id\": \"b\", \"args\": [\"convert\", 3]}\n", "only strings"},
-        {"{\"id\": \"b\", \"args\": [\"ibl\", \"x.exr\"]}\n", "\"ibl\" is not a command a job can run"},
+        {"{\"id\": \"b\", \"args\": [\"prefilter\", \"x.exr\"]}\n", "\"prefilter\" is not a command a job can run"},
         {"{\"id\": \"b\", \"args\": [\"batch\", \"m.jsonl\"]}\n", "\"batch\" is not a command a job can run"},
         {"{\"id\": \"b\", \"args\": [\"convert\", \"x.exr\", \"y.exr\", \"--too\", \"cube\"]}\n", "unknown option --too"},
         {"{\"id\": \"b\", \"arg\": [\"info\", \"x.exr\"]}\n", "unknown key \"arg\""},

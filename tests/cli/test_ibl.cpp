@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 using namespace envmap;
 using test::q;
@@ -83,4 +85,29 @@ TEST(CliIbl, UsageErrorsBeforeReading) {
         EXPECT_EQ(r.code, 2) << args << ": " << r.err;
         EXPECT_NE(r.err.find(what), std::string::npos) << args << ": " << r.err;
     }
+}
+
+TEST(CliIbl, BatchJobFindsItsOutputsAndSkipsThemWhenDone) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const std::string manifest = dir / "m.jsonl", log = dir / "log.jsonl";
+    const nlohmann::json job = {{"id", "light"},
+                                {"args", {"ibl", in, "--specular", dir / "s.ktx2", "--dfg", dir / "d.exr", "--size", "8",
+                                          "--levels", "2", "--dfg-size", "4", "--dfg-samples", "16"}}};
+    {
+        std::ofstream(manifest) << job.dump() << "\n";
+    }
+    const auto first = test::runEnvmap("batch " + q(manifest) + " --log " + q(log), dir);
+    ASSERT_EQ(first.code, 0) << first.err;
+    const auto line = [&](std::size_t i) {
+        std::istringstream s(test::readText(log));
+        std::string l;
+        for (std::size_t k = 0; k <= i; ++k) std::getline(s, l);
+        return nlohmann::json::parse(l);
+    };
+    EXPECT_EQ(line(0)["status"], "ok");
+    EXPECT_EQ(line(0)["outputs"].size(), 2u);  // the specular chain and the DFG table
+    const auto again = test::runEnvmap("batch " + q(manifest) + " --log " + q(log), dir);
+    ASSERT_EQ(again.code, 0) << again.err;
+    EXPECT_EQ(line(1)["status"], "skipped");
 }

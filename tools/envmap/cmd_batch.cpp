@@ -97,8 +97,8 @@ std::string commandNames() {
 // The files a job reads and writes, from its arguments: convert IN OUT, preview ENV OUT (one
 // frame; --blend, --mask and --displace are read too), bake SCENE OUT (and --background; with
 // --probes FILE, FILE is read and the probes' files are not found),
-// analyze [FILE] with --plot FILE and --maps PREFIX (its four files). Paths with '%' stand
-// for their faces (expanded when stamped).
+// analyze [FILE] with --plot FILE and --maps PREFIX (its four files), ibl IN with --specular,
+// --irradiance and --dfg. Paths with '%' stand for their faces (expanded when stamped).
 void derivePaths(Job& j, const Args& a) {
     const std::string cmd = j.command->name;
     const auto& p = a.positional();
@@ -119,6 +119,10 @@ void derivePaths(Job& j, const Args& a) {
         if (p.size() == 1) in.push_back(p[0]);
     } else if (cmd == "info" && p.size() == 1) {
         in.push_back(p[0]);
+    } else if (cmd == "ibl" && p.size() == 1) {
+        in.push_back(p[0]);
+        for (const char* o : {"specular", "irradiance", "dfg"})
+            if (a.has(o)) out.push_back(a.get(o));
     }
     j.inputs.insert(j.inputs.end(), in.begin(), in.end());
     if (!j.declaredOutputs) j.outputs = out;
