@@ -76,7 +76,7 @@ TEST(CliIbl, UsageErrorsBeforeReading) {
     // (arguments, what the message names)
     const std::vector<std::pair<std::string, std::string>> requests{
         {"", "writes nothing"},
-        {" --specular " + q(dir / "s.exr"), ".ktx2 or .dds"},
+        {" --specular " + q(dir / "s.png"), ".exr, .ktx2 or .dds"},
         {" --specular " + q(dir / "s.ktx2") + " --size 24", "power of two"},
         {" --sh --samples 8", "--samples"},
         {" --sh --sh-window box", "SH window"}};

@@ -13,6 +13,10 @@
 #include <envmap/io.h>
 #include <envmap/mapping/cube.h>
 
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfStringAttribute.h>
+#include <ImfTiledInputFile.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -440,9 +444,51 @@ TEST(Ibl, SpecularChainWritesItsOwnLevelsToKtx2) {
         EXPECT_EQ(g, chain.levels[std::size_t(l)].face(2).at(1, 0)[1]) << l;
     }
     try {
-        writeCubeMipChain(chain.levels, dir / "s.exr");
-        ADD_FAILURE() << "an EXR chain was written";
+        writeCubeMipChain(chain.levels, dir / "s.png");
+        ADD_FAILURE() << "a PNG chain was written";
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), Error::Kind::Usage);
     }
+}
+
+TEST(Ibl, SpecularChainWritesAMipMappedOpenExrCube) {
+    AnalyticEnv env;
+    env.lobePeak = 5.0;
+    SpecularOptions o = smallChain(PrefilterMethod::Importance);
+    o.size = 16;
+    o.levels = 3;
+    const SpecularChain chain = prefilterSpecular(makeAnalytic(Format::LatLong, 64, env), o);
+    test::TempDir dir;
+    writeCubeMipChain(chain.levels, dir / "s.exr");  // float
+    Imf::TiledInputFile in((dir / "s.exr").c_str());
+    ASSERT_EQ(in.header().tileDescription().mode, Imf::MIPMAP_LEVELS);
+    EXPECT_EQ(in.header().tileDescription().roundingMode, Imf::ROUND_DOWN);
+    // 16 x 96 halves to 1 x 1: floor(log2(96)) + 1 = 7 levels.
+    ASSERT_EQ(in.numLevels(), 7);
+    EXPECT_EQ(in.header().findTypedAttribute<Imf::StringAttribute>("envmap:levels")->value(), "3");
+    std::vector<std::vector<float>> got;
+    for (int l = 0; l < in.numLevels(); ++l) {
+        const int w = in.levelWidth(l), h = in.levelHeight(l);
+        std::vector<float> px(std::size_t(w) * std::size_t(h) * 3);
+        Imf::FrameBuffer fb;
+        for (int k = 0; k < 3; ++k)
+            fb.insert(std::string(1, "RGB"[k]), Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data() + k), 12, 12 * std::size_t(w)));
+        in.setFrameBuffer(fb);
+        in.readTiles(0, in.numXTiles(l) - 1, 0, in.numYTiles(l) - 1, l);
+        got.push_back(px);
+    }
+    for (int l = 0; l < 3; ++l) {  // the chain's own levels, faces stacked
+        EXPECT_EQ(in.levelWidth(l), 16 >> l);
+        EXPECT_EQ(in.levelHeight(l), 6 * (16 >> l));
+        EXPECT_EQ(got[std::size_t(l)], chain.levels[std::size_t(l)].storage().pixels()) << l;
+    }
+    // Level 3 (2 x 12): the box mean of level 2's 2 x 2 texels.
+    const std::vector<float>& l2 = got[2];
+    const float mean = 0.25f * (l2[0] + l2[3] + l2[4 * 3] + l2[5 * 3]);
+    EXPECT_FLOAT_EQ(got[3][0], mean);
+    // libenvmap reads level 0 back as the cell-grid cube it is.
+    const EnvMap back = readEnvMap(dir / "s.exr");
+    EXPECT_EQ(back.format(), Format::Cube);
+    EXPECT_EQ(back.grid(), Grid::Cell);
+    EXPECT_EQ(back.storage().pixels(), chain.levels[0].storage().pixels());
 }

@@ -1,4 +1,4 @@
-// envmap ibl IN [--specular S.ktx2] [--irradiance I.exr] [--dfg D.exr] [--sh]: prefiltered
+// envmap ibl IN [--specular S.exr] [--irradiance I.exr] [--dfg D.exr] [--sh]: prefiltered
 // image-based lighting (envmap/ibl.h, docs/ibl.md).
 #include "cli.h"
 #include "options.h"
@@ -18,7 +18,7 @@ namespace {
 
 std::vector<OptionSpec> spec() {
     std::vector<OptionSpec> s{
-        {"specular", true, "write the GGX-prefiltered cube, one mip level per roughness, to FILE (.ktx2 or .dds)", "FILE"},
+        {"specular", true, "write the GGX-prefiltered cube, one mip level per roughness, to FILE (.exr, .ktx2 or .dds)", "FILE"},
         {"irradiance", true, "write the irradiance cube (E/pi, cell grid) to FILE", "FILE"},
         {"dfg", true, "write the split-sum DFG table (R: scale A, G: bias B, B: A + B) to FILE", "FILE"},
         {"sh", false, "print the 9 order-2 SH coefficients per channel (radiance projection; --json: \"sh\")"},
@@ -135,9 +135,9 @@ int cmdIbl(const std::vector<std::string>& argv) {
     if (so.threads < 0) throw Error(Error::Kind::Usage, "--threads must be 0 (all cores) or positive");
     if (!specularPath.empty()) {
         specularRoughness(so);  // the option errors before the input is read
-        if (!isTextureContainer(specularPath))
-            throw Error(Error::Kind::Usage, "--specular " + specularPath + ": the mip-mapped cube is written to .ktx2 or .dds "
-                                                "(mip-mapped OpenEXR is not written)");
+        if (!isTextureContainer(specularPath) && extensionOf(specularPath) != ".exr")
+            throw Error(Error::Kind::Usage, "--specular " + specularPath + ": the mip-mapped cube is written to .exr, .ktx2 "
+                                                "or .dds");
     }
     IrradianceOptions io;
     io.size = positiveInt(a, "irradiance-size", 32);

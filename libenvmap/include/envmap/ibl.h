@@ -22,7 +22,7 @@
 // pyramid of the source, cubeMipPyramid in io.h). relativeRmse measures one against the other.
 //
 // Every output is a cell-grid cube (OpenGL's and Direct3D's texel grid), so the specular chain
-// goes to KTX2 or DDS as one mip-mapped cube (writeCubeMipChain, io.h). Work is spread over
+// goes to OpenEXR, KTX2 or DDS as one mip-mapped cube (writeCubeMipChain, io.h). Work is spread over
 // `threads` workers (0 = all cores) in fixed row ranges: results do not depend on the count.
 #pragma once
 

@@ -168,9 +168,16 @@ ENVMAP_API WriteReport writeEnvMap(const EnvMap& map, const std::string& path, c
 ENVMAP_API std::vector<EnvMap> cubeMipPyramid(const EnvMap& cube, int levels = 0);
 
 // Writes a cube map whose mip levels are given, level by level (`levels[l]` a cell-grid cube
-// with faces of levels[0]'s size >> l: the prefiltered chains of ibl.h), to a .ktx2 or .dds
-// file, atomically, with `options.half` as for writeEnvMap. Error(Usage) for other extensions
-// (a mip-mapped OpenEXR file is not written) or levels that do not form a chain.
+// with faces of levels[0]'s size >> l: the prefiltered chains of ibl.h), atomically, with
+// `options.half` (and for OpenEXR the compression) as for writeEnvMap:
+//   .ktx2, .dds  the levels as the containers store a mip chain;
+//   .exr         one tiled part with OpenEXR's MIPMAP_LEVELS and ROUND_DOWN, each level the
+//                faces stacked top to bottom as the map stores them (the vstrip layout, cell
+//                grid, tagged envmap:format, envmap:layout, envmap:grid and envmap:levels, the
+//                number of levels given); OpenEXR's chain of an N x 6N image goes on to 1 x 1,
+//                and its levels past the given ones are each the 2 x 2 box mean of the level
+//                above (1 x 3 and 1 x 1 hold no cube). The face size must be a power of two.
+// Error(Usage) for other extensions or levels that do not form a chain.
 ENVMAP_API WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string& path,
                                          const WriteOptions& options = {});
 

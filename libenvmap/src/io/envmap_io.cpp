@@ -317,11 +317,25 @@ WriteReport writeTextureContainer(const std::vector<io::CubeLevel>& chain, int n
 
 WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string& path, const WriteOptions& options) {
     const std::string ext = extension(path);
-    if (ext != ".ktx2" && ext != ".dds")
-        throw Error(Error::Kind::Usage, quoted(path) + ": a cube map with its own mip levels is written to .ktx2 or .dds "
-                                                       "(mip-mapped OpenEXR is not written)");
-    const std::vector<io::CubeLevel> chain = io::cubeLevelsOf(levels, path);
-    return writeTextureContainer(chain, levels[0].faceWidth(), path, options);
+    if (ext != ".ktx2" && ext != ".dds" && ext != ".exr")
+        throw Error(Error::Kind::Usage, quoted(path) + ": a cube map with its own mip levels is written to .exr, .ktx2 "
+                                                       "or .dds");
+    const std::vector<io::CubeLevel> chain = io::cubeLevelsOf(levels, path);  // the checks of every container
+    if (ext != ".exr") return writeTextureContainer(chain, levels[0].faceWidth(), path, options);
+    if ((levels[0].faceWidth() & (levels[0].faceWidth() - 1)) != 0)
+        throw Error(Error::Kind::Usage, quoted(path) + ": a mip-mapped OpenEXR cube needs a power-of-two face size");
+    // libenvmap's tags say what the levels are: OpenEXR's own cube (its envmap attribute) is on
+    // the node grid, these faces on the cell grid, so the attribute is not written.
+    const io::Attributes attrs{{"envmap:format", "cube"},
+                               {"envmap:layout", std::string(toString(Layout::VStrip))},
+                               {"envmap:grid", std::string(toString(Grid::Cell))},
+                               {"envmap:levels", std::to_string(levels.size())}};
+    WriteReport report;
+    std::vector<io::PendingFile> pending{
+        io::writeBytesTemp(io::encodeExrMipChain(levels, path, attrs, options, report), path, report)};
+    io::commit(pending, &report);
+    report.files.push_back(pending[0].name);
+    return report;
 }
 
 WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options) {

@@ -24,6 +24,7 @@
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
+#include <ImfTiledOutputFile.h>
 #include <Imath/half.h>
 
 #include <ImfIO.h>
@@ -463,6 +464,108 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
         return oiio::WriteStage::Finish;
     }
     return oiio::WriteStage::Done;
+}
+
+namespace {
+
+// An OpenEXR output stream into memory (a tiled file seeks back to write its offset tables).
+class MemOStream final : public Imf::OStream {
+public:
+    explicit MemOStream(const std::string& name) : Imf::OStream(name.c_str()) {}
+    void write(const char c[], int n) override {
+        if (pos_ + std::size_t(n) > bytes_.size()) bytes_.resize(pos_ + std::size_t(n));
+        std::memcpy(bytes_.data() + pos_, c, std::size_t(n));
+        pos_ += std::size_t(n);
+    }
+    uint64_t tellp() override { return pos_; }
+    void seekp(uint64_t pos) override { pos_ = std::size_t(pos); }
+    std::vector<unsigned char>& bytes() { return bytes_; }
+
+private:
+    std::vector<unsigned char> bytes_;
+    std::size_t pos_ = 0;
+};
+
+// Level l + 1 of OpenEXR's ROUND_DOWN chain from level l: each texel the mean of the 2 x 2 it
+// covers (a last odd row or column of level l left out, as the sizes round down).
+Image boxHalf(const Image& fine) {
+    const int w = std::max(1, fine.width() / 2), h = std::max(1, fine.height() / 2), c = fine.channels();
+    Image out(w, h, c);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int x1 = std::min(2 * x + 1, fine.width() - 1), y1 = std::min(2 * y + 1, fine.height() - 1);
+            for (int k = 0; k < c; ++k)
+                out.at(x, y)[k] = 0.25f * (fine.at(2 * x, 2 * y)[k] + fine.at(x1, 2 * y)[k] + fine.at(2 * x, y1)[k] +
+                                           fine.at(x1, y1)[k]);
+        }
+    return out;
+}
+
+}  // namespace
+
+std::vector<unsigned char> encodeExrMipChain(std::span<const EnvMap> levels, const std::string& path,
+                                             const Attributes& attributes, const WriteOptions& options,
+                                             WriteReport& report) {
+    const std::string levelProblem = exrCompressionLevelProblem(options.compression, options.compressionLevel);
+    if (!levelProblem.empty())
+        throw Error(Error::Kind::Usage, "'" + path + "': compression level " + std::to_string(options.compressionLevel) +
+                                            ": " + levelProblem);
+    const int n0 = levels[0].faceWidth(), c = levels[0].channels();
+    MemOStream stream(path);
+    try {
+        Imf::setGlobalThreadCount(poolSize(options.threads));
+        Imf::Header header(n0, 6 * n0);
+        static constexpr Imf::Compression kCompression[] = {
+            Imf::NO_COMPRESSION,    Imf::RLE_COMPRESSION, Imf::ZIPS_COMPRESSION, Imf::ZIP_COMPRESSION,
+            Imf::PIZ_COMPRESSION,   Imf::PXR24_COMPRESSION, Imf::B44_COMPRESSION, Imf::B44A_COMPRESSION,
+            Imf::DWAA_COMPRESSION,  Imf::DWAB_COMPRESSION};  // in ExrCompression's order
+        header.compression() = kCompression[std::size_t(options.compression)];
+        if (options.compressionLevel >= 0) {
+            if (options.compression == ExrCompression::Zip || options.compression == ExrCompression::Zips)
+                header.zipCompressionLevel() = int(options.compressionLevel);
+            else
+                header.dwaCompressionLevel() = float(options.compressionLevel);
+        }
+        const int tile = std::min(64, n0);
+        header.setTileDescription(Imf::TileDescription(unsigned(tile), unsigned(tile), Imf::MIPMAP_LEVELS, Imf::ROUND_DOWN));
+        static const char* const kNames[] = {"R", "G", "B", "A"};
+        const auto name = [&](int k) { return c <= 2 ? std::string(k == 0 ? "Y" : "A") : std::string(kNames[k]); };
+        const Imf::PixelType type = options.half ? Imf::HALF : Imf::FLOAT;
+        for (int k = 0; k < c; ++k) header.channels().insert(name(k), Imf::Channel(type));
+        for (const auto& [k, v] : attributes) header.insert(k, Imf::StringAttribute(v));
+        Imf::TiledOutputFile out(stream, header, Imf::globalThreadCount());
+        Image level;
+        for (int l = 0; l < out.numLevels(); ++l) {
+            if (std::size_t(l) < levels.size()) level = levels[std::size_t(l)].storage();  // faces stacked: a vstrip
+            else level = boxHalf(level);
+            const std::size_t size = type == Imf::HALF ? sizeof(half) : sizeof(float);
+            const std::size_t px = size * std::size_t(c), row = px * std::size_t(level.width());
+            std::vector<char> buffer(row * std::size_t(level.height()));
+            for (std::size_t i = 0; i < level.pixels().size(); ++i) {
+                float v = level.pixels()[i];
+                if (type == Imf::HALF) {
+                    if (std::isfinite(v) && std::abs(v) > 65504.0f) {
+                        report.clampedHalf += l == 0;
+                        v = std::copysign(65504.0f, v);
+                    }
+                    reinterpret_cast<half*>(buffer.data())[i] = half(v);
+                } else {
+                    reinterpret_cast<float*>(buffer.data())[i] = v;
+                }
+            }
+            Imf::FrameBuffer fb;
+            for (int k = 0; k < c; ++k) fb.insert(name(k), Imf::Slice(type, buffer.data() + size * std::size_t(k), px, row));
+            out.setFrameBuffer(fb);
+            out.writeTiles(0, out.numXTiles(l) - 1, 0, out.numYTiles(l) - 1, l);
+        }
+    } catch (const Error&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw Error(Error::Kind::Output, "'" + path + "': " + e.what());
+    }
+    return std::move(stream.bytes());
 }
 
 }  // namespace envmap::io

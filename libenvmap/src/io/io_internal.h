@@ -100,6 +100,14 @@ std::vector<unsigned char> encodeDds(const std::vector<CubeLevel>& chain, int n0
 std::vector<unsigned char> encodeKtx2(const std::vector<CubeLevel>& chain, int n0, const WriteOptions& options,
                                       WriteReport& report);
 
+// A mip-mapped OpenEXR cube (io/exr.cpp): one tiled part, MIPMAP_LEVELS with ROUND_DOWN, level l
+// the faces of levels[l] stacked top to bottom (a vstrip) as the map stores them, and the
+// levels OpenEXR's chain holds beyond the given ones (down to 1 x 1) each the 2 x 2 box mean of
+// the level above. `attributes` become string attributes.
+std::vector<unsigned char> encodeExrMipChain(std::span<const EnvMap> levels, const std::string& path,
+                                             const Attributes& attributes, const WriteOptions& options,
+                                             WriteReport& report);
+
 // Renames every pending file into place, in order. If a rename fails, the temporaries not
 // yet renamed are removed, the files of a set (more than one) renamed before it are restored
 // from backup links made beforehand, and Error(Output) is thrown.
