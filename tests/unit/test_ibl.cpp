@@ -2,7 +2,7 @@
 // for irradiance and SH, SH of known functions against their analytic coefficients, the
 // exact lobe of one bright texel against GGX, the fast chain against the exact one, seams
 // at every level, a small bright sun (no fireflies, no energy lost), the DFG table against
-// an independent quadrature, and the mip-mapped KTX2 file of a chain.
+// an independent quadrature, and the mip-mapped KTX2 and OpenEXR files of a chain.
 #include "support/analytic_env.h"
 #include "support/cli_run.h"
 
