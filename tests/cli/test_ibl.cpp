@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -110,4 +111,38 @@ TEST(CliIbl, BatchJobFindsItsOutputsAndSkipsThemWhenDone) {
     const auto again = test::runEnvmap("batch " + q(manifest) + " --log " + q(log), dir);
     ASSERT_EQ(again.code, 0) << again.err;
     EXPECT_EQ(line(1)["status"], "skipped");
+}
+
+TEST(CliIbl, ShInCmgensConventionMatchesCmgen) {
+    if (std::system("command -v cmgen > /dev/null 2>&1") != 0) GTEST_SKIP() << "cmgen (libfilament-tools) not on PATH";
+    TempDir dir;
+    // Every one of the nine functions with its own weight, so that each sign is seen.
+    EnvMap m(Format::LatLong, 512, 3, Grid::Node);
+    for (int y = 0; y < m.faceHeight(); ++y)
+        for (int x = 0; x < m.faceWidth(); ++x) {
+            const Vec3d d = faceToDirection(Format::LatLong, 0, gridCentre<double>(Grid::Node, x, m.faceWidth()),
+                                            gridCentre<double>(Grid::Node, y, m.faceHeight()));
+            const double v = 2 + 0.3 * d.x + 0.5 * d.y + 0.7 * d.z + 0.2 * d.x * d.y + 0.25 * d.y * d.z +
+                             0.15 * (3 * d.z * d.z - 1) + 0.35 * d.x * d.z + 0.45 * (d.x * d.x - d.y * d.y);
+            std::fill_n(m.face(0).at(x, y), 3, float(v));
+        }
+    const std::string in = dir / "poly.exr";  // OpenEXR's lat-long (node grid, ZIP): what cmgen reads
+    writeEnvMap(m, in);
+    const auto r = test::runEnvmap("ibl " + q(in) + " --sh --sh-convention cmgen --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto ours = nlohmann::json::parse(r.out)["sh"]["coefficients"];
+    const std::string txt = dir / "sh.txt";
+    ASSERT_EQ(std::system(("cmgen -q --sh=3 --sh-window=no --sh-output=" + q(txt) + " " + q(in) + " > /dev/null 2>&1").c_str()), 0);
+    std::istringstream lines(test::readText(txt));
+    std::string line;
+    int i = 0;
+    while (std::getline(lines, line) && i < 9) {
+        if (line.empty() || line[0] != '(') continue;
+        const double theirs = std::stod(line.substr(1));
+        // cmgen's own quadrature is off by 0.1% to 2% (its L00 of a constant 1 is 3.5587, not
+        // sqrt(4 pi)); a sign in the wrong convention would be off by twice the value (>= 0.36).
+        EXPECT_NEAR(ours[std::size_t(i)][0].get<double>(), theirs, 0.02 * std::abs(theirs) + 0.005) << "coefficient " << i;
+        ++i;
+    }
+    EXPECT_EQ(i, 9);
 }

@@ -34,6 +34,8 @@ std::vector<OptionSpec> spec() {
         {"error", false, "also compute the other method and report each level's relative RMSE against the exact one"},
         {"irradiance-size", true, "face size of the irradiance cube (default 32)", "N"},
         {"irradiance-source", true, "face size of the source cube the irradiance sums (default 32)", "N"},
+        {"sh-convention", true, "basis of the printed SH: three (default: Ramamoorthi-Hanrahan, three.js) | cmgen "
+                                "(Condon-Shortley phase, as cmgen's --sh-output)", "C"},
         {"sh-window", true, "window of the SH bands against ringing: none (default) | hann | lanczos", "W"},
         {"dfg-size", true, "edge of the DFG table (default 128)", "N"},
         {"dfg-samples", true, "samples per DFG texel (default 1024)", "S"},
@@ -68,15 +70,20 @@ WriteOptions writeOptionsFor(const Args& a, const std::string& path) {
     return w;
 }
 
-nlohmann::json shJson(const ShCoefficients& raw, const ShCoefficients& irradiance, ShWindow window) {
+nlohmann::json shJson(const ShCoefficients& raw, const ShCoefficients& irradiance, ShWindow window, bool cmgen) {
     auto triples = [](const ShCoefficients& c) {
         nlohmann::json t = nlohmann::json::array();
         for (const Vec3d& v : c.c) t.push_back({v.x, v.y, v.z});
         return t;
     };
-    return {{"basis", "real SH of order 2, Ramamoorthi & Hanrahan 2001 eq. 3 (three.js SphericalHarmonics3 order and "
-                      "signs, no Condon-Shortley phase): index l(l+1)+m, y0..y8 = 1, y, z, x, xy, yz, 3z^2-1, xz, "
-                      "x^2-y^2 times their constants; libenvmap frame, +Y up"},
+    const std::string basis = cmgen ? "real SH of order 2 with the Condon-Shortley phase (Filament's cmgen): index "
+                                      "l(l+1)+m, y0..y8 = 1, -y, z, -x, xy, -yz, 3z^2-1, -xz, x^2-y^2 times the "
+                                      "constants of Ramamoorthi & Hanrahan 2001; libenvmap frame, +Y up"
+                                    : "real SH of order 2, Ramamoorthi & Hanrahan 2001 eq. 3 (three.js SphericalHarmonics3 "
+                                      "order and signs, no Condon-Shortley phase): index l(l+1)+m, y0..y8 = 1, y, z, x, "
+                                      "xy, yz, 3z^2-1, xz, x^2-y^2 times their constants; libenvmap frame, +Y up";
+    return {{"convention", cmgen ? "cmgen" : "three"},
+            {"basis", basis},
             {"scaling", "radiance: L_lm = integral of L y_lm over the sphere (three.js SphericalHarmonics3)"},
             {"window", std::string(modeName(window))},
             {"coefficients", triples(raw)},
@@ -109,7 +116,7 @@ int cmdIbl(const std::vector<std::string>& argv) {
     refuseUnless(a, !specularPath.empty(), {"size", "levels", "roughness", "alpha", "exact", "samples", "lod-bias", "cutoff", "source-size", "error"},
                  "without --specular");
     refuseUnless(a, !irradiancePath.empty(), {"irradiance-size", "irradiance-source"}, "without --irradiance");
-    refuseUnless(a, wantSh, {"sh-window"}, "without --sh");
+    refuseUnless(a, wantSh, {"sh-window", "sh-convention"}, "without --sh");
     refuseUnless(a, !dfgPath.empty(), {"dfg-size", "dfg-samples"}, "without --dfg");
 
     SpecularOptions so;
@@ -144,6 +151,10 @@ int cmdIbl(const std::vector<std::string>& argv) {
     io.sourceSize = positiveInt(a, "irradiance-source", 32);
     io.threads = so.threads;
     const ShWindow window = parseModeOrThrow<ShWindow>(a.get("sh-window", "none"), "--sh-window");
+    const std::string shConvention = a.get("sh-convention", "three");
+    if (shConvention != "three" && shConvention != "cmgen")
+        throw Error(Error::Kind::Usage, "--sh-convention must be three or cmgen, not '" + shConvention + "'");
+    const bool cmgenSh = shConvention == "cmgen";
     DfgOptions dop;
     dop.size = positiveInt(a, "dfg-size", 128);
     dop.samples = positiveInt(a, "dfg-samples", 1024);
@@ -241,13 +252,16 @@ int cmdIbl(const std::vector<std::string>& argv) {
         j["irradiance"] = nullptr;
     }
     if (wantSh) {
-        const ShCoefficients raw = windowSh(projectSh(src, so.threads), window);
+        const ShCoefficients three = windowSh(projectSh(src, so.threads), window);
+        const ShCoefficients raw = cmgenSh ? condonShortleyPhase(three) : three;
         seconds["sh"] = clock.lap();
-        j["sh"] = shJson(raw, shIrradianceCoefficients(raw), window);
+        j["sh"] = shJson(raw, cmgenSh ? condonShortleyPhase(shIrradianceCoefficients(three)) : shIrradianceCoefficients(three),
+                         window, cmgenSh);
         if (!json) {
             std::ostringstream o;
             o << std::setprecision(9);
-            o << "sh (radiance L_lm, Ramamoorthi-Hanrahan basis, window " << modeName(window) << "):\n";
+            o << "sh (radiance L_lm, " << (cmgenSh ? "cmgen's basis (Condon-Shortley phase)" : "Ramamoorthi-Hanrahan basis")
+              << ", window " << modeName(window) << "):\n";
             for (int i = 0; i < 9; ++i)
                 o << "  " << i << "  " << raw.c[std::size_t(i)].x << " " << raw.c[std::size_t(i)].y << " "
                   << raw.c[std::size_t(i)].z << "\n";

@@ -63,6 +63,12 @@ ENVMAP_API std::array<double, 9> shBasis(const Vec3d& unitDirection);
 // texels are read as 0.
 ENVMAP_API ShCoefficients projectSh(const EnvMap& map, int threads = 0);
 
+// The coefficients in the basis with the Condon-Shortley phase (-1)^m: those of odd m
+// (indices 1, 3, 5, 7) negated. Filament's cmgen uses it: its --sh-output text equals
+// condonShortleyPhase(projectSh(map)) for the same map in its default (mirrored) frame, to its
+// own quadrature (measured 0.1% to 2%; with --no-mirror, indices 3, 4 and 7 flip as well).
+ENVMAP_API ShCoefficients condonShortleyPhase(const ShCoefficients& sh);
+
 // Band-limiting windows against ringing (the negative lobes of a truncated expansion of a
 // bright, small source), applied per band as w_l L_lm with l_max = 2:
 //   none     w_l = 1

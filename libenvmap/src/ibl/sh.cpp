@@ -64,6 +64,12 @@ ShCoefficients projectSh(const EnvMap& map, int threads) {
     return sum;
 }
 
+ShCoefficients condonShortleyPhase(const ShCoefficients& sh) {
+    ShCoefficients r = sh;
+    for (int i : {1, 3, 5, 7}) r.c[std::size_t(i)] = -r.c[std::size_t(i)];  // m = -1, 1 of bands 1 and 2
+    return r;
+}
+
 std::array<double, 3> shWindowFactors(ShWindow window) {
     std::array<double, 3> w{1.0, 1.0, 1.0};
     for (int l = 1; l <= 2; ++l) {
