@@ -10,7 +10,8 @@
 // Vulkan "Cube Map Face Selection"), which is what a loader that uploads the rows as they
 // come expects ("KTXorientation" "rd": s to the right, t down).
 //
-// Mip levels (WriteOptions::mips) come from cubeMipChain (io/cube_mips.cpp).
+// Mip levels come from cubeMipChain (WriteOptions::mips, io/cube_mips.cpp) or are given level by
+// level (writeCubeMipChain: the prefiltered chains of src/ibl/).
 #include "io/io_internal.h"
 
 #include "envmap/error.h"
@@ -143,15 +144,12 @@ void dataFormatDescriptor(Bytes& b, ContainerTexel type) {
 
 }  // namespace
 
-std::vector<unsigned char> encodeKtx2(const EnvMap& map, const std::string& path, const WriteOptions& options,
-                                      WriteReport& report) {
-    const int n0 = map.faceWidth();
-    const int levels = cubeMipLevels(map, path, options.mips);
+std::vector<unsigned char> encodeKtx2(const std::vector<CubeLevel>& chain, int n0, const WriteOptions& options,
+                                      WriteReport& report, bool hasAlpha) {
+    const int levels = int(chain.size());
     const ContainerTexel type = containerTexelOf(options);
     TexelEncoder encoder(type);
     const std::uint32_t texelSize = std::uint32_t(encoder.bytes());
-
-    const std::vector<CubeLevel> chain = cubeMipChain(map, levels);
 
     Bytes b;
     b.data.assign(kIdentifier, kIdentifier + 12);
@@ -201,7 +199,7 @@ std::vector<unsigned char> encodeKtx2(const EnvMap& map, const std::string& path
         b.put64(levelIndex + std::size_t(l) * 24 + 8, length);
         b.put64(levelIndex + std::size_t(l) * 24 + 16, length);
     }
-    encoder.report(report, map.channels() == 2 || map.channels() == 4);
+    encoder.report(report, hasAlpha);
     return std::move(b.data);
 }
 

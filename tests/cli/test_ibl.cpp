@@ -1,0 +1,148 @@
+// envmap ibl: the files and the --json report of a run, and the usage errors that refuse a
+// request before the input is read.
+#include "support/analytic_env.h"
+#include "support/cli_run.h"
+
+#include <envmap/io.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace envmap;
+using test::q;
+using test::TempDir;
+
+namespace {
+
+std::string smallInput(const TempDir& dir) {
+    AnalyticEnv env;
+    env.lobePeak = 30.0;
+    const std::string path = dir / "in.exr";
+    writeEnvMap(makeAnalytic(Format::LatLong, 64, env), path);
+    return path;
+}
+
+}  // namespace
+
+TEST(CliIbl, WritesEveryOutputAndReportsEachLevel) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const auto r = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "s.ktx2") + " --irradiance " + q(dir / "i.exr") +
+                                       " --dfg " + q(dir / "d.exr") + " --sh --size 16 --levels 3 --error --dfg-size 8 "
+                                       "--dfg-samples 64 --irradiance-size 8 --irradiance-source 16 --json",
+                                   dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(std::filesystem::exists(dir / "s.ktx2"));
+    const auto& levels = j["specular"]["levels"];
+    ASSERT_EQ(levels.size(), 3u);
+    EXPECT_EQ(levels[1]["size"], 8);
+    EXPECT_DOUBLE_EQ(levels[1]["roughness"].get<double>(), 0.5);
+    EXPECT_EQ(levels[0]["rmse_fast_vs_exact"].get<double>(), 0.0);  // both resample the mirror level
+    for (int l = 1; l < 3; ++l) {
+        EXPECT_GT(levels[l]["rmse_fast_vs_exact"].get<double>(), 0.0) << l;
+        EXPECT_LT(levels[l]["rmse_fast_vs_exact"].get<double>(), 0.05) << l;
+        EXPECT_TRUE(levels[l]["dropped_energy"].is_null()) << l;  // the written chain is the fast one
+    }
+    ASSERT_EQ(j["sh"]["coefficients"].size(), 9u);
+    EXPECT_EQ(j["sh"]["coefficients"][0].size(), 3u);
+    EXPECT_NE(j["sh"]["basis"].get<std::string>().find("Ramamoorthi"), std::string::npos);
+    const EnvMap irr = readEnvMap(dir / "i.exr");
+    EXPECT_EQ(irr.format(), Format::Cube);
+    EXPECT_EQ(irr.faceWidth(), 8);
+    const Image lut = readImage(dir / "d.exr");
+    EXPECT_EQ(lut.width(), 8);
+}
+
+TEST(CliIbl, ExactChainReportsItsDroppedEnergy) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const auto r = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "s.dds") + " --size 8 --levels 3 --exact --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["specular"]["method"], "exact");
+    EXPECT_GT(j["specular"]["levels"][1]["dropped_energy"].get<double>(), 0.0);
+    EXPECT_LE(j["specular"]["levels"][1]["dropped_energy"].get<double>(), 1.001e-3);
+}
+
+TEST(CliIbl, UsageErrorsBeforeReading) {
+    TempDir dir;
+    const std::string missing = dir / "missing.exr";
+    // Each is refused with exit 2 although the input does not exist (it is never read).
+    // (arguments, what the message names)
+    const std::vector<std::pair<std::string, std::string>> requests{
+        {"", "writes nothing"},
+        {" --specular " + q(dir / "s.png"), ".exr, .ktx2 or .dds"},
+        {" --specular " + q(dir / "s.ktx2") + " --size 24", "power of two"},
+        {" --sh --samples 8", "--samples"},
+        {" --sh --sh-window box", "SH window"}};
+    for (const auto& [args, what] : requests) {
+        const auto r = test::runEnvmap("ibl " + q(missing) + args, dir);
+        EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+        EXPECT_NE(r.err.find(what), std::string::npos) << args << ": " << r.err;
+    }
+}
+
+TEST(CliIbl, BatchJobFindsItsOutputsAndSkipsThemWhenDone) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const std::string manifest = dir / "m.jsonl", log = dir / "log.jsonl";
+    const nlohmann::json job = {{"id", "light"},
+                                {"args", {"ibl", in, "--specular", dir / "s.ktx2", "--dfg", dir / "d.exr", "--size", "8",
+                                          "--levels", "2", "--dfg-size", "4", "--dfg-samples", "16"}}};
+    {
+        std::ofstream(manifest) << job.dump() << "\n";
+    }
+    const auto first = test::runEnvmap("batch " + q(manifest) + " --log " + q(log), dir);
+    ASSERT_EQ(first.code, 0) << first.err;
+    const auto line = [&](std::size_t i) {
+        std::istringstream s(test::readText(log));
+        std::string l;
+        for (std::size_t k = 0; k <= i; ++k) std::getline(s, l);
+        return nlohmann::json::parse(l);
+    };
+    EXPECT_EQ(line(0)["status"], "ok");
+    EXPECT_EQ(line(0)["outputs"].size(), 2u);  // the specular chain and the DFG table
+    const auto again = test::runEnvmap("batch " + q(manifest) + " --log " + q(log), dir);
+    ASSERT_EQ(again.code, 0) << again.err;
+    EXPECT_EQ(line(1)["status"], "skipped");
+}
+
+TEST(CliIbl, ShInCmgensConventionMatchesCmgen) {
+    if (std::system("command -v cmgen > /dev/null 2>&1") != 0) GTEST_SKIP() << "cmgen (libfilament-tools) not on PATH";
+    TempDir dir;
+    // Every one of the nine functions with its own weight, so that each sign is seen.
+    EnvMap m(Format::LatLong, 512, 3, Grid::Node);
+    for (int y = 0; y < m.faceHeight(); ++y)
+        for (int x = 0; x < m.faceWidth(); ++x) {
+            const Vec3d d = faceToDirection(Format::LatLong, 0, gridCentre<double>(Grid::Node, x, m.faceWidth()),
+                                            gridCentre<double>(Grid::Node, y, m.faceHeight()));
+            const double v = 2 + 0.3 * d.x + 0.5 * d.y + 0.7 * d.z + 0.2 * d.x * d.y + 0.25 * d.y * d.z +
+                             0.15 * (3 * d.z * d.z - 1) + 0.35 * d.x * d.z + 0.45 * (d.x * d.x - d.y * d.y);
+            std::fill_n(m.face(0).at(x, y), 3, float(v));
+        }
+    const std::string in = dir / "poly.exr";  // OpenEXR's lat-long (node grid, ZIP): what cmgen reads
+    writeEnvMap(m, in);
+    const auto r = test::runEnvmap("ibl " + q(in) + " --sh --sh-convention cmgen --json", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto ours = nlohmann::json::parse(r.out)["sh"]["coefficients"];
+    const std::string txt = dir / "sh.txt";
+    ASSERT_EQ(std::system(("cmgen -q --sh=3 --sh-window=no --sh-output=" + q(txt) + " " + q(in) + " > /dev/null 2>&1").c_str()), 0);
+    std::istringstream lines(test::readText(txt));
+    std::string line;
+    int i = 0;
+    while (std::getline(lines, line) && i < 9) {
+        if (line.empty() || line[0] != '(') continue;
+        const double theirs = std::stod(line.substr(1));
+        // cmgen's own quadrature is off by 0.1% to 2% (its L00 of a constant 1 is 3.5587, not
+        // sqrt(4 pi)); a sign in the wrong convention would be off by twice the value (>= 0.36).
+        EXPECT_NEAR(ours[std::size_t(i)][0].get<double>(), theirs, 0.02 * std::abs(theirs) + 0.005) << "coefficient " << i;
+        ++i;
+    }
+    EXPECT_EQ(i, 9);
+}
