@@ -654,7 +654,8 @@ TEST(Exr, TheDisplayWindowIsTheImage) {
 
 // Headers whose declared sizes pass the end of the file (a fuzzer's finds: OpenEXR 3.1 allocates
 // a string attribute, libpng a text chunk, of its declared size before reading it) are input
-// errors naming what claims too much, not gigabytes of memory.
+// errors naming what claims too much, not gigabytes of memory; a header of no pixels (a
+// Radiance file of width 0) is refused by readFileInfo as by readImage.
 namespace {
 std::string regressInput(const char* name) {
     std::ifstream in(std::string(ENVMAP_SOURCE_DIR "/tests/data/regress/") + name, std::ios::binary);
@@ -670,19 +671,23 @@ TEST(CorruptHeaders, SizesPastTheEndOfTheFileAreRefusedBeforeTheDecoderAllocates
         const char* file;
         const char* says;
     } cases[] = {{"read_envmap-exr-string-attribute-size.bin", "big.exr", "claims"},
-                 {"read_envmap-png-text-chunk-length.bin", "big.png", "chunk 'tEXt' claims"}};
+                 {"read_envmap-png-text-chunk-length.bin", "big.png", "chunk 'tEXt' claims"},
+                 {"read_envmap-hdr-zero-width.bin", "empty.hdr", "expected a positive size"}};
     for (const auto& c : cases) {
         SCOPED_TRACE(c.input);
         const std::string bytes = regressInput(c.input);
         ASSERT_GT(bytes.size(), 8u);
         const std::string path = dir / c.file;
         std::ofstream(path, std::ios::binary) << bytes;
-        try {
-            (void)readImage(path);
-            ADD_FAILURE() << "read";
-        } catch (const Error& e) {
-            EXPECT_EQ(e.kind(), Error::Kind::Input);
-            EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+        for (const bool headerOnly : {false, true}) {
+            try {
+                if (headerOnly) (void)readFileInfo(path);
+                else (void)readImage(path);
+                ADD_FAILURE() << "read";
+            } catch (const Error& e) {
+                EXPECT_EQ(e.kind(), Error::Kind::Input);
+                EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+            }
         }
     }
 }

@@ -574,6 +574,11 @@ enum class Encoding { Float, Half, Uint8 };
 
 FileInfo readFileInfo(const std::string& path) {
     const oiio::Header spec = readFile(path, [](const oiio::Header&, int&) -> float* { return nullptr; }, 0);
+    // A header that opens but describes no image (a Radiance file of width 0) is refused here as
+    // readImage refuses it (checkHeader).
+    if (spec.width <= 0 || spec.height <= 0)
+        throw Error(Error::Kind::Input, quoted(path) + ": the header gives size " + std::to_string(spec.width) + "x" +
+                                            std::to_string(spec.height) + "; expected a positive size");
     FileInfo fi = infoFrom(path, spec);
     fi.colorspace = decodeSpace(spec, readTags(spec), "", path);
     for (const std::string& note : spec.notes) fi.warnings.push_back(quoted(path) + ": " + note);
