@@ -146,3 +146,22 @@ TEST(CliIbl, ShInCmgensConventionMatchesCmgen) {
     }
     EXPECT_EQ(i, 9);
 }
+
+// The specular chain in a packed float: a KTX2 of E5B9G9R9 texels (VkFormat 123) that reads back
+// as the cube of level 0; the packed floats are refused for an output that is not a container.
+TEST(CliIbl, PackedFloatChainsGoToTextureContainers) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const std::string out = dir / "s.ktx2";
+    const auto r = test::runEnvmap("ibl " + q(in) + " --specular " + q(out) + " --size 8 --levels 3 --pixel-type e5b9g9r9", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream f(out, std::ios::binary);
+    unsigned char h[16];
+    ASSERT_TRUE(f.read(reinterpret_cast<char*>(h), 16));
+    EXPECT_EQ(h[12] | h[13] << 8, 123);
+    const EnvMap back = readEnvMap(out);
+    EXPECT_EQ(back.format(), Format::Cube);
+    EXPECT_EQ(back.faceWidth(), 8);
+    const auto bad = test::runEnvmap("ibl " + q(in) + " --irradiance " + q(dir / "i.exr") + " --pixel-type b10g11r11", dir);
+    EXPECT_EQ(bad.code, 2) << bad.err;
+}

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 namespace envmap::cli {
@@ -39,7 +40,8 @@ std::vector<OptionSpec> spec() {
         {"sh-window", true, "window of the SH bands against ringing: none (default) | hann | lanczos", "W"},
         {"dfg-size", true, "edge of the DFG table (default 128)", "N"},
         {"dfg-samples", true, "samples per DFG texel (default 1024)", "S"},
-        {"pixel-type", true, "half | float (default: half for .ktx2 and .dds, float for .exr)", "T"},
+        {"pixel-type", true, "half | float | (.ktx2, .dds) b10g11r11 | e5b9g9r9 (default: half for .ktx2 and .dds, "
+                             "float for .exr)", "T"},
         {"threads", true, "worker threads (default 0 = all cores); output is identical for any count", "N"},
         {"json", false, "print the result as JSON on stdout"},
         {"quiet", false, "no progress bar or warnings"},
@@ -61,9 +63,15 @@ WriteOptions writeOptionsFor(const Args& a, const std::string& path) {
     WriteOptions w;
     w.threads = a.getInt("threads", 0);
     const std::string type = a.get("pixel-type", isTextureContainer(path) ? "half" : "float");
-    if (type != "half" && type != "float")
-        throw Error(Error::Kind::Usage, "--pixel-type must be half or float, not '" + type + "'");
+    const std::optional<PackedFloat> packed = parseMode<PackedFloat>(type);
+    if (type != "half" && type != "float" && !packed)
+        throw Error(Error::Kind::Usage, "--pixel-type must be half, float or (KTX2, DDS) " + modeList<PackedFloat>() +
+                                            ", not '" + type + "'");
+    if (packed && !isTextureContainer(path))
+        throw Error(Error::Kind::Usage, "--pixel-type " + type + " is a texture container's packed float: " + path +
+                                            " is not a .ktx2 or .dds file");
     w.half = type == "half";
+    if (packed) w.packed = *packed;
     if (isTextureContainer(path)) return w;
     // A cell-grid cube in any other file: the layout outputTarget gives for that grid.
     w.layout = outputTarget(Format::Cube, path, Layout::Auto, Grid::Cell).layout;
