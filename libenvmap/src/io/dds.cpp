@@ -44,14 +44,12 @@ std::uint32_t le32(const unsigned char* p) {
 
 }  // namespace
 
-std::vector<unsigned char> encodeDds(const EnvMap& map, const std::string& path, const WriteOptions& options,
-                                     WriteReport& report) {
-    const int levels = cubeMipLevels(map, path, options.mips);
-    const int n = map.faceWidth();
+std::vector<unsigned char> encodeDds(const std::vector<CubeLevel>& chain, int n, const WriteOptions& options,
+                                     WriteReport& report, bool hasAlpha) {
+    const int levels = int(chain.size());
     const ContainerTexel type = containerTexelOf(options);
     TexelEncoder encoder(type);
     const std::uint32_t texelBytes = std::uint32_t(encoder.bytes());
-    const std::vector<CubeLevel> chain = cubeMipChain(map, levels);
 
     std::vector<unsigned char> b;
     auto u32 = [&](std::uint32_t v) {
@@ -93,7 +91,7 @@ std::vector<unsigned char> encodeDds(const EnvMap& map, const std::string& path,
             b.resize(at + texels * texelBytes);
             for (std::size_t t = 0; t < texels; ++t) encoder.put(&face[4 * t], l == 0, &b[at + t * texelBytes]);
         }
-    encoder.report(report, map.channels() == 2 || map.channels() == 4);
+    encoder.report(report, hasAlpha);
     return b;
 }
 

@@ -322,18 +322,58 @@ OutputTarget outputTarget(Format format, const std::string& path, Layout layout,
     return t;
 }
 
+namespace {
+
+// A KTX2 or DDS file of a cube's levels (chain[0] has n0 x n0 faces), written atomically.
+WriteReport writeTextureContainer(const std::vector<io::CubeLevel>& chain, int n0, const std::string& path,
+                                  const WriteOptions& options, int channels) {
+    WriteReport report;
+    const bool alpha = channels == 2 || channels == 4;
+    std::vector<io::PendingFile> pending{io::writeBytesTemp(extension(path) == ".ktx2"
+                                                                ? io::encodeKtx2(chain, n0, options, report, alpha)
+                                                                : io::encodeDds(chain, n0, options, report, alpha),
+                                                            path, report)};
+    io::commit(pending, &report);
+    report.files.push_back(pending[0].name);
+    return report;
+}
+
+}  // namespace
+
+WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string& path, const WriteOptions& options) {
+    const std::string ext = extension(path);
+    if (ext != ".ktx2" && ext != ".dds" && ext != ".exr")
+        throw Error(Error::Kind::Usage, quoted(path) + ": a cube map with its own mip levels is written to .exr, .ktx2 "
+                                                       "or .dds");
+    const std::vector<io::CubeLevel> chain = io::cubeLevelsOf(levels, path);  // the checks of every container
+    if (ext != ".exr") return writeTextureContainer(chain, levels[0].faceWidth(), path, options, levels[0].channels());
+    // libenvmap's tags say what the levels are: OpenEXR's own cube (its envmap attribute) is on
+    // the node grid, these faces on the cell grid, so the attribute is not written.
+    const io::Attributes attrs{{"envmap:format", "cube"},
+                               {"envmap:layout", std::string(toString(Layout::VStrip))},
+                               {"envmap:grid", std::string(toString(Grid::Cell))},
+                               {"envmap:levels", std::to_string(levels.size())}};
+    // The faces as a vertical strip, level by level, then OpenEXR's further levels by the rule
+    // of every mip-mapped OpenEXR output (io/map_mips.cpp).
+    std::vector<Image> mipLevels = io::exrMipLevels(levels, Layout::VStrip, path);
+    WriteReport report;
+    report.mipLevels = int(mipLevels.size()) + 1;
+    const Image level0 = packLayout(levels[0], Layout::VStrip);
+    io::RowSource rows = io::rowsOf(level0);
+    rows.mipLevels = &mipLevels;
+    std::vector<io::PendingFile> pending{io::writeTemp(rows, path, options, attrs, report)};
+    io::commit(pending, &report);
+    report.files.push_back(pending[0].name);
+    return report;
+}
+
 WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options) {
     if (map.empty()) throw Error(Error::Kind::Usage, quoted(path) + ": the map to write is empty");
     const bool pattern = path.find('%') != std::string::npos;
     const std::string ext = extension(path);
     if ((ext == ".ktx2" || ext == ".dds") && !pattern) {  // containers of their own: six faces and their mips
-        WriteReport report;
-        std::vector<io::PendingFile> pending{io::writeBytesTemp(
-            ext == ".ktx2" ? io::encodeKtx2(map, path, options, report) : io::encodeDds(map, path, options, report), path,
-            report)};
-        io::commit(pending, &report);
-        report.files.push_back(pending[0].name);
-        return report;
+        const std::vector<io::CubeLevel> chain = io::cubeMipChain(map, io::cubeMipLevels(map, path, options.mips));
+        return writeTextureContainer(chain, map.faceWidth(), path, options, map.channels());
     }
     if (options.mips && (ext != ".exr" || pattern))
         throw Error(Error::Kind::Usage, quoted(path) + ": mip levels are written to KTX2, DDS and OpenEXR outputs (one file) only");
@@ -365,7 +405,7 @@ WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteO
     // A tiled, mip-mapped OpenEXR file: its levels 1, 2, ... (io/map_mips.cpp).
     std::vector<Image> mipLevels;
     if (options.mips) {
-        mipLevels = io::exrMipLevels(map, layout, path);
+        mipLevels = io::exrMipLevels(std::span<const EnvMap>(&map, 1), layout, path);
         report.mipLevels = int(mipLevels.size()) + 1;
     }
     try {

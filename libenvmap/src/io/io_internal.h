@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <istream>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -86,13 +87,14 @@ inline PendingFile writeTemp(const Image& image, const std::string& path, const 
 // failure the temporary is removed and Error(Output) thrown.
 PendingFile writeBytesTemp(const std::vector<unsigned char>& bytes, const std::string& path, WriteReport& report);
 
-// The mip levels 1, 2, ... of `map` packed in `layout` for a tiled OpenEXR file (io/map_mips.cpp):
-// while the map's faces halve, each level's texel the mean of its 2 x 2 children weighted by
-// their exact solid angles (Mapping::texelSolidAngle); the levels OpenEXR's ROUND_DOWN rule
-// continues with below the smallest map (a lat-long of 2 x 1, a cube of 1 x 1 faces) hold the
-// map's mean over the sphere. Error(Usage) unless the map is on the cell grid with face sizes
-// that halve down to that smallest map (powers of two).
-std::vector<Image> exrMipLevels(const EnvMap& map, Layout layout, const std::string& path);
+// The mip levels 1, 2, ... for a tiled OpenEXR file of `given[0]` packed in `layout`
+// (io/map_mips.cpp): the given levels (a prefiltered chain; or the map alone), then, while the
+// faces halve, each level's texel the mean of its 2 x 2 children weighted by their exact solid
+// angles (Mapping::texelSolidAngle); the levels OpenEXR's ROUND_DOWN rule continues with below
+// the smallest map (a lat-long of 2 x 1, a cube of 1 x 1 faces) hold its mean over the sphere.
+// Error(Usage) unless the maps are on the cell grid with face sizes that halve (powers of two),
+// each given level half the one before.
+std::vector<Image> exrMipLevels(std::span<const EnvMap> given, Layout layout, const std::string& path);
 
 // One level of a cube map for the texture containers: [face][(y * n + x) * 4 + channel], RGBA
 // (grey replicated, alpha 1 where the map has none).
@@ -100,8 +102,12 @@ using CubeLevel = std::vector<std::vector<float>>;
 // The levels to write: 1, or with `mips` the full chain (Error(Usage) unless the face size is
 // a power of two); Error(Usage) for maps other than cell-grid cubes (io/cube_mips.cpp).
 int cubeMipLevels(const EnvMap& map, const std::string& path, bool mips);
-// Levels 0 .. levels - 1, each the solid-angle-weighted 2 x 2 reduction of the one before.
+// Levels 0 .. levels - 1, each the solid-angle-weighted 2 x 2 reduction of the one before
+// (cubeMipPyramid, io.h), as RGBA.
 std::vector<CubeLevel> cubeMipChain(const EnvMap& map, int levels);
+// A chain given level by level (writeCubeMipChain, io.h) as RGBA: Error(Usage) unless every
+// level is a cell-grid cube with the channels of level 0 and faces half the size of the one above.
+std::vector<CubeLevel> cubeLevelsOf(std::span<const EnvMap> levels, const std::string& path);
 
 // How a texture container stores a texel (io/container_texels.cpp): RGBA or RGB half or float,
 // or a packed float, little-endian.
@@ -130,11 +136,6 @@ private:
 // RGBA floats from a stored texel (alpha 1 where the type has none).
 void decodeTexel(ContainerTexel type, const unsigned char* in, float* rgba);
 
-// The texture containers as readers: the pixels of level 0, a cube map's six faces stacked as a
-// vertical strip (+X .. -Z, each face as stored) with the tags envmap:format cube, layout
-// vstrip, grid cell, or a 2D texture as its image. They follow oiio::Api::read. readDds returns
-// false with `handled` false for a DDS whose texel format is not one of those above (block
-// compressed and 8-bit ones), for the OpenImageIO module to read.
 // What the two readers share: the header of the image they make, and level 0 read row by row
 // (row y of face f at rowOffset(f, y) in the file, stored as image row f * height + y, or
 // f * height + height - 1 - y with `flipRows`), decoded to the first `channels` of RGBA.
@@ -144,6 +145,11 @@ bool readContainerRows(std::istream& in, ContainerTexel type, std::uint32_t widt
                        std::uint32_t faces, int channels, float* out,
                        const std::function<std::uint64_t(std::uint32_t face, std::uint32_t y)>& rowOffset, bool flipRows,
                        std::string& error);
+// The texture containers as readers: the pixels of level 0, a cube map's six faces stacked as a
+// vertical strip (+X .. -Z, each face as stored) with the tags envmap:format cube, layout
+// vstrip, grid cell, or a 2D texture as its image. They follow oiio::Api::read. readDds returns
+// false with `handled` false for a DDS whose texel format is not one of those above (block
+// compressed and 8-bit ones), for the OpenImageIO module to read.
 bool isKtx2(const std::string& path);
 bool isDds(const std::string& path);
 bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
@@ -151,12 +157,13 @@ bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocat
 bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
              std::string& error, bool& handled);
 
-// The DDS file (DX10 header) of a cube map (io/dds.cpp); Error(Usage) for other maps.
-std::vector<unsigned char> encodeDds(const EnvMap& map, const std::string& path, const WriteOptions& options,
-                                     WriteReport& report);
-// The KTX 2.0 file of a cube map (io/ktx2.cpp); Error(Usage) for other maps.
-std::vector<unsigned char> encodeKtx2(const EnvMap& map, const std::string& path, const WriteOptions& options,
-                                      WriteReport& report);
+// The DDS file (DX10 header) of a cube map's levels (io/dds.cpp): `chain[0]` has n0 x n0 faces;
+// `hasAlpha`: the map had an alpha channel (a packed format leaves it out, and says so).
+std::vector<unsigned char> encodeDds(const std::vector<CubeLevel>& chain, int n0, const WriteOptions& options,
+                                     WriteReport& report, bool hasAlpha);
+// The KTX 2.0 file of a cube map's levels (io/ktx2.cpp), `hasAlpha` as for encodeDds.
+std::vector<unsigned char> encodeKtx2(const std::vector<CubeLevel>& chain, int n0, const WriteOptions& options,
+                                      WriteReport& report, bool hasAlpha);
 
 // Renames every pending file into place, in order. If a rename fails, the temporaries not
 // yet renamed are removed, the files of a set (more than one) renamed before it are restored

@@ -10,6 +10,7 @@
 #include "envmap/layout.h"
 
 #include <algorithm>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -79,10 +80,12 @@ std::vector<float> sphereMean(const EnvMap& m) {
 
 }  // namespace
 
-std::vector<Image> exrMipLevels(const EnvMap& map, Layout layout, const std::string& path) {
-    if (map.grid() != Grid::Cell)
-        throw Error(Error::Kind::Usage, quoted(path) + ": --mips needs the cell grid, on which a texel's four children tile "
-                                                       "it (the node grid's texels do not nest); convert with --grid cell");
+std::vector<Image> exrMipLevels(std::span<const EnvMap> given, Layout layout, const std::string& path) {
+    const EnvMap& map = given[0];
+    for (const EnvMap& m : given)
+        if (m.grid() != Grid::Cell)
+            throw Error(Error::Kind::Usage, quoted(path) + ": --mips needs the cell grid, on which a texel's four children "
+                                                           "tile it (the node grid's texels do not nest); convert with --grid cell");
     if (layout == Layout::Separate || layout == Layout::ExrCube)
         throw Error(Error::Kind::Usage, quoted(path) + ": --mips writes one mip-mapped image; layout " +
                                             std::string(toString(layout)) + " is not one (use a single image layout)");
@@ -99,6 +102,18 @@ std::vector<Image> exrMipLevels(const EnvMap& map, Layout layout, const std::str
     std::vector<float> mean;
     for (int l = 1; l < levels; ++l) {
         const int w = std::max(1, level0.width() >> l), h = std::max(1, level0.height() >> l);
+        if (std::size_t(l) < given.size()) {  // a level given as it is
+            Image packed = packLayout(given[std::size_t(l)], layout);
+            if (packed.width() != w || packed.height() != h || packed.channels() != map.channels())
+                throw Error(Error::Kind::Usage, quoted(path) + ": mip level " + std::to_string(l) + " is " +
+                                                    std::to_string(packed.width()) + "x" + std::to_string(packed.height()) +
+                                                    "; OpenEXR's level " + std::to_string(l) + " of a " +
+                                                    std::to_string(level0.width()) + "x" + std::to_string(level0.height()) +
+                                                    " image is " + std::to_string(w) + "x" + std::to_string(h));
+            out.push_back(std::move(packed));
+            current = given[std::size_t(l)];
+            continue;
+        }
         if (halving) {
             EnvMap next = halve(current);
             if (!next.empty()) {
