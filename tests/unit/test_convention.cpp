@@ -6,6 +6,7 @@
 #include <envmap/convention.h>
 #include <envmap/convert.h>
 #include <envmap/gpu.h>
+#include <envmap/ibl.h>
 #include <envmap/io.h>
 
 #include "support/cli_run.h"
@@ -271,6 +272,32 @@ TEST(Convention, TheGpuPathAppliesTheConventionsAsTheCpuDoes) {
             worst = std::max(worst, double(std::abs(cpu.storage().pixels()[i] - gpu.storage().pixels()[i])));
         EXPECT_LT(worst, 1e-6);
         EXPECT_FALSE(sameTexels(cpu, src));
+    }
+}
+
+}  // namespace
+
+namespace {
+
+// The IBL functions work in libenvmap's frame whatever the source's convention: the SH of a
+// map stored for three.js or Unreal are the opengl map's, and so is its irradiance cube (the
+// source is resampled into a cube through the convention, to float rounding).
+TEST(Convention, IblResultsAreInLibenvmapsFrameWhateverTheSourcesConvention) {
+    EnvMap src = directions(Format::LatLong, 64);
+    for (float& v : src.storage().pixels()) v = 0.5f * (v + 1.0f) + 0.25f * v * v;  // positive, not symmetric
+    const ShCoefficients want = projectSh(src);
+    const EnvMap irradiance = irradianceCube(src);
+    for (Convention c : {Convention::Three, Convention::Unity, Convention::Blender}) {
+        SCOPED_TRACE(std::string(modeName(c)));
+        const EnvMap stored = inConvention(src, c);
+        ASSERT_FALSE(sameTexels(stored, src));
+        const ShCoefficients got = projectSh(stored);
+        for (int k = 0; k < 9; ++k) EXPECT_LT(glm::length(got.c[std::size_t(k)] - want.c[std::size_t(k)]), 1e-9) << k;
+        const EnvMap e = irradianceCube(stored);
+        double worst = 0;
+        for (std::size_t i = 0; i < e.storage().pixels().size(); ++i)
+            worst = std::max(worst, double(std::abs(e.storage().pixels()[i] - irradiance.storage().pixels()[i])));
+        EXPECT_LT(worst, 1e-4);
     }
 }
 

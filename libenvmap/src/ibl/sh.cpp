@@ -4,6 +4,7 @@
 
 #include "ibl/ibl_internal.h"
 
+#include "envmap/convert.h"
 #include "envmap/error.h"
 #include "envmap/formats.h"
 #include "envmap/parallel.h"
@@ -33,6 +34,9 @@ std::array<double, 9> shBasis(const Vec3d& d) {
 
 ShCoefficients projectSh(const EnvMap& map, int threads) {
     if (map.empty()) throw Error(Error::Kind::Usage, "SH projection: the map is empty");
+    // The coefficients are in libenvmap's frame: a map in another convention (convention.h)
+    // is brought into it first (its texels permuted where they can be).
+    if (map.convention() != Convention::OpenGl) return projectSh(inConvention(map, Convention::OpenGl, threads), threads);
     const int faces = map.faceCount(), w = map.faceWidth(), h = map.faceHeight(), ch = map.channels();
     const Grid g = map.grid();
     // One partial sum per row, added in row order: the result does not depend on `threads`.
