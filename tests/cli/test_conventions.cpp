@@ -5,6 +5,7 @@
 // envmap:convention tag says the same without the option; the convention's layout, grid and
 // face names are an output's defaults.
 #include "support/cli_run.h"
+#include "support/directions.h"
 
 #include <envmap/convention.h>
 #include <envmap/convert.h>
@@ -23,17 +24,7 @@ using namespace envmap;
 using test::runEnvmap;
 using test::TempDir;
 
-EnvMap directions(Format f, int size, Grid g) {
-    EnvMap m(f, size, 3, g);
-    for (int face = 0; face < m.faceCount(); ++face)
-        for (int y = 0; y < m.faceHeight(); ++y)
-            for (int x = 0; x < m.faceWidth(); ++x) {
-                const Vec3d d = faceToDirection(f, face, gridCentre<double>(g, x, m.faceWidth()),
-                                                gridCentre<double>(g, y, m.faceHeight()));
-                for (int c = 0; c < 3; ++c) m.face(face).at(x, y)[c] = float(d[c]);
-            }
-    return m;
-}
+EnvMap directions(Format f, int size, Grid g = Grid::Cell) { return test::directionMap(f, size, g); }
 
 bool sameInDomain(const EnvMap& a, const EnvMap& b) {
     if (a.format() != b.format() || a.size() != b.size()) return false;

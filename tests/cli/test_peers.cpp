@@ -9,6 +9,7 @@
 #include <envmap/io.h>
 #include <envmap/mapping/sphere.h>
 #include "support/cli_run.h"
+#include "support/directions.h"
 #include "synthetic.h"
 
 #include <gtest/gtest.h>
@@ -41,18 +42,7 @@ std::vector<Pair> pairsOf(const std::string& peer) {
             {Format::Sphere, Format::LatLong}, {Format::Cube, Format::Sphere}, {Format::Sphere, Format::Cube}};
 }
 
-// The direction map of a format: every texel its own centre direction on grid g.
-EnvMap directions(Format f, int size, Grid g = Grid::Cell) {
-    EnvMap m(f, size, 3, g);
-    for (int face = 0; face < m.faceCount(); ++face)
-        for (int y = 0; y < m.faceHeight(); ++y)
-            for (int x = 0; x < m.faceWidth(); ++x) {
-                const Vec3d d = faceToDirection(f, face, gridCentre<double>(g, x, m.faceWidth()),
-                                                gridCentre<double>(g, y, m.faceHeight()));
-                for (int c = 0; c < 3; ++c) m.face(face).at(x, y)[c] = float(d[c]);
-            }
-    return m;
-}
+EnvMap directions(Format f, int size, Grid g = Grid::Cell) { return test::directionMap(f, size, g); }
 
 // Degrees between the direction a texel of a direction map holds, encoded as (d + 1) / 2
 // (v360 clips to [0, 1]), and `want`.

@@ -2,6 +2,8 @@
 // ImfEnvmap CubeMap layout restated from its source as a test reference.
 #pragma once
 
+#include <envmap/envmap.h>
+#include <envmap/formats.h>
 #include <envmap/image.h>
 #include <envmap/mapping/common.h>
 
@@ -9,6 +11,20 @@
 #include <cmath>
 
 namespace envmap::test {
+
+// The direction map of a format: every texel holds its own centre direction (mapping/<format>.h
+// on grid g), as a float RGB map.
+inline EnvMap directionMap(Format f, int size, Grid g = Grid::Cell) {
+    EnvMap m(f, size, 3, g);
+    for (int face = 0; face < m.faceCount(); ++face)
+        for (int y = 0; y < m.faceHeight(); ++y)
+            for (int x = 0; x < m.faceWidth(); ++x) {
+                const Vec3d d = faceToDirection(f, face, gridCentre<double>(g, x, m.faceWidth()),
+                                                gridCentre<double>(g, y, m.faceHeight()));
+                for (int c = 0; c < 3; ++c) m.face(face).at(x, y)[c] = float(d[c]);
+            }
+    return m;
+}
 
 // atan2(|a x b|, a . b): accurate for tiny and near-pi angles alike; a, b need not be unit.
 inline double angleBetween(const Vec3d& a, const Vec3d& b) {

@@ -10,6 +10,7 @@
 #include <envmap/io.h>
 
 #include "support/cli_run.h"
+#include "support/directions.h"
 
 #include <gtest/gtest.h>
 
@@ -25,18 +26,7 @@ namespace {
 
 using namespace envmap;
 
-// Every texel holds its own centre direction (mapping/<format>.h on grid g).
-EnvMap directions(Format f, int size, Grid g = Grid::Cell) {
-    EnvMap m(f, size, 3, g);
-    for (int face = 0; face < m.faceCount(); ++face)
-        for (int y = 0; y < m.faceHeight(); ++y)
-            for (int x = 0; x < m.faceWidth(); ++x) {
-                const Vec3d d = faceToDirection(f, face, gridCentre<double>(g, x, m.faceWidth()),
-                                                gridCentre<double>(g, y, m.faceHeight()));
-                for (int c = 0; c < 3; ++c) m.face(face).at(x, y)[c] = float(d[c]);
-            }
-    return m;
-}
+EnvMap directions(Format f, int size, Grid g = Grid::Cell) { return test::directionMap(f, size, g); }
 
 EnvMap into(const EnvMap& src, Convention c, Filter filter = Filter::Nearest) {
     ConvertOptions o;

@@ -24,31 +24,6 @@ void requireCellCube(const EnvMap& map, const std::string& what) {
                                                "node (convert it with --grid cell)");
 }
 
-// Level l + 1 from level l (face size n, even): solid-angle-weighted means of 2 x 2 children.
-EnvMap halve(const EnvMap& fine) {
-    const int n = fine.faceWidth(), m = n / 2, c = fine.channels();
-    std::vector<double> omega(std::size_t(n) * std::size_t(n));
-    for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x) omega[std::size_t(y) * n + x] = cube::Mapping::texelSolidAngle(Grid::Cell, n, x, y);
-    EnvMap out(Format::Cube, m, c, Grid::Cell);
-    for (int f = 0; f < 6; ++f)
-        for (int y = 0; y < m; ++y)
-            for (int x = 0; x < m; ++x) {
-                double acc[4] = {0, 0, 0, 0}, w = 0;
-                for (int j = 0; j < 2; ++j)
-                    for (int i = 0; i < 2; ++i) {
-                        const int cx = 2 * x + i, cy = 2 * y + j;
-                        const double o = omega[std::size_t(cy) * n + cx];
-                        const float* s = fine.face(f).at(cx, cy);
-                        for (int k = 0; k < c; ++k) acc[k] += o * s[k];
-                        w += o;
-                    }
-                float* d = out.face(f).at(x, y);
-                for (int k = 0; k < c; ++k) d[k] = float(acc[k] / w);
-            }
-    return out;
-}
-
 }  // namespace
 
 std::vector<EnvMap> cubeMipPyramid(const EnvMap& cube, int levels) {
@@ -64,7 +39,7 @@ std::vector<EnvMap> cubeMipPyramid(const EnvMap& cube, int levels) {
     std::vector<EnvMap> chain;
     chain.reserve(std::size_t(levels));
     chain.push_back(cube);
-    for (int l = 1; l < levels; ++l) chain.push_back(halve(chain.back()));
+    for (int l = 1; l < levels; ++l) chain.push_back(io::halveMap(chain.back()));
     return chain;
 }
 

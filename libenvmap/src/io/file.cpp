@@ -709,10 +709,16 @@ OutputPlan planOutput(const std::string& path, const WriteOptions& options) {
 // listed for removal on a signal, with the replaced file's mode, owner and group (the last two
 // only where permitted); Error(Output) when it cannot be made so.
 int createTemp(const std::string& temp, const std::string& target, const std::string& path, WriteReport& report) {
-    const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0)
-        throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(errno) + ")");
+    // Listed for removal before it exists: a signal between open(2) and the listing would
+    // otherwise leave it behind (a SIGTERM to a batch's process group did). Removing a name
+    // not yet created is harmless; the name holds this process's id, so nothing else has it.
     rememberTemp(temp);
+    const int fd = ::open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        const int e = errno;
+        forgetTemp(temp);
+        throw Error(Error::Kind::Output, quoted(path) + ": cannot create a file in its folder (" + errnoText(e) + ")");
+    }
     struct stat old {};
     if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
         if (old.st_uid != ::geteuid() || old.st_gid != ::getegid()) (void)::fchown(fd, old.st_uid, old.st_gid);

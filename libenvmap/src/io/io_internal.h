@@ -95,6 +95,9 @@ PendingFile writeBytesTemp(const std::vector<unsigned char>& bytes, const std::s
 // Error(Usage) unless the maps are on the cell grid with face sizes that halve (powers of two),
 // each given level half the one before.
 std::vector<Image> exrMipLevels(std::span<const EnvMap> given, Layout layout, const std::string& path);
+// The next mip level of a cell-grid map of any format by that rule (a texel of the face of size
+// n / 2 covers exactly four of the face of size n), or an empty map where its faces do not halve.
+EnvMap halveMap(const EnvMap& m);
 
 // One level of a cube map for the texture containers: [face][(y * n + x) * 4 + channel], RGBA
 // (grey replicated, alpha 1 where the map has none).

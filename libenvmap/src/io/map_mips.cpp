@@ -20,8 +20,9 @@ namespace {
 
 std::string quoted(const std::string& path) { return "'" + path + "'"; }
 
-// The next level of `m` (size n, cell grid), or an empty map where its faces do not halve.
-EnvMap halve(const EnvMap& m) {
+}  // namespace
+
+EnvMap halveMap(const EnvMap& m) {
     const Format f = m.format();
     const int n = m.size(), w = m.faceWidth(), h = m.faceHeight(), c = m.channels();
     if (n % 2 || w % 2 || h % 2) return {};
@@ -56,6 +57,8 @@ EnvMap halve(const EnvMap& m) {
     });
     return out;
 }
+
+namespace {
 
 // The map's solid-angle-weighted mean over the sphere.
 std::vector<float> sphereMean(const EnvMap& m) {
@@ -115,7 +118,7 @@ std::vector<Image> exrMipLevels(std::span<const EnvMap> given, Layout layout, co
             continue;
         }
         if (halving) {
-            EnvMap next = halve(current);
+            EnvMap next = halveMap(current);
             if (!next.empty()) {
                 next.setLayout(layout);
                 Image packed = packLayout(next, layout);
