@@ -26,15 +26,7 @@ using test::TempDir;
 
 EnvMap directions(Format f, int size, Grid g = Grid::Cell) { return test::directionMap(f, size, g); }
 
-bool sameInDomain(const EnvMap& a, const EnvMap& b) {
-    if (a.format() != b.format() || a.size() != b.size()) return false;
-    for (int f = 0; f < a.faceCount(); ++f)
-        for (int y = 0; y < a.faceHeight(); ++y)
-            for (int x = 0; x < a.faceWidth(); ++x)
-                if (a.texelInDomain(f, x, y) && std::memcmp(a.face(f).at(x, y), b.face(f).at(x, y), 3 * sizeof(float)) != 0)
-                    return false;
-    return true;
-}
+bool sameInDomain(const EnvMap& a, const EnvMap& b) { return test::sameTexelsInDomain(a, b); }
 
 TEST(CliConvention, EveryConventionReadsBackExactly) {
     TempDir dir;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace envmap::test {
 
@@ -24,6 +25,19 @@ inline EnvMap directionMap(Format f, int size, Grid g = Grid::Cell) {
                 for (int c = 0; c < 3; ++c) m.face(face).at(x, y)[c] = float(d[c]);
             }
     return m;
+}
+
+// Whether two maps of the same format and size hold the same bits in their first three channels
+// at every texel inside the domain (a disk's outside may differ).
+inline bool sameTexelsInDomain(const EnvMap& a, const EnvMap& b) {
+    if (a.format() != b.format() || a.size() != b.size() || a.storage().pixels().size() != b.storage().pixels().size())
+        return false;
+    for (int f = 0; f < a.faceCount(); ++f)
+        for (int y = 0; y < a.faceHeight(); ++y)
+            for (int x = 0; x < a.faceWidth(); ++x)
+                if (a.texelInDomain(f, x, y) && std::memcmp(a.face(f).at(x, y), b.face(f).at(x, y), 3 * sizeof(float)) != 0)
+                    return false;
+    return true;
 }
 
 // atan2(|a x b|, a . b): accurate for tiny and near-pi angles alike; a, b need not be unit.

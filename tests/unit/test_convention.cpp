@@ -38,16 +38,7 @@ EnvMap into(const EnvMap& src, Convention c, Filter filter = Filter::Nearest) {
     return convert(src, o);
 }
 
-bool sameTexels(const EnvMap& a, const EnvMap& b) {
-    if (a.format() != b.format() || a.size() != b.size() || a.storage().pixels().size() != b.storage().pixels().size())
-        return false;
-    for (int f = 0; f < a.faceCount(); ++f)
-        for (int y = 0; y < a.faceHeight(); ++y)
-            for (int x = 0; x < a.faceWidth(); ++x)
-                if (a.texelInDomain(f, x, y) && std::memcmp(a.face(f).at(x, y), b.face(f).at(x, y), 3 * sizeof(float)) != 0)
-                    return false;
-    return true;
-}
+bool sameTexels(const EnvMap& a, const EnvMap& b) { return test::sameTexelsInDomain(a, b); }
 
 // Whether the relabelling `m` (a signed permutation) moves every texel centre of a map of
 // `format` at `size` onto a texel centre: then converting through it is a permutation.

@@ -410,13 +410,22 @@ TEST(Ibl, DfgTableAgainstIndependentQuadrature) {
 
 // ---- files --------------------------------------------------------------------------------
 
-TEST(Ibl, SpecularChainWritesItsOwnLevelsToKtx2) {
+namespace {
+
+// A small chain (faces of 16, 3 levels, importance sampled) of an analytic map with a lobe.
+SpecularChain chainForFiles() {
     AnalyticEnv env;
     env.lobePeak = 5.0;
     SpecularOptions o = smallChain(PrefilterMethod::Importance);
     o.size = 16;
     o.levels = 3;
-    const SpecularChain chain = prefilterSpecular(makeAnalytic(Format::LatLong, 64, env), o);
+    return prefilterSpecular(makeAnalytic(Format::LatLong, 64, env), o);
+}
+
+}  // namespace
+
+TEST(Ibl, SpecularChainWritesItsOwnLevelsToKtx2) {
+    const SpecularChain chain = chainForFiles();
     test::TempDir dir;
     WriteOptions w;
     w.half = false;
@@ -452,12 +461,7 @@ TEST(Ibl, SpecularChainWritesItsOwnLevelsToKtx2) {
 }
 
 TEST(Ibl, SpecularChainWritesAMipMappedOpenExrCube) {
-    AnalyticEnv env;
-    env.lobePeak = 5.0;
-    SpecularOptions o = smallChain(PrefilterMethod::Importance);
-    o.size = 16;
-    o.levels = 3;
-    const SpecularChain chain = prefilterSpecular(makeAnalytic(Format::LatLong, 64, env), o);
+    const SpecularChain chain = chainForFiles();
     test::TempDir dir;
     writeCubeMipChain(chain.levels, dir / "s.exr");  // float
     Imf::TiledInputFile in((dir / "s.exr").c_str());
