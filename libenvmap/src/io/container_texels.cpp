@@ -56,9 +56,6 @@ void put16(unsigned char* out, std::uint16_t v) { out[0] = static_cast<unsigned 
 void put32(unsigned char* out, std::uint32_t v) {
     for (int i = 0; i < 4; ++i) out[i] = static_cast<unsigned char>((v >> (8 * i)) & 0xff);
 }
-std::uint32_t get32(const unsigned char* in) {
-    return std::uint32_t(in[0]) | (std::uint32_t(in[1]) << 8) | (std::uint32_t(in[2]) << 16) | (std::uint32_t(in[3]) << 24);
-}
 
 }  // namespace
 
@@ -127,12 +124,12 @@ void decodeTexel(ContainerTexel type, const unsigned char* in, float* rgba) {
         case ContainerTexel::Rgba32f:
         case ContainerTexel::Rgb32f:
             for (int c = 0; c < texelChannels(type); ++c) {
-                const std::uint32_t bits = get32(in + 4 * c);
+                const std::uint32_t bits = le32(in + 4 * c);
                 std::memcpy(&rgba[c], &bits, 4);
             }
             return;
-        case ContainerTexel::B10G11R11: packed::decodeB10G11R11(get32(in), rgba); return;
-        case ContainerTexel::E5B9G9R9: packed::decodeE5B9G9R9(get32(in), rgba); return;
+        case ContainerTexel::B10G11R11: packed::decodeB10G11R11(le32(in), rgba); return;
+        case ContainerTexel::E5B9G9R9: packed::decodeE5B9G9R9(le32(in), rgba); return;
     }
 }
 

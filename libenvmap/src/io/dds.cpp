@@ -38,9 +38,6 @@ std::uint32_t dxgiFormatOf(ContainerTexel t) {
     return 0;
 }
 
-std::uint32_t le32(const unsigned char* p) {
-    return std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) | (std::uint32_t(p[3]) << 24);
-}
 
 }  // namespace
 
@@ -100,11 +97,7 @@ std::vector<unsigned char> encodeDds(const std::vector<CubeLevel>& chain, int n,
 // (D3DFMT_A16B16G16R16F, D3DFMT_A32B32G32R32F: the same texels); level 0 of the first array
 // element. Mip levels follow dwMipMapCount (0 read as 1, as Microsoft's DDSTextureLoader does).
 
-bool isDds(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    unsigned char m[4];
-    return in.read(reinterpret_cast<char*>(m), 4) && le32(m) == 0x20534444u;
-}
+bool isDds(const Magic& magic) { return magic.size >= 4 && le32(magic.bytes) == 0x20534444u; }  // "DDS "
 
 bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
              std::string& error, bool& handled) {

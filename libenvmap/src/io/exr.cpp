@@ -191,12 +191,10 @@ int choosePart(const Imf::MultiPartInputFile& file, const std::string& path, con
 
 }  // namespace
 
-bool isOpenExr(const std::string& path) {
+bool isOpenExr(const Magic& magic) {
     // "OpenEXR File Layout" (openexr.com): the file starts with the magic number 20000630 as
     // a little-endian int32.
-    std::ifstream f(path, std::ios::binary);
-    unsigned char m[4] = {};
-    return f.read(reinterpret_cast<char*>(m), 4) && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01;
+    return magic.size >= 4 && le32(magic.bytes) == 20000630u;
 }
 
 namespace {
@@ -215,8 +213,7 @@ std::string headerSizesProblem(const std::string& path) {
     f.seekg(0);
     unsigned char start[8];
     if (!f.read(reinterpret_cast<char*>(start), 8)) return "";  // OpenEXR says what is wrong
-    const std::uint32_t version = std::uint32_t(start[4]) | std::uint32_t(start[5]) << 8 | std::uint32_t(start[6]) << 16 |
-                                  std::uint32_t(start[7]) << 24;
+    const std::uint32_t version = le32(start + 4);
     const bool multiPart = version & 0x1000;
     auto readName = [&](std::string& name) {
         name.clear();
@@ -235,8 +232,7 @@ std::string headerSizesProblem(const std::string& path) {
             if (!readName(type)) return "";
             unsigned char b[4];
             if (!f.read(reinterpret_cast<char*>(b), 4)) return "";
-            const std::int32_t size = std::int32_t(std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 |
-                                                   std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24);
+            const std::int32_t size = std::int32_t(le32(b));
             const std::streamoff left = fileSize - f.tellg();
             if (size < 0 || size > left)
                 return "attribute '" + name + "' (" + type + ") claims " + std::to_string(size) + " bytes where the file has " +
@@ -403,9 +399,26 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
 
 namespace {
 
+// One row of `width` texels of `channels` floats (`step` floats apart) in the file's pixel type
+// at `d`: OpenEXR's writer converts no pixel types, so halves are made here (round to nearest
+// even), finite values beyond the half range clamped to +-65504 rather than made infinite.
+void encodeRow(const float* s, std::ptrdiff_t step, int width, int channels, bool toHalf, char* d) {
+    for (int x = 0; x < width; ++x, s += step)
+        for (int c = 0; c < channels; ++c) {
+            const float v = s[c];
+            if (toHalf) {
+                const half hv(std::isfinite(v) && std::abs(v) > 65504.0f ? std::copysign(65504.0f, v) : v);
+                std::memcpy(d, &hv, sizeof hv);
+                d += sizeof hv;
+            } else {
+                std::memcpy(d, &v, sizeof v);
+                d += sizeof v;
+            }
+        }
+}
+
 // The levels of a tiled MIPMAP_LEVELS file: level 0 from the request's pixels (or `rows`), then
-// `levels`, each converted to the file's pixel type whole (halves rounded to nearest even,
-// finite values beyond the half range clamped to +-65504, as the scanline writer does).
+// `levels`, each converted to the file's pixel type whole (encodeRow, as the scanline writer).
 template <class Name>
 void writeMipmapped(Imf::OStream& stream, const Imf::Header& header, const oiio::WriteRequest& r,
                     const std::vector<Image>& levels, const RowSource* rows, const Name& name, bool& created) {
@@ -430,18 +443,7 @@ void writeMipmapped(Imf::OStream& stream, const Imf::Header& header, const oiio:
             const float* s = level ? level->at(0, y)
                              : r.pixels ? static_cast<const float*>(r.pixels) + std::ptrdiff_t(y) * w * r.channels
                                         : rows->row(y, step);
-            char* d = buffer.data() + row * std::size_t(y);
-            for (int x = 0; x < w; ++x, s += step)
-                for (int c = 0; c < r.channels; ++c) {
-                    const float v = s[c];
-                    if (toHalf) {
-                        const half hv(std::isfinite(v) && std::abs(v) > 65504.0f ? std::copysign(65504.0f, v) : v);
-                        std::memcpy(d, &hv, sizeof hv);
-                    } else {
-                        std::memcpy(d, &v, sizeof v);
-                    }
-                    d += size;
-                }
+            encodeRow(s, step, w, r.channels, toHalf, buffer.data() + row * std::size_t(y));
         }
         Imf::FrameBuffer fb;
         for (int c = 0; c < r.channels; ++c)
@@ -525,8 +527,7 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
         }
         Imf::OutputFile out(stream, header, Imf::globalThreadCount());
         created = true;
-        // OpenEXR's writer converts no pixel types: halves are made here (round to nearest even),
-        // finite values beyond the half range clamped to +-65504 rather than made infinite.
+        // Halves are made here (encodeRow).
         const std::size_t size = type == Imf::HALF ? sizeof(half) : sizeof(float);
         const std::size_t px = size * std::size_t(r.channels), row = px * std::size_t(r.width);
         auto insertSlices = [&](char* base) {
@@ -552,19 +553,7 @@ oiio::WriteStage writeExr(const oiio::WriteRequest& r, const WriteOptions& optio
                 for (int j = 0; j < n; ++j) {
                     std::ptrdiff_t step = r.channels;
                     const float* s = whole ? whole + std::ptrdiff_t(y0 + j) * rowFloats : rows->row(y0 + j, step);
-                    char* d = buffer.data() + row * std::size_t(j);
-                    if (type == Imf::HALF) {
-                        half* h = reinterpret_cast<half*>(d);
-                        for (int x = 0; x < r.width; ++x, s += step)
-                            for (int c = 0; c < r.channels; ++c) {
-                                const float v = s[c];
-                                *h++ = half(std::isfinite(v) && std::abs(v) > 65504.0f ? std::copysign(65504.0f, v) : v);
-                            }
-                    } else {
-                        float* f = reinterpret_cast<float*>(d);
-                        for (int x = 0; x < r.width; ++x, s += step)
-                            for (int c = 0; c < r.channels; ++c) *f++ = s[c];
-                    }
+                    encodeRow(s, step, r.width, r.channels, type == Imf::HALF, buffer.data() + row * std::size_t(j));
                 }
                 // OpenEXR addresses row y at base + y * yStride: the block's rows start at y0.
                 insertSlices(reinterpret_cast<char*>(reinterpret_cast<std::uintptr_t>(buffer.data()) - row * std::size_t(y0)));

@@ -110,15 +110,26 @@ std::string formatWord(const std::string& path) {
     return e;
 }
 
+}  // namespace
+
+io::Magic io::readMagic(const std::string& path) {
+    Magic m;
+    std::ifstream f(path, std::ios::binary);
+    f.read(reinterpret_cast<char*>(m.bytes), sizeof m.bytes);
+    m.size = std::size_t(std::max<std::streamsize>(f.gcount(), 0));
+    return m;
+}
+
+namespace {
+
 // PNG's chunks ("PNG Specification", 5.3: a 4-byte big-endian length, a type, the data and a
 // CRC) walked to IEND: "" when every chunk's length fits within the file, else what does not.
 // libpng allocates a text chunk of its declared length before reading it (png_read_info), so a
 // few corrupt bytes would make it ask for gigabytes; such files are refused first.
-std::string pngChunksProblem(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
+std::string pngChunksProblem(const std::string& path, const io::Magic& magic) {
     static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    unsigned char sig[8];
-    if (!f.read(reinterpret_cast<char*>(sig), 8) || std::memcmp(sig, kSignature, 8) != 0) return "";
+    if (magic.size < 8 || std::memcmp(magic.bytes, kSignature, 8) != 0) return "";
+    std::ifstream f(path, std::ios::binary);
     f.seekg(0, std::ios::end);
     const std::streamoff size = f.tellg();
     f.seekg(8);
@@ -151,7 +162,8 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
     oiio::Header h;
     bool opened = false;
     std::string error;
-    const bool exr = io::isOpenExr(path);
+    const io::Magic magic = io::readMagic(path);
+    const bool exr = io::isOpenExr(magic);
     if (!exr && !part.empty())
         throw Error(Error::Kind::Usage, quoted(path) + ": a part (" + part + ") is chosen in multi-part OpenEXR files only");
     // The texture containers by their magic numbers (io/ktx2.cpp, io/dds.cpp); a DDS of a texel
@@ -160,16 +172,16 @@ oiio::Header readFile(const std::string& path, const oiio::Allocate& allocate, i
     bool ok = false, handled = false;
     if (exr) {
         ok = io::readExr(path, h, allocate, threads, opened, error, part);
-    } else if (io::isKtx2(path)) {
+    } else if (io::isKtx2(magic)) {
         container = "KTX2 file";
         ok = io::readKtx2(path, h, allocate, opened, error);
-    } else if (io::isDds(path)) {
+    } else if (io::isDds(magic)) {
         ok = io::readDds(path, h, allocate, opened, error, handled);
         if (handled) container = "DDS file";
         else h = {};
     }
     if (!exr && !container) {
-        if (const std::string problem = pngChunksProblem(path); !problem.empty())
+        if (const std::string problem = pngChunksProblem(path, magic); !problem.empty())
             throw Error(Error::Kind::Input, quoted(path) + ": a corrupt PNG file: " + problem);
         ok = oiio::module("reading " + quoted(path) + " (" + formatWord(path) + " file)").read(path, h, allocate, opened, error);
     }

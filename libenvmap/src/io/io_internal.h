@@ -33,10 +33,23 @@ void transformColor(float* data, std::size_t pixels, int channels, const std::st
 
 using Attributes = std::vector<std::pair<std::string, std::string>>;
 
+// The first bytes of a file, read once (readMagic, file.cpp) to tell its format by its magic
+// number: OpenEXR, KTX2, DDS (isOpenExr, isKtx2, isDds) or PNG.
+struct Magic {
+    unsigned char bytes[12] = {};
+    std::size_t size = 0;  // how many the file has, at most 12
+};
+Magic readMagic(const std::string& path);
+
+// A little-endian uint32 (every container and OpenEXR header field here is one).
+inline std::uint32_t le32(const unsigned char* p) {
+    return std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) | (std::uint32_t(p[3]) << 24);
+}
+
 // OpenEXR files without OpenImageIO (exr.cpp). isOpenExr checks the magic number.
 // readExr and writeExr follow oiio::Api::read and oiio::Api::write; `threads` sizes OpenEXR's
 // thread pool (0 = all cores).
-bool isOpenExr(const std::string& path);
+bool isOpenExr(const Magic& magic);
 // `part` names the part of a multi-part file to read (an index or a name; "" chooses one).
 bool readExr(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, int threads, bool& opened,
              std::string& error, const std::string& part = "");
@@ -153,8 +166,8 @@ bool readContainerRows(std::istream& in, ContainerTexel type, std::uint32_t widt
 // vstrip, grid cell, or a 2D texture as its image. They follow oiio::Api::read. readDds returns
 // false with `handled` false for a DDS whose texel format is not one of those above (block
 // compressed and 8-bit ones), for the OpenImageIO module to read.
-bool isKtx2(const std::string& path);
-bool isDds(const std::string& path);
+bool isKtx2(const Magic& magic);
+bool isDds(const Magic& magic);
 bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
               std::string& error);
 bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,

@@ -55,9 +55,6 @@ std::optional<ContainerTexel> texelOfVkFormat(std::uint32_t f) {
     return std::nullopt;
 }
 
-std::uint32_t le32(const unsigned char* p) {
-    return std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) | (std::uint32_t(p[3]) << 24);
-}
 std::uint64_t le64(const unsigned char* p) { return std::uint64_t(le32(p)) | (std::uint64_t(le32(p + 4)) << 32); }
 
 struct Bytes {
@@ -207,11 +204,7 @@ std::vector<unsigned char> encodeKtx2(const std::vector<CubeLevel>& chain, int n
 // Reading: uncompressed (supercompressionScheme 0) 2D textures and cube maps of the float
 // formats above and the RGB half and float ones, level 0 of layer 0.
 
-bool isKtx2(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    unsigned char id[12];
-    return in.read(reinterpret_cast<char*>(id), 12) && std::memcmp(id, kIdentifier, 12) == 0;
-}
+bool isKtx2(const Magic& magic) { return magic.size >= 12 && std::memcmp(magic.bytes, kIdentifier, 12) == 0; }
 
 bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
               std::string& error) {
