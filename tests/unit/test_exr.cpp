@@ -671,6 +671,9 @@ TEST(CorruptHeaders, SizesPastTheEndOfTheFileAreRefusedBeforeTheDecoderAllocates
         const char* file;
         const char* says;
     } cases[] = {{"read_envmap-exr-string-attribute-size.bin", "big.exr", "claims"},
+                 // a channel list read past its declared size, as OpenEXR reads it, moves the next
+                 // attribute to where a huge size is found
+                 {"read_envmap-exr-chlist-past-its-size.bin", "shifted.exr", "claims"},
                  {"read_envmap-png-text-chunk-length.bin", "big.png", "chunk 'tEXt' claims"},
                  {"read_envmap-hdr-zero-width.bin", "empty.hdr", "expected a positive size"}};
     for (const auto& c : cases) {

@@ -30,6 +30,8 @@
 #include <ImfIO.h>
 
 #include <algorithm>
+#include <iterator>
+#include <utility>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -199,13 +201,17 @@ bool isOpenExr(const Magic& magic) {
 
 namespace {
 
-// Walks the headers of an OpenEXR file ("OpenEXR File Layout": the magic number and version,
-// then per part a list of attributes, each a name, a type name, an int32 size and that many
-// bytes, ended by an empty name; a multi-part file ends its list of headers with one more empty
-// name) and returns "" when every attribute's size fits within the file, else what does not.
-// OpenEXR 3.1 allocates a string attribute of the size the file declares before reading it
-// (TypedAttribute<std::string>::readValueFrom), so a few corrupt bytes would make it ask for
-// gigabytes; this refuses such files first.
+// Walks the headers of an OpenEXR file as OpenEXR 3.1 reads them (Header::readFrom, "OpenEXR
+// File Layout": the magic number and version, then per part a list of attributes, each a name,
+// a type name, an int32 size and a value, ended by an empty name; a multi-part file ends its
+// headers with one more empty name) and returns "" when nothing a value declares passes the end
+// of the file, else what does. OpenEXR allocates what a value declares before it reads it: a
+// string or an unknown type's bytes of the attribute's size, a string vector's strings of their
+// own sizes, a preview of width x height texels. So a few corrupt bytes would make it ask for
+// gigabytes; this refuses such files first. The walk takes each value as OpenEXR does, which
+// is not always the declared size: a channel list is read to its empty name, and the fixed
+// types (box2i, v3f, ...) are read whole whatever size the file gives, so a corrupt size moves
+// where OpenEXR finds the next attribute, and the walk follows it there.
 std::string headerSizesProblem(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
     f.seekg(0, std::ios::end);
@@ -215,29 +221,75 @@ std::string headerSizesProblem(const std::string& path) {
     if (!f.read(reinterpret_cast<char*>(start), 8)) return "";  // OpenEXR says what is wrong
     const std::uint32_t version = le32(start + 4);
     const bool multiPart = version & 0x1000;
-    auto readName = [&](std::string& name) {
+    // Xdr::read(is, n, c): up to n + 1 characters, stopping after a NUL. Attribute names have
+    // n = 31 (255 with the long-names flag), type and channel names 255 and 256.
+    auto readName = [&](std::string& name, int n) {
         name.clear();
-        for (char ch; f.get(ch);) {
+        for (char ch; n >= 0 && f.get(ch); --n) {
             if (ch == '\0') return true;
-            if (name.size() >= 255) return false;
             name += ch;
         }
-        return false;
+        return bool(f);
     };
-    std::string name, type;
+    auto readInt = [&](std::int32_t& v) {
+        unsigned char b[4];
+        if (!f.read(reinterpret_cast<char*>(b), 4)) return false;
+        v = std::int32_t(le32(b));
+        return true;
+    };
+    auto left = [&] { return fileSize - std::streamoff(f.tellg()); };
+    // The fixed-size values (ImfStandardAttributes.h and the types' readValueFrom).
+    static const std::pair<const char*, int> kFixed[] = {
+        {"box2i", 16},   {"box2f", 16},  {"chromaticities", 32}, {"compression", 1}, {"deepImageState", 1},
+        {"double", 8},   {"envmap", 1},  {"float", 4},           {"int", 4},         {"keycode", 28},
+        {"lineOrder", 1}, {"m33f", 36},  {"m33d", 72},           {"m44f", 64},       {"m44d", 128},
+        {"rational", 8}, {"tiledesc", 9}, {"timecode", 8},       {"v2i", 8},         {"v2f", 8},
+        {"v2d", 16},     {"v3i", 12},    {"v3f", 12},            {"v3d", 24}};
+    const int nameLength = version & 0x400 ? 255 : 31;
+    std::string name, type, channel;
     for (int part = 0; part < 1 << 16; ++part) {
         for (;;) {
-            if (!readName(name)) return "";  // truncated: OpenEXR reports it
-            if (name.empty()) break;         // the end of this header
-            if (!readName(type)) return "";
-            unsigned char b[4];
-            if (!f.read(reinterpret_cast<char*>(b), 4)) return "";
-            const std::int32_t size = std::int32_t(le32(b));
-            const std::streamoff left = fileSize - f.tellg();
-            if (size < 0 || size > left)
-                return "attribute '" + name + "' (" + type + ") claims " + std::to_string(size) + " bytes where the file has " +
-                       std::to_string(left) + " left";
-            f.seekg(size, std::ios::cur);
+            if (!readName(name, nameLength)) return "";  // truncated: OpenEXR reports it
+            if (name.empty()) break;                      // the end of this header
+            std::int32_t size = 0;
+            if (!readName(type, 255) || !readInt(size)) return "";
+            auto claims = [&](std::int64_t bytes, const char* what) {
+                return "attribute '" + name + "' (" + type + ") claims " + std::to_string(bytes) + " bytes" + what +
+                       " where the file has " + std::to_string(left()) + " left";
+            };
+            if (type == "chlist") {  // channels to an empty name, each a name and 16 bytes
+                for (;;) {
+                    if (!readName(channel, 256)) return "";
+                    if (channel.empty()) break;
+                    f.seekg(16, std::ios::cur);
+                }
+                continue;
+            }
+            if (type == "preview") {  // width, height, then 4 bytes a texel
+                std::int32_t w = 0, h = 0;
+                if (!readInt(w) || !readInt(h)) return "";
+                const std::int64_t bytes = 4 * std::int64_t(w) * std::int64_t(h);
+                if (w < 0 || h < 0 || bytes > left()) return claims(bytes, " of preview");
+                f.seekg(std::streamoff(bytes), std::ios::cur);
+                continue;
+            }
+            const auto fixed = std::find_if(std::begin(kFixed), std::end(kFixed), [&](const auto& t) { return type == t.first; });
+            if (fixed != std::end(kFixed)) {
+                f.seekg(fixed->second, std::ios::cur);
+                continue;
+            }
+            // Sized by the attribute: strings, string and float vectors, unknown types.
+            if (size < 0 || size > left()) return claims(size, "");
+            if (type == "stringvector")  // its strings, each an int32 size and that many bytes
+                for (std::int64_t read = 0; read < size;) {
+                    std::int32_t n = 0;
+                    if (!readInt(n)) return "";
+                    if (n < 0 || n > left()) return claims(n, " for one of its strings");
+                    f.seekg(n, std::ios::cur);
+                    read += 4 + std::int64_t(n);
+                }
+            else
+                f.seekg(size, std::ios::cur);
         }
         if (!multiPart) return "";
         if (f.peek() == 0) return "";  // the empty header that ends a multi-part file's headers
