@@ -160,8 +160,10 @@ TEST(Ibl, ShOfConstantIsExactToRounding) {
 
 TEST(Ibl, ShOfCosineLobeAgainstAnalyticCoefficients) {
     // L = max(0, z): L00 = sqrt(pi) / 2, L10 = sqrt(pi / 3), L20 = sqrt(5 pi) / 8, the others 0
-    // (odd in x or y). The projection is a midpoint rule over texels (the kink z = 0 lies on
-    // texel edges): its error falls as 1 / n^2, which the two sizes check.
+    // (odd in x or y). The map holds the lobe at its texel centres, and the projection is
+    // that of the piecewise-constant function the texels define, which differs from the lobe
+    // by second order in the texel width (the kink z = 0 lies on texel edges): the error falls
+    // as 1 / n^2, which the two sizes check. The lobe itself projects exactly (above).
     auto lobeMap = [](int n) {
         EnvMap m(Format::Cube, n, 3);
         for (int f = 0; f < 6; ++f)
@@ -188,6 +190,61 @@ TEST(Ibl, ShOfCosineLobeAgainstAnalyticCoefficients) {
     }
     EXPECT_LT(err[1], 2e-5);
     EXPECT_NEAR(err[0] / err[1], 4.0, 0.5);  // second order: halving the texels quarters the error
+}
+
+TEST(Ibl, ShOfAnalyticFunctionsIsExactToRounding) {
+    // The Gauss rule on each hemisphere is exact for polynomials per hemisphere: a constant,
+    // the clamped cosine max(0, z) and every basis function project to their coefficients to
+    // rounding (the basis is orthonormal).
+    const double sqrtPi = std::sqrt(kPi<double>);
+    const ShCoefficients one = projectSh([](const Vec3d&) { return Vec3d(1.0); }, 8);
+    EXPECT_NEAR(one.c[0].x, std::sqrt(4.0 * kPi<double>), 1e-14);
+    for (int i = 1; i < 9; ++i) EXPECT_NEAR(one.c[std::size_t(i)].x, 0.0, 1e-14) << i;
+    const ShCoefficients lobe = projectSh([](const Vec3d& d) { return Vec3d(std::max(0.0, d.z)); }, 8);
+    const double truth[9] = {sqrtPi / 2, 0, std::sqrt(kPi<double> / 3), 0, 0, 0, std::sqrt(5 * kPi<double>) / 8, 0, 0};
+    for (int i = 0; i < 9; ++i) EXPECT_NEAR(lobe.c[std::size_t(i)].x, truth[i], 1e-14) << i;
+    for (int j = 0; j < 9; ++j) {
+        const ShCoefficients c = projectSh([j](const Vec3d& d) { return Vec3d(shBasis(d)[std::size_t(j)]); }, 4);
+        for (int i = 0; i < 9; ++i) EXPECT_NEAR(c.c[std::size_t(i)].x, i == j ? 1.0 : 0.0, 1e-14) << i << " of " << j;
+    }
+    // Too few nodes for a degree-4 product is not exact: the rule's stated bound is tight.
+    const ShCoefficients coarse = projectSh([](const Vec3d& d) { return Vec3d(d.z * d.z); }, 2);
+    EXPECT_GT(std::abs(coarse.c[6].x - projectSh([](const Vec3d& d) { return Vec3d(d.z * d.z); }, 8).c[6].x), 1e-6);
+    EXPECT_THROW(projectSh([](const Vec3d&) { return Vec3d(1.0); }, 1), Error);
+}
+
+TEST(Ibl, ShOfAMapIsThatOfThePiecewiseConstantFunctionOfItsTexels) {
+    // A map and its 2 x 2 nearest enlargement define the same function on the sphere (child
+    // texels tile their parent's footprint), so their coefficients agree up to the error of
+    // the per-texel Gauss rule, of order (texel width)^6 where the format's direction and
+    // density are smooth over a texel: rounding for the cube faces at 32 texels, 3e-8 for a
+    // lat-long 32 x 16 (11-degree texels), falling 64-fold per halving. Across
+    // the octahedral folds and the disk formats' rims the rule sees a kink inside the texel
+    // and its error is larger (measured 4e-6 to 5e-4 here; the bounds state them). A midpoint
+    // rule (value times y_lm at the centre times the solid angle) differs by order width^2.
+    auto maxDifference = [](Format f, int size) {
+        const EnvMap small = makeAnalytic(f, size, AnalyticEnv{});
+        EnvMap big(f, 2 * small.size(), small.channels());
+        EXPECT_EQ(big.faceWidth(), 2 * small.faceWidth());
+        EXPECT_EQ(big.faceHeight(), 2 * small.faceHeight());
+        for (int face = 0; face < small.faceCount(); ++face)
+            for (int y = 0; y < big.faceHeight(); ++y)
+                for (int x = 0; x < big.faceWidth(); ++x)
+                    std::copy_n(small.face(face).at(x / 2, y / 2), small.channels(), big.face(face).at(x, y));
+        const ShCoefficients a = projectSh(small), b = projectSh(big);
+        double diff = 0;
+        for (int i = 0; i < 9; ++i) diff = std::max(diff, std::abs(a.c[std::size_t(i)].x - b.c[std::size_t(i)].x));
+        return diff;
+    };
+    for (Format f : kAllFormats) {
+        const double bound = f == Format::Cube || f == Format::Eac ? 1e-11
+                             : f == Format::LatLong              ? 1e-7
+                             : f == Format::Sphere               ? 1e-3
+                                                                 : 5e-5;
+        EXPECT_LT(maxDifference(f, 32), bound) << toString(f);
+    }
+    // Sixth order: halving the lat-long's texels divides the difference by about 64.
+    EXPECT_GT(maxDifference(Format::LatLong, 32) / maxDifference(Format::LatLong, 64), 40.0);
 }
 
 TEST(Ibl, ShIrradianceMatchesExactIrradianceForSmoothMaps) {

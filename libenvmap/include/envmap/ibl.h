@@ -56,12 +56,21 @@ struct ShCoefficients {
 
 ENVMAP_API std::array<double, 9> shBasis(const Vec3d& unitDirection);
 
-// Radiance coefficients L_lm = ∫ L(d) y_lm(d) dd of a map of any format: the sum over its
-// texels of the texel's value times y_lm at the texel's centre times its exact solid angle
+// Radiance coefficients L_lm = ∫ L(d) y_lm(d) dd of a map of any format, the map read as the
+// piecewise-constant function its texels define: the sum over its texels of the texel's
+// value times ∫_texel y_lm, by a 3 x 3 Gauss-Legendre rule in the texel weighted by the
+// format's solid-angle density and scaled to the texel's exact solid angle
 // (Mapping::texelSolidAngle; 4 pi in all). What three.js' SphericalHarmonics3 stores. The
 // first three channels are R, G, B (one or two channels: grey in all three). NaN and Inf
 // texels are read as 0.
 ENVMAP_API ShCoefficients projectSh(const EnvMap& map, int threads = 0);
+// Coefficients of an analytic environment radiance(d) (d a unit direction, libenvmap's
+// frame): Gauss-Legendre in z on each hemisphere (`nodes` points each) times the rectangle
+// rule of 2 `nodes` points in the azimuth. Exact to rounding where the radiance is a
+// polynomial of x, y, z of degree below 2 nodes - 2 on each hemisphere z < 0, z > 0 (a
+// constant, a cosine lobe max(0, z), any combination of the nine basis functions); for
+// other functions the rule's error falls fast with `nodes` (2 to 4096).
+ENVMAP_API ShCoefficients projectSh(const std::function<Vec3d(const Vec3d&)>& radiance, int nodes = 32);
 
 // The coefficients in the basis with the Condon-Shortley phase (-1)^m: those of odd m
 // (indices 1, 3, 5, 7) negated. Filament's cmgen uses it: its --sh-output text equals

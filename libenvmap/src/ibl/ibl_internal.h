@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <utility>
 #include <vector>
 
 namespace envmap::ibl {
@@ -35,6 +36,9 @@ double lobeEnergy(double alpha, double theta);
 // The smallest cone angle beyond which the lobe keeps at most `share` of its energy
 // (pi / 2 where that is the whole hemisphere, or share <= 0).
 double lobeCutoffAngle(double alpha, double share);
+
+// Nodes and weights of n-point Gauss-Legendre quadrature on [-1, 1], nodes ascending.
+std::vector<std::pair<double, double>> gaussLegendre(int n);
 
 // GGX's alpha of a perceptual roughness.
 inline double alphaOf(double roughness, bool squared) { return squared ? roughness * roughness : roughness; }

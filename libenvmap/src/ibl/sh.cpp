@@ -39,6 +39,15 @@ ShCoefficients projectSh(const EnvMap& map, int threads) {
     if (map.convention() != Convention::OpenGl) return projectSh(inConvention(map, Convention::OpenGl, threads), threads);
     const int faces = map.faceCount(), w = map.faceWidth(), h = map.faceHeight(), ch = map.channels();
     const Grid g = map.grid();
+    // Each texel's ∫ y_lm over its footprint, by the 3 x 3 Gauss-Legendre rule in the face's
+    // (u, v) weighted by the format's solid-angle density, the weights then scaled to the
+    // texel's exact solid angle. The basis is a polynomial of degree 2 and the density smooth
+    // within a texel for every format but across the octahedral folds and the sphere map's
+    // rim, so the rule's error is of order (texel width)^6: the coefficients are those of the
+    // map as the piecewise-constant function its texels define, to rounding (tested by
+    // refinement: a map and its 2 x 2 nearest enlargement give the same coefficients).
+    constexpr double kNode = 0.7745966692414834;  // sqrt(3 / 5)
+    constexpr double kGauss[3][2] = {{-kNode, 5.0 / 9.0}, {0.0, 8.0 / 9.0}, {kNode, 5.0 / 9.0}};
     // One partial sum per row, added in row order: the result does not depend on `threads`.
     std::vector<ShCoefficients> rows(std::size_t(faces) * std::size_t(h));
     visit(map.format(), [&](auto m) {
@@ -47,7 +56,7 @@ ShCoefficients projectSh(const EnvMap& map, int threads) {
             for (std::int64_t r = begin; r < end; ++r) {
                 const int f = int(r / h), y = int(r % h);
                 ShCoefficients& acc = rows[std::size_t(r)];
-                const double v = gridCentre<double>(g, y, h);
+                const Vec2d vb = gridTexelBounds<double>(g, y, h);
                 for (int x = 0; x < w; ++x) {
                     const double omega = M::texelSolidAngle(g, map.size(), x, y);
                     if (!(omega > 0)) continue;
@@ -55,9 +64,26 @@ ShCoefficients projectSh(const EnvMap& map, int threads) {
                     Vec3d value = ch <= 2 ? Vec3d(p[0]) : Vec3d(p[0], p[1], p[2]);
                     for (int k = 0; k < 3; ++k)
                         if (!std::isfinite(value[k])) value[k] = 0;
-                    const Vec3d d = glm::normalize(M::toDirection(f, gridCentre<double>(g, x, w), v));
-                    const std::array<double, 9> b = shBasis(d);
-                    for (int i = 0; i < 9; ++i) acc.c[std::size_t(i)] += value * (b[std::size_t(i)] * omega);
+                    const Vec2d ub = gridTexelBounds<double>(g, x, w);
+                    std::array<double, 9> integral{};
+                    double weight = 0;
+                    for (const auto& gv : kGauss)
+                        for (const auto& gu : kGauss) {
+                            const double u = 0.5 * (ub.x + ub.y) + 0.5 * (ub.y - ub.x) * gu[0];
+                            const double v = 0.5 * (vb.x + vb.y) + 0.5 * (vb.y - vb.x) * gv[0];
+                            if (!M::inDomain(u, v)) continue;
+                            const double wk = gu[1] * gv[1] * M::solidAngleDensity(u, v);
+                            if (!(wk > 0)) continue;
+                            const std::array<double, 9> b = shBasis(glm::normalize(M::toDirection(f, u, v)));
+                            for (int i = 0; i < 9; ++i) integral[std::size_t(i)] += wk * b[std::size_t(i)];
+                            weight += wk;
+                        }
+                    if (!(weight > 0)) {  // a rim texel whose nodes all lie outside: its centre
+                        integral = shBasis(glm::normalize(M::toDirection(f, gridCentre<double>(g, x, w), gridCentre<double>(g, y, h))));
+                        weight = 1;
+                    }
+                    const double scale = omega / weight;
+                    for (int i = 0; i < 9; ++i) acc.c[std::size_t(i)] += value * (integral[std::size_t(i)] * scale);
                 }
             }
         });
@@ -65,6 +91,32 @@ ShCoefficients projectSh(const EnvMap& map, int threads) {
     ShCoefficients sum;
     for (const ShCoefficients& r : rows)
         for (int i = 0; i < 9; ++i) sum.c[std::size_t(i)] += r.c[std::size_t(i)];
+    return sum;
+}
+
+ShCoefficients projectSh(const std::function<Vec3d(const Vec3d&)>& radiance, int nodes) {
+    if (!radiance) throw Error(Error::Kind::Usage, "SH projection: no function given");
+    if (nodes < 2 || nodes > 4096) throw Error(Error::Kind::Usage, "SH projection: nodes must lie in [2, 4096]");
+    // z = cos(theta) by Gauss-Legendre on [-1, 0] and on [0, 1] (nodes each), phi by the
+    // rectangle rule of 2 nodes points (exact for trigonometric polynomials of degree below
+    // 2 nodes): the product with dOmega = dz dphi is exact for every polynomial of x, y, z of
+    // degree below 2 nodes on each hemisphere, so for a basis function (degree 2) times a
+    // radiance that is such a polynomial per hemisphere of z (a constant, z, max(0, z)).
+    const std::vector<std::pair<double, double>> gl = ibl::gaussLegendre(nodes);
+    const int nPhi = 2 * nodes;
+    ShCoefficients sum;
+    for (int half = 0; half < 2; ++half)
+        for (const auto& [t, wt] : gl) {
+            const double z = 0.5 * (t + (half == 0 ? -1.0 : 1.0)), s = std::sqrt(std::max(0.0, (1.0 - z) * (1.0 + z)));
+            for (int k = 0; k < nPhi; ++k) {
+                const double phi = 2.0 * kPi<double> * (k + 0.5) / nPhi;
+                const Vec3d d{s * std::cos(phi), s * std::sin(phi), z};
+                const double wk = 0.5 * wt * 2.0 * kPi<double> / nPhi;
+                const Vec3d value = radiance(d);
+                const std::array<double, 9> b = shBasis(d);
+                for (int i = 0; i < 9; ++i) sum.c[std::size_t(i)] += value * (b[std::size_t(i)] * wk);
+            }
+        }
     return sum;
 }
 

@@ -15,33 +15,8 @@ namespace envmap::ibl {
 
 namespace {
 
-// Nodes and weights of n-point Gauss-Legendre quadrature on [-1, 1], by Newton's iteration
-// on the Legendre polynomial from the Chebyshev guess (Numerical Recipes, gauleg).
-template <int N> struct GaussLegendre {
-    std::array<double, N> x{}, w{};
-    GaussLegendre() {
-        for (int i = 0; i < (N + 1) / 2; ++i) {
-            double z = std::cos(kPi<double> * (i + 0.75) / (N + 0.5)), dp = 0;
-            for (int it = 0; it < 100; ++it) {
-                double p0 = 1, p1 = 0;
-                for (int j = 1; j <= N; ++j) {
-                    const double p2 = p1;
-                    p1 = p0;
-                    p0 = ((2.0 * j - 1.0) * z * p1 - (j - 1.0) * p2) / j;
-                }
-                dp = N * (z * p0 - p1) / (z * z - 1.0);
-                const double dz = p0 / dp;
-                z -= dz;
-                if (std::abs(dz) < 1e-16) break;
-            }
-            x[std::size_t(i)] = -z, x[std::size_t(N - 1 - i)] = z;
-            w[std::size_t(i)] = w[std::size_t(N - 1 - i)] = 2.0 / ((1.0 - z * z) * dp * dp);
-        }
-    }
-};
-
-const GaussLegendre<16>& gauss16() {
-    static const GaussLegendre<16> g;
+const std::vector<std::pair<double, double>>& gauss16() {
+    static const std::vector<std::pair<double, double>> g = gaussLegendre(16);
     return g;
 }
 
@@ -51,17 +26,42 @@ double lobeSegment(double alpha, double a, double b) {
     const auto& g = gauss16();
     const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
     double s = 0;
-    for (std::size_t i = 0; i < g.x.size(); ++i) {
-        const double th = mid + half * g.x[i];
+    for (const auto& [x, w] : g) {
+        const double th = mid + half * x;
         const double c = std::cos(2.0 * th);
         if (c <= 0) continue;
         const double sn = std::sin(th), cs = std::cos(th), a2 = alpha * alpha, q = sn * sn + cs * cs * a2;
-        s += g.w[i] * a2 / (kPi<double> * q * q) * c * 4.0 * kPi<double> * std::sin(2.0 * th);
+        s += w * a2 / (kPi<double> * q * q) * c * 4.0 * kPi<double> * std::sin(2.0 * th);
     }
     return s * half;
 }
 
 }  // namespace
+
+std::vector<std::pair<double, double>> gaussLegendre(int n) {
+    // Newton's iteration on the Legendre polynomial P_n from the Chebyshev guess (Numerical
+    // Recipes, gauleg); nodes ascending, symmetric pairs set together.
+    std::vector<std::pair<double, double>> r(std::size_t(std::max(n, 0)));
+    for (int i = 0; i < (n + 1) / 2; ++i) {
+        double z = std::cos(kPi<double> * (i + 0.75) / (n + 0.5)), dp = 0;
+        for (int it = 0; it < 100; ++it) {
+            double p0 = 1, p1 = 0;
+            for (int j = 1; j <= n; ++j) {
+                const double p2 = p1;
+                p1 = p0;
+                p0 = ((2.0 * j - 1.0) * z * p1 - (j - 1.0) * p2) / j;
+            }
+            dp = n * (z * p0 - p1) / (z * z - 1.0);
+            const double dz = p0 / dp;
+            z -= dz;
+            if (std::abs(dz) < 1e-16) break;
+        }
+        const double w = 2.0 / ((1.0 - z * z) * dp * dp);
+        r[std::size_t(i)] = {-z, w};
+        r[std::size_t(n - 1 - i)] = {z, w};
+    }
+    return r;
+}
 
 double lobeEnergy(double alpha, double theta) {
     const double end = 0.5 * std::min(theta, 0.5 * kPi<double>);
