@@ -147,6 +147,45 @@ TEST(CliIbl, ShInCmgensConventionMatchesCmgen) {
     EXPECT_EQ(i, 9);
 }
 
+TEST(CliIbl, DfgAndSheenTablesMatchCmgensClothTable) {
+    if (std::system("command -v cmgen > /dev/null 2>&1") != 0) GTEST_SKIP() << "cmgen (libfilament-tools) not on PATH";
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const auto r = test::runEnvmap("ibl " + q(in) + " --dfg " + q(dir / "d.exr") + " --sheen " + q(dir / "s.exr") +
+                                       " --dfg-size 32 --json",
+                                   dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["sheen"]["size"], 32);
+    const std::string theirs = dir / "cmgen_dfg.exr";
+    ASSERT_EQ(std::system(("cd " + q(dir.path()) + " && cmgen -q --size=32 --ibl-dfg=" + q(theirs) +
+                           " --ibl-dfg-cloth > /dev/null 2>&1")
+                              .c_str()),
+              0);
+    const Image dfg = readImage(dir / "d.exr"), sheen = readImage(dir / "s.exr"), cm = readImage(theirs);
+    ASSERT_EQ(cm.width(), 32);
+    ASSERT_EQ(cm.channels(), 3);
+    ASSERT_EQ(sheen.channels(), 1);
+    // cmgen's row y holds perceptual roughness (32 - y + 0.5) / 32, clamped to 1 (measured:
+    // bottom row first and one texel off), so its row y is our row 32 - y (roughness
+    // (j + 0.5) / 32, top row first). Its sampling (uniform half vectors for the sheen) is
+    // noisier where the lobe is narrow: from roughness 0.25 on, its sheen is within 3% of
+    // ours and its A and B within 0.03; a misread axis or lobe is off by tens of percent.
+    double worstSheen = 0, worstDfg = 0;
+    for (int y = 1; y < 32; ++y) {
+        const int j = 32 - y;
+        if ((j + 0.5) / 32 < 0.25) continue;
+        for (int i = 0; i < 32; ++i) {
+            const float* c = cm.at(i, y);
+            const float* d = dfg.at(i, j);
+            const double s = sheen.at(i, j)[0];
+            worstDfg = std::max({worstDfg, double(std::abs(c[0] - d[0])), double(std::abs(c[1] - d[1]))});
+            if (s > 0.01) worstSheen = std::max(worstSheen, std::abs(c[2] - s) / s);
+        }
+    }
+    EXPECT_LT(worstSheen, 0.03);
+    EXPECT_LT(worstDfg, 0.03);
+}
+
 // The specular chain in a packed float: a KTX2 of E5B9G9R9 texels (VkFormat 123) that reads back
 // as the cube of level 0; the packed floats are refused for an output that is not a container.
 TEST(CliIbl, PackedFloatChainsGoToTextureContainers) {

@@ -465,6 +465,44 @@ TEST(Ibl, DfgTableAgainstIndependentQuadrature) {
         }
 }
 
+TEST(Ibl, SheenTableAgainstIndependentQuadrature) {
+    DfgOptions o;
+    o.size = 16;
+    o.samples = 4096;
+    const Image lut = sheenTable(o);
+    ASSERT_EQ(lut.channels(), 1);
+    // ∫ D_charlie(h) V (n.l) dl by a midpoint rule over the hemisphere of l, written out here
+    // from Estevez and Kulla 2017 and Neubelt and Pettineo 2013.
+    auto albedo = [](double mu, double alpha) {
+        const Vec3d v{std::sqrt(1 - mu * mu), 0, mu};
+        const int nt = 2000, np = 400;
+        double s = 0;
+        for (int i = 0; i < nt; ++i) {
+            const double t = (i + 0.5) / nt * kPi<double> / 2;
+            for (int j = 0; j < np; ++j) {
+                const double ph = (j + 0.5) / np * 2 * kPi<double>;
+                const Vec3d l{std::sin(t) * std::cos(ph), std::sin(t) * std::sin(ph), std::cos(t)};
+                const Vec3d h = glm::normalize(l + v);
+                const double sinH = std::sqrt(std::max(0.0, 1 - h.z * h.z));
+                const double d = (2 + 1 / alpha) * std::pow(sinH, 1 / alpha) / (2 * kPi<double>);
+                const double vis = 1 / (4 * (l.z + mu - l.z * mu));
+                s += d * vis * l.z * std::sin(t);
+            }
+        }
+        return s * (kPi<double> / 2 / nt) * (2 * kPi<double> / np);
+    };
+    for (int i : {2, 8, 15})
+        for (int j : {6, 10, 15}) {
+            const double mu = (i + 0.5) / 16, r = (j + 0.5) / 16;
+            const double ref = albedo(mu, r * r);
+            EXPECT_NEAR(lut.at(i, j)[0], ref, 0.01 * ref) << "n.v " << mu << " roughness " << r;
+        }
+    // A rougher sheen reflects more towards a normal view and less at grazing: the table
+    // falls along n.v at roughness 1 and rises with roughness at n.v = 1.
+    EXPECT_GT(lut.at(0, 15)[0], lut.at(15, 15)[0]);
+    EXPECT_GT(lut.at(15, 15)[0], lut.at(15, 4)[0]);
+}
+
 // ---- files --------------------------------------------------------------------------------
 
 namespace {

@@ -22,6 +22,7 @@ std::vector<OptionSpec> spec() {
         {"specular", true, "write the GGX-prefiltered cube, one mip level per roughness, to FILE (.exr, .ktx2 or .dds)", "FILE"},
         {"irradiance", true, "write the irradiance cube (E/pi, cell grid) to FILE", "FILE"},
         {"dfg", true, "write the split-sum DFG table (R: scale A, G: bias B, B: A + B) to FILE", "FILE"},
+        {"sheen", true, "write the Charlie sheen albedo table (one channel, the DFG table's axes) to FILE", "FILE"},
         {"sh", false, "print the 9 order-2 SH coefficients per channel (radiance projection; --json: \"sh\")"},
         {"size", true, "face size of the specular cube's level 0, a power of two (default 128)", "N"},
         {"levels", true, "specular mip levels (default: down to 4 x 4 faces)", "L"},
@@ -38,8 +39,8 @@ std::vector<OptionSpec> spec() {
         {"sh-convention", true, "basis of the printed SH: three (default: Ramamoorthi-Hanrahan, three.js) | cmgen "
                                 "(Condon-Shortley phase, as cmgen's --sh-output)", "C"},
         {"sh-window", true, "window of the SH bands against ringing: none (default) | hann | lanczos", "W"},
-        {"dfg-size", true, "edge of the DFG table (default 128)", "N"},
-        {"dfg-samples", true, "samples per DFG texel (default 1024)", "S"},
+        {"dfg-size", true, "edge of the DFG and sheen tables (default 128)", "N"},
+        {"dfg-samples", true, "samples per DFG or sheen texel (default 1024)", "S"},
         {"pixel-type", true, "half | float | (.ktx2, .dds) b10g11r11 | e5b9g9r9 (default: half for .ktx2 and .dds, "
                              "float for .exr)", "T"},
         {"threads", true, "worker threads (default 0 = all cores); output is identical for any count", "N"},
@@ -107,25 +108,26 @@ int cmdIbl(const std::vector<std::string>& argv) {
     const auto sp = spec();
     Args a(argv, sp);
     if (a.has("help")) {
-        std::cout << usageText("envmap ibl IN [--specular FILE] [--irradiance FILE] [--dfg FILE] [--sh] [options]",
+        std::cout << usageText("envmap ibl IN [--specular FILE] [--irradiance FILE] [--dfg FILE] [--sheen FILE] [--sh] [options]",
                                "Prefiltered image-based lighting from IN (any format): a GGX specular cube with one mip\n"
                                "level per roughness (split sum, n = v = r), the irradiance cube (E/pi), the nine SH\n"
-                               "coefficients and the DFG table. docs/ibl.md has the math and the measured errors.",
+                               "coefficients, the DFG table and the sheen table. docs/ibl.md has the math and the measured errors.",
                                sp);
         return kOk;
     }
     if (a.positional().size() != 1) throw Error(Error::Kind::Usage, "ibl needs one input IN (see --help)");
     const std::string& in = a.positional()[0];
     const std::string specularPath = a.get("specular"), irradiancePath = a.get("irradiance"), dfgPath = a.get("dfg");
+    const std::string sheenPath = a.get("sheen");
     const bool wantSh = a.has("sh");
-    if (specularPath.empty() && irradiancePath.empty() && dfgPath.empty() && !wantSh)
-        throw Error(Error::Kind::Usage, "ibl writes nothing without --specular, --irradiance, --dfg or --sh");
+    if (specularPath.empty() && irradiancePath.empty() && dfgPath.empty() && sheenPath.empty() && !wantSh)
+        throw Error(Error::Kind::Usage, "ibl writes nothing without --specular, --irradiance, --dfg, --sheen or --sh");
     const bool json = a.has("json"), quiet = a.has("quiet");
     refuseUnless(a, !specularPath.empty(), {"size", "levels", "roughness", "alpha", "exact", "samples", "lod-bias", "cutoff", "source-size", "error"},
                  "without --specular");
     refuseUnless(a, !irradiancePath.empty(), {"irradiance-size", "irradiance-source"}, "without --irradiance");
     refuseUnless(a, wantSh, {"sh-window", "sh-convention"}, "without --sh");
-    refuseUnless(a, !dfgPath.empty(), {"dfg-size", "dfg-samples"}, "without --dfg");
+    refuseUnless(a, !dfgPath.empty() || !sheenPath.empty(), {"dfg-size", "dfg-samples"}, "without --dfg or --sheen");
 
     SpecularOptions so;
     so.size = positiveInt(a, "size", 128);
@@ -169,7 +171,7 @@ int cmdIbl(const std::vector<std::string>& argv) {
     dop.squareRoughness = so.squareRoughness;
     dop.threads = so.threads;
 
-    for (const std::string& p : {specularPath, irradiancePath, dfgPath})
+    for (const std::string& p : {specularPath, irradiancePath, dfgPath, sheenPath})
         if (!p.empty()) checkOutput(p, writeOptionsFor(a, p));
 
     Stopwatch clock;
@@ -287,6 +289,16 @@ int cmdIbl(const std::vector<std::string>& argv) {
                     {"axes", "x: n.v = (i + 0.5) / size, y: perceptual roughness (j + 0.5) / size, top row first"}};
     } else {
         j["dfg"] = nullptr;
+    }
+    if (!sheenPath.empty()) {
+        const Image lut = sheenTable(dop);
+        seconds["sheen"] = clock.lap();
+        note(writeImage(lut, sheenPath, writeOptionsFor(a, sheenPath)));
+        j["sheen"] = {{"file", sheenPath}, {"size", dop.size}, {"samples", dop.samples},
+                      {"channels", "Y: the Charlie sheen's directional albedo (Estevez-Kulla D, Neubelt-Pettineo V)"},
+                      {"axes", "x: n.v = (i + 0.5) / size, y: perceptual roughness (j + 0.5) / size, top row first"}};
+    } else {
+        j["sheen"] = nullptr;
     }
     progress(1.0);
     progress.finish();

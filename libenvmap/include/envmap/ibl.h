@@ -207,4 +207,16 @@ struct DfgOptions {
 };
 ENVMAP_API Image dfgTable(const DfgOptions& options = {});
 
+// The sheen table: the directional albedo of the "Charlie" sheen lobe,
+//   E(n.v, r) = ∫ D(h) V(v, l) (n.l)+ dl,   D = (2 + 1/alpha) sin(theta_h)^(1/alpha) / (2 pi),
+// D of A. Estevez and C. Kulla, "Production Friendly Microfacet Sheen BRDF" (Sony Imageworks,
+// 2017), normalised so that ∫ D (n.h) dh = 1, and V = 1 / (4 (n.l + n.v - n.l n.v)) the
+// visibility of D. Neubelt and M. Pettineo, "Crafting a Next-Gen Material Pipeline for The
+// Order: 1886" (SIGGRAPH 2013), the cloth model of Filament (whose cmgen writes the same table
+// as the third channel of --ibl-dfg-cloth) and the sheen albedo that scales a layer beneath it
+// (KHR_materials_sheen). One channel, the axes and alpha of dfgTable. Integrated by
+// importance sampling D(h) (n.h) exactly (sin theta_h = u^(1 / (2 + 1/alpha))), so that the
+// estimator 4 V (n.l) (v.h) / (n.h) is bounded.
+ENVMAP_API Image sheenTable(const DfgOptions& options = {});
+
 }  // namespace envmap

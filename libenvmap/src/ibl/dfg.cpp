@@ -57,4 +57,35 @@ Image dfgTable(const DfgOptions& o) {
     return out;
 }
 
+Image sheenTable(const DfgOptions& o) {
+    if (o.size <= 0 || o.samples <= 0) throw Error(Error::Kind::Usage, "sheen table: size and samples must be positive");
+    Image out(o.size, o.size, 1);
+    const int n = o.size;
+    parallelFor(n, o.threads, [&](std::int64_t begin, std::int64_t end, int) {
+        for (std::int64_t j = begin; j < end; ++j) {
+            const double r = (double(j) + 0.5) / n, alpha = std::max(ibl::alphaOf(r, o.squareRoughness), 1e-4);
+            const double exponent = 1.0 / (2.0 + 1.0 / alpha);  // sin theta_h = u^exponent
+            for (int i = 0; i < n; ++i) {
+                const double mu = (i + 0.5) / n;
+                const Vec3d v{std::sqrt(1.0 - mu * mu), 0.0, mu};
+                double e = 0;
+                for (int k = 0; k < o.samples; ++k) {
+                    // pdf(h) = D(h) (n.h): the CDF of sin theta_h is s^(2 + 1/alpha).
+                    const double s = std::pow((k + 0.5) / o.samples, exponent);
+                    const double c = std::sqrt(std::max(0.0, (1.0 - s) * (1.0 + s)));
+                    const double phi = 2.0 * kPi<double> * ibl::radicalInverse2(std::uint32_t(k));
+                    const Vec3d h{s * std::cos(phi), s * std::sin(phi), c};
+                    const double vh = glm::dot(v, h);
+                    const double nl = 2.0 * vh * c - mu;  // (2 (v.h) h - v).z
+                    if (nl <= 0 || vh <= 0 || c <= 0) continue;
+                    const double vis = 1.0 / (4.0 * (nl + mu - nl * mu));
+                    e += 4.0 * vis * nl * vh / c;
+                }
+                out.at(i, int(j))[0] = float(e / o.samples);
+            }
+        }
+    }, 1);
+    return out;
+}
+
 }  // namespace envmap
