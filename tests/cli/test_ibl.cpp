@@ -186,6 +186,45 @@ TEST(CliIbl, DfgAndSheenTablesMatchCmgensClothTable) {
     EXPECT_LT(worstDfg, 0.03);
 }
 
+TEST(CliIbl, SunIsReportedAndTakenOutOfTheOutputs) {
+    TempDir dir;
+    // A sky of 1 with a disk sun (radius 1 degree, radiance 1e4) on a 512-wide lat-long.
+    EnvMap m(Format::LatLong, 512, 3);
+    const Vec3d sun = glm::normalize(Vec3d(-0.3, 0.5, 0.8));
+    for (int y = 0; y < m.faceHeight(); ++y)
+        for (int x = 0; x < m.faceWidth(); ++x) {
+            const Vec3d d = faceToDirection(Format::LatLong, 0, (x + 0.5) / 512, (y + 0.5) / 256);
+            std::fill_n(m.face(0).at(x, y), 3, glm::dot(d, sun) >= std::cos(kPi<double> / 180) ? 1e4f + 1.0f : 1.0f);
+        }
+    const std::string in = dir / "sun.exr";
+    writeEnvMap(m, in);
+    const auto r = test::runEnvmap("ibl " + q(in) + " --sun --irradiance " + q(dir / "i.exr") +
+                                       " --irradiance-size 8 --irradiance-source 16 --sh --json",
+                                   dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j["sun"]["found"].get<bool>());
+    EXPECT_TRUE(j["sun"]["removed"].get<bool>());
+    const auto& d = j["sun"]["direction"];
+    EXPECT_GT(d[0].get<double>() * sun.x + d[1].get<double>() * sun.y + d[2].get<double>() * sun.z, std::cos(0.2 * kPi<double> / 180));
+    EXPECT_NEAR(j["sun"]["angular_radius_degrees"].get<double>(), 1.0, 0.1);
+    EXPECT_NEAR(j["sun"]["radiance"][0].get<double>(), 1e4, 100.0);
+    // What remains is the sky: the irradiance cube and L00 are those of a constant 1.
+    const EnvMap irr = readEnvMap(dir / "i.exr");
+    for (int f = 0; f < 6; ++f)
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x) EXPECT_NEAR(irr.face(f).at(x, y)[0], 1.0f, 2e-3f);
+    EXPECT_NEAR(j["sh"]["coefficients"][0][0].get<double>(), std::sqrt(4 * kPi<double>), 1e-4);
+    // --keep-sun reports it and leaves it in.
+    const auto kept = test::runEnvmap("ibl " + q(in) + " --sun --keep-sun --sh --json", dir);
+    ASSERT_EQ(kept.code, 0) << kept.err;
+    const auto k = nlohmann::json::parse(kept.out);
+    EXPECT_FALSE(k["sun"]["removed"].get<bool>());
+    EXPECT_GT(k["sh"]["coefficients"][0][0].get<double>(), std::sqrt(4 * kPi<double>) + 1.0);
+    EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --sh --keep-sun", dir).code, 2);
+    EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --sun --sun-radius 90", dir).code, 2);
+}
+
 // The specular chain in a packed float: a KTX2 of E5B9G9R9 texels (VkFormat 123) that reads back
 // as the cube of level 0; the packed floats are refused for an output that is not a container.
 TEST(CliIbl, PackedFloatChainsGoToTextureContainers) {

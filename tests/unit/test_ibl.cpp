@@ -8,6 +8,7 @@
 
 #include "ibl/ibl_internal.h"
 
+#include <envmap/convert.h>
 #include <envmap/formats.h>
 #include <envmap/ibl.h>
 #include <envmap/io.h>
@@ -381,6 +382,104 @@ TEST(Ibl, SmallBrightSunKeepsEnergyWithoutFireflies) {
         // to 0.09 at 256 samples (docs/ibl.md).
         EXPECT_LT(relativeRmse(fast.levels[l], exact.levels[l]), 0.15) << "level " << l;
     }
+}
+
+namespace {
+
+// A 2048-wide lat-long sky 1 + 0.5 y with a disk sun of radius `radiusDeg` and coloured
+// radiance added to the texels whose centres it covers; returns the sun's exact irradiance
+// and sets `centroid` to the covered texels' solid-angle-weighted mean direction.
+Vec3d skyWithSun(EnvMap& m, const Vec3d& dir, double radiusDeg, const Vec3d& radiance, Vec3d* centroid = nullptr) {
+    m = EnvMap(Format::LatLong, 2048, 3);
+    Vec3d e(0.0), c(0.0);
+    const double cosR = std::cos(radiusDeg * kPi<double> / 180);
+    for (int y = 0; y < m.faceHeight(); ++y)
+        for (int x = 0; x < m.faceWidth(); ++x) {
+            const Vec3d d = faceToDirection(Format::LatLong, 0, (x + 0.5) / m.faceWidth(), (y + 0.5) / m.faceHeight());
+            Vec3d v(1.0 + 0.5 * d.y);
+            if (glm::dot(d, dir) >= cosR) {
+                v += radiance;
+                const double omega = latlong::Mapping::texelSolidAngle(Grid::Cell, 2048, x, y);
+                e += radiance * omega;
+                c += omega * d;
+            }
+            for (int k = 0; k < 3; ++k) m.face(0).at(x, y)[k] = float(v[k]);
+        }
+    if (centroid) *centroid = glm::normalize(c);
+    return e;
+}
+
+Vec3d latlongIntegral(const EnvMap& m) {
+    Vec3d s(0.0);
+    for (int y = 0; y < m.faceHeight(); ++y)
+        for (int x = 0; x < m.faceWidth(); ++x) {
+            const float* p = m.face(0).at(x, y);
+            s += Vec3d(p[0], p[1], p[2]) * latlong::Mapping::texelSolidAngle(Grid::Cell, m.size(), x, y);
+        }
+    return s;
+}
+
+}  // namespace
+
+TEST(Ibl, SunIsExtractedAsADirectionalLightAndTheMapKeepsItsIntegral) {
+    const Vec3d dir = glm::normalize(Vec3d(0.4, 0.6, -0.7));
+    const Vec3d radiance(5e4, 4e4, 3e4);
+    EnvMap m;
+    Vec3d centroid;
+    const Vec3d truth = skyWithSun(m, dir, 0.5, radiance, &centroid);
+    const Vec3d before = latlongIntegral(m);
+    const Sun sun = extractSun(m);
+    ASSERT_TRUE(sun.found);
+    // The disk covers about 80 texels of 0.14 x 0.18 degrees: the light's direction is their
+    // centroid (within a third of a texel of the disk's centre), its solid angle theirs.
+    auto degreesBetween = [](const Vec3d& a, const Vec3d& b) {
+        return std::acos(std::min(1.0, glm::dot(a, b))) * 180 / kPi<double>;
+    };
+    EXPECT_LT(degreesBetween(sun.direction, centroid), 1e-3);
+    EXPECT_LT(degreesBetween(sun.direction, dir), 0.06);
+    EXPECT_NEAR(sun.angularRadius * 180 / kPi<double>, 0.5, 0.03);
+    for (int k = 0; k < 3; ++k) {
+        // What the disk added, less the sky's slope across it (1e-5 of the light).
+        EXPECT_NEAR(sun.irradiance[k], truth[k], 1e-4 * truth[k]) << k;
+        EXPECT_NEAR(sun.radiance[k], radiance[k], 2e-3 * radiance[k]) << k;
+    }
+    EXPECT_NEAR(sun.sky.x, 1.0 + 0.5 * dir.y, 0.01);
+    auto lum = [](const Vec3d& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; };
+    EXPECT_NEAR(sun.share, lum(truth) / (lum(truth) + 4 * kPi<double>), 1e-4);  // the sky's integral is 4 pi
+    // The map and the light together keep the map's integral (to float rounding of the fill),
+    // and no sun is left in the map.
+    const Vec3d after = latlongIntegral(m);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(after[k] + sun.irradiance[k], before[k], 1e-6 * before[k]) << k;
+    EXPECT_FALSE(extractSun(m).found);
+    // The same sun in a cube map (area filtered) gives the same light.
+    EnvMap again;
+    skyWithSun(again, dir, 0.5, radiance);
+    ConvertOptions co;
+    co.to = Format::Cube;
+    co.size = 512;
+    co.filter = Filter::Area;
+    EnvMap cube = convert(again, co);
+    const Sun cubeSun = extractSun(cube);
+    ASSERT_TRUE(cubeSun.found);
+    EXPECT_LT(degreesBetween(cubeSun.direction, centroid), 0.02);
+    EXPECT_NEAR(cubeSun.irradiance.x, truth.x, 2e-3 * truth.x);
+}
+
+TEST(Ibl, NoSunInASmoothMapAndOptionsOutOfRange) {
+    EnvMap m = makeAnalytic(Format::Cube, 64, AnalyticEnv{});
+    const EnvMap copy = m;
+    const Sun sun = extractSun(m);
+    EXPECT_FALSE(sun.found);
+    EXPECT_GT(sun.peakOverSky, 0.0);
+    EXPECT_LT(sun.peakOverSky, 20.0);
+    for (int f = 0; f < 6; ++f)  // left as it was
+        EXPECT_EQ(std::memcmp(m.face(f).at(0, 0), copy.face(f).at(0, 0), sizeof(float) * 64 * 64 * std::size_t(m.channels())), 0);
+    SunOptions o;
+    o.radius = 0;
+    EXPECT_THROW(extractSun(m, o), Error);
+    o = {};
+    o.threshold = 1;
+    EXPECT_THROW(extractSun(m, o), Error);
 }
 
 TEST(Ibl, SameResultForAnyThreadCount) {

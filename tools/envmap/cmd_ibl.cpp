@@ -22,6 +22,11 @@ std::vector<OptionSpec> spec() {
         {"specular", true, "write the GGX-prefiltered cube, one mip level per roughness, to FILE (.exr, .ktx2 or .dds)", "FILE"},
         {"irradiance", true, "write the irradiance cube (E/pi, cell grid) to FILE", "FILE"},
         {"dfg", true, "write the split-sum DFG table (R: scale A, G: bias B, B: A + B) to FILE", "FILE"},
+        {"sun", false, "find the sun (the brightest small source) and take it out of the map as a directional light: "
+                       "its direction, solid angle and irradiance go to --json, the outputs hold the sky", ""},
+        {"keep-sun", false, "with --sun: report the sun but leave it in the map", ""},
+        {"sun-radius", true, "with --sun: the cone about the brightest texel that may hold the sun (degrees, default 5)", "DEG"},
+        {"sun-threshold", true, "with --sun: a sun texel is this many times brighter than the sky around (default 20)", "K"},
         {"sheen", true, "write the Charlie sheen albedo table (one channel, the DFG table's axes) to FILE", "FILE"},
         {"sh", false, "print the 9 order-2 SH coefficients per channel (radiance projection; --json: \"sh\")"},
         {"size", true, "face size of the specular cube's level 0, a power of two (default 128)", "N"},
@@ -120,8 +125,10 @@ int cmdIbl(const std::vector<std::string>& argv) {
     const std::string specularPath = a.get("specular"), irradiancePath = a.get("irradiance"), dfgPath = a.get("dfg");
     const std::string sheenPath = a.get("sheen");
     const bool wantSh = a.has("sh");
-    if (specularPath.empty() && irradiancePath.empty() && dfgPath.empty() && sheenPath.empty() && !wantSh)
-        throw Error(Error::Kind::Usage, "ibl writes nothing without --specular, --irradiance, --dfg, --sheen or --sh");
+    const bool wantSun = a.has("sun");
+    if (specularPath.empty() && irradiancePath.empty() && dfgPath.empty() && sheenPath.empty() && !wantSh && !wantSun)
+        throw Error(Error::Kind::Usage, "ibl writes nothing without --specular, --irradiance, --dfg, --sheen, --sh or --sun");
+    refuseUnless(a, wantSun, {"keep-sun", "sun-radius", "sun-threshold"}, "without --sun");
     const bool json = a.has("json"), quiet = a.has("quiet");
     refuseUnless(a, !specularPath.empty(), {"size", "levels", "roughness", "alpha", "exact", "samples", "lod-bias", "cutoff", "source-size", "error"},
                  "without --specular");
@@ -165,6 +172,14 @@ int cmdIbl(const std::vector<std::string>& argv) {
     if (shConvention != "three" && shConvention != "cmgen")
         throw Error(Error::Kind::Usage, "--sh-convention must be three or cmgen, not '" + shConvention + "'");
     const bool cmgenSh = shConvention == "cmgen";
+    SunOptions sunOptions;
+    sunOptions.radius = a.getDouble("sun-radius", 5.0);
+    sunOptions.threshold = a.getDouble("sun-threshold", 20.0);
+    sunOptions.threads = so.threads;
+    if (!(sunOptions.radius > 0 && sunOptions.radius <= 45))
+        throw Error(Error::Kind::Usage, "--sun-radius must lie in (0, 45] degrees");
+    if (!(sunOptions.threshold > 1 && std::isfinite(sunOptions.threshold)))
+        throw Error(Error::Kind::Usage, "--sun-threshold must be a finite number above 1");
     DfgOptions dop;
     dop.size = positiveInt(a, "dfg-size", 128);
     dop.samples = positiveInt(a, "dfg-samples", 1024);
@@ -179,7 +194,7 @@ int cmdIbl(const std::vector<std::string>& argv) {
     progress(0.0);
     FileInfo info;
     chargeMemory(kInput, "reading " + in);
-    const EnvMap src = readInput(in, readOptionsFrom(a), quiet, &info);
+    EnvMap src = readInput(in, readOptionsFrom(a), quiet, &info);
     const double readSeconds = clock.lap();
     chargeMemory(kUsage, "the prefiltered maps of --size " + std::to_string(so.size));
 
@@ -199,6 +214,37 @@ int cmdIbl(const std::vector<std::string>& argv) {
         for (const auto& s : r.staleTempsRemoved) reports.staleTempsRemoved.push_back(s);
     };
     nlohmann::json seconds = {{"read", readSeconds}};
+
+    if (wantSun) {
+        EnvMap copy;
+        EnvMap& target = a.has("keep-sun") ? (copy = src) : src;
+        const Sun sun = extractSun(target, sunOptions);
+        seconds["sun"] = clock.lap();
+        auto rgb = [](const Vec3d& v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+        j["sun"] = {{"found", sun.found}, {"removed", sun.found && !a.has("keep-sun")},
+                    {"peak_over_sky", sun.peakOverSky}, {"sky", rgb(sun.sky)}};
+        if (sun.found) {
+            j["sun"].update({{"direction", rgb(sun.direction)},
+                             {"frame", "libenvmap's (OpenGL cube map axes, +Y up)"},
+                             {"angular_radius_degrees", sun.angularRadius * 180.0 / kPi<double>},
+                             {"solid_angle", sun.solidAngle}, {"texels", sun.texels},
+                             {"radiance", rgb(sun.radiance)}, {"irradiance", rgb(sun.irradiance)}, {"share", sun.share}});
+        }
+        if (!json && !quiet) {
+            std::ostringstream o;
+            o << std::setprecision(6);
+            if (sun.found)
+                o << "sun: direction " << sun.direction.x << " " << sun.direction.y << " " << sun.direction.z << ", radius "
+                  << sun.angularRadius * 180.0 / kPi<double> << " deg, irradiance " << sun.irradiance.x << " "
+                  << sun.irradiance.y << " " << sun.irradiance.z << " (" << 100.0 * sun.share << "% of the map)"
+                  << (a.has("keep-sun") ? ", left in the map\n" : ", removed from the map\n");
+            else
+                o << "sun: none (the brightest texel is " << sun.peakOverSky << " times the sky around it)\n";
+            std::cout << o.str();
+        }
+    } else {
+        j["sun"] = nullptr;
+    }
 
     if (!specularPath.empty()) {
         progress.phase("specular");

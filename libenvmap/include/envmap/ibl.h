@@ -186,6 +186,39 @@ ENVMAP_API SpecularChain prefilterSpecular(const EnvMap& src, const SpecularOpti
 // same format, size and channels (exact solid angles Omega_i; Error(Usage) otherwise).
 ENVMAP_API double relativeRmse(const EnvMap& a, const EnvMap& reference);
 
+// ---- Sun extraction ------------------------------------------------------------------------
+
+// A small, very bright source taken out of the map as a directional light, so that an engine
+// lights it analytically (sharp shadows, no fireflies) and the prefiltered maps hold the sky.
+// Around the brightest texel (Rec. 709 luminance), within the cone of `radius` degrees, every
+// texel brighter than `threshold` times the sky's luminance belongs to the sun; the sky is the
+// median luminance of the ring between radius and 2 radius, and the sky's colour the mean of
+// the ring's texels no brighter than twice that median. The sun's texels are set to the sky's
+// colour, and what they held above it is the light, so that the map plus the light keep the
+// map's integral exactly:
+//   irradiance  E = sum_i (L_i - sky) Omega_i, RGB: what the sun gives a surface facing it
+//               (an engine's illuminance, in the map's units times sr);
+//   direction   the unit vector of sum_i lum(L_i - sky) Omega_i d_i (libenvmap's frame);
+//   solidAngle  sum_i Omega_i (exact texel solid angles), angularRadius its cone's half-angle
+//               acos(1 - Omega / 2 pi) (the Sun: 0.27 degrees), and radiance E / Omega.
+// A peak under `threshold` times the sky is no sun (found = false; the map is left as it is).
+struct SunOptions {
+    double radius = 5.0;      // degrees, (0, 45]
+    double threshold = 20.0;  // > 1
+    int threads = 0;
+};
+struct Sun {
+    bool found = false;
+    Vec3d direction{0.0}, irradiance{0.0}, radiance{0.0}, sky{0.0};
+    double solidAngle = 0, angularRadius = 0;  // sr, radians
+    double peakOverSky = 0;                    // the brightest texel's luminance over the sky's
+    double share = 0;                          // the light's share of the map's luminous integral
+    int texels = 0;
+};
+// Finds the sun in `map` (any format and convention; a map in another convention is brought
+// into libenvmap's frame first) and removes it. Error(Usage) for options out of range.
+ENVMAP_API Sun extractSun(EnvMap& map, const SunOptions& options = {});
+
 // ---- DFG table ---------------------------------------------------------------------------
 
 // The split-sum's environment BRDF (Karis 2013) for GGX with Smith's height-correlated
