@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -145,6 +146,31 @@ TEST(CliIbl, ShInCmgensConventionMatchesCmgen) {
         ++i;
     }
     EXPECT_EQ(i, 9);
+}
+
+TEST(CliIbl, TargetErrorChoosesTheSamplesAndReportsTheEstimate) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const auto r = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "s.exr") +
+                                       " --size 16 --levels 3 --target-error 0.01 --error --json",
+                                   dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_DOUBLE_EQ(j["specular"]["target_error"].get<double>(), 0.01);
+    EXPECT_TRUE(j["specular"]["samples"].is_null());
+    const auto& levels = j["specular"]["levels"];
+    EXPECT_TRUE(levels[0]["estimated_error"].is_null());  // the mirror level samples nothing
+    for (int l = 1; l < 3; ++l) {
+        const double estimate = levels[l]["estimated_error"].get<double>(), measured = levels[l]["rmse_fast_vs_exact"].get<double>();
+        EXPECT_GT(levels[l]["samples"].get<int>(), 0) << l;
+        if (levels[l]["target_met"].get<bool>()) {
+            EXPECT_LE(estimate, 0.01) << l;
+        }
+        EXPECT_LT(std::abs(std::log(estimate / measured)), std::log(2.0)) << l;
+    }
+    EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "t.exr") + " --target-error 0.01 --exact", dir).code, 2);
+    EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "t.exr") + " --target-error 2", dir).code, 2);
+    EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "t.exr") + " --probes 64", dir).code, 2);
 }
 
 TEST(CliIbl, DfgAndSheenTablesMatchCmgensClothTable) {

@@ -339,6 +339,51 @@ TEST(Ibl, FastAgainstExactWithinStatedBounds) {
     }
 }
 
+TEST(Ibl, SampleCountChosenFromTheRequestedError) {
+    // With a target error each level's count doubles until the error at 128 probe texels,
+    // against the exact sum there, is within it: the whole level's error against the exact
+    // chain then stays near the target, and a tighter target takes at least as many samples.
+    AnalyticEnv env;
+    env.lobePeak = 50.0;
+    const EnvMap src = makeAnalytic(Format::LatLong, 256, env);
+    SpecularOptions base = smallChain(PrefilterMethod::Exact);
+    base.size = 64;
+    base.levels = 5;  // roughness 0, 1/4, 1/2, 3/4, 1 on faces of 64 down to 4
+    const SpecularChain exact = prefilterSpecular(src, base);
+    base.method = PrefilterMethod::Importance;
+    std::vector<int> previous(exact.levels.size(), 0);
+    int notMet = 0;
+    for (double target : {0.02, 0.005, 0.001}) {
+        SpecularOptions o = base;
+        o.targetError = target;
+        const SpecularChain fast = prefilterSpecular(src, o);
+        for (std::size_t l = 1; l < fast.levels.size(); ++l) {
+            const SpecularLevel& info = fast.info[l];
+            const double measured = relativeRmse(fast.levels[l], exact.levels[l]);
+            EXPECT_GT(info.estimatedError, 0.0) << l;
+            // The probes estimate the level's error to within a factor of two.
+            EXPECT_LT(std::abs(std::log(info.estimatedError / measured)), std::log(2.0)) << "level " << l;
+            if (info.targetMet) {
+                EXPECT_LE(info.estimatedError, target) << "level " << l;
+                EXPECT_LT(measured, 1.5 * target) << "level " << l;
+            } else {
+                // Short of the target only where doubling stopped paying: the pyramid's floor.
+                EXPECT_GT(info.estimatedError, target) << "level " << l;
+                EXPECT_LT(info.samples, 65536) << "level " << l;
+                ++notMet;
+            }
+            EXPECT_GE(info.samples, previous[l]) << "level " << l;
+            previous[l] = info.samples;
+        }
+    }
+    // Measured: at 0.1% the level of roughness 1/4 stops at 0.15% (2080 samples), where the
+    // bilinear pyramid's reconstruction of the lobe dominates; the rougher levels reach it.
+    EXPECT_GE(notMet, 1);
+    SpecularOptions bad = base;
+    bad.targetError = 1.5;
+    EXPECT_THROW(prefilterSpecular(src, bad), Error);
+}
+
 TEST(Ibl, SeamsContinuousAtEveryLevel) {
     AnalyticEnv env;
     env.lobePeak = 20.0;

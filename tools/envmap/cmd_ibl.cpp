@@ -35,6 +35,9 @@ std::vector<OptionSpec> spec() {
         {"alpha", true, "GGX alpha from perceptual roughness r: squared (default, alpha = r^2) | linear (alpha = r)", "M"},
         {"exact", false, "the exact convolution over the source texels instead of filtered importance sampling"},
         {"samples", true, "importance samples per texel (default 256)", "S"},
+        {"target-error", true, "choose each level's sample count from this relative RMSE, measured against the exact sum "
+                               "at --probes texels (instead of --samples)", "E"},
+        {"probes", true, "with --target-error: texels at which the error is measured (default 128)", "N"},
         {"lod-bias", true, "importance: added to each sample's mip level (default 1, Krivanek and Colbert 2008)", "B"},
         {"cutoff", true, "exact: the share of the GGX lobe's energy dropped beyond its cutoff cone (default 0.001)", "E"},
         {"source-size", true, "face size of the source cube both methods read (default: --size)", "N"},
@@ -130,7 +133,8 @@ int cmdIbl(const std::vector<std::string>& argv) {
         throw Error(Error::Kind::Usage, "ibl writes nothing without --specular, --irradiance, --dfg, --sheen, --sh or --sun");
     refuseUnless(a, wantSun, {"keep-sun", "sun-radius", "sun-threshold"}, "without --sun");
     const bool json = a.has("json"), quiet = a.has("quiet");
-    refuseUnless(a, !specularPath.empty(), {"size", "levels", "roughness", "alpha", "exact", "samples", "lod-bias", "cutoff", "source-size", "error"},
+    refuseUnless(a, !specularPath.empty(), {"size", "levels", "roughness", "alpha", "exact", "samples", "lod-bias", "cutoff", "source-size", "error",
+                  "target-error", "probes"},
                  "without --specular");
     refuseUnless(a, !irradiancePath.empty(), {"irradiance-size", "irradiance-source"}, "without --irradiance");
     refuseUnless(a, wantSh, {"sh-window", "sh-convention"}, "without --sh");
@@ -151,6 +155,15 @@ int cmdIbl(const std::vector<std::string>& argv) {
     so.squareRoughness = alpha == "squared";
     so.method = a.has("exact") ? PrefilterMethod::Exact : PrefilterMethod::Importance;
     so.samples = positiveInt(a, "samples", 256);
+    refuseUnless(a, a.has("target-error"), {"probes"}, "without --target-error");
+    if (a.has("target-error")) {
+        if (a.has("exact")) throw Error(Error::Kind::Usage, "--target-error chooses the fast method's samples: not with --exact");
+        if (a.has("samples")) throw Error(Error::Kind::Usage, "--target-error chooses the sample count: not with --samples");
+        so.targetError = a.getDouble("target-error", 0.0);
+        if (!(so.targetError > 0 && so.targetError < 1))
+            throw Error(Error::Kind::Usage, "--target-error must lie in (0, 1) (a relative RMSE)");
+        so.probes = positiveInt(a, "probes", 128);
+    }
     so.cutoff = a.getDouble("cutoff", 1e-3);
     so.lodBias = a.getDouble("lod-bias", 1.0);
     if (!std::isfinite(so.lodBias)) throw Error(Error::Kind::Usage, "--lod-bias must be a finite number");
@@ -277,11 +290,15 @@ int cmdIbl(const std::vector<std::string>& argv) {
                               {"samples", s.samples > 0 ? nlohmann::json(s.samples) : nlohmann::json(nullptr)},
                               {"cutoff_degrees", exact ? nlohmann::json(s.cutoffAngle * 180.0 / kPi<double>) : nlohmann::json(nullptr)},
                               {"dropped_energy", exact ? nlohmann::json(s.droppedEnergy) : nlohmann::json(nullptr)},
+                              {"estimated_error", s.estimatedError >= 0 ? nlohmann::json(s.estimatedError) : nlohmann::json(nullptr)},
+                              {"target_met", s.estimatedError >= 0 ? nlohmann::json(s.targetMet) : nlohmann::json(nullptr)},
                               {"rmse_fast_vs_exact", std::isnan(error[l]) ? nlohmann::json(nullptr) : nlohmann::json(error[l])},
                               {"reference_seconds", std::isnan(otherSeconds[l]) ? nlohmann::json(nullptr) : nlohmann::json(otherSeconds[l])}});
         }
         j["specular"] = {{"file", specularPath}, {"method", std::string(modeName(so.method))},
-                         {"samples", so.method == PrefilterMethod::Importance ? nlohmann::json(so.samples) : nlohmann::json(nullptr)},
+                         {"samples", so.method == PrefilterMethod::Importance && so.targetError == 0 ? nlohmann::json(so.samples)
+                                                                                                     : nlohmann::json(nullptr)},
+                         {"target_error", so.targetError > 0 ? nlohmann::json(so.targetError) : nlohmann::json(nullptr)},
                          {"lod_bias", so.method == PrefilterMethod::Importance ? nlohmann::json(so.lodBias) : nlohmann::json(nullptr)},
                          {"cutoff", so.method == PrefilterMethod::Exact ? nlohmann::json(so.cutoff) : nlohmann::json(nullptr)},
                          {"source_size", so.sourceSize ? so.sourceSize : so.size},

@@ -144,6 +144,14 @@ struct SpecularOptions {
     // Importance: GGX samples per texel (Hammersley points); more where the lobe is wide, so
     // that no sample need read a pyramid level under 8 x 8 faces (SpecularLevel::samples).
     int samples = 256;
+    // Importance: when positive, the sample count of each level is chosen from this relative
+    // RMSE instead of `samples`: from 32 (or the wide-lobe minimum) it doubles until the
+    // level's error at `probes` texels spread over the cube, measured against the exact sum
+    // there (with `cutoff`), is within the target, until doubling lowers it by less than a
+    // tenth (the rest is the pyramid's reconstruction, which samples do not remove), or at
+    // 65536. SpecularLevel::estimatedError and targetMet report the outcome.
+    double targetError = 0;
+    int probes = 128;
     // Importance: added to each sample's pyramid level 1/2 log2(Omega_s / Omega_p); Křivánek
     // and Colbert 2008 add 1 (each sample reads twice its share of the lobe: smoother, more
     // blurred).
@@ -167,6 +175,10 @@ struct SpecularLevel {
     // lobe, by quadrature of D (n.l) over the angle).
     double cutoffAngle = 0, droppedEnergy = 0;
     int samples = 0;  // Importance: the samples per texel taken (0 for a level of roughness 0)
+    // Importance with a target error: the error at the probes with `samples`, and whether it
+    // is within the target (-1 and true without one).
+    double estimatedError = -1;
+    bool targetMet = true;
     double seconds = 0;
 };
 

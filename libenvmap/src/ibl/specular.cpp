@@ -21,6 +21,7 @@
 #include "envmap/error.h"
 #include "envmap/formats.h"
 #include "envmap/io.h"
+#include "envmap/parallel.h"
 #include "envmap/sampler.h"
 
 #include <chrono>
@@ -59,33 +60,50 @@ double texelWeight(const ibl::SourceTexels& s, int f, int x, int y, std::size_t 
     return w / density * s.omega[i];
 }
 
-void exactLevel(const ibl::SourceTexels& s, EnvMap& out, double alpha, double cutoffAngle, int threads) {
+// What the exact sum reads for one level: the cutoff, the core cone and its sub-point count.
+struct ExactLobe {
+    double alpha, cosCut, cosCore;
+    int k;
+    std::vector<double> tileCos;
+};
+
+ExactLobe exactLobe(const ibl::SourceTexels& s, double alpha, double cutoffAngle) {
+    ExactLobe e;
+    e.alpha = alpha;
+    e.k = std::clamp(int(std::ceil(2.0 * (2.0 / s.size) / alpha)), 1, 8);
+    e.cosCore = std::cos(std::min(kPi<double>, 16.0 * alpha));
+    e.cosCut = std::cos(cutoffAngle);
+    e.tileCos.resize(s.tileRadius.size());
+    for (std::size_t j = 0; j < e.tileCos.size(); ++j) e.tileCos[j] = std::cos(std::min(kPi<double>, cutoffAngle + s.tileRadius[j]));
+    return e;
+}
+
+Vec3d exactAt(const ibl::SourceTexels& s, const ExactLobe& e, const Vec3d& n) {
     const int t = s.tilesPerSide, size = s.size;
-    const double texelAngle = 2.0 / size;
-    const int k = std::clamp(int(std::ceil(2.0 * texelAngle / alpha)), 1, 8);
-    const double cosCore = std::cos(std::min(kPi<double>, 16.0 * alpha));
-    const double cosCut = std::cos(cutoffAngle);
-    std::vector<double> tileCos(s.tileRadius.size());
-    for (std::size_t j = 0; j < tileCos.size(); ++j) tileCos[j] = std::cos(std::min(kPi<double>, cutoffAngle + s.tileRadius[j]));
+    Vec3d acc(0.0);
+    double wsum = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int ty = 0; ty < t; ++ty)
+            for (int tx = 0; tx < t; ++tx) {
+                const std::size_t tk = std::size_t((f * t + ty) * t + tx);
+                if (glm::dot(n, s.tileAxis[tk]) < e.tileCos[tk]) continue;
+                for (int y = ty * s.tile; y < std::min(size, (ty + 1) * s.tile); ++y)
+                    for (int x = tx * s.tile; x < std::min(size, (tx + 1) * s.tile); ++x) {
+                        const std::size_t i = s.index(f, x, y);
+                        const double c = glm::dot(n, s.dir[i]);
+                        if (c <= e.cosCut || c <= 0) continue;
+                        const double w = texelWeight(s, f, x, y, i, n, e.alpha, c > e.cosCore ? e.k : 1);
+                        acc += s.rgb[i] * w;
+                        wsum += w;
+                    }
+            }
+    return wsum > 0 ? acc / wsum : Vec3d(0.0);
+}
+
+void exactLevel(const ibl::SourceTexels& s, EnvMap& out, double alpha, double cutoffAngle, int threads) {
+    const ExactLobe e = exactLobe(s, alpha, cutoffAngle);
     ibl::forEachCubeTexel(out, threads, [&](int, int, int, const Vec3d& n, float* px) {
-        Vec3d acc(0.0);
-        double wsum = 0;
-        for (int f = 0; f < 6; ++f)
-            for (int ty = 0; ty < t; ++ty)
-                for (int tx = 0; tx < t; ++tx) {
-                    const std::size_t tk = std::size_t((f * t + ty) * t + tx);
-                    if (glm::dot(n, s.tileAxis[tk]) < tileCos[tk]) continue;
-                    for (int y = ty * s.tile; y < std::min(size, (ty + 1) * s.tile); ++y)
-                        for (int x = tx * s.tile; x < std::min(size, (tx + 1) * s.tile); ++x) {
-                            const std::size_t i = s.index(f, x, y);
-                            const double c = glm::dot(n, s.dir[i]);
-                            if (c <= cosCut || c <= 0) continue;
-                            const double w = texelWeight(s, f, x, y, i, n, alpha, c > cosCore ? k : 1);
-                            acc += s.rgb[i] * w;
-                            wsum += w;
-                        }
-                }
-        const Vec3d r = wsum > 0 ? acc / wsum : Vec3d(0.0);
+        const Vec3d r = exactAt(s, e, n);
         for (int c = 0; c < 3; ++c) px[c] = float(r[c]);
     });
 }
@@ -111,8 +129,14 @@ int samplesFor(double alpha, int samples, double lodBias, int sourceSize, double
     return int(std::clamp(std::ceil(needed), double(samples), double(std::max(samples, 65536))));
 }
 
-void importanceLevel(const std::vector<std::unique_ptr<EnvSampler>>& pyramid, int sourceSize, EnvMap& out, double alpha,
-                     int samples, double lodBias, int threads) {
+// The sample set of one level, in tangent space, with each sample's level before the
+// direction's own correction.
+struct SampleSet {
+    std::vector<Sample> samples;
+    double maxLod = 0;
+};
+
+SampleSet sampleSet(std::size_t pyramidLevels, int sourceSize, double alpha, int samples, double lodBias) {
     // Omega_p at the centre of a face: (2 / size)^2; at a unit direction d it is that times
     // max(|d.x|, |d.y|, |d.z|)^3 (the gnomonic density, mapping/cube.h), so each sample's
     // level is lod = 1/2 log2(Omega_s / Omega_p,centre) - 3/2 log2(max |d_i|) + bias.
@@ -120,39 +144,96 @@ void importanceLevel(const std::vector<std::unique_ptr<EnvSampler>>& pyramid, in
     // Levels with faces under 8 texels are not read: their bilinear reconstruction of a small
     // bright source, across edges and corners of 45-degree texels, neither keeps its energy
     // nor its place (Filament's cmgen stops at 16: --ibl-min-lod-size).
-    const double maxLod = maxLodOf(pyramid.size(), sourceSize);
-    std::vector<Sample> set;
+    SampleSet set;
+    set.maxLod = maxLodOf(pyramidLevels, sourceSize);
     for (int i = 0; i < samples; ++i) {
         const Vec3d h = ibl::sampleGgxHalf(alpha, (i + 0.5) / samples, ibl::radicalInverse2(std::uint32_t(i)));
         const Vec3d l = 2.0 * h.z * h - Vec3d(0, 0, 1);
         if (l.z <= 0) continue;
         const double pdf = ibl::ggxD(alpha, h.z) / 4.0;
         const double omegaS = 1.0 / (samples * pdf);
-        set.push_back({l, l.z, 0.5 * std::log2(omegaS / omegaCentre) + lodBias});
+        set.samples.push_back({l, l.z, 0.5 * std::log2(omegaS / omegaCentre) + lodBias});
     }
-    ibl::forEachCubeTexel(out, threads, [&](int, int, int, const Vec3d& n, float* px) {
-        const ibl::Frame fr = ibl::frameAbout(n);
-        Vec3d acc(0.0);
-        double wsum = 0;
-        float a[4], b[4];
-        for (const Sample& smp : set) {
-            const Vec3d d = smp.l.x * fr.t + smp.l.y * fr.b + smp.l.z * fr.n;
-            const double ma = std::max(std::abs(d.x), std::max(std::abs(d.y), std::abs(d.z)));
-            const double lod = std::clamp(smp.lod - 1.5 * std::log2(ma), 0.0, maxLod);
-            const int l0 = int(std::floor(lod));
-            const double fr1 = lod - l0;
-            pyramid[std::size_t(l0)]->sample(d, a);
-            Vec3d v(a[0], a[1], a[2]);
-            if (fr1 > 0 && l0 + 1 < int(pyramid.size())) {
-                pyramid[std::size_t(l0 + 1)]->sample(d, b);
-                v = v * (1.0 - fr1) + Vec3d(b[0], b[1], b[2]) * fr1;
-            }
-            acc += v * smp.weight;
-            wsum += smp.weight;
+    return set;
+}
+
+Vec3d importanceAt(const std::vector<std::unique_ptr<EnvSampler>>& pyramid, const SampleSet& set, const Vec3d& n) {
+    const ibl::Frame fr = ibl::frameAbout(n);
+    Vec3d acc(0.0);
+    double wsum = 0;
+    float a[4], b[4];
+    for (const Sample& smp : set.samples) {
+        const Vec3d d = smp.l.x * fr.t + smp.l.y * fr.b + smp.l.z * fr.n;
+        const double ma = std::max(std::abs(d.x), std::max(std::abs(d.y), std::abs(d.z)));
+        const double lod = std::clamp(smp.lod - 1.5 * std::log2(ma), 0.0, set.maxLod);
+        const int l0 = int(std::floor(lod));
+        const double fr1 = lod - l0;
+        pyramid[std::size_t(l0)]->sample(d, a);
+        Vec3d v(a[0], a[1], a[2]);
+        if (fr1 > 0 && l0 + 1 < int(pyramid.size())) {
+            pyramid[std::size_t(l0 + 1)]->sample(d, b);
+            v = v * (1.0 - fr1) + Vec3d(b[0], b[1], b[2]) * fr1;
         }
-        const Vec3d r = wsum > 0 ? acc / wsum : Vec3d(0.0);
+        acc += v * smp.weight;
+        wsum += smp.weight;
+    }
+    return wsum > 0 ? acc / wsum : Vec3d(0.0);
+}
+
+void importanceLevel(const std::vector<std::unique_ptr<EnvSampler>>& pyramid, int sourceSize, EnvMap& out, double alpha,
+                     int samples, double lodBias, int threads) {
+    const SampleSet set = sampleSet(pyramid.size(), sourceSize, alpha, samples, lodBias);
+    ibl::forEachCubeTexel(out, threads, [&](int, int, int, const Vec3d& n, float* px) {
+        const Vec3d r = importanceAt(pyramid, set, n);
         for (int c = 0; c < 3; ++c) px[c] = float(r[c]);
     });
+}
+
+// Probe texels of a level (face, x, y), spread evenly through the level's texel order, for
+// estimating the fast level's error against the exact sum.
+struct Probe {
+    Vec3d n;
+    double omega;
+    Vec3d exact;
+};
+
+std::vector<Probe> probesOf(const ibl::SourceTexels& texels, int size, double alpha, double cutoffAngle, int count,
+                            int threads) {
+    const std::int64_t total = 6 * std::int64_t(size) * size;
+    const int m = int(std::min<std::int64_t>(count, total));
+    std::vector<Probe> probes(static_cast<std::size_t>(m));
+    const ExactLobe e = exactLobe(texels, alpha, cutoffAngle);
+    parallelFor(m, threads, [&](std::int64_t begin, std::int64_t end, int) {
+        for (std::int64_t i = begin; i < end; ++i) {
+            // An odd stride through the texels (golden-ratio steps) so the probes cover
+            // every face and position rather than one row.
+            const std::int64_t idx = std::int64_t(std::floor(std::fmod((double(i) + 0.5) * 0.6180339887498949, 1.0) * double(total)));
+            const int f = int(idx / (std::int64_t(size) * size)), rem = int(idx % (std::int64_t(size) * size));
+            const int x = rem % size, y = rem / size;
+            Probe& p = probes[std::size_t(i)];
+            p.n = glm::normalize(cube::toDirection(f, (x + 0.5) / size, (y + 0.5) / size));
+            p.omega = cube::texelSolidAngle(Grid::Cell, size, x, y);
+            p.exact = exactAt(texels, e, p.n);
+        }
+    });
+    return probes;
+}
+
+// The relative RMSE (relativeRmse's measure) of the fast level at the probes.
+double probeError(const std::vector<Probe>& probes, const std::vector<std::unique_ptr<EnvSampler>>& pyramid,
+                  const SampleSet& set, int threads) {
+    std::vector<double> num(probes.size()), den(probes.size());
+    parallelFor(std::int64_t(probes.size()), threads, [&](std::int64_t begin, std::int64_t end, int) {
+        for (std::int64_t i = begin; i < end; ++i) {
+            const Probe& p = probes[std::size_t(i)];
+            const Vec3d d = importanceAt(pyramid, set, p.n) - p.exact;
+            num[std::size_t(i)] = p.omega * glm::dot(d, d);
+            den[std::size_t(i)] = p.omega * glm::dot(p.exact, p.exact);
+        }
+    });
+    double a = 0, b = 0;
+    for (std::size_t i = 0; i < probes.size(); ++i) a += num[i], b += den[i];
+    return b > 0 ? std::sqrt(a / b) : 0.0;
 }
 
 }  // namespace
@@ -172,6 +253,10 @@ std::vector<double> specularRoughness(const SpecularOptions& o) {
     if (o.method == PrefilterMethod::Importance && o.samples < 1)
         throw Error(Error::Kind::Usage, "specular: the sample count must be positive");
     if (!(o.cutoff >= 0 && o.cutoff < 1)) throw Error(Error::Kind::Usage, "specular: the cutoff must be in [0, 1)");
+    if (!(o.targetError >= 0 && o.targetError < 1))
+        throw Error(Error::Kind::Usage, "specular: the target error must be in (0, 1), or 0 for none");
+    if (o.targetError > 0 && (o.probes < 8 || o.probes > 1 << 20))
+        throw Error(Error::Kind::Usage, "specular: the probe count must be in [8, 1048576]");
     std::vector<double> r = o.roughness;
     if (r.empty()) {
         for (int l = 0; l < levels; ++l) r.push_back(levels == 1 ? 0.0 : double(l) / double(levels - 1));
@@ -221,6 +306,30 @@ SpecularChain prefilterSpecular(const EnvMap& src, const SpecularOptions& o) {
             const double full = ibl::lobeEnergy(info.alpha, 0.5 * kPi<double>);
             info.droppedEnergy = std::max(0.0, 1.0 - ibl::lobeEnergy(info.alpha, info.cutoffAngle) / full);
             exactLevel(texels, level, info.alpha, info.cutoffAngle, o.threads);
+        } else if (o.targetError > 0) {
+            // The count from the requested error: from 32 samples (or the wide-lobe minimum),
+            // doubled until the error at the probes, against the exact sum there, is within
+            // the target, or until doubling no longer lowers it by a tenth (the pyramid's
+            // reconstruction error, which more samples do not remove), or at 65536.
+            if (texels.dir.empty()) texels = ibl::sourceTexels(source);
+            const double maxLod = maxLodOf(samplers.size(), sourceSize);
+            const std::vector<Probe> probes =
+                probesOf(texels, size, info.alpha, ibl::lobeCutoffAngle(info.alpha, o.cutoff), o.probes, o.threads);
+            int n = samplesFor(info.alpha, 32, o.lodBias, sourceSize, maxLod);
+            double err = probeError(probes, samplers, sampleSet(samplers.size(), sourceSize, info.alpha, n, o.lodBias), o.threads);
+            while (err > o.targetError && n < 65536) {
+                const int next = std::min(65536, 2 * n);
+                const double e2 =
+                    probeError(probes, samplers, sampleSet(samplers.size(), sourceSize, info.alpha, next, o.lodBias), o.threads);
+                const bool stalled = e2 > 0.9 * err;
+                n = next;
+                err = e2;
+                if (stalled) break;
+            }
+            info.samples = n;
+            info.estimatedError = err;
+            info.targetMet = err <= o.targetError;
+            importanceLevel(samplers, sourceSize, level, info.alpha, info.samples, o.lodBias, o.threads);
         } else {
             info.samples = samplesFor(info.alpha, o.samples, o.lodBias, sourceSize, maxLodOf(samplers.size(), sourceSize));
             importanceLevel(samplers, sourceSize, level, info.alpha, info.samples, o.lodBias, o.threads);
