@@ -3,6 +3,7 @@
 #include "support/analytic_env.h"
 #include "support/cli_run.h"
 
+#include <envmap/convert.h>
 #include <envmap/io.h>
 
 #include <gtest/gtest.h>
@@ -171,6 +172,41 @@ TEST(CliIbl, TargetErrorChoosesTheSamplesAndReportsTheEstimate) {
     EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "t.exr") + " --target-error 0.01 --exact", dir).code, 2);
     EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "t.exr") + " --target-error 2", dir).code, 2);
     EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "t.exr") + " --probes 64", dir).code, 2);
+}
+
+TEST(CliIbl, ConventionStoresTheCubesForAnotherEngine) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    const std::string common = " --size 16 --levels 3 --irradiance-size 8 --irradiance-source 16 --json";
+    const auto ours = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "gl.exr") + " --irradiance " +
+                                          q(dir / "gl_i.exr") + common,
+                                      dir);
+    ASSERT_EQ(ours.code, 0) << ours.err;
+    const auto three = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "three.exr") + " --irradiance " +
+                                           q(dir / "three_i.exr") + " --convention three" + common,
+                                       dir);
+    ASSERT_EQ(three.code, 0) << three.err;
+    EXPECT_EQ(nlohmann::json::parse(three.out)["specular"]["convention"], "three");
+    // The files say their convention, and read back into libenvmap's frame they are the
+    // opengl chain's texels, permuted (three.js samples cube faces with x flipped).
+    for (const char* name : {"three.exr", "three_i.exr"}) {
+        const EnvMap stored = readEnvMap(dir / name);
+        EXPECT_EQ(stored.convention(), Convention::Three) << name;
+        const EnvMap back = inConvention(stored, Convention::OpenGl);
+        const EnvMap gl = readEnvMap(dir / (std::string(name) == "three.exr" ? "gl.exr" : "gl_i.exr"));
+        bool same = true, differsAsStored = false;
+        for (int f = 0; f < 6; ++f)
+            for (int y = 0; y < gl.faceHeight(); ++y)
+                for (int x = 0; x < gl.faceWidth(); ++x)
+                    for (int c = 0; c < 3; ++c) {
+                        same = same && back.face(f).at(x, y)[c] == gl.face(f).at(x, y)[c];
+                        differsAsStored = differsAsStored || stored.face(f).at(x, y)[c] != gl.face(f).at(x, y)[c];
+                    }
+        EXPECT_TRUE(same) << name;
+        EXPECT_TRUE(differsAsStored) << name;
+    }
+    EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --sh --convention three", dir).code, 2);
+    EXPECT_EQ(test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "x.exr") + " --convention nonsense", dir).code, 2);
 }
 
 TEST(CliIbl, DfgAndSheenTablesMatchCmgensClothTable) {

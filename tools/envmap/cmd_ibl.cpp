@@ -3,6 +3,8 @@
 #include "cli.h"
 #include "options.h"
 
+#include <envmap/convention.h>
+#include <envmap/convert.h>
 #include <envmap/ibl.h>
 #include <envmap/io.h>
 #include <envmap/parallel.h>
@@ -27,6 +29,8 @@ std::vector<OptionSpec> spec() {
         {"keep-sun", false, "with --sun: report the sun but leave it in the map", ""},
         {"sun-radius", true, "with --sun: the cone about the brightest texel that may hold the sun (degrees, default 5)", "DEG"},
         {"sun-threshold", true, "with --sun: a sun texel is this many times brighter than the sky around (default 20)", "K"},
+        {"convention", true, "the convention the specular and irradiance cubes are stored in (docs/conventions.md; "
+                             "default opengl); SH and the sun's direction stay in libenvmap's frame", "C"},
         {"sheen", true, "write the Charlie sheen albedo table (one channel, the DFG table's axes) to FILE", "FILE"},
         {"sh", false, "print the 9 order-2 SH coefficients per channel (radiance projection; --json: \"sh\")"},
         {"size", true, "face size of the specular cube's level 0, a power of two (default 128)", "N"},
@@ -185,6 +189,10 @@ int cmdIbl(const std::vector<std::string>& argv) {
     if (shConvention != "three" && shConvention != "cmgen")
         throw Error(Error::Kind::Usage, "--sh-convention must be three or cmgen, not '" + shConvention + "'");
     const bool cmgenSh = shConvention == "cmgen";
+    const Convention convention =
+        a.has("convention") ? parseModeOrThrow<Convention>(a.get("convention"), "--convention") : Convention::OpenGl;
+    requireConventionFormat(convention, Format::Cube);
+    refuseUnless(a, !specularPath.empty() || !irradiancePath.empty(), {"convention"}, "without --specular or --irradiance");
     SunOptions sunOptions;
     sunOptions.radius = a.getDouble("sun-radius", 5.0);
     sunOptions.threshold = a.getDouble("sun-threshold", 20.0);
@@ -239,6 +247,9 @@ int cmdIbl(const std::vector<std::string>& argv) {
         if (sun.found) {
             j["sun"].update({{"direction", rgb(sun.direction)},
                              {"frame", "libenvmap's (OpenGL cube map axes, +Y up)"},
+                             {"direction_world", rgb(conventionFacts(convention).world.matrix() * sun.direction)},
+                             {"world", std::string(modeName(convention)) + "'s world axes (" +
+                                           std::string(conventionFacts(convention).up) + " up)"},
                              {"angular_radius_degrees", sun.angularRadius * 180.0 / kPi<double>},
                              {"solid_angle", sun.solidAngle}, {"texels", sun.texels},
                              {"radiance", rgb(sun.radiance)}, {"irradiance", rgb(sun.irradiance)}, {"share", sun.share}});
@@ -279,7 +290,13 @@ int cmdIbl(const std::vector<std::string>& argv) {
             seconds["reference"] = clock.lap();
         }
         progress.phase("writing");
-        note(writeCubeMipChain(chain.levels, specularPath, writeOptionsFor(a, specularPath)));
+        if (convention == Convention::OpenGl) {
+            note(writeCubeMipChain(chain.levels, specularPath, writeOptionsFor(a, specularPath)));
+        } else {
+            std::vector<EnvMap> stored;
+            for (const EnvMap& level : chain.levels) stored.push_back(inConvention(level, convention, so.threads));
+            note(writeCubeMipChain(stored, specularPath, writeOptionsFor(a, specularPath)));
+        }
         seconds["write_specular"] = clock.lap();
         nlohmann::json levels = nlohmann::json::array();
         for (std::size_t l = 0; l < chain.info.size(); ++l) {
@@ -296,6 +313,7 @@ int cmdIbl(const std::vector<std::string>& argv) {
                               {"reference_seconds", std::isnan(otherSeconds[l]) ? nlohmann::json(nullptr) : nlohmann::json(otherSeconds[l])}});
         }
         j["specular"] = {{"file", specularPath}, {"method", std::string(modeName(so.method))},
+                         {"convention", std::string(modeName(convention))},
                          {"samples", so.method == PrefilterMethod::Importance && so.targetError == 0 ? nlohmann::json(so.samples)
                                                                                                      : nlohmann::json(nullptr)},
                          {"target_error", so.targetError > 0 ? nlohmann::json(so.targetError) : nlohmann::json(nullptr)},
@@ -317,10 +335,11 @@ int cmdIbl(const std::vector<std::string>& argv) {
         io.progress = progress.callback();
         const EnvMap e = irradianceCube(src, io);
         seconds["irradiance"] = clock.lap();
-        note(writeEnvMap(e, irradiancePath, writeOptionsFor(a, irradiancePath)));
+        note(writeEnvMap(convention == Convention::OpenGl ? e : inConvention(e, convention, so.threads), irradiancePath,
+                         writeOptionsFor(a, irradiancePath)));
         seconds["write_irradiance"] = clock.lap();
         j["irradiance"] = {{"file", irradiancePath}, {"size", io.size}, {"source_size", io.sourceSize},
-                           {"scaling", "E(n)/pi"}};
+                           {"scaling", "E(n)/pi"}, {"convention", std::string(modeName(convention))}};
     } else {
         j["irradiance"] = nullptr;
     }

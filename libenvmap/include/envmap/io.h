@@ -211,7 +211,8 @@ ENVMAP_API std::vector<EnvMap> cubeMipPyramid(const EnvMap& cube, int levels = 0
 //   .exr         one tiled part with OpenEXR's MIPMAP_LEVELS and ROUND_DOWN, each level the
 //                faces stacked top to bottom as the map stores them (the vstrip layout, cell
 //                grid, tagged envmap:format, envmap:layout, envmap:grid and envmap:levels, the
-//                number of levels given); OpenEXR's chain of an N x 6N image goes on to 1 x 1,
+//                number of levels given, and envmap:convention for levels in another
+//                convention than libenvmap's); OpenEXR's chain of an N x 6N image goes on to 1 x 1,
 //                and its levels past the given ones are each the 2 x 2 box mean of the level
 //                above (1 x 3 and 1 x 1 hold no cube). The face size must be a power of two.
 // Error(Usage) for other extensions or levels that do not form a chain.

@@ -349,10 +349,12 @@ WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string&
     if (ext != ".exr") return writeTextureContainer(chain, levels[0].faceWidth(), path, options, levels[0].channels());
     // libenvmap's tags say what the levels are: OpenEXR's own cube (its envmap attribute) is on
     // the node grid, these faces on the cell grid, so the attribute is not written.
-    const io::Attributes attrs{{"envmap:format", "cube"},
-                               {"envmap:layout", std::string(toString(Layout::VStrip))},
-                               {"envmap:grid", std::string(toString(Grid::Cell))},
-                               {"envmap:levels", std::to_string(levels.size())}};
+    io::Attributes attrs{{"envmap:format", "cube"},
+                         {"envmap:layout", std::string(toString(Layout::VStrip))},
+                         {"envmap:grid", std::string(toString(Grid::Cell))},
+                         {"envmap:levels", std::to_string(levels.size())}};
+    if (levels[0].convention() != Convention::OpenGl)
+        attrs.push_back({"envmap:convention", std::string(modeName(levels[0].convention()))});
     // The faces as a vertical strip, level by level, then OpenEXR's further levels by the rule
     // of every mip-mapped OpenEXR output (io/map_mips.cpp).
     std::vector<Image> mipLevels = io::exrMipLevels(levels, Layout::VStrip, path);
