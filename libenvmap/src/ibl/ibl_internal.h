@@ -70,6 +70,24 @@ inline Frame frameAbout(const Vec3d& n) {
     return {t, glm::cross(n, t), n};
 }
 
+// Filtered importance sampling's pieces shared by the CPU (specular.cpp) and the GPU
+// (specular_gl.cpp) chains, so that both take the same samples and read the same levels.
+//
+// One sample of the pattern: l in tangent space (z = n), its weight n.l and its pyramid level
+// before the direction's own term: 1/2 log2(Omega_s / Omega_p,centre) + bias.
+struct LobeSample {
+    Vec3d l;
+    double weight, lod;
+};
+// The coarsest pyramid level read (faces of at least 8 texels), of a pyramid of `levels`
+// levels over a source of faces `sourceSize`.
+double coarsestLod(std::size_t levels, int sourceSize);
+// The samples a level of GGX alpha takes (SpecularLevel::samples): `samples`, or more where
+// the lobe is wide (specular.cpp).
+int lobeSampleCount(double alpha, int samples, double lodBias, int sourceSize, double maxLod);
+// The `samples` Hammersley points of the lobe, those with l below the horizon left out.
+std::vector<LobeSample> lobeSamples(double alpha, int samples, double lodBias, int sourceSize);
+
 // The texels of a cell-grid cube as a flat list (face-major, rows top first): centre
 // direction, exact solid angle and RGB, with 8 x 8 tiles per face (or one texel per tile
 // for faces under 8 texels) bounded by a cone, so that a convolution skips whole tiles

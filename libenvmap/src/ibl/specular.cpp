@@ -13,7 +13,7 @@
 //               pdf(l) = D(h) / 4 under n = v, Omega_p the solid angle of a level-0 texel at
 //               the sample's direction: trilinear between two levels, bilinear (seamless,
 //               EnvSampler) within each; levels under 8 x 8 faces are not read, and wide
-//               lobes take more samples instead (samplesFor).
+//               lobes take more samples instead (ibl::lobeSampleCount).
 #include "envmap/ibl.h"
 
 #include "ibl/ibl_internal.h"
@@ -90,52 +90,17 @@ void exactLevel(const ibl::SourceTexels& s, EnvMap& out, double alpha, double cu
     });
 }
 
-struct Sample {
-    Vec3d l;  // tangent space, z = n
-    double weight, lod;
-};
-
-// The coarsest pyramid level read.
-double maxLodOf(std::size_t levels, int sourceSize) {
-    return double(std::max(0, std::min(int(levels) - 1, log2Of(sourceSize) - 3)));
-}
-
-// The samples a level takes: `samples`, or more where the lobe is wide, so that the median
-// sample (u1 = 1/2: cos^2 theta_h = 1 / (1 + alpha^2), D = (1 + alpha^2)^2 / (4 pi alpha^2))
-// reads a level no coarser than the coarsest one read even at a cube corner (where a level-0
-// texel is 3^(-3/2) of one at a face centre: 1.19 levels); at most 65536.
-int samplesFor(double alpha, int samples, double lodBias, int sourceSize, double maxLod) {
-    const double a2 = alpha * alpha, dMedian = (1 + a2) * (1 + a2) / (4 * kPi<double> * a2);
-    const double omegaCentre = 4.0 / (double(sourceSize) * double(sourceSize));
-    const double needed = 4.0 / (dMedian * omegaCentre) * std::pow(4.0, lodBias + 1.5 * std::log2(std::sqrt(3.0)) - maxLod);
-    return int(std::clamp(std::ceil(needed), double(samples), double(std::max(samples, 65536))));
-}
-
 void importanceLevel(const std::vector<std::unique_ptr<EnvSampler>>& pyramid, int sourceSize, EnvMap& out, double alpha,
                      int samples, double lodBias, int threads) {
-    // Omega_p at the centre of a face: (2 / size)^2; at a unit direction d it is that times
-    // max(|d.x|, |d.y|, |d.z|)^3 (the gnomonic density, mapping/cube.h), so each sample's
-    // level is lod = 1/2 log2(Omega_s / Omega_p,centre) - 3/2 log2(max |d_i|) + bias.
-    const double omegaCentre = 4.0 / (double(sourceSize) * double(sourceSize));
-    // Levels with faces under 8 texels are not read: their bilinear reconstruction of a small
-    // bright source, across edges and corners of 45-degree texels, neither keeps its energy
-    // nor its place (Filament's cmgen stops at 16: --ibl-min-lod-size).
-    const double maxLod = maxLodOf(pyramid.size(), sourceSize);
-    std::vector<Sample> set;
-    for (int i = 0; i < samples; ++i) {
-        const Vec3d h = ibl::sampleGgxHalf(alpha, (i + 0.5) / samples, ibl::radicalInverse2(std::uint32_t(i)));
-        const Vec3d l = 2.0 * h.z * h - Vec3d(0, 0, 1);
-        if (l.z <= 0) continue;
-        const double pdf = ibl::ggxD(alpha, h.z) / 4.0;
-        const double omegaS = 1.0 / (samples * pdf);
-        set.push_back({l, l.z, 0.5 * std::log2(omegaS / omegaCentre) + lodBias});
-    }
+    // Each sample's level: its pattern's lod (lobeSamples) - 3/2 log2(max |d_i|) at its direction d.
+    const double maxLod = ibl::coarsestLod(pyramid.size(), sourceSize);
+    const std::vector<ibl::LobeSample> set = ibl::lobeSamples(alpha, samples, lodBias, sourceSize);
     ibl::forEachCubeTexel(out, threads, [&](int, int, int, const Vec3d& n, float* px) {
         const ibl::Frame fr = ibl::frameAbout(n);
         Vec3d acc(0.0);
         double wsum = 0;
         float a[4], b[4];
-        for (const Sample& smp : set) {
+        for (const ibl::LobeSample& smp : set) {
             const Vec3d d = smp.l.x * fr.t + smp.l.y * fr.b + smp.l.z * fr.n;
             const double ma = std::max(std::abs(d.x), std::max(std::abs(d.y), std::abs(d.z)));
             const double lod = std::clamp(smp.lod - 1.5 * std::log2(ma), 0.0, maxLod);
@@ -156,6 +121,46 @@ void importanceLevel(const std::vector<std::unique_ptr<EnvSampler>>& pyramid, in
 }
 
 }  // namespace
+
+namespace ibl {
+
+double coarsestLod(std::size_t levels, int sourceSize) {
+    return double(std::max(0, std::min(int(levels) - 1, log2Of(sourceSize) - 3)));
+}
+
+// `samples`, or more where the lobe is wide, so that the median sample (u1 = 1/2:
+// cos^2 theta_h = 1 / (1 + alpha^2), D = (1 + alpha^2)^2 / (4 pi alpha^2)) reads a level no
+// coarser than the coarsest one read even at a cube corner (where a level-0 texel is
+// 3^(-3/2) of one at a face centre: 1.19 levels); at most 65536.
+int lobeSampleCount(double alpha, int samples, double lodBias, int sourceSize, double maxLod) {
+    const double a2 = alpha * alpha, dMedian = (1 + a2) * (1 + a2) / (4 * kPi<double> * a2);
+    const double omegaCentre = 4.0 / (double(sourceSize) * double(sourceSize));
+    const double needed = 4.0 / (dMedian * omegaCentre) * std::pow(4.0, lodBias + 1.5 * std::log2(std::sqrt(3.0)) - maxLod);
+    return int(std::clamp(std::ceil(needed), double(samples), double(std::max(samples, 65536))));
+}
+
+// Omega_p at the centre of a face is (2 / size)^2; at a unit direction d it is that times
+// max(|d.x|, |d.y|, |d.z|)^3 (the gnomonic density, mapping/cube.h), so each sample's level is
+// lod = 1/2 log2(Omega_s / Omega_p,centre) - 3/2 log2(max |d_i|) + bias, the first and last
+// terms stored here. Levels with faces under 8 texels are not read (coarsestLod): their
+// bilinear reconstruction of a small bright source, across edges and corners of 45-degree
+// texels, neither keeps its energy nor its place (Filament's cmgen stops at 16:
+// --ibl-min-lod-size).
+std::vector<LobeSample> lobeSamples(double alpha, int samples, double lodBias, int sourceSize) {
+    const double omegaCentre = 4.0 / (double(sourceSize) * double(sourceSize));
+    std::vector<LobeSample> set;
+    for (int i = 0; i < samples; ++i) {
+        const Vec3d h = sampleGgxHalf(alpha, (i + 0.5) / samples, radicalInverse2(std::uint32_t(i)));
+        const Vec3d l = 2.0 * h.z * h - Vec3d(0, 0, 1);
+        if (l.z <= 0) continue;
+        const double pdf = ggxD(alpha, h.z) / 4.0;
+        const double omegaS = 1.0 / (samples * pdf);
+        set.push_back({l, l.z, 0.5 * std::log2(omegaS / omegaCentre) + lodBias});
+    }
+    return set;
+}
+
+}  // namespace ibl
 
 std::vector<double> specularRoughness(const SpecularOptions& o) {
     if (!powerOfTwo(o.size))
@@ -222,7 +227,7 @@ SpecularChain prefilterSpecular(const EnvMap& src, const SpecularOptions& o) {
             info.droppedEnergy = std::max(0.0, 1.0 - ibl::lobeEnergy(info.alpha, info.cutoffAngle) / full);
             exactLevel(texels, level, info.alpha, info.cutoffAngle, o.threads);
         } else {
-            info.samples = samplesFor(info.alpha, o.samples, o.lodBias, sourceSize, maxLodOf(samplers.size(), sourceSize));
+            info.samples = ibl::lobeSampleCount(info.alpha, o.samples, o.lodBias, sourceSize, ibl::coarsestLod(samplers.size(), sourceSize));
             importanceLevel(samplers, sourceSize, level, info.alpha, info.samples, o.lodBias, o.threads);
         }
         info.seconds = now() - t0;
