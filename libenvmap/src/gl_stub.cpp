@@ -32,6 +32,8 @@ GpuContext& GpuContext::shared() { notBuilt(); }
 
 EnvMap convertGpu(GpuContext&, const EnvMap&, const ConvertOptions&, GpuTimings*) { notBuilt(); }
 EnvMap convertGpu(const EnvMap&, const ConvertOptions&, GpuTimings*) { notBuilt(); }
+SpecularChain prefilterSpecularGpu(GpuContext&, const EnvMap&, const SpecularOptions&, GpuTimings*) { notBuilt(); }
+SpecularChain prefilterSpecularGpu(const EnvMap&, const SpecularOptions&, GpuTimings*) { notBuilt(); }
 
 }  // namespace envmap
 

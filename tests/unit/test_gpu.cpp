@@ -6,6 +6,7 @@
 #include "envmap/error.h"
 #include "envmap/features.h"
 #include "envmap/gpu.h"
+#include "envmap/ibl.h"
 #include "envmap/mapping/cube.h"
 #include "envmap/mapping/latlong.h"
 #include "envmap/mapping/paraboloid.h"
@@ -91,6 +92,11 @@ TEST(GpuLoadingChild, CpuWorkMapsNoGlDriver) {
     const EnvMap dst = convert(noisyMap(Format::Cube, 16, 3), o);
     ASSERT_FALSE(dst.empty());
     EXPECT_EQ(mappedDriverLib(), "") << "a CPU conversion loaded a GL driver";
+    SpecularOptions so;
+    so.size = 16;
+    const SpecularChain chain = prefilterSpecular(dst, so);
+    ASSERT_EQ(chain.levels.size(), 3u);
+    EXPECT_EQ(mappedDriverLib(), "") << "a CPU specular prefilter loaded a GL driver";
     // Positive control: the check does see a driver once the GPU path is asked for.
     if (buildFeatures().gl && gpuAvailable()) {
         EXPECT_NE(mappedDriverLib(), "") << "libEGL not seen after making a context";

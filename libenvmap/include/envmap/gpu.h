@@ -1,4 +1,5 @@
-// The GPU back-end: a headless OpenGL 4.5 core context through EGL, and GPU conversion.
+// The GPU back-end: a headless OpenGL 4.5 core context through EGL, GPU conversion and the
+// GPU specular prefilter.
 //
 // Nothing here loads EGL or GL until a GPU function is called: libEGL.so.1 is opened with
 // dlopen on first use, so CPU work never maps a GL driver. The context is made without a
@@ -14,6 +15,7 @@
 #include "envmap/convert.h"
 #include "envmap/envmap.h"
 #include "envmap/export.h"
+#include "envmap/ibl.h"
 
 #include <cstdint>
 #include <memory>
@@ -86,5 +88,21 @@ ENVMAP_API EnvMap convertGpu(GpuContext& context, const EnvMap& src, const Conve
                   GpuTimings* timings = nullptr);
 // Same, on GpuContext::shared().
 ENVMAP_API EnvMap convertGpu(const EnvMap& src, const ConvertOptions& options, GpuTimings* timings = nullptr);
+
+// The GPU counterpart of prefilterSpecular() for PrefilterMethod::Importance (filtered
+// importance sampling, Křivánek and Colbert 2008; docs/ibl.md, GPU prefiltering): the same
+// levels, roughness, alpha, samples per level, Hammersley pattern, tangent frame, lod rule and
+// bias, and pyramid levels read (none under 8 x 8 faces), with EnvSampler's bilinear lookups
+// done in the shader on a padded copy of the pyramid; the same chain within float rounding
+// (docs/ibl.md states the measured bounds). The source cube, its pyramid and the levels of
+// roughness 0 are made on the CPU (SpecularLevel::device says which levels ran where).
+// PrefilterMethod::Exact is Error(Usage): the exact sum runs on the CPU only. `timings`:
+// prepare = the source cube and pyramid, upload = the pyramid, sample patterns and level
+// textures, draw and readback summed over the levels, passes = 6 per GPU level.
+ENVMAP_API SpecularChain prefilterSpecularGpu(GpuContext& context, const EnvMap& src, const SpecularOptions& options,
+                                              GpuTimings* timings = nullptr);
+// Same, on GpuContext::shared().
+ENVMAP_API SpecularChain prefilterSpecularGpu(const EnvMap& src, const SpecularOptions& options,
+                                              GpuTimings* timings = nullptr);
 
 }  // namespace envmap

@@ -20,6 +20,7 @@
 // importance sampling, J. Křivánek and M. Colbert, "Real-time Shading with Filtered
 // Importance Sampling", EGSR 2008 / GPU Gems 3 ch. 20, reading the solid-angle-exact mip
 // pyramid of the source, cubeMipPyramid in io.h). relativeRmse measures one against the other.
+// The fast chain also runs on the GPU: prefilterSpecularGpu in gpu.h.
 //
 // Every output is a cell-grid cube (OpenGL's and Direct3D's texel grid), so the specular chain
 // goes to OpenEXR, KTX2 or DDS as one mip-mapped cube (writeCubeMipChain, io.h). Work is spread over
@@ -28,6 +29,7 @@
 
 #include "envmap/envmap.h"
 #include "envmap/export.h"
+#include "envmap/features.h"
 #include "envmap/image.h"
 #include "envmap/mapping/common.h"
 #include "envmap/modes.h"
@@ -159,6 +161,9 @@ struct SpecularLevel {
     double cutoffAngle = 0, droppedEnergy = 0;
     int samples = 0;  // Importance: the samples per texel taken (0 for a level of roughness 0)
     double seconds = 0;
+    // Where the level was computed: Cpu, or Gpu for the levels prefilterSpecularGpu (gpu.h)
+    // draws (its levels of roughness 0, the source resampled, are made on the CPU).
+    Device device = Device::Cpu;
 };
 
 struct SpecularChain {
