@@ -3,6 +3,7 @@
 #include "support/analytic_env.h"
 #include "support/cli_run.h"
 
+#include <envmap/gpu.h>
 #include <envmap/io.h>
 
 #include <gtest/gtest.h>
@@ -80,12 +81,95 @@ TEST(CliIbl, UsageErrorsBeforeReading) {
         {" --specular " + q(dir / "s.png"), ".exr, .ktx2 or .dds"},
         {" --specular " + q(dir / "s.ktx2") + " --size 24", "power of two"},
         {" --sh --samples 8", "--samples"},
-        {" --sh --sh-window box", "SH window"}};
+        {" --sh --sh-window box", "SH window"},
+        {" --specular " + q(dir / "s.ktx2") + " --exact --device gpu", "--exact runs on the CPU only"},
+        {" --specular " + q(dir / "s.ktx2") + " --device tpu", "device"},
+        {" --sh --device gpu", "--device"}};
     for (const auto& [args, what] : requests) {
         const auto r = test::runEnvmap("ibl " + q(missing) + args, dir);
         EXPECT_EQ(r.code, 2) << args << ": " << r.err;
         EXPECT_NE(r.err.find(what), std::string::npos) << args << ": " << r.err;
     }
+}
+
+TEST(CliIbl, DeviceGpuRunsTheFastChainOnTheGpu) {
+    if (!gpuAvailable()) GTEST_SKIP() << "no GPU context: " << gpuInfo().reason;
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    nlohmann::json run[2];
+    for (int k = 0; k < 2; ++k) {
+        const std::string device = k == 0 ? "cpu" : "gpu";
+        const auto r = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / (device + ".ktx2")) +
+                                           " --size 16 --levels 3 --error --json --device " + device, dir);
+        ASSERT_EQ(r.code, 0) << r.err;
+        run[k] = nlohmann::json::parse(r.out);
+        EXPECT_TRUE(std::filesystem::exists(dir / (device + ".ktx2")));
+    }
+    const auto& cpu = run[0]["specular"];
+    const auto& gpu = run[1]["specular"];
+    EXPECT_EQ(cpu["device"], "cpu");
+    EXPECT_FALSE(cpu.contains("gpu"));
+    EXPECT_EQ(gpu["device"], "gpu");
+    EXPECT_EQ(gpu["gpu"]["renderer"], gpuInfo().glRenderer);
+    EXPECT_EQ(gpu["timings"]["passes"], 12);  // 6 faces of each level of roughness > 0
+    ASSERT_EQ(gpu["levels"].size(), 3u);
+    EXPECT_EQ(gpu["levels"][0]["device"], "cpu");  // the mirror level: the source resampled on the CPU
+    for (int l = 0; l < 3; ++l) {
+        EXPECT_EQ(cpu["levels"][l]["device"], "cpu") << l;
+        if (l > 0) {
+            EXPECT_EQ(gpu["levels"][l]["device"], "gpu") << l;
+        }
+        EXPECT_EQ(gpu["levels"][l]["samples"], cpu["levels"][l]["samples"]) << l;
+        // The same chain to float rounding (tests/unit/test_ibl_gpu.cpp: 1e-6 relative RMSE),
+        // so the same error against the exact chain.
+        const double ec = cpu["levels"][l]["rmse_fast_vs_exact"].get<double>();
+        const double eg = gpu["levels"][l]["rmse_fast_vs_exact"].get<double>();
+        EXPECT_NEAR(eg, ec, 1e-4) << l;
+    }
+}
+
+TEST(CliIbl, CpuRunLoadsNoGlDriverAndGpuRunDoes) {
+    if (!gpuAvailable()) GTEST_SKIP() << "no GPU context: " << gpuInfo().reason;
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    // The dynamic loader's own log (glibc's LD_DEBUG=libs, into LD_DEBUG_OUTPUT.PID) of every
+    // library initialised, dlopen'ed ones included, for the shell and envmap of each run.
+    auto loaded = [&](const std::string& name, const std::string& args) {
+        const std::string prefix = name + "-ld";
+        EXPECT_EQ(setenv("LD_DEBUG", "libs", 1), 0);
+        EXPECT_EQ(setenv("LD_DEBUG_OUTPUT", (dir / prefix).c_str(), 1), 0);
+        const auto r = test::runEnvmap(args, dir);
+        unsetenv("LD_DEBUG");
+        unsetenv("LD_DEBUG_OUTPUT");
+        EXPECT_EQ(r.code, 0) << r.err;
+        std::string log;
+        for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+            if (e.path().filename().string().rfind(prefix + ".", 0) == 0) log += test::readText(e.path().string());
+        return log;
+    };
+    const std::string cpu = loaded("cpu", "ibl " + q(in) + " --specular " + q(dir / "c.ktx2") + " --size 16 --levels 3 --quiet");
+    const std::string gpu = loaded("gpu", "ibl " + q(in) + " --specular " + q(dir / "g.ktx2") + " --size 16 --levels 3 --quiet "
+                                          "--device gpu");
+    EXPECT_NE(cpu.find("libc.so"), std::string::npos) << "no loader log";
+    EXPECT_EQ(cpu.find("libEGL.so"), std::string::npos) << "envmap ibl without --device gpu loaded libEGL";
+    EXPECT_NE(gpu.find("libEGL.so"), std::string::npos) << "the log does not show libEGL for --device gpu";
+}
+
+TEST(CliIbl, DeviceGpuWithoutAContextIsUnsupported) {
+    TempDir dir;
+    const std::string in = smallInput(dir);
+    // glvnd's libEGL with no vendor library: no EGL display can be made (exit 5, kUnsupported,
+    // before the input is read); --device auto falls back to the CPU with a warning.
+    ASSERT_EQ(setenv("__EGL_VENDOR_LIBRARY_FILENAMES", (dir / "none.json").c_str(), 1), 0);
+    const auto gpu = test::runEnvmap("ibl " + q(dir / "missing.exr") + " --specular " + q(dir / "g.ktx2") + " --device gpu", dir);
+    const auto autoRun = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "a.ktx2") + " --size 8 --levels 2 "
+                                         "--device auto --json", dir);
+    unsetenv("__EGL_VENDOR_LIBRARY_FILENAMES");
+    EXPECT_EQ(gpu.code, 5) << gpu.err;
+    EXPECT_NE(gpu.err.find("--device gpu: no GPU context"), std::string::npos) << gpu.err;
+    ASSERT_EQ(autoRun.code, 0) << autoRun.err;
+    EXPECT_EQ(nlohmann::json::parse(autoRun.out)["specular"]["device"], "cpu");
+    EXPECT_NE(autoRun.err.find("--device auto: the specular chain runs on the CPU"), std::string::npos) << autoRun.err;
 }
 
 TEST(CliIbl, BatchJobFindsItsOutputsAndSkipsThemWhenDone) {

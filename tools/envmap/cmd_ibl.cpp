@@ -3,6 +3,8 @@
 #include "cli.h"
 #include "options.h"
 
+#include <envmap/features.h>
+#include <envmap/gpu.h>
 #include <envmap/ibl.h>
 #include <envmap/io.h>
 #include <envmap/parallel.h>
@@ -31,6 +33,8 @@ std::vector<OptionSpec> spec() {
         {"samples", true, "importance samples per texel (default 256)", "S"},
         {"lod-bias", true, "importance: added to each sample's mip level (default 1, Krivanek and Colbert 2008)", "B"},
         {"cutoff", true, "exact: the share of the GGX lobe's energy dropped beyond its cutoff cone (default 0.001)", "E"},
+        {"device", true, "where the fast specular chain runs: cpu (default) | gpu (headless OpenGL 4.5; not with "
+                         "--exact) | auto (gpu if a context can be made, else cpu)", "D"},
         {"source-size", true, "face size of the source cube both methods read (default: --size)", "N"},
         {"error", false, "also compute the other method and report each level's relative RMSE against the exact one"},
         {"irradiance-size", true, "face size of the irradiance cube (default 32)", "N"},
@@ -121,7 +125,7 @@ int cmdIbl(const std::vector<std::string>& argv) {
     if (specularPath.empty() && irradiancePath.empty() && dfgPath.empty() && !wantSh)
         throw Error(Error::Kind::Usage, "ibl writes nothing without --specular, --irradiance, --dfg or --sh");
     const bool json = a.has("json"), quiet = a.has("quiet");
-    refuseUnless(a, !specularPath.empty(), {"size", "levels", "roughness", "alpha", "exact", "samples", "lod-bias", "cutoff", "source-size", "error"},
+    refuseUnless(a, !specularPath.empty(), {"size", "levels", "roughness", "alpha", "exact", "samples", "lod-bias", "cutoff", "source-size", "error", "device"},
                  "without --specular");
     refuseUnless(a, !irradiancePath.empty(), {"irradiance-size", "irradiance-source"}, "without --irradiance");
     refuseUnless(a, wantSh, {"sh-window", "sh-convention"}, "without --sh");
@@ -148,6 +152,11 @@ int cmdIbl(const std::vector<std::string>& argv) {
     so.sourceSize = a.has("source-size") ? positiveInt(a, "source-size", 1) : 0;
     so.threads = a.getInt("threads", 0);
     if (so.threads < 0) throw Error(Error::Kind::Usage, "--threads must be 0 (all cores) or positive");
+    // --device: where the specular chain runs (GL is loaded only when the GPU is asked for).
+    const Device device = parseModeOrThrow<Device>(a.get("device", "cpu"), "--device");
+    if (device == Device::Gpu && so.method == PrefilterMethod::Exact)
+        throw Error(Error::Kind::Usage, "--exact runs on the CPU only: the GPU computes the fast chain (drop --device gpu "
+                                        "or --exact)");
     if (!specularPath.empty()) {
         specularRoughness(so);  // the option errors before the input is read
         if (!isTextureContainer(specularPath) && extensionOf(specularPath) != ".exr")
@@ -171,6 +180,16 @@ int cmdIbl(const std::vector<std::string>& argv) {
 
     for (const std::string& p : {specularPath, irradiancePath, dfgPath})
         if (!p.empty()) checkOutput(p, writeOptionsFor(a, p));
+
+    // The GPU last: every usage error comes first, and a missing GPU (exit 5) before the input is read.
+    bool onGpu = false;
+    if (!specularPath.empty() && device != Device::Cpu && so.method == PrefilterMethod::Importance) {
+        const GpuInfo gi = gpuInfo();
+        if (device == Device::Gpu && !gi.available)
+            throw Error(Error::Kind::Unsupported, "--device gpu: no GPU context (" + gi.reason + "); use --device cpu");
+        if (!gi.available) warn("--device auto: the specular chain runs on the CPU (" + gi.reason + ")", quiet);
+        onGpu = gi.available;
+    }
 
     Stopwatch clock;
     Progress progress("reading", !json && !quiet);
@@ -201,7 +220,8 @@ int cmdIbl(const std::vector<std::string>& argv) {
     if (!specularPath.empty()) {
         progress.phase("specular");
         so.progress = progress.callback();
-        const SpecularChain chain = prefilterSpecular(src, so);
+        GpuTimings gpuTimes;
+        const SpecularChain chain = onGpu ? prefilterSpecularGpu(src, so, &gpuTimes) : prefilterSpecular(src, so);
         seconds["specular"] = clock.lap();
         std::vector<double> error(chain.levels.size(), std::nan(""));
         std::vector<double> otherSeconds(chain.levels.size(), std::nan(""));
@@ -225,7 +245,7 @@ int cmdIbl(const std::vector<std::string>& argv) {
             const SpecularLevel& s = chain.info[l];
             const bool exact = so.method == PrefilterMethod::Exact && s.alpha > 0;
             levels.push_back({{"level", l}, {"size", s.size}, {"roughness", s.roughness}, {"alpha", s.alpha},
-                              {"seconds", s.seconds},
+                              {"seconds", s.seconds}, {"device", std::string(modeName(s.device))},
                               {"samples", s.samples > 0 ? nlohmann::json(s.samples) : nlohmann::json(nullptr)},
                               {"cutoff_degrees", exact ? nlohmann::json(s.cutoffAngle * 180.0 / kPi<double>) : nlohmann::json(nullptr)},
                               {"dropped_energy", exact ? nlohmann::json(s.droppedEnergy) : nlohmann::json(nullptr)},
@@ -239,7 +259,16 @@ int cmdIbl(const std::vector<std::string>& argv) {
                          {"source_size", so.sourceSize ? so.sourceSize : so.size},
                          {"alpha", so.squareRoughness ? "roughness^2" : "roughness"},
                          {"weighting", "split sum, n = v = r: sum L D(h) (n.l) / sum D(h) (n.l) (Karis 2013)"},
+                         {"device", onGpu ? "gpu" : "cpu"},
                          {"levels", levels}};
+        if (onGpu) {
+            const GpuInfo& gi = GpuContext::shared().info();
+            j["specular"]["gpu"] = {{"renderer", gi.glRenderer}, {"version", gi.glVersion}, {"platform", gi.platform}};
+            j["specular"]["timings"] = {{"prepare", gpuTimes.prepare}, {"compile", gpuTimes.compile},
+                                        {"upload", gpuTimes.upload}, {"draw", gpuTimes.draw},
+                                        {"readback", gpuTimes.readback}, {"total", gpuTimes.total},
+                                        {"passes", gpuTimes.passes}};
+        }
         if (!json && !quiet && a.has("error"))
             for (std::size_t l = 0; l < chain.info.size(); ++l)
                 std::cerr << "level " << l << " roughness " << chain.info[l].roughness << ": relative RMSE fast vs exact "
