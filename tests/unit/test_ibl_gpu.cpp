@@ -208,8 +208,12 @@ TEST(IblGpu, SeamlessCubeMapLookupMeasured) {
     // and its filter weights' precision (fixed point on most hardware, float in llvmpipe).
     // Measured on llvmpipe: the same 1e-6 as the padded lookup; the bound is loose for
     // hardware filtering, tight enough that a face or row mismatch of the upload fails it.
-    for (const char* what : {"smooth", "sun"}) {
-        const EnvMap src = std::string(what) == "sun" ? sunMap() : smoothMap();
+    AnalyticEnv corner;  // a 10-degree lobe on a cube corner, where three faces meet
+    corner.lobePeak = 20.0;
+    corner.lobeWidthDeg = 10.0;
+    corner.lobeDir = glm::normalize(Vec3d(1, 1, 1));
+    for (const std::string what : {"smooth", "sun", "corner"}) {
+        const EnvMap src = what == "sun" ? sunMap() : what == "corner" ? makeAnalytic(Format::LatLong, 256, corner) : smoothMap();
         const SpecularOptions o = chainOptions(32, 4);
         const SpecularChain cpu = prefilterSpecular(src, o);
         GpuContext& ctx = GpuContext::shared();
