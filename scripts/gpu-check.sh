@@ -46,14 +46,21 @@ fi
 
 step "GPU tests"
 tests=0
-timeout 120 "$build/bin/envmap_tests" --gtest_filter='Gpu*:*GpuMapping*' \
+timeout 120 "$build/bin/envmap_tests" --gtest_filter='Gpu*:*GpuMapping*:IblGpu*' \
     --gtest_output="json:$out/tests.json" > "$out/tests.txt" 2>&1 || tests=$?
-grep -E "^\[ gpu \]|texels differ|PASSED|FAILED|SKIPPED" "$out/tests.txt" | tee -a "$out/summary.txt" || true
+grep -E "^\[ gpu \]|texels differ|GPU vs CPU relative RMSE|seamless cube map|PASSED|FAILED|SKIPPED" "$out/tests.txt" | tee -a "$out/summary.txt" || true
 
 step "GPU and CPU conversion benchmark"
 timeout 150 "$build/bin/envmap_bench" --benchmark_filter='BM_Convert(Gpu|Cpu)/' \
     --benchmark_out="$out/bench.json" --benchmark_out_format=json > "$out/bench.txt" 2>&1 || true
 grep -E "^BM_" "$out/bench.txt" | tee -a "$out/summary.txt" || true
+
+step "GPU and CPU specular prefilter (envmap ibl --size 128)"
+for device in gpu cpu; do
+    timeout 60 "$build/bin/envmap" ibl "$src/data/forest.exr" --specular "$out/specular-$device.ktx2" --size 128 \
+        --device "$device" --json --quiet > "$out/ibl-$device.json" 2>&1 || true
+    echo "ibl --device $device: $(grep -oE '"specular": [0-9][0-9.e-]*' "$out/ibl-$device.json" | head -1)" | tee -a "$out/summary.txt"
+done
 
 step "done"
 if [[ $status -ne 0 || $tests -ne 0 ]]; then exit 1; fi
