@@ -753,6 +753,14 @@ TEST(GpuUnavailable, GivesUnsupportedWhenNoContext) {
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), Error::Kind::Unsupported);
     }
+    SpecularOptions so;
+    so.size = 8;
+    try {
+        (void)prefilterSpecularGpu(noisyMap(Format::Cube, 8, 3), so);
+        FAIL() << "expected Error(Unsupported) from the specular prefilter";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Unsupported) << e.what();
+    }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "support/analytic_env.h"
 
 #include <envmap/error.h>
+#include <envmap/features.h>
 #include <envmap/formats.h>
 #include <envmap/gpu.h>
 #include <envmap/ibl.h>
@@ -186,7 +187,9 @@ TEST(IblGpu, SeamsContinuousAtEveryLevel) {
 }
 
 TEST(IblGpu, ExactMethodIsAUsageError) {
-    // Checked before any context is made: the same answer with or without a GPU.
+    // Checked before any context is asked for: the same answer whether one can be made or not
+    // (a build without the GL back-end answers Error(Unsupported) to every GPU call).
+    if (!buildFeatures().gl) GTEST_SKIP() << "the GL back-end is not built";
     SpecularOptions o = chainOptions(16, 2);
     o.method = PrefilterMethod::Exact;
     try {

@@ -82,6 +82,15 @@ gpu::Texture cubePyramid(const std::vector<EnvMap>& pyramid, int maxLevel) {
     return tex;
 }
 
+// The usage errors, before any context is asked for: the levels' roughness.
+std::vector<double> checkedRoughness(const EnvMap& src, const SpecularOptions& o) {
+    if (src.empty()) throw Error(Error::Kind::Usage, "specular (gpu): the source map is empty");
+    if (o.method != PrefilterMethod::Importance)
+        throw Error(Error::Kind::Usage, "specular (gpu): only filtered importance sampling runs on the GPU; the exact "
+                                        "sum runs on the CPU (prefilterSpecular)");
+    return specularRoughness(o);
+}
+
 GLuint prefilterProgram(gpu::Context& ctx, ibl::PyramidLookup lookup, double* compile) {
     gpu::ProgramDesc desc;
     desc.stages = {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "ibl/prefilter.frag"}};
@@ -153,11 +162,7 @@ SpecularChain ibl::prefilterSpecularGpu(GpuContext& context, const EnvMap& src, 
                                         PyramidLookup lookup, GpuTimings* timings) {
     const auto t0 = Clock::now();
     GpuTimings t;
-    if (src.empty()) throw Error(Error::Kind::Usage, "specular (gpu): the source map is empty");
-    if (o.method != PrefilterMethod::Importance)
-        throw Error(Error::Kind::Usage, "specular (gpu): only filtered importance sampling runs on the GPU; the exact "
-                                        "sum runs on the CPU (prefilterSpecular)");
-    const std::vector<double> roughness = specularRoughness(o);
+    const std::vector<double> roughness = checkedRoughness(src, o);
     const int sourceSize = o.sourceSize ? o.sourceSize : o.size;
 
     auto tp = Clock::now();
@@ -217,6 +222,7 @@ SpecularChain prefilterSpecularGpu(GpuContext& context, const EnvMap& src, const
 
 SpecularChain prefilterSpecularGpu(const EnvMap& src, const SpecularOptions& options, GpuTimings* timings) {
     const auto t0 = Clock::now();
+    checkedRoughness(src, options);
     GpuContext& ctx = GpuContext::shared();
     GpuTimings t;
     SpecularChain chain = prefilterSpecularGpu(ctx, src, options, &t);
