@@ -3,11 +3,14 @@
 #pragma once
 
 #include "envmap/envmap.h"
+#include "envmap/ibl.h"
 #include "envmap/mapping/common.h"
+#include "envmap/sampler.h"
 
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -74,6 +77,24 @@ inline Frame frameAbout(const Vec3d& n) {
     return {t, glm::cross(n, t), n};
 }
 
+// Filtered importance sampling's pieces shared by the CPU (specular.cpp) and the GPU
+// (specular_gl.cpp) chains, so that both take the same samples and read the same levels.
+//
+// One sample of the pattern: l in tangent space (z = n), its weight n.l and its pyramid level
+// before the direction's own term: 1/2 log2(Omega_s / Omega_p,centre) + bias.
+struct LobeSample {
+    Vec3d l;
+    double weight, lod;
+};
+// The coarsest pyramid level read (faces of at least 8 texels), of a pyramid of `levels`
+// levels over a source of faces `sourceSize`.
+double coarsestLod(std::size_t levels, int sourceSize);
+// The samples a level of GGX alpha takes (SpecularLevel::samples): `samples`, or more where
+// the lobe is wide (specular.cpp).
+int lobeSampleCount(double alpha, int samples, double lodBias, int sourceSize, double maxLod);
+// The `samples` Hammersley points of the lobe, those with l below the horizon left out.
+std::vector<LobeSample> lobeSamples(double alpha, int samples, double lodBias, int sourceSize);
+
 // The texels of a cell-grid cube as a flat list (face-major, rows top first): centre
 // direction, exact solid angle and RGB, with 8 x 8 tiles per face (or one texel per tile
 // for faces under 8 texels) bounded by a cone, so that a convolution skips whole tiles
@@ -101,6 +122,19 @@ struct SourceTexels {
     }
 };
 SourceTexels sourceTexels(const EnvMap& cube);
+
+// The sample count of a level from SpecularOptions::targetError: from 32 samples (or the
+// wide-lobe minimum) doubled until the error of filtered importance sampling at
+// SpecularOptions::probes texels of the level (faces of `size`), against the exact sum over
+// `texels` there, is within the target, stops falling by a tenth per doubling, or reaches
+// 65536. `samplers` read the source's solid-angle pyramid, as the CPU chain does.
+struct ChosenCount {
+    int samples = 0;
+    double estimatedError = 0;
+    bool targetMet = false;
+};
+ChosenCount chooseSampleCount(const SourceTexels& texels, const std::vector<std::unique_ptr<EnvSampler>>& samplers,
+                              int sourceSize, int size, double alpha, const SpecularOptions& options);
 
 // The map as a cell-grid cube of RGB at face size `size`: the area filter where the map is
 // at least as fine as the cube, bilinear where it is coarser (NaN/Inf read as 0); one or two
