@@ -6,7 +6,7 @@
 #   envmap_bench_peers  exrenvmap, ffmpeg v360, cmgen and the envmap CLI run as processes
 #                       (bench_peers.h), and the scoring on each output's own grid
 #                       (bench_score.h); linked by envmap-bench and the CLI tests
-#   envmap-bench        accuracy, solid-angle, stability-report (ENVMAP_BUILD_BENCH; needs no
+#   envmap-bench        accuracy, budget, ibl, solid-angle, stability-report (ENVMAP_BUILD_BENCH; needs no
 #                       Google Benchmark)
 add_library(envmap_verify STATIC solid_angle_accuracy.cpp)
 target_include_directories(envmap_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -34,6 +34,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -835,6 +836,79 @@ std::vector<PeerRun> runPeers(const EnvMap& given, Format to, int size, int runs
         }
     }
     return out;
+}
+
+// ---- cmgen's prefiltered IBL ----------------------------------------------------------------
+
+double cmgenLevelRoughness(int m, int count) {
+    return m == 0 || count < 2 ? 0.0 : 1.0 - std::sqrt(1.0 - double(m) / double(count - 1));
+}
+
+CmgenIbl runCmgenIbl(const Image& latlong, int size, int samples) {
+    const std::string exe = exeOf("cmgen");
+    if (exe.empty()) throw Error(Error::Kind::Unsupported, "cmgen is not installed");
+    if (size < 16 || (size & (size - 1)) != 0)
+        throw Error(Error::Kind::Usage, "cmgen's --size must be a power of two of at least 16, not " + std::to_string(size));
+    const Learnt& L = learnCached("cmgen", Format::LatLong, Format::Cube);
+    if (!L.info.ok) throw Error(Error::Kind::Unsupported, "cmgen's cube faces: " + L.info.error);
+    TempDir dir;
+    const std::string in = dir / "in.exr";
+    writeImage(latlong, in);
+    CmgenIbl r;
+    r.options = "-q --format=exr --size=" + std::to_string(size) + " --no-mirror --ibl-samples=" + std::to_string(samples) +
+                " --ibl-ld=DIR";
+    const std::vector<std::string> cmd{exe, "-q", "--format=exr", "--size=" + std::to_string(size), "--no-mirror",
+                                       "--ibl-samples=" + std::to_string(samples), "--ibl-ld=" + (dir / "ld"), in};
+    fs::create_directories(dir / "ld");
+    const ProcResult pr = runProcess(cmd, dir / "log.txt", 0);
+    if (pr.code != 0) throw Error(Error::Kind::Output, "cmgen failed (exit " + std::to_string(pr.code) + "): " + tail(dir / "log.txt"));
+    r.seconds = pr.wall;
+    r.cpuSeconds = pr.cpu;
+    // Its levels: m0 .. m(M-1), from `size` down to 16.
+    int count = 0;
+    while (fs::exists(dir / ("ld/in/m" + std::to_string(count) + "_px.exr"))) ++count;
+    if (count == 0) throw Error(Error::Kind::Output, "cmgen wrote no level under --ibl-ld: " + tail(dir / "log.txt"));
+    for (int m = 0; m < count; ++m) {
+        const int n = size >> m;
+        std::vector<Image> files;
+        for (const char* f : kCmgenFaces) {
+            Image img = readImage(dir / ("ld/in/m" + std::to_string(m) + "_" + f + ".exr"));
+            if (img.width() != n || img.height() != n)
+                throw Error(Error::Kind::Output, "cmgen's level " + std::to_string(m) + " is " + std::to_string(img.width()) +
+                                                     "x" + std::to_string(img.height()) + ", expected " + std::to_string(n));
+            files.push_back(std::move(img));
+        }
+        r.levels.push_back(unpackOutput(files, packingOf("cmgen", Format::Cube, n), L.orients, Format::Cube, n, L.info.grid, {}));
+        r.roughness.push_back(cmgenLevelRoughness(m, count));
+    }
+    return r;
+}
+
+CmgenSh runCmgenSh(const Image& latlong) {
+    const std::string exe = exeOf("cmgen");
+    if (exe.empty()) throw Error(Error::Kind::Unsupported, "cmgen is not installed");
+    TempDir dir;
+    const std::string in = dir / "in.exr", txt = dir / "sh.txt";
+    writeImage(latlong, in);
+    CmgenSh r;
+    r.options = "-q --sh=3 --sh-window=no --sh-output=FILE";
+    const ProcResult pr = runProcess({exe, "-q", "--sh=3", "--sh-window=no", "--sh-output=" + txt, in}, dir / "log.txt", 0);
+    if (pr.code != 0) throw Error(Error::Kind::Output, "cmgen failed (exit " + std::to_string(pr.code) + "): " + tail(dir / "log.txt"));
+    r.seconds = pr.wall;
+    // Lines "( r, g, b); // Llm", in the order of index l (l + 1) + m.
+    std::ifstream f(txt);
+    ShCoefficients theirs;
+    std::size_t i = 0;
+    for (std::string line; std::getline(f, line) && i < 9;) {
+        if (line.empty() || line[0] != '(') continue;
+        double v[3];
+        if (std::sscanf(line.c_str(), "( %lf , %lf , %lf )", &v[0], &v[1], &v[2]) != 3)
+            throw Error(Error::Kind::Output, "cmgen's --sh-output line '" + line + "' holds no three numbers");
+        theirs.c[i++] = Vec3d(v[0], v[1], v[2]);
+    }
+    if (i != 9) throw Error(Error::Kind::Output, "cmgen's --sh-output holds " + std::to_string(i) + " coefficients, not 9");
+    r.radiance = condonShortleyPhase(theirs);
+    return r;
 }
 
 }  // namespace envmap::bench

@@ -7,6 +7,8 @@
 
 #include <envmap/envmap.h>
 #include <envmap/filter.h>
+#include <envmap/ibl.h>
+#include <envmap/image.h>
 
 #include <functional>
 #include <string>
@@ -94,5 +96,39 @@ std::size_t peerCaseCount(Format from, Format to, int size);
 std::vector<std::string> installedPeers();
 // Learns (or returns the cached) conventions of `peer` for from -> to.
 PeerConvention learnPeer(const std::string& peer, Format from, Format to);
+
+// ---- cmgen's prefiltered IBL (envmap-bench ibl) -----------------------------------------
+
+// Filament's cmgen prefiltering a lat-long for image-based lighting, run as a process:
+//   cmgen -q --format=exr --size=N --no-mirror --ibl-samples=S --ibl-ld=DIR in.exr
+// (every other option its default, --ibl-min-lod-size=16 among them). It writes faces of N
+// down to 16 x 16, level m of M at perceptual roughness r_m = 1 - sqrt(1 - m / (M - 1))
+// (Filament's lodToPerceptualRoughness, the inverse of lod = r (2 - r)) with alpha = r^2.
+// Each level's six files are moved into our face order and orientation as learnt for its
+// --no-mirror --extract cube (learnPeer; docs/peers.md: px nx py ny pz nz = our -X +X +Y -Y +Z
+// -Z, each flipped left-right), on the grid learnt there, never resampled.
+struct CmgenIbl {
+    std::vector<EnvMap> levels;     // level m: faces of N >> m, our conventions, cmgen's grid
+    std::vector<double> roughness;  // r_m
+    std::string options;            // the options given, as the tables name them
+    double seconds = 0, cpuSeconds = 0;  // the process: start, reading the EXR, all levels, writing
+};
+// `latlong` is written as it is (a float ZIP OpenEXR, no tags: cmgen reads the texels as a
+// lat-long on the cell grid, peerInputGrid). Error(Unsupported) when cmgen is not installed.
+CmgenIbl runCmgenIbl(const Image& latlong, int size, int samples);
+
+// cmgen's order-2 SH of a lat-long: `cmgen -q --sh=3 --sh-window=no --sh-output=FILE in.exr`
+// (no window, as projectSh has none), its text read back and turned into libenvmap's basis and
+// frame: cmgen's basis has the Condon-Shortley phase and its default (mirrored) frame, so ours
+// are condonShortleyPhase of its coefficients (ibl.h; measured in tests/cli/test_ibl.cpp).
+struct CmgenSh {
+    ShCoefficients radiance;  // libenvmap's basis and frame, L_lm
+    std::string options;
+    double seconds = 0;
+};
+CmgenSh runCmgenSh(const Image& latlong);
+
+// cmgen's level rule: r_m of level m of `count` levels (0 for a single level).
+double cmgenLevelRoughness(int m, int count);
 
 }  // namespace envmap::bench

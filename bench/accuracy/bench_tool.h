@@ -11,6 +11,7 @@ namespace envmap::bench {
 // Entry points.
 int cmdAccuracy(const std::vector<std::string>& args);         // cmd_accuracy.cpp
 int cmdBudget(const std::vector<std::string>& args);           // cmd_budget.cpp
+int cmdIbl(const std::vector<std::string>& args);              // cmd_ibl.cpp
 int cmdSolidAngle(const std::vector<std::string>& args);       // cmd_solid_angle.cpp
 int cmdStabilityReport(const std::vector<std::string>& args);  // cmd_stability_report.cpp
 

@@ -24,6 +24,7 @@ const std::vector<cli::Command>& commands() {
     static const std::vector<cli::Command> table{
         {"accuracy", "error against run time of every conversion, with peers (exrenvmap, ffmpeg, cmgen)", cmdAccuracy},
         {"budget", "every format at equal texel budgets: reconstruction error and conversion time", cmdBudget},
+        {"ibl", "prefiltered IBL: fast GGX chains and cmgen against the exact chain, SH irradiance, with times", cmdIbl},
         {"solid-angle", "texel solid angles against a 113-bit reference and the textbook formulas", cmdSolidAngle},
         {"stability-report", "write docs/stability.md: the stiff and extreme cases, measured", cmdStabilityReport},
     };
