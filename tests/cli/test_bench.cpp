@@ -1,7 +1,8 @@
 // `envmap-bench accuracy` end to end on a small matrix: the TSV's rows and columns, errors
 // that order the filters as they must on a 4:1 reduction, the markdown table and plot, and
 // --replot rewriting them from the TSV alone; `envmap-bench solid-angle`; and `envmap` itself
-// without the benchmark commands; `envmap-bench budget` on tiny budgets.
+// without the benchmark commands; `envmap-bench budget` on tiny budgets; `envmap-bench ibl` on
+// its small matrix, with cmgen where it is installed.
 #include "support/cli_run.h"
 
 #include <envmap/formats.h>
@@ -24,11 +25,14 @@ namespace {
 // Runs `envmap-bench ARGS`.
 Result runBench(const std::string& args, const TempDir& dir) { return runProgram(ENVMAP_BENCH_TOOL, args, dir); }
 
-std::vector<std::map<std::string, std::string>> readRows(const std::string& tsv) {
+// The rows of a TSV of envmap-bench whose first line starts with `tag` (then its header).
+std::vector<std::map<std::string, std::string>> readRows(const std::string& tsv,
+                                                         const std::string& tag = "# envmap bench accuracy, ",
+                                                         std::vector<std::string>* columns = nullptr) {
     std::istringstream in(readText(tsv));
     std::string line, header;
-    std::getline(in, line);  // "# envmap bench accuracy, DATE, N cores, memcpy X GB/s"
-    EXPECT_EQ(line.rfind("# envmap bench accuracy, ", 0), 0u) << line;
+    std::getline(in, line);  // e.g. "# envmap bench accuracy, DATE, N cores, memcpy X GB/s"
+    EXPECT_EQ(line.rfind(tag, 0), 0u) << line;
     std::getline(in, header);
     std::vector<std::string> names;
     std::istringstream h(header);
@@ -41,7 +45,16 @@ std::vector<std::map<std::string, std::string>> readRows(const std::string& tsv)
         for (std::string v; std::getline(l, v, '\t') && i < names.size(); ++i) r[names[i]] = v;
         rows.push_back(r);
     }
+    if (columns) *columns = names;
     return rows;
+}
+
+// Every file under `dir` with its contents.
+std::map<std::string, std::string> filesUnder(const fs::path& dir) {
+    std::map<std::string, std::string> m;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (e.is_regular_file()) m[e.path().string()] = readText(e.path().string());
+    return m;
 }
 
 }  // namespace
@@ -187,4 +200,97 @@ TEST(BenchBudget, EveryFormatAtTheBudgetWithOrderedErrors) {
                 EXPECT_GT(a["analytic_mean_rel"].get<double>(), 2 * b["analytic_mean_rel"].get<double>()) << a["format"];
             }
     EXPECT_FALSE(fs::exists(dir / "budget.md"));
+}
+
+// envmap-bench ibl --small, without --out: ibl.tsv and ibl.md in ./bench-results of the working
+// directory, nothing under the committed bench/results changed. Each level of the fast chain and of
+// cmgen scored against the exact chain: finite, positive errors, the fast one falling with the
+// samples at the narrowest lobe; cmgen's rows there exactly when cmgen is installed, its levels
+// at its own roughness values, its SH in libenvmap's frame (close to ours on a smooth map).
+TEST(BenchIbl, SmallMatrixScoresEveryLevelAgainstTheExactChain) {
+    TempDir dir;
+    const fs::path results = fs::path(ENVMAP_SOURCE_DIR) / "bench" / "results";
+    const auto before = filesUnder(results);
+    // env -C: the benchmark's working directory is the test's folder.
+    const Result r = runProgram("/usr/bin/env", "-C " + q(dir.path().string()) + " " + q(ENVMAP_BENCH_TOOL) + " ibl --small", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("about "), std::string::npos) << r.err;  // how long it will run, said first
+    EXPECT_EQ(filesUnder(results), before);
+    const std::string out = dir / "bench-results";
+    std::vector<std::string> columns;
+    const auto rows = readRows(out + "/ibl.tsv", "# envmap bench ibl, ", &columns);
+    EXPECT_EQ(columns, (std::vector<std::string>{"input", "quantity", "size", "levels", "level", "face", "roughness", "alpha",
+                                                 "tool", "method", "device", "samples", "level_samples", "timing", "seconds",
+                                                 "chain_seconds", "rel_rmse", "energy_err", "options", "note"}));
+    const bool cmgen = std::system("command -v cmgen > /dev/null 2>&1") == 0;
+    // Per input: libenvmap's levels 1 to 3 (16, 8, 4) and cmgen's level 1 (16, r = 1) for the
+    // exact chain and the fast one at 64 and 1024 samples, cmgen at both counts on its level;
+    // irradiance exact and from the SH, ours and cmgen's.
+    std::map<std::string, int> count;
+    std::map<std::string, double> fastRmse;
+    std::map<std::string, int> fastSamples;
+    for (const auto& row : rows) {
+        const std::string key = row.at("input") + " " + row.at("quantity") + " " + row.at("levels") + " " + row.at("tool") +
+                                " " + row.at("method");
+        ++count[key];
+        const double e = std::stod(row.at("rel_rmse")), chain = std::stod(row.at("chain_seconds"));
+        EXPECT_TRUE(std::isfinite(chain) && chain > 0) << key << " " << chain;
+        if (row.at("tool") == "libenvmap") {
+            EXPECT_EQ(row.at("device"), "cpu") << key;
+            EXPECT_EQ(row.at("timing"), "kernel") << key;
+            EXPECT_GT(std::stod(row.at("seconds")), 0.0) << key;
+        } else {
+            EXPECT_EQ(row.at("timing"), "process") << key;
+        }
+        if (row.at("method") == "exact") {
+            EXPECT_EQ(e, 0.0) << key;  // the reference
+        } else {
+            EXPECT_TRUE(std::isfinite(e) && e > 0) << key << " " << e;
+        }
+        if (row.at("quantity") == "specular") {
+            EXPECT_GT(std::stod(row.at("roughness")), 0.0) << key;  // the mirror is left out
+        }
+        if (row.at("tool") == "cmgen" && row.at("quantity") == "specular") {
+            // cmgen's level 1 of 2 (32 and 16): r = 1 - sqrt(1 - 1 / 1).
+            EXPECT_EQ(row.at("face"), "16") << key;
+            EXPECT_EQ(std::stod(row.at("roughness")), 1.0) << key;
+            EXPECT_NE(row.at("options").find("--no-mirror --ibl-samples=" + row.at("samples")), std::string::npos) << row.at("options");
+            if (row.at("input") == "smooth" && row.at("samples") == "1024") {
+                EXPECT_LT(e, 0.1) << key;
+            }
+        }
+        if (row.at("tool") == "cmgen" && row.at("quantity") == "irradiance" && row.at("input") == "smooth") {
+            EXPECT_LT(e, 0.01) << "cmgen's SH in libenvmap's basis and frame";
+        }
+        if (row.at("method") == "fast" && row.at("levels") == "libenvmap" && row.at("level") == "1") {
+            fastRmse[row.at("input") + " " + row.at("samples")] = e;
+            fastSamples[row.at("input") + " " + row.at("samples")] = std::stoi(row.at("level_samples"));
+        }
+    }
+    for (const std::string in : {"smooth", "sun"}) {
+        EXPECT_EQ(count[in + " specular libenvmap libenvmap exact"], 3) << in;
+        EXPECT_EQ(count[in + " specular libenvmap libenvmap fast"], 6) << in;
+        EXPECT_EQ(count[in + " specular cmgen libenvmap exact"], 1) << in;
+        EXPECT_EQ(count[in + " specular cmgen libenvmap fast"], 2) << in;
+        EXPECT_EQ(count[in + " specular cmgen cmgen ld"], cmgen ? 2 : 0) << in;
+        EXPECT_EQ(count[in + " irradiance  libenvmap exact"], 1) << in;
+        EXPECT_EQ(count[in + " irradiance  libenvmap sh"], 1) << in;
+        EXPECT_EQ(count[in + " irradiance  cmgen sh"], cmgen ? 1 : 0) << in;
+        // Level 1 (r = 1/3 on 16 x 16 faces), the narrowest lobe: more samples taken, less error.
+        EXPECT_GT(fastSamples.at(in + " 1024"), fastSamples.at(in + " 64")) << in;
+        EXPECT_LT(fastRmse.at(in + " 1024"), 0.8 * fastRmse.at(in + " 64")) << in;
+    }
+    std::size_t expected = 2 * (3 + 6 + 1 + 2 + 2 + (cmgen ? 3 : 0));
+    EXPECT_EQ(rows.size(), expected);
+    const std::string md = readText(out + "/ibl.md");
+    EXPECT_NE(md.find("| input | faces | level | r | exact cpu | fast cpu 64 | fast cpu 1024 |"), std::string::npos) << md;
+    EXPECT_NE(md.find("## Irradiance"), std::string::npos) << md;
+    EXPECT_EQ(md.find("| cmgen 64 |") != std::string::npos, cmgen) << md;
+
+    // Usage errors before any work: a device libenvmap has no prefilter on, a size cmgen and the
+    // chain refuse.
+    EXPECT_EQ(runBench("ibl --small --devices gpu --out " + q(dir / "x"), dir).code, 2);
+    EXPECT_EQ(runBench("ibl --small --sizes 48 --out " + q(dir / "x"), dir).code, 2);
+    EXPECT_FALSE(fs::exists(dir / "x"));
+    if (!cmgen) GTEST_SKIP() << "cmgen (libfilament-tools) not on PATH: its rows were checked absent";
 }
