@@ -105,13 +105,14 @@ Input makeInput(const std::string& name, const std::string& dataDir) {
 // rows then fill their own `device` column in the TSV and their own columns in the tables).
 struct Prefilter {
     std::string device;
+    std::string timing;  // what its rows' seconds cover: "kernel" (in-process, no file I/O)
     std::function<SpecularChain(const EnvMap&, const SpecularOptions&)> run;
 };
 
 std::vector<Prefilter> prefilters(const std::vector<std::string>& devices) {
     std::vector<Prefilter> v;
     for (const std::string& d : devices) {
-        if (d == "cpu") v.push_back({"cpu", [](const EnvMap& src, const SpecularOptions& o) { return prefilterSpecular(src, o); }});
+        if (d == "cpu") v.push_back({"cpu", "kernel", [](const EnvMap& src, const SpecularOptions& o) { return prefilterSpecular(src, o); }});
         else throw Error(Error::Kind::Usage, "--devices: libenvmap prefilters on the cpu only, not '" + d + "'");
     }
     return v;
@@ -406,7 +407,7 @@ void specularRows(const Input& in, int size, const std::string& levels, const Pl
                 r.device = pf.device;
                 r.samples = s;
                 r.levelSamples = c.info[l].samples;
-                r.timing = "kernel";
+                r.timing = pf.timing;
                 r.seconds = c.info[l].seconds;
                 r.chainSeconds = chainSeconds;
                 if (&c != &ref) score(r, c.levels[l], ref.levels[l]);
@@ -512,7 +513,7 @@ void irradianceRows(const Input& in, const Plan& p, std::vector<Row>& rows) {
 // Measured on 2 shared cores (x86-64) for one input with the default samples, cmgen included:
 // the two level sets at faces 64 take about 7 s, at 128 about 28 s (the exact chain's share
 // grows as the faces' texels times the source's), and the exact irradiance of faces 32 about
-// 2 s; 2.4 minutes for the default run.
+// 2 s; 2.4 to 3 minutes for the default run.
 double estimateSeconds(const Plan& p) {
     double perInput = 1.0 + 2.0 * std::pow(double(p.irradianceSize) / 32.0, 4.0);
     double sampleScale = 0;
