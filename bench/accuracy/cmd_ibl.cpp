@@ -12,6 +12,7 @@
 #include "synthetic.h"
 
 #include <envmap/analyze.h>
+#include <envmap/gpu.h>
 #include <envmap/ibl.h>
 #include <envmap/io.h>
 #include <envmap/mapping/latlong.h>
@@ -49,7 +50,7 @@ std::vector<OptionSpec> spec() {
         {"data", true, "folder holding forest.exr and courtyard.exr (default ./data)", "DIR"},
         {"sizes", true, "face sizes of the specular chains' level 0, powers of two (default 64,128)", "LIST"},
         {"samples", true, "importance samples per texel of the fast chains, and cmgen's --ibl-samples (default 64,256,1024)", "LIST"},
-        {"devices", true, "devices of libenvmap's prefilter (default cpu; the only one built)", "LIST"},
+        {"devices", true, "devices of libenvmap's fast prefilter: cpu (default), gpu (headless OpenGL; llvmpipe without a GPU)", "LIST"},
         {"irradiance-size", true, "face size of the irradiance cubes and of the source the exact one sums (default 32)", "N"},
         {"threads", true, "libenvmap's worker threads (default 0 = all cores; cmgen uses all cores)", "N"},
         {"no-cmgen", false, "do not run cmgen"},
@@ -112,8 +113,18 @@ struct Prefilter {
 std::vector<Prefilter> prefilters(const std::vector<std::string>& devices) {
     std::vector<Prefilter> v;
     for (const std::string& d : devices) {
-        if (d == "cpu") v.push_back({"cpu", "kernel", [](const EnvMap& src, const SpecularOptions& o) { return prefilterSpecular(src, o); }});
-        else throw Error(Error::Kind::Usage, "--devices: libenvmap prefilters on the cpu only, not '" + d + "'");
+        if (d == "cpu") {
+            v.push_back({"cpu", "kernel", [](const EnvMap& src, const SpecularOptions& o) { return prefilterSpecular(src, o); }});
+        } else if (d == "gpu") {
+            // The fast chain only (the exact sum runs on the CPU); a level's seconds are its
+            // draws and read-back, the chain's the source cube and pyramid on the CPU too.
+            const GpuInfo gi = gpuInfo();
+            if (!gi.available) throw Error(Error::Kind::Unsupported, "--devices gpu: no GPU context (" + gi.reason + ")");
+            v.push_back({"gpu", "kernel+readback (" + gi.glRenderer + ")",
+                         [](const EnvMap& src, const SpecularOptions& o) { return prefilterSpecularGpu(src, o); }});
+        } else {
+            throw Error(Error::Kind::Usage, "--devices: libenvmap prefilters on cpu and gpu, not '" + d + "'");
+        }
     }
     return v;
 }
@@ -388,6 +399,7 @@ void specularRows(const Input& in, int size, const std::string& levels, const Pl
             if (s) o.samples = s;
             SpecularChain own;
             double chainSeconds = refSeconds;
+            if (s == 0 && pf.device != "cpu") continue;  // the exact sum is the CPU's
             if (!(s == 0 && pf.device == "cpu")) {
                 try {
                     t0 = std::chrono::steady_clock::now();
