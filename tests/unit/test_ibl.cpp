@@ -4,6 +4,7 @@
 // at every level, a small bright sun (no fireflies, no energy lost), the DFG table against
 // an independent quadrature, and the mip-mapped KTX2 and OpenEXR files of a chain.
 #include "support/analytic_env.h"
+#include "support/ibl_maps.h"
 #include "support/cli_run.h"
 
 #include "ibl/ibl_internal.h"
@@ -24,21 +25,12 @@
 #include <cstring>
 
 using namespace envmap;
+using envmap::test::constantMap;
+using envmap::test::maxRelativeDeviation;
+using envmap::test::seamRatio;
+using envmap::test::smallBrightSun;
 
 namespace {
-
-EnvMap constantMap(Format f, int size, float value) {
-    EnvMap m(f, size, 3);
-    std::fill(m.storage().pixels().begin(), m.storage().pixels().end(), value);
-    return m;
-}
-
-// Largest |texel / value - 1| over every channel of a map.
-double maxRelativeDeviation(const EnvMap& m, double value) {
-    double worst = 0;
-    for (float v : m.storage().pixels()) worst = std::max(worst, std::abs(v / value - 1.0));
-    return worst;
-}
 
 // ∫ channel `k` over the sphere with the exact texel solid angles of a cell-grid cube.
 double integral(const EnvMap& cube, int k = 0) {
@@ -48,36 +40,6 @@ double integral(const EnvMap& cube, int k = 0) {
         for (int y = 0; y < n; ++y)
             for (int x = 0; x < n; ++x) s += cube.face(f).at(x, y)[k] * cube::texelSolidAngle(Grid::Cell, n, x, y);
     return s;
-}
-
-// Seams: the RMS difference between each face's edge texels and the texel on the adjacent
-// face beyond the edge, over the RMS difference between the edge texels and their inward
-// neighbours (the same step inside the face). A face edge the reconstruction or the
-// prefilter breaks makes the first much larger than the second.
-double seamRatio(const EnvMap& cube) {
-    const int n = cube.faceWidth();
-    double across = 0, inside = 0;
-    int count = 0;
-    for (int f = 0; f < 6; ++f)
-        for (int e = 0; e < 4; ++e)
-            for (int i = 0; i < n; ++i) {
-                const int x = e == 0 ? 0 : e == 1 ? n - 1 : i, y = e == 2 ? 0 : e == 3 ? n - 1 : i;
-                const int ix = e == 0 ? 1 : e == 1 ? n - 2 : x, iy = e == 2 ? 1 : e == 3 ? n - 2 : y;
-                // The texel centre one texel beyond the edge, on the face plane continued.
-                const double u = (x + 0.5 + (e == 0 ? -1 : e == 1 ? 1 : 0)) / n;
-                const double v = (y + 0.5 + (e == 2 ? -1 : e == 3 ? 1 : 0)) / n;
-                const FaceUV<double> p = cube::toFace(cube::toCubePoint(f, u, v));
-                const int gx = std::clamp(int(p.u * n), 0, n - 1), gy = std::clamp(int(p.v * n), 0, n - 1);
-                const float* a = cube.face(f).at(x, y);
-                const float* b = cube.face(p.face).at(gx, gy);
-                const float* c = cube.face(f).at(ix, iy);
-                for (int k = 0; k < 3; ++k) {
-                    across += double(a[k] - b[k]) * double(a[k] - b[k]);
-                    inside += double(a[k] - c[k]) * double(a[k] - c[k]);
-                }
-                ++count;
-            }
-    return std::sqrt(across / std::max(inside, 1e-300));
 }
 
 // The RMS of each interior texel minus the mean of its four neighbours, over the RMS of the
@@ -402,13 +364,8 @@ TEST(Ibl, SeamsContinuousAtEveryLevel) {
 TEST(Ibl, SmallBrightSunKeepsEnergyWithoutFireflies) {
     // A 0.5-degree sun of radiance 1e5 over a sky of 1: its energy goes into the texel of a
     // 1024-wide lat-long that holds its direction.
-    EnvMap src = constantMap(Format::LatLong, 1024, 1.0f);
-    const Vec3d sun = glm::normalize(Vec3d(0.4, 0.6, -0.7));
-    const FaceUV<double> p = directionToFace(Format::LatLong, sun);
-    const int sx = int(p.u * 1024), sy = int(p.v * 512);
+    const EnvMap src = smallBrightSun();
     const double sunOmega = 2 * kPi<double> * (1 - std::cos(0.25 * kPi<double> / 180));
-    const double texel = latlong::Mapping::texelSolidAngle(Grid::Cell, 1024, sx, sy);
-    std::fill_n(src.face(0).at(sx, sy), 3, float(1.0 + 1e5 * sunOmega / texel));
     const SpecularChain exact = prefilterSpecular(src, smallChain(PrefilterMethod::Exact));
     SpecularOptions o = smallChain(PrefilterMethod::Importance);
     o.samples = 256;
@@ -574,6 +531,27 @@ TEST(Ibl, OptionsOutOfRangeAreUsageErrors) {
 
 // ---- DFG ----------------------------------------------------------------------------------
 
+namespace {
+
+// ∫ f(l, h) dl over the hemisphere n = +Z for v = (sqrt(1 - mu^2), 0, mu), h the half vector of
+// v and l, by a 2000 x 400 midpoint rule in (theta_l, phi_l): the tables' independent check.
+template <class F> double hemisphereIntegral(double mu, F f) {
+    const Vec3d v{std::sqrt(1 - mu * mu), 0, mu};
+    const int nt = 2000, np = 400;
+    double s = 0;
+    for (int i = 0; i < nt; ++i) {
+        const double t = (i + 0.5) / nt * kPi<double> / 2;
+        for (int j = 0; j < np; ++j) {
+            const double ph = (j + 0.5) / np * 2 * kPi<double>;
+            const Vec3d l{std::sin(t) * std::cos(ph), std::sin(t) * std::sin(ph), std::cos(t)};
+            s += f(l, glm::normalize(l + v)) * std::sin(t);
+        }
+    }
+    return s * (kPi<double> / 2 / nt) * (2 * kPi<double> / np);
+}
+
+}  // namespace
+
 TEST(Ibl, DfgTableAgainstIndependentQuadrature) {
     DfgOptions o;
     o.size = 16;
@@ -582,21 +560,10 @@ TEST(Ibl, DfgTableAgainstIndependentQuadrature) {
     // The directional albedo for F = 1 by a midpoint rule over the hemisphere of l:
     // ∫ D G2 / (4 (n.v)) dl with the height-correlated G2.
     auto albedo = [](double mu, double alpha) {
-        const Vec3d v{std::sqrt(1 - mu * mu), 0, mu};
         auto lambda = [&](double c) { return 0.5 * (std::sqrt(1 + alpha * alpha * (1 - c * c) / (c * c)) - 1); };
-        const int nt = 2000, np = 400;
-        double s = 0;
-        for (int i = 0; i < nt; ++i) {
-            const double t = (i + 0.5) / nt * kPi<double> / 2;
-            for (int j = 0; j < np; ++j) {
-                const double ph = (j + 0.5) / np * 2 * kPi<double>;
-                const Vec3d l{std::sin(t) * std::cos(ph), std::sin(t) * std::sin(ph), std::cos(t)};
-                const Vec3d h = glm::normalize(l + v);
-                const double g2 = 1 / (1 + lambda(mu) + lambda(l.z));
-                s += ibl::ggxD(alpha, h.z) * g2 / (4 * mu) * std::sin(t);
-            }
-        }
-        return s * (kPi<double> / 2 / nt) * (2 * kPi<double> / np);
+        return hemisphereIntegral(mu, [&](const Vec3d& l, const Vec3d& h) {
+            return ibl::ggxD(alpha, h.z) * (1 / (1 + lambda(mu) + lambda(l.z))) / (4 * mu);
+        });
     };
     for (int i : {3, 8, 15})
         for (int j : {4, 10, 15}) {
@@ -618,22 +585,11 @@ TEST(Ibl, SheenTableAgainstIndependentQuadrature) {
     // ∫ D_charlie(h) V (n.l) dl by a midpoint rule over the hemisphere of l, written out here
     // from Estevez and Kulla 2017 and Neubelt and Pettineo 2013.
     auto albedo = [](double mu, double alpha) {
-        const Vec3d v{std::sqrt(1 - mu * mu), 0, mu};
-        const int nt = 2000, np = 400;
-        double s = 0;
-        for (int i = 0; i < nt; ++i) {
-            const double t = (i + 0.5) / nt * kPi<double> / 2;
-            for (int j = 0; j < np; ++j) {
-                const double ph = (j + 0.5) / np * 2 * kPi<double>;
-                const Vec3d l{std::sin(t) * std::cos(ph), std::sin(t) * std::sin(ph), std::cos(t)};
-                const Vec3d h = glm::normalize(l + v);
-                const double sinH = std::sqrt(std::max(0.0, 1 - h.z * h.z));
-                const double d = (2 + 1 / alpha) * std::pow(sinH, 1 / alpha) / (2 * kPi<double>);
-                const double vis = 1 / (4 * (l.z + mu - l.z * mu));
-                s += d * vis * l.z * std::sin(t);
-            }
-        }
-        return s * (kPi<double> / 2 / nt) * (2 * kPi<double> / np);
+        return hemisphereIntegral(mu, [&](const Vec3d& l, const Vec3d& h) {
+            const double sinH = std::sqrt(std::max(0.0, 1 - h.z * h.z));
+            const double d = (2 + 1 / alpha) * std::pow(sinH, 1 / alpha) / (2 * kPi<double>);
+            return d / (4 * (l.z + mu - l.z * mu)) * l.z;
+        });
     };
     for (int i : {2, 8, 15})
         for (int j : {6, 10, 15}) {

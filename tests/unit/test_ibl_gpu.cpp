@@ -6,6 +6,7 @@
 // the reason when no GL context can be made (on Mesa machines llvmpipe through
 // EGL_MESA_platform_surfaceless must work).
 #include "support/analytic_env.h"
+#include "support/ibl_maps.h"
 
 #include <envmap/error.h>
 #include <envmap/features.h>
@@ -27,6 +28,10 @@
 #include <iostream>
 
 using namespace envmap;
+using envmap::test::constantMap;
+using envmap::test::maxRelativeDeviation;
+using envmap::test::seamRatio;
+using envmap::test::smallBrightSun;
 
 namespace {
 
@@ -34,43 +39,6 @@ namespace {
     do {                                                                                 \
         if (!gpuAvailable()) { GTEST_SKIP() << "no GPU context: " << gpuInfo().reason; } \
     } while (0)
-
-EnvMap constantMap(Format f, int size, float value) {
-    EnvMap m(f, size, 3);
-    std::fill(m.storage().pixels().begin(), m.storage().pixels().end(), value);
-    return m;
-}
-
-double maxRelativeDeviation(const EnvMap& m, double value) {
-    double worst = 0;
-    for (float v : m.storage().pixels()) worst = std::max(worst, std::abs(v / value - 1.0));
-    return worst;
-}
-
-// The RMS difference across face edges over the RMS difference between the edge texels and
-// their inward neighbours (test_ibl.cpp's seamRatio).
-double seamRatio(const EnvMap& cube) {
-    const int n = cube.faceWidth();
-    double across = 0, inside = 0;
-    for (int f = 0; f < 6; ++f)
-        for (int e = 0; e < 4; ++e)
-            for (int i = 0; i < n; ++i) {
-                const int x = e == 0 ? 0 : e == 1 ? n - 1 : i, y = e == 2 ? 0 : e == 3 ? n - 1 : i;
-                const int ix = e == 0 ? 1 : e == 1 ? n - 2 : x, iy = e == 2 ? 1 : e == 3 ? n - 2 : y;
-                const double u = (x + 0.5 + (e == 0 ? -1 : e == 1 ? 1 : 0)) / n;
-                const double v = (y + 0.5 + (e == 2 ? -1 : e == 3 ? 1 : 0)) / n;
-                const FaceUV<double> p = cube::toFace(cube::toCubePoint(f, u, v));
-                const int gx = std::clamp(int(p.u * n), 0, n - 1), gy = std::clamp(int(p.v * n), 0, n - 1);
-                const float* a = cube.face(f).at(x, y);
-                const float* b = cube.face(p.face).at(gx, gy);
-                const float* c = cube.face(f).at(ix, iy);
-                for (int k = 0; k < 3; ++k) {
-                    across += double(a[k] - b[k]) * double(a[k] - b[k]);
-                    inside += double(a[k] - c[k]) * double(a[k] - c[k]);
-                }
-            }
-    return std::sqrt(across / std::max(inside, 1e-300));
-}
 
 SpecularOptions chainOptions(int size, int levels) {
     SpecularOptions o;
@@ -83,19 +51,6 @@ EnvMap smoothMap() {
     AnalyticEnv env;
     env.lobePeak = 50.0;  // a 3-degree lobe over the smooth field
     return makeAnalytic(Format::LatLong, 256, env);
-}
-
-// A 0.5-degree sun of radiance 1e5 over a sky of 1 (test_ibl.cpp's sun), its energy in the
-// texel of a 1024-wide lat-long holding its direction.
-EnvMap sunMap() {
-    EnvMap src = constantMap(Format::LatLong, 1024, 1.0f);
-    const Vec3d sun = glm::normalize(Vec3d(0.4, 0.6, -0.7));
-    const FaceUV<double> p = directionToFace(Format::LatLong, sun);
-    const int sx = int(p.u * 1024), sy = int(p.v * 512);
-    const double sunOmega = 2 * kPi<double> * (1 - std::cos(0.25 * kPi<double> / 180));
-    const double texel = latlong::Mapping::texelSolidAngle(Grid::Cell, 1024, sx, sy);
-    std::fill_n(src.face(0).at(sx, sy), 3, float(1.0 + 1e5 * sunOmega / texel));
-    return src;
 }
 
 // Per level: GPU against CPU relative RMSE, the same sizes, sample counts and devices.
@@ -138,7 +93,7 @@ TEST(IblGpu, MatchesCpuOnASmoothMap) {
 TEST(IblGpu, MatchesCpuOnASmallBrightSun) {
     REQUIRE_GPU();
     SpecularOptions o = chainOptions(32, 4);
-    const std::vector<double> e = gpuAgainstCpu(sunMap(), o, "sun");
+    const std::vector<double> e = gpuAgainstCpu(smallBrightSun(), o, "sun");
     ASSERT_EQ(e.size(), 4u);
     EXPECT_EQ(e[0], 0.0);
     for (std::size_t l = 1; l < e.size(); ++l) EXPECT_LT(e[l], kGpuBound) << "level " << l;
@@ -216,7 +171,7 @@ TEST(IblGpu, SeamlessCubeMapLookupMeasured) {
     corner.lobeWidthDeg = 10.0;
     corner.lobeDir = glm::normalize(Vec3d(1, 1, 1));
     for (const std::string what : {"smooth", "sun", "corner"}) {
-        const EnvMap src = what == "sun" ? sunMap() : what == "corner" ? makeAnalytic(Format::LatLong, 256, corner) : smoothMap();
+        const EnvMap src = what == "sun" ? smallBrightSun() : what == "corner" ? makeAnalytic(Format::LatLong, 256, corner) : smoothMap();
         const SpecularOptions o = chainOptions(32, 4);
         const SpecularChain cpu = prefilterSpecular(src, o);
         GpuContext& ctx = GpuContext::shared();
@@ -240,7 +195,7 @@ TEST(IblGpu, BoundSeparatesAWrongLevelOrPattern) {
     // in the pattern) differ by over twice it on the smooth map and ten times on the sun.
     for (const char* what : {"smooth", "sun"}) {
         const double margin = std::string(what) == "sun" ? 10.0 : 2.0;
-        const EnvMap src = std::string(what) == "sun" ? sunMap() : smoothMap();
+        const EnvMap src = std::string(what) == "sun" ? smallBrightSun() : smoothMap();
         SpecularOptions o = chainOptions(32, 4);
         const SpecularChain base = prefilterSpecular(src, o);
         o.lodBias = 2.0;

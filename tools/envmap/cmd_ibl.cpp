@@ -391,25 +391,25 @@ int cmdIbl(const std::vector<std::string>& argv) {
     } else {
         j["sh"] = nullptr;
     }
-    if (!dfgPath.empty()) {
-        const Image lut = dfgTable(dop);
-        seconds["dfg"] = clock.lap();
-        note(writeImage(lut, dfgPath, writeOptionsFor(a, dfgPath)));
-        j["dfg"] = {{"file", dfgPath}, {"size", dop.size}, {"samples", dop.samples},
-                    {"channels", "R: A (scale of F0), G: B (bias), B: A + B"},
+    // The two 2D tables: the split-sum DFG table and the sheen albedo, on the same axes.
+    struct Table {
+        const char* key;
+        const std::string& path;
+        Image (*make)(const DfgOptions&);
+        const char* channels;
+    };
+    for (const Table& t : {Table{"dfg", dfgPath, dfgTable, "R: A (scale of F0), G: B (bias), B: A + B"},
+                           Table{"sheen", sheenPath, sheenTable,
+                                 "Y: the Charlie sheen's directional albedo (Estevez-Kulla D, Neubelt-Pettineo V)"}}) {
+        if (t.path.empty()) {
+            j[t.key] = nullptr;
+            continue;
+        }
+        const Image lut = t.make(dop);
+        seconds[t.key] = clock.lap();
+        note(writeImage(lut, t.path, writeOptionsFor(a, t.path)));
+        j[t.key] = {{"file", t.path}, {"size", dop.size}, {"samples", dop.samples}, {"channels", t.channels},
                     {"axes", "x: n.v = (i + 0.5) / size, y: perceptual roughness (j + 0.5) / size, top row first"}};
-    } else {
-        j["dfg"] = nullptr;
-    }
-    if (!sheenPath.empty()) {
-        const Image lut = sheenTable(dop);
-        seconds["sheen"] = clock.lap();
-        note(writeImage(lut, sheenPath, writeOptionsFor(a, sheenPath)));
-        j["sheen"] = {{"file", sheenPath}, {"size", dop.size}, {"samples", dop.samples},
-                      {"channels", "Y: the Charlie sheen's directional albedo (Estevez-Kulla D, Neubelt-Pettineo V)"},
-                      {"axes", "x: n.v = (i + 0.5) / size, y: perceptual roughness (j + 0.5) / size, top row first"}};
-    } else {
-        j["sheen"] = nullptr;
     }
     progress(1.0);
     progress.finish();

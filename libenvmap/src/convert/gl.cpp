@@ -103,21 +103,8 @@ gpu::Texture drawFaces(gpu::Context& ctx, GLuint prog, GLuint source, const Prep
     for (int col = 0; col < 3; ++col)
         for (int row = 0; row < 3; ++row) m[col * 3 + row] = float(inv[col][row]);
     g.ProgramUniformMatrix3fv(prog, g.GetUniformLocation(prog, "uInverse"), 1, GL_FALSE, m);
-    const GLint faceLoc = g.GetUniformLocation(prog, "uFace");
-    g.Disable(GL_DEPTH_TEST);
-    g.Disable(GL_BLEND);
-    g.Disable(GL_SCISSOR_TEST);
-    g.Viewport(0, 0, fw, fh);
-    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo.id());
-    for (int face = 0; face < df; ++face) {
-        g.NamedFramebufferTextureLayer(fbo.id(), GL_COLOR_ATTACHMENT0, dstTex.id(), 0, face);
-        if (face == 0) gpu::checkFramebuffer(fbo.id(), "the conversion output");
-        g.ProgramUniform1i(prog, faceLoc, face);
-        g.DrawArrays(GL_TRIANGLES, 0, 3);
-        ++t.passes;
-    }
-    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    gpu::checkGl("the conversion passes");
+    t.passes += gpu::drawLayerPasses(fbo.id(), dstTex.id(), df, fw, fh, prog, g.GetUniformLocation(prog, "uFace"),
+                                     "the conversion passes");
     g.Finish();
     return dstTex;
 }

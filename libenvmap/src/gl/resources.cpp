@@ -53,6 +53,24 @@ void checkFramebuffer(GLuint fbo, const char* what) {
                                                }() + ")");
 }
 
+int drawLayerPasses(GLuint fbo, GLuint target, int layers, int w, int h, GLuint program, GLint faceUniform, const char* what) {
+    const GlApi& g = gl();
+    g.Disable(GL_DEPTH_TEST);
+    g.Disable(GL_BLEND);
+    g.Disable(GL_SCISSOR_TEST);
+    g.Viewport(0, 0, w, h);
+    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
+    for (int layer = 0; layer < layers; ++layer) {
+        g.NamedFramebufferTextureLayer(fbo, GL_COLOR_ATTACHMENT0, target, 0, layer);
+        if (layer == 0) checkFramebuffer(fbo, what);
+        g.ProgramUniform1i(program, faceUniform, layer);
+        g.DrawArrays(GL_TRIANGLES, 0, 3);
+    }
+    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    checkGl(what);
+    return layers;
+}
+
 Texture makeTexture(GLenum target) {
     GLuint id = 0;
     gl().CreateTextures(target, 1, &id);

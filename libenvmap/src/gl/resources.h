@@ -72,4 +72,11 @@ void checkGl(const char* what);
 // Throws Error(Internal) unless the framebuffer is complete.
 void checkFramebuffer(GLuint fbo, const char* what);
 
+// The per-face passes of a program that writes one layer of a 2D array texture per draw:
+// binds `fbo`, and for each layer of `layers` attaches level 0's layer of `target`, sets the
+// int uniform `faceUniform` of `program` to the layer and draws the full-screen triangle of
+// the bound vertex array over a w x h viewport (depth, blending and scissor off). Checks the
+// framebuffer (on the first layer) and GL errors, naming `what`; returns the passes drawn.
+int drawLayerPasses(GLuint fbo, GLuint target, int layers, int w, int h, GLuint program, GLint faceUniform, const char* what);
+
 }  // namespace envmap::gpu

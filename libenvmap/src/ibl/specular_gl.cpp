@@ -126,21 +126,8 @@ void drawLevel(gpu::Context& ctx, GLuint prog, GLuint pyramid, int sourceSize, d
     g.ProgramUniform1i(prog, g.GetUniformLocation(prog, "uSourceSize"), sourceSize);
     g.ProgramUniform1f(prog, g.GetUniformLocation(prog, "uMaxLod"), float(maxLod));
     g.ProgramUniform1i(prog, g.GetUniformLocation(prog, "uSamples"), GLint(set.size()));
-    const GLint faceLoc = g.GetUniformLocation(prog, "uFace");
-    g.Disable(GL_DEPTH_TEST);
-    g.Disable(GL_BLEND);
-    g.Disable(GL_SCISSOR_TEST);
-    g.Viewport(0, 0, size, size);
-    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo.id());
-    for (int face = 0; face < 6; ++face) {
-        g.NamedFramebufferTextureLayer(fbo.id(), GL_COLOR_ATTACHMENT0, dst.id(), 0, face);
-        if (face == 0) gpu::checkFramebuffer(fbo.id(), "the prefiltered level");
-        g.ProgramUniform1i(prog, faceLoc, face);
-        g.DrawArrays(GL_TRIANGLES, 0, 3);
-        ++t.passes;
-    }
-    g.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    gpu::checkGl("the prefilter passes");
+    t.passes += gpu::drawLayerPasses(fbo.id(), dst.id(), 6, size, size, prog, g.GetUniformLocation(prog, "uFace"),
+                                     "the prefilter passes");
     g.Finish();
     t.draw += since(td);
 
