@@ -5,7 +5,8 @@
 #                            the raster baker (bake/raster_gl.cpp)
 #   src/preview/             preview: CPU renderer, GPU renderer (preview/gl.cpp), Embree mesh
 #                            queries (preview/embree.cpp)
-#   src/ibl/                 prefiltered lighting (CPU): GGX specular chains, irradiance, SH, DFG
+#   src/ibl/                 prefiltered lighting: GGX specular chains (CPU, and GPU in specular_gl.cpp),
+#                            irradiance, SH, DFG and sheen tables, sun extraction
 #   src/gl/                  infrastructure: EGL context, GL loader, RAII resources, shaders,
 #                            the padded-source upload
 #   src/embree/              infrastructure: Embree triangle upload (header only)
