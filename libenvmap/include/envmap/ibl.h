@@ -228,7 +228,9 @@ struct Sun {
     bool found = false;
     Vec3d direction{0.0}, irradiance{0.0}, radiance{0.0}, sky{0.0};
     double solidAngle = 0, angularRadius = 0;  // sr, radians
-    double peakOverSky = 0;                    // the brightest texel's luminance over the sky's
+    // The brightest texel's luminance over the sky's (0 where the map is too coarse to have a
+    // ring of texels between radius and 2 radius: no sun is then told from its sky).
+    double peakOverSky = 0;
     double share = 0;                          // the light's share of the map's luminous integral
     int texels = 0;
 };
