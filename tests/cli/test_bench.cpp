@@ -287,9 +287,9 @@ TEST(BenchIbl, SmallMatrixScoresEveryLevelAgainstTheExactChain) {
     EXPECT_NE(md.find("## Irradiance"), std::string::npos) << md;
     EXPECT_EQ(md.find("| cmgen 64 |") != std::string::npos, cmgen) << md;
 
-    // Usage errors before any work: a device libenvmap has no prefilter on, a size cmgen and the
+    // Usage errors before any work: a device that is not cpu or gpu, a size cmgen and the
     // chain refuse.
-    EXPECT_EQ(runBench("ibl --small --devices gpu --out " + q(dir / "x"), dir).code, 2);
+    EXPECT_EQ(runBench("ibl --small --devices tpu --out " + q(dir / "x"), dir).code, 2);
     EXPECT_EQ(runBench("ibl --small --sizes 48 --out " + q(dir / "x"), dir).code, 2);
     EXPECT_FALSE(fs::exists(dir / "x"));
     if (!cmgen) GTEST_SKIP() << "cmgen (libfilament-tools) not on PATH: its rows were checked absent";
