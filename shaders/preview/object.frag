@@ -6,7 +6,9 @@
 //             the mesh drawn is a proxy enclosing the surface; each fragment intersects the
 //             surface along its view ray (the near root where the proxy faces the eye, the far
 //             one where it faces away, so that mask cut-outs show the inside) and writes its depth
-//   MATERIAL  0 mirror, 1 Fresnel (Schlick), 2 glossy (uLod), 3 matcap (eye-frame lookup)
+//   MATERIAL  0 mirror, 1 Fresnel (Schlick), 2 glossy (uLod), 3 matcap (eye-frame lookup),
+//             4 ggx (the GGX chain uSpec at uLod)
+//   BRDF      ggx: times F0 A + B of the DFG table (the split sum, Karis 2013)
 //   MASK      discard where the mask (channel 0, bilinear, repeat) < 0.5
 //   RIPPLE    a ripple on the reflection direction (docs/preview.md)
 #include "preview/common.glsl"
@@ -29,6 +31,37 @@ layout(binding = 2) uniform sampler2D uMask;
 #endif
 
 layout(location = 0) out vec4 oColor;
+
+#if MATERIAL == 4
+// preview::EnvChain::lookup over the GGX chain: levels at integer lod (mip levels of one
+// cube texture, seamless bilinear), blended linearly here.
+layout(binding = 4) uniform samplerCube uSpec;
+uniform int uSpecLevels;
+uniform float uRoughness;
+uniform vec3 uSpecF0;
+vec3 specLookup(vec3 d, float lod) {
+    int last = uSpecLevels - 1;
+    int k0 = clamp(int(floor(lod)), 0, last);
+    float f = clamp(lod - float(k0), 0.0, 1.0);
+    vec3 a = textureLod(uSpec, d, float(k0)).rgb;
+    if (f == 0.0 || k0 == last) return a;
+    return (1.0 - f) * a + f * textureLod(uSpec, d, float(k0 + 1)).rgb;
+}
+#if BRDF
+// preview::dfgLookup: bilinear, float weights, clamped to the edge texels.
+layout(binding = 5) uniform sampler2D uDfg;
+vec2 dfgLookup(float nv, float r) {
+    ivec2 n = textureSize(uDfg, 0);
+    vec2 t = vec2(clamp(nv, 0.0, 1.0), clamp(r, 0.0, 1.0)) * vec2(n) - 0.5;
+    vec2 f0 = floor(t), f = t - f0;
+    int x0 = clamp(int(f0.x), 0, n.x - 1), x1 = clamp(int(f0.x) + 1, 0, n.x - 1);
+    int y0 = clamp(int(f0.y), 0, n.y - 1), y1 = clamp(int(f0.y) + 1, 0, n.y - 1);
+    vec2 a = texelFetch(uDfg, ivec2(x0, y0), 0).rg, b = texelFetch(uDfg, ivec2(x1, y0), 0).rg;
+    vec2 c = texelFetch(uDfg, ivec2(x0, y1), 0).rg, e = texelFetch(uDfg, ivec2(x1, y1), 0).rg;
+    return (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * c + f.x * e);
+}
+#endif
+#endif
 
 #if OBJECT == 2
 float torusDistance(vec3 p) { return length(vec2(length(p.xz) - TORUS_MAJOR, p.y)) - TORUS_MINOR; }
@@ -130,7 +163,15 @@ void main() {
     r1 = ripple(r, uv, 1.0);
 #endif
 #endif
+#if MATERIAL == 4
+    vec3 l = specLookup(r1, uLod);
+#if BRDF
+    vec2 ab = dfgLookup(cosTheta, uRoughness);
+    l *= uSpecF0 * ab.x + vec3(ab.y);
+#endif
+#else
     vec3 l = envBlend(r1, r2, uLod, uBlend);
+#endif
 #if MATERIAL == 1
     l *= uF0 + (vec3(1.0) - uF0) * pow(clamp(1.0 - cosTheta, 0.0, 1.0), 5.0);
 #endif

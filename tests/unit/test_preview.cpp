@@ -5,15 +5,20 @@
 #include "envmap/error.h"
 #include "envmap/features.h"
 #include "envmap/gpu.h"
+#include "envmap/ibl.h"
+#include "envmap/io.h"
 #include "envmap/preview.h"
 #include "envmap/sampler.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <unistd.h>
 
 using namespace envmap;
 
@@ -457,4 +462,234 @@ TEST(PreviewGpu, DisplacedMeshAgreesWithTheCpu) {
     o.displaceAmount = 0.08;
     const Agreement a = agreement(env, o);
     EXPECT_LT(a.maxAway, 5e-3);
+}
+
+// --- the ggx material: a prefiltered GGX chain (split sum, Karis 2013) -----------------------
+
+namespace {
+// The largest |a - b| over the pixels and channels of two images of one size.
+double maxDiff(const Image& a, const Image& b) {
+    double m = 0;
+    for (std::size_t i = 0; i < a.pixels().size(); ++i) m = std::max(m, double(std::abs(a.pixels()[i] - b.pixels()[i])));
+    return m;
+}
+
+// One bright cap around (0, 0.2, 1) over a dim sky: a highlight for the sphere to blur.
+Vec3d capEnv(const Vec3d& d) { return glm::dot(d, glm::normalize(Vec3d(0, 0.2, 1))) > 0.97 ? Vec3d(10.0) : Vec3d(0.1); }
+
+PreviewOptions ggxOptions(double roughness) {
+    PreviewOptions o;
+    o.width = o.height = 48;
+    o.material = PreviewMaterial::Ggx;
+    o.roughness = roughness;
+    o.camera.yaw = 37;
+    return o;
+}
+
+// A chain whose level l is the constant values[l], at the given roughness.
+std::shared_ptr<const SpecularChain> constantChain(int size, const std::vector<double>& values,
+                                                   const std::vector<double>& roughness) {
+    auto c = std::make_shared<SpecularChain>();
+    for (std::size_t l = 0; l < values.size(); ++l) {
+        const double v = values[l];
+        c->levels.push_back(makeEnv(Format::Cube, size >> l, [&](const Vec3d&) { return Vec3d(v, 2 * v, 3 * v); }));
+        SpecularLevel info;
+        info.roughness = roughness[l];
+        c->info.push_back(info);
+    }
+    return c;
+}
+
+void checkWhiteFurnace(PreviewDevice device) {
+    const Vec3d c(0.25, 0.5, 0.75);
+    const EnvMap env = makeEnv(Format::LatLong, 64, [&](const Vec3d&) { return c; });
+    for (double rough : {0.0, 0.25, 0.5, 0.8, 1.0}) {
+        PreviewOptions o = ggxOptions(rough);
+        o.skybox = false;  // every covered pixel is the object's
+        o.specularSize = 16;
+        const Image img = renderPreview(env, o, device);
+        int covered = 0;
+        for (int y = 0; y < o.height; ++y)
+            for (int x = 0; x < o.width; ++x) {
+                if (img.at(x, y)[0] == 0.0f) continue;
+                ++covered;
+                // The chain of a constant is that constant (normalised weights): float rounding.
+                for (int k = 0; k < 3; ++k) ASSERT_NEAR(img.at(x, y)[k], c[k], 1e-5) << rough << " " << x << "," << y;
+            }
+        EXPECT_GT(covered, 500) << rough;
+    }
+}
+}  // namespace
+
+TEST(PreviewCpu, GgxInAConstantEnvironmentIsThatConstantAtEveryRoughness) { checkWhiteFurnace(PreviewDevice::Cpu); }
+
+TEST(PreviewGpu, GgxInAConstantEnvironmentIsThatConstantAtEveryRoughness) {
+    REQUIRE_GPU();
+    checkWhiteFurnace(PreviewDevice::Gpu);
+}
+
+TEST(PreviewCpu, GgxAtRoughnessZeroIsTheMirror) {
+    const EnvMap env = makeEnv(Format::Cube, 32, capEnv);
+    PreviewOptions mirror = ggxOptions(0.0);
+    mirror.material = PreviewMaterial::Mirror;
+    const Image want = renderPreview(env, mirror, PreviewDevice::Cpu);
+    // A given chain whose level 0 is the map itself: the same lookups, the same picture.
+    auto given = std::make_shared<SpecularChain>(prefilterSpecular(env, [] {
+        SpecularOptions so;
+        so.size = 32;
+        so.levels = 3;
+        return so;
+    }()));
+    given->levels[0] = env;
+    PreviewOptions o = ggxOptions(0.0);
+    o.specular = given;
+    EXPECT_EQ(maxDiff(renderPreview(env, o, PreviewDevice::Cpu), want), 0.0);
+    // The computed chain at the map's size: level 0 is the map resampled by the area filter
+    // onto its own grid, which gives the texels back.
+    o.specular = nullptr;
+    o.specularSize = 32;
+    EXPECT_EQ(maxDiff(renderPreview(env, o, PreviewDevice::Cpu), want), 0.0);
+    // And not at roughness 0.25: the highlight is blurred.
+    o.roughness = 0.25;
+    EXPECT_GT(maxDiff(renderPreview(env, o, PreviewDevice::Cpu), want), 1.0);
+}
+
+TEST(PreviewCpu, GgxBlendsLinearlyBetweenTheLevelsBracketingTheRoughness) {
+    const EnvMap env = makeEnv(Format::Cube, 16, smoothEnv);
+    PreviewOptions o = ggxOptions(0.0);
+    o.width = o.height = 16;
+    o.skybox = false;
+    o.specular = constantChain(16, {1, 2, 3, 4}, {0.0, 0.2, 0.6, 1.0});
+    // r: the value (l0 + (r - r_l0) / (r_l1 - r_l0) levels up), clamped at the ends.
+    for (auto [r, v] : {std::pair{0.0, 1.0}, {0.1, 1.5}, {0.4, 2.5}, {0.7, 3.25}, {1.0, 4.0}}) {
+        o.roughness = r;
+        for (PreviewDevice device : {PreviewDevice::Cpu, PreviewDevice::Gpu}) {
+            if (device == PreviewDevice::Gpu && !gpuAvailable()) continue;
+            const Image img = renderPreview(env, o, device);
+            const float* p = img.at(8, 8);
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k], (k + 1) * v, 1e-5) << r << " " << toString(device);
+        }
+    }
+    // Levels whose roughness does not increase are refused.
+    o.specular = constantChain(16, {1, 2}, {0.5, 0.5});
+    EXPECT_THROW(renderPreview(env, o, PreviewDevice::Cpu), Error);
+}
+
+TEST(PreviewCpu, GgxHighlightPeakFallsAsRoughnessRises) {
+    const EnvMap env = makeEnv(Format::Cube, 64, capEnv);
+    double lastPeak = 1e30;
+    for (double rough : {0.0, 0.25, 0.5, 1.0}) {
+        PreviewOptions o = ggxOptions(rough);
+        o.width = o.height = 64;
+        o.camera.yaw = 0;
+        o.skybox = false;
+        const Image img = renderPreview(env, o, PreviewDevice::Cpu);
+        double peak = 0;
+        for (float v : img.pixels()) peak = std::max(peak, double(v));
+        EXPECT_LT(peak, 0.9 * lastPeak) << rough;
+        lastPeak = peak;
+    }
+    EXPECT_GT(lastPeak, 0.1);  // the widest lobe still sees the cap: more than the sky alone
+}
+
+TEST(PreviewCpu, GgxSplitSumScalesTheRadianceByF0APlusB) {
+    // In a constant environment c every object pixel is c (F0 A + B), A and B read from the
+    // DFG table at the pixel's n.v (from the analytic sphere) and the roughness.
+    const Vec3d c(1.0, 0.5, 0.25);
+    const EnvMap env = makeEnv(Format::Cube, 16, [&](const Vec3d&) { return c; });
+    PreviewOptions o = ggxOptions(0.5);
+    o.width = o.height = 33;
+    o.camera.yaw = 0;
+    o.camera.pitch = 0;
+    o.skybox = false;
+    o.brdf = PreviewBrdf::SplitSum;
+    o.specularF0 = Vec3d(0.9, 0.5, 0.04);
+    const Image img = renderPreview(env, o, PreviewDevice::Cpu);
+    DfgOptions d;
+    d.size = 64;
+    d.samples = 512;
+    const Image dfg = dfgTable(d);
+    auto tap = [&](int i, int j, int k) { return double(dfg.at(std::clamp(i, 0, 63), std::clamp(j, 0, 63))[k]); };
+    auto bilinear = [&](double nv, double r, int k) {  // texel centres at (i + 1/2) / 64
+        const double x = nv * 64 - 0.5, y = r * 64 - 0.5;
+        const int i = int(std::floor(x)), j = int(std::floor(y));
+        const double fx = x - i, fy = y - j;
+        return (1 - fy) * ((1 - fx) * tap(i, j, k) + fx * tap(i + 1, j, k)) + fy * ((1 - fx) * tap(i, j + 1, k) + fx * tap(i + 1, j + 1, k));
+    };
+    const TestCamera cam(o);
+    int checked = 0;
+    double centre = 0, grazing = 0, grazingNv = 1;
+    for (int y = 0; y < o.height; ++y)
+        for (int x = 0; x < o.width; ++x) {
+            const Vec3d dir = cam.ray(x, y);
+            const double b = glm::dot(cam.eye, dir), disc = b * b - (glm::dot(cam.eye, cam.eye) - 1.0);
+            if (disc < 0) continue;
+            const Vec3d n = glm::normalize(cam.eye + (-b - std::sqrt(disc)) * dir);
+            const double nv = -glm::dot(n, dir);
+            if (nv < 0.05) continue;  // pixels at the silhouette: float rounding of the hit
+            const double A = bilinear(nv, 0.5, 0), B = bilinear(nv, 0.5, 1);
+            for (int k = 0; k < 3; ++k)
+                EXPECT_NEAR(img.at(x, y)[k], c[k] * (o.specularF0[k] * A + B), 1e-5) << x << "," << y << " " << k;
+            ++checked;
+            if (x == 16 && y == 16) centre = img.at(x, y)[2] / c[2];
+            if (nv < grazingNv) {
+                grazingNv = nv;
+                grazing = img.at(x, y)[2] / c[2];
+            }
+        }
+    EXPECT_GT(checked, 300);
+    // The dielectric channel (F0 = 0.04) brightens towards grazing incidence (B, Schlick's term).
+    EXPECT_GT(grazing, 1.5 * centre);
+    std::cout << "[ preview ] ggx split sum, F0 = 0.04, r = 0.5: " << centre << " at n.v = 1, " << grazing
+              << " at n.v = " << grazingNv << "\n";
+}
+
+TEST(PreviewCpu, GgxChainReadFromAFileEqualsTheChainComputedInProcess) {
+    const EnvMap env = makeEnv(Format::LatLong, 64, capEnv);
+    SpecularOptions so;
+    so.size = 16;  // what the preview computes for specularSize 16
+    const SpecularChain chain = prefilterSpecular(env, so);
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("envmap_preview_ggx_" + std::to_string(::getpid()) + ".exr")).string();
+    writeCubeMipChain(chain.levels, path);  // float texels (WriteOptions::half is false)
+    auto read = std::make_shared<SpecularChain>();
+    read->levels = readCubeMipChain(path);
+    std::filesystem::remove(path);
+    ASSERT_EQ(read->levels.size(), chain.levels.size());
+    read->info = chain.info;  // the roughness of each level, r_l = l / (L - 1)
+    for (double rough : {0.0, 0.3, 0.75}) {
+        PreviewOptions computed = ggxOptions(rough);
+        computed.specularSize = 16;
+        PreviewOptions given = ggxOptions(rough);
+        given.specular = read;
+        EXPECT_EQ(maxDiff(renderPreview(env, computed, PreviewDevice::Cpu), renderPreview(env, given, PreviewDevice::Cpu)), 0.0)
+            << rough;
+    }
+}
+
+TEST(PreviewGpu, GgxAgreesWithTheCpuAwayFromSilhouettes) {
+    REQUIRE_GPU();
+    // Bound 1e-3 absolute on values of about 0.5..2, as for the other materials: both read
+    // the same texels of the same chain (measured on llvmpipe: printed below).
+    constexpr double kBound = 1e-3;
+    const EnvMap env = makeEnv(Format::LatLong, 128, smoothEnv);
+    double worst[2] = {0, 0};
+    for (PreviewBrdf brdf : {PreviewBrdf::None, PreviewBrdf::SplitSum})
+        for (PreviewObject ob : {PreviewObject::Sphere, PreviewObject::Torus})
+            for (double rough : {0.0, 0.3, 0.7, 1.0}) {
+                PreviewOptions o = ggxOptions(rough);
+                o.width = o.height = 64;
+                o.object = ob;
+                o.brdf = brdf;
+                o.specularSize = 32;
+                o.camera.yaw = 140;
+                o.camera.pitch = 25;
+                const Agreement a = agreement(env, o);
+                worst[int(brdf)] = std::max(worst[int(brdf)], a.maxAway);
+                EXPECT_LT(a.maxAway, kBound) << toString(ob) << " " << rough << " " << toString(brdf);
+                EXPECT_GT(a.object, 400) << toString(ob);
+                EXPECT_LT(a.silhouette, a.object / 2) << toString(ob);
+            }
+    std::cout << "[ preview ] ggx: largest |gpu - cpu| away from silhouettes (" << gpuInfo().glRenderer
+              << "): radiance " << worst[0] << ", split sum " << worst[1] << "\n";
 }

@@ -28,7 +28,17 @@ std::vector<OptionSpec> spec() {
         {"exposure", true, "exposure in stops, applied to every output (default 0)", "EV"},
         {"tone", true, "tone curve of 8-bit outputs: aces (default) | reinhard | clamp (none)", "T"},
         {"material", true, "mirror (default) | fresnel[:R,G,B] (Schlick, F0; default 0.04) | glossy[:ROUGHNESS] "
-                           "(default 0.3) | matcap (sphere map as view-space lighting)", "M"},
+                           "(default 0.3) | matcap (sphere map as view-space lighting) | ggx[:ROUGHNESS] (a GGX "
+                           "split-sum chain read at the roughness, default 0.3)", "M"},
+        {"specular", true, "ggx: the prefiltered chain: a mip-mapped OpenEXR cube written by envmap ibl --specular, or its "
+                           "levels as cube files, comma-separated (default: computed from ENV)", "FILE[,..]"},
+        {"specular-roughness", true, "ggx --specular: the roughness of each level: linear (r = l / (L - 1), envmap ibl's "
+                                     "default) | filament (cmgen's r = 1 - sqrt(1 - l / (L - 1))) | r0,r1,.. (default linear)", "R"},
+        {"specular-size", true, "ggx: face size of the chain computed from ENV, a power of two (default: ENV's cube "
+                                "size, 8 to 128)", "N"},
+        {"brdf", true, "ggx: none (default: the prefiltered radiance) | dfg (times F0 A + B, the split sum's "
+                       "environment BRDF)", "B"},
+        {"f0", true, "ggx --brdf dfg: F0 as R,G,B or one grey value (default 1, a white metal)", "F0"},
         {"device", true, "gpu | cpu | auto (default: gpu if a context can be made, else cpu)", "D"},
         {"frames", true, "render N frames (a turntable unless --no-turntable); OUT needs %04d or ####, "
                          "else _%04d is added before the extension", "N"},
@@ -67,7 +77,9 @@ void parseMaterial(const std::string& s, PreviewOptions& o) {
     const auto colon = s.find(':');
     const std::string name = s.substr(0, colon), arg = colon == std::string::npos ? "" : s.substr(colon + 1);
     auto m = parsePreviewMaterial(name);
-    if (!m) throw Error(Error::Kind::Usage, "--material: expected mirror, fresnel[:R,G,B], glossy[:ROUGHNESS] or matcap, got '" + s + "'");
+    if (!m)
+        throw Error(Error::Kind::Usage, "--material: expected mirror, fresnel[:R,G,B], glossy[:ROUGHNESS], matcap or "
+                                        "ggx[:ROUGHNESS], got '" + s + "'");
     o.material = *m;
     if (arg.empty()) return;
     std::vector<double> v;
@@ -84,11 +96,11 @@ void parseMaterial(const std::string& s, PreviewOptions& o) {
     }
     if (o.material == PreviewMaterial::Fresnel && (v.size() == 1 || v.size() == 3))
         o.baseColor = v.size() == 1 ? Vec3d(v[0]) : Vec3d(v[0], v[1], v[2]);
-    else if (o.material == PreviewMaterial::Glossy && v.size() == 1)
+    else if ((o.material == PreviewMaterial::Glossy || o.material == PreviewMaterial::Ggx) && v.size() == 1)
         o.roughness = v[0];
     else
-        throw Error(Error::Kind::Usage, "--material " + s + ": fresnel takes R,G,B (or one grey value), glossy one roughness, "
-                                        "the others nothing");
+        throw Error(Error::Kind::Usage, "--material " + s + ": fresnel takes R,G,B (or one grey value), glossy and ggx one "
+                                        "roughness, the others nothing");
 }
 
 // Frame file name: printf-style %d / %0Nd, or a run of '#' (zero-padded to its length).
@@ -129,6 +141,43 @@ std::string framePath(const std::string& pattern, int index, int frames) {
     char b[32];
     std::snprintf(b, sizeof b, "_%04d", index);
     return stem + b + ext;
+}
+
+// --specular and --specular-roughness: the chain and the roughness of its levels.
+std::shared_ptr<const SpecularChain> readSpecular(const Args& a, int threads, bool quiet) {
+    const std::vector<std::string> paths = splitList(a.get("specular"));
+    if (paths.empty()) throw Error(Error::Kind::Usage, "--specular needs a file");
+    SpecularChain chain;
+    if (paths.size() == 1) chain.levels = readCubeMipChain(paths[0], threads);
+    else
+        for (const std::string& p : paths) chain.levels.push_back(readInput(p, ReadOptions{}, quiet));
+    const std::size_t n = chain.levels.size();
+    std::vector<double> r;
+    const std::string mode = a.get("specular-roughness", "linear");
+    if (mode == "linear" || mode == "filament") {
+        for (std::size_t l = 0; l < n; ++l) {
+            const double t = n < 2 ? 0.0 : double(l) / double(n - 1);
+            r.push_back(mode == "linear" ? t : 1.0 - std::sqrt(1.0 - t));
+        }
+    } else {
+        for (const std::string& item : splitList(mode)) {
+            char* end = nullptr;
+            const double v = std::strtod(item.c_str(), &end);
+            if (*end != '\0') throw Error(Error::Kind::Usage, "--specular-roughness: '" + item + "' is not a number");
+            r.push_back(v);
+        }
+        if (r.size() != n)
+            throw Error(Error::Kind::Usage, "--specular-roughness gives " + std::to_string(r.size()) + " values for a chain of " +
+                                                std::to_string(n) + " levels");
+    }
+    for (std::size_t l = 0; l < n; ++l) {
+        SpecularLevel info;
+        info.roughness = r[l];
+        info.alpha = r[l] * r[l];
+        info.size = chain.levels[l].size();
+        chain.info.push_back(info);
+    }
+    return std::make_shared<const SpecularChain>(std::move(chain));
 }
 
 std::shared_ptr<const Image> readRaw(const std::string& path) {
@@ -183,6 +232,21 @@ PreviewOptions previewOptionsFrom(const Args& a) {
     o.displaceAmount = a.getDouble("amount", 0.1);
     o.skybox = !a.has("no-skybox");
     o.threads = a.getInt("threads", 0);
+    const bool ggx = o.material == PreviewMaterial::Ggx;
+    refuseUnless(a, ggx, {"specular", "specular-size", "brdf", "f0"}, "without --material ggx");
+    refuseUnless(a, a.has("specular"), {"specular-roughness"}, "without --specular");
+    if (a.has("specular") && a.has("specular-size"))
+        throw Error(Error::Kind::Usage, "--specular-size sizes the chain computed from ENV, not one read with --specular");
+    o.specularSize = a.getInt("specular-size", 0);
+    if (a.has("brdf")) o.brdf = parseModeOrThrow<PreviewBrdf>(a.get("brdf"), "--brdf");
+    refuseUnless(a, o.brdf == PreviewBrdf::SplitSum, {"f0"}, "without --brdf dfg");
+    if (a.has("f0")) {
+        const std::vector<std::string> f = splitList(a.get("f0"));
+        if (f.size() != 1 && f.size() != 3) throw Error(Error::Kind::Usage, "--f0 takes R,G,B or one grey value");
+        const auto v = a.getDoubles("f0", f.size());
+        o.specularF0 = f.size() == 1 ? Vec3d(v[0]) : Vec3d(v[0], v[1], v[2]);
+    }
+    if (a.has("specular")) o.specular = readSpecular(a, o.threads, a.has("quiet") || a.has("json"));
     return o;
 }
 
@@ -289,6 +353,11 @@ void printRenderJson(const Request& r, const EnvMap& env, const PreviewInfo& inf
     j["material"] = toString(o.material);
     j["lookup_format"] = toString(info.format);
     j["glossy_levels"] = info.glossyLevels;
+    if (o.material == PreviewMaterial::Ggx)
+        j["ggx"] = {{"roughness", o.roughness}, {"level_roughness", info.levelRoughness}, {"lod", info.lod},
+                    {"brdf", std::string(toString(o.brdf))},
+                    {"f0", {o.specularF0.x, o.specularF0.y, o.specularF0.z}},
+                    {"chain", o.specular ? "read (--specular)" : "computed from ENV"}};
     j["size"] = {o.width, o.height};
     j["camera"] = {{"yaw", o.camera.yaw}, {"pitch", o.camera.pitch}, {"distance", o.camera.distance},
                    {"fov", o.camera.fov}};

@@ -216,6 +216,13 @@ ENVMAP_API std::vector<EnvMap> cubeMipPyramid(const EnvMap& cube, int levels = 0
 //                and its levels past the given ones are each the 2 x 2 box mean of the level
 //                above (1 x 3 and 1 x 1 hold no cube). The face size must be a power of two.
 // Error(Usage) for other extensions or levels that do not form a chain.
+// Reads back what writeCubeMipChain writes to OpenEXR: the envmap:levels levels of a tiled
+// MIPMAP_LEVELS file tagged envmap:format cube, each unpacked by its envmap:layout and
+// envmap:grid tags, in the convention of its envmap:convention tag (libenvmap's without one).
+// Without envmap:levels, every level whose faces the layout can hold. Error(Input) for other
+// files; Error(Unsupported) for .ktx2 and .dds (their mip levels are not read yet).
+ENVMAP_API std::vector<EnvMap> readCubeMipChain(const std::string& path, int threads = 0);
+
 ENVMAP_API WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string& path,
                                          const WriteOptions& options = {});
 

@@ -5,7 +5,8 @@
 //   Cpu  the reference (src/preview/): rays against the analytic objects (Embree for meshes),
 //        the same camera, material, EnvSampler lookup and tone curve.
 // The camera, objects, uv, materials (mirror, Schlick's Fresnel, a glossy chain prefiltered
-// with Filter::Area, matcap), ripple and blend are defined in docs/preview.md.
+// with Filter::Area, matcap, a GGX split-sum chain), ripple and blend are defined in
+// docs/preview.md.
 // Output: linear RGB (float, 3 channels), before exposure. toneMap() applies exposure and the
 // tone curve for 8-bit outputs; EXR outputs get the exposure only.
 #pragma once
@@ -13,6 +14,7 @@
 #include "envmap/export.h"
 #include "envmap/modes.h"
 #include "envmap/envmap.h"
+#include "envmap/ibl.h"
 #include "envmap/image.h"
 
 #include <cstdint>
@@ -26,7 +28,12 @@
 namespace envmap {
 
 enum class PreviewObject : std::uint8_t { Sphere, Torus, Teapot, Mesh };
-enum class PreviewMaterial : std::uint8_t { Mirror, Fresnel, Glossy, Matcap };
+enum class PreviewMaterial : std::uint8_t { Mirror, Fresnel, Glossy, Matcap, Ggx };
+// What the Ggx material multiplies the prefiltered radiance by (the second factor of the split
+// sum, B. Karis, "Real Shading in Unreal Engine 4", SIGGRAPH 2013):
+//   None      1: the chain's value itself (a constant environment stays that constant)
+//   SplitSum  F0 A(n.v, r) + B(n.v, r) from dfgTable (ibl.h), F0 = PreviewOptions::specularF0
+enum class PreviewBrdf : std::uint8_t { None, SplitSum };
 enum class PreviewDevice : std::uint8_t { Gpu, Cpu };
 // Tone curves for display outputs (after exposure, before the sRGB encode):
 //   Clamp     none: values are clipped to [0, 1] by the 8-bit encode
@@ -42,9 +49,14 @@ constexpr std::string_view modeKind(PreviewObject) { return "object"; }
 inline constexpr ModeName<PreviewMaterial> kPreviewMaterialNames[] = {{"mirror", PreviewMaterial::Mirror},
                                                                       {"fresnel", PreviewMaterial::Fresnel},
                                                                       {"glossy", PreviewMaterial::Glossy},
-                                                                      {"matcap", PreviewMaterial::Matcap}};
+                                                                      {"matcap", PreviewMaterial::Matcap},
+                                                                      {"ggx", PreviewMaterial::Ggx}};
 constexpr std::span<const ModeName<PreviewMaterial>> modeNames(PreviewMaterial) { return kPreviewMaterialNames; }
 constexpr std::string_view modeKind(PreviewMaterial) { return "material"; }
+inline constexpr ModeName<PreviewBrdf> kPreviewBrdfNames[] = {
+    {"none", PreviewBrdf::None}, {"dfg", PreviewBrdf::SplitSum}, {"split-sum", PreviewBrdf::SplitSum}};
+constexpr std::span<const ModeName<PreviewBrdf>> modeNames(PreviewBrdf) { return kPreviewBrdfNames; }
+constexpr std::string_view modeKind(PreviewBrdf) { return "BRDF"; }
 inline constexpr ModeName<PreviewDevice> kPreviewDeviceNames[] = {{"gpu", PreviewDevice::Gpu}, {"cpu", PreviewDevice::Cpu}};
 constexpr std::span<const ModeName<PreviewDevice>> modeNames(PreviewDevice) { return kPreviewDeviceNames; }
 constexpr std::string_view modeKind(PreviewDevice) { return "device"; }
@@ -55,6 +67,7 @@ constexpr std::string_view modeKind(ToneCurve) { return "tone curve"; }
 
 inline std::string_view toString(PreviewObject o) { return modeName(o); }
 inline std::string_view toString(PreviewMaterial m) { return modeName(m); }
+inline std::string_view toString(PreviewBrdf b) { return modeName(b); }
 inline std::string_view toString(PreviewDevice d) { return modeName(d); }
 inline std::string_view toString(ToneCurve t) { return modeName(t); }
 // "mesh" is not parsed: a mesh object is given by its file.
@@ -63,6 +76,7 @@ inline std::optional<PreviewObject> parsePreviewObject(std::string_view s) {
     return o == PreviewObject::Mesh ? std::nullopt : o;
 }
 inline std::optional<PreviewMaterial> parsePreviewMaterial(std::string_view s) { return parseMode<PreviewMaterial>(s); }
+inline std::optional<PreviewBrdf> parsePreviewBrdf(std::string_view s) { return parseMode<PreviewBrdf>(s); }
 inline std::optional<PreviewDevice> parsePreviewDevice(std::string_view s) { return parseMode<PreviewDevice>(s); }
 inline std::optional<ToneCurve> parseToneCurve(std::string_view s) { return parseMode<ToneCurve>(s); }
 
@@ -84,7 +98,18 @@ struct PreviewOptions {
     std::string meshPath;                         // for PreviewObject::Mesh
     PreviewMaterial material = PreviewMaterial::Mirror;
     Vec3d baseColor{0.04};                        // Fresnel F0 (linear RGB)
-    double roughness = 0.3;                       // Glossy, in [0, 1]
+    double roughness = 0.3;                       // Glossy and Ggx, perceptual, in [0, 1]
+    // Ggx: the prefiltered GGX chain read at `roughness`: levels[l] cell-grid cubes of faces
+    // levels[0]'s >> l, info[l].roughness their perceptual roughness, increasing (a chain of
+    // prefilterSpecular, or one read from a file with its roughness stated). The lookup blends
+    // linearly between the two levels whose roughness brackets `roughness` (clamped to the
+    // first and last), each read bilinearly with seamless cube edges. Null: the chain is
+    // computed from the map by prefilterSpecular (importance sampling, 256 samples, alpha =
+    // r^2, levels down to 4 x 4 faces, r_l = l / (L - 1)) at `specularSize`.
+    std::shared_ptr<const SpecularChain> specular;
+    int specularSize = 0;                         // 0: the map's cube-equivalent face size as a power of two, in [8, 128]
+    PreviewBrdf brdf = PreviewBrdf::None;         // Ggx
+    Vec3d specularF0{1.0};                        // Ggx with SplitSum: F0 (default 1, a white metal)
     std::shared_ptr<const Image> mask;            // discard where channel 0 < 0.5
     std::shared_ptr<const Image> displacement;    // channel 0 x displaceAmount along the normal
     double displaceAmount = 0.1;
@@ -110,7 +135,9 @@ struct PreviewInfo {
     std::string renderer;           // "cpu (N threads)", or the GL renderer string
     Format format = Format::Cube;   // format of the map as looked up (matcap: sphere)
     int envSize = 0;
-    int glossyLevels = 1;           // levels of the prefiltered chain (1 unless glossy)
+    int glossyLevels = 1;           // levels of the prefiltered chain (1 unless glossy or ggx)
+    std::vector<double> levelRoughness;  // ggx: the chain's roughness per level
+    double lod = 0;                 // glossy and ggx: the fractional level read
     bool analytic = false;          // the object is intersected analytically (sphere/torus, no displacement)
     std::size_t triangles = 0;      // triangles drawn or traced (the GPU's proxy for analytic objects)
     std::vector<std::string> notes; // conversions made (blend map, matcap, node grid)

@@ -20,6 +20,8 @@
 #include "envmap/layout.h"
 
 #include <algorithm>
+#include <cstdlib>
+#include <optional>
 #include <filesystem>
 
 namespace envmap {
@@ -367,6 +369,57 @@ WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string&
     io::commit(pending, &report);
     report.files.push_back(pending[0].name);
     return report;
+}
+
+std::vector<EnvMap> readCubeMipChain(const std::string& path, int threads) {
+    const std::string ext = extension(path);
+    if (ext == ".ktx2" || ext == ".dds")
+        throw Error(Error::Kind::Unsupported, quoted(path) + ": reading the mip levels of a KTX2 or DDS cube is not "
+                                                             "implemented (an OpenEXR chain is read)");
+    std::vector<Image> images;
+    std::vector<std::pair<std::string, std::string>> tags;
+    std::string error;
+    if (!io::readExrMipLevels(path, images, tags, threads, error))
+        throw Error(Error::Kind::Input, quoted(path) + ": not a mip-mapped OpenEXR cube: " + error);
+    auto tag = [&](const char* name) -> std::string {
+        for (const auto& [k, v] : tags)
+            if (k == name) return v;
+        return "";
+    };
+    if (tag("envmap:format") != "cube")
+        throw Error(Error::Kind::Input, quoted(path) + ": no envmap:format cube tag (a chain of writeCubeMipChain, "
+                                                       "envmap ibl --specular, is expected)");
+    const auto layout = parseMode<Layout>(tag("envmap:layout"));
+    const auto grid = parseMode<Grid>(tag("envmap:grid"));
+    if (!layout || !grid)
+        throw Error(Error::Kind::Input, quoted(path) + ": the envmap:layout '" + tag("envmap:layout") + "' or envmap:grid '" +
+                                            tag("envmap:grid") + "' tag is missing or unknown");
+    std::optional<Convention> convention = Convention::OpenGl;
+    if (const std::string c = tag("envmap:convention"); !c.empty()) convention = parseMode<Convention>(c);
+    if (!convention) throw Error(Error::Kind::Input, quoted(path) + ": unknown envmap:convention '" + tag("envmap:convention") + "'");
+    std::size_t count = images.size();
+    if (const std::string l = tag("envmap:levels"); !l.empty()) {
+        char* end = nullptr;
+        const long v = std::strtol(l.c_str(), &end, 10);
+        if (*end != '\0' || v < 1 || std::size_t(v) > images.size())
+            throw Error(Error::Kind::Input, quoted(path) + ": envmap:levels '" + l + "' for a file of " +
+                                                std::to_string(images.size()) + " levels");
+        count = std::size_t(v);
+    }
+    std::vector<EnvMap> levels;
+    for (std::size_t l = 0; l < count; ++l) {
+        try {
+            levels.push_back(unpackLayout(images[l].view(), Format::Cube, *layout, *grid));
+        } catch (const Error& e) {
+            if (l == 0) throw Error(Error::Kind::Input, quoted(path) + ": level 0: " + e.what());
+            break;  // OpenEXR's levels below the cube's own (envmap:levels absent)
+        }
+        levels.back().setConvention(*convention);
+        if (l > 0 && levels[l].size() != levels[0].size() >> l)
+            throw Error(Error::Kind::Input, quoted(path) + ": level " + std::to_string(l) + " has faces of " +
+                                                std::to_string(levels[l].size()) + ", not half the level above");
+    }
+    return levels;
 }
 
 WriteReport writeEnvMap(const EnvMap& map, const std::string& path, const WriteOptions& options) {

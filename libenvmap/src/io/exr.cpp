@@ -24,6 +24,7 @@
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
+#include <ImfTiledInputPart.h>
 #include <ImfTiledOutputFile.h>
 #include <Imath/half.h>
 
@@ -443,6 +444,58 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
         throw;  // from `allocate` (the header's own checks) or from the choice of part
     } catch (const std::bad_alloc&) {
         throw;  // the caller knows what the memory was for; the file is not to blame
+    } catch (const std::exception& e) {
+        error = e.what();
+        return false;
+    }
+}
+
+bool readExrMipLevels(const std::string& path, std::vector<Image>& levels,
+                      std::vector<std::pair<std::string, std::string>>& strings, int threads, std::string& error) {
+    try {
+        Imf::setGlobalThreadCount(poolSize(threads));
+        if (const std::string problem = headerSizesProblem(path); !problem.empty()) {
+            error = "a corrupt header: " + problem;
+            return false;
+        }
+        Imf::MultiPartInputFile file(path.c_str());
+        const Imf::Header& header = file.header(0);
+        if (!header.hasTileDescription() || header.tileDescription().mode != Imf::MIPMAP_LEVELS) {
+            error = "not a tiled file with mip levels (OpenEXR's MIPMAP_LEVELS)";
+            return false;
+        }
+        const Imf::ChannelList& cl = header.channels();
+        std::vector<std::string> names;
+        if (cl.findChannel("R") && cl.findChannel("G") && cl.findChannel("B")) names = {"R", "G", "B"};
+        else if (cl.findChannel("Y")) names = {"Y"};
+        else {
+            error = "neither R, G, B nor Y channels";
+            return false;
+        }
+        if (cl.findChannel("A")) names.push_back("A");
+        for (auto it = header.begin(); it != header.end(); ++it)
+            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+                strings.emplace_back(it.name(), s->value());
+        Imf::TiledInputPart part(file, 0);
+        const int n = int(names.size());
+        levels.clear();
+        for (int l = 0; l < part.numLevels(); ++l) {
+            const Imath::Box2i b = part.dataWindowForLevel(l);
+            const int w = b.max.x - b.min.x + 1, h = b.max.y - b.min.y + 1;
+            Image img(w, h, n);
+            Imf::FrameBuffer fb;
+            const std::size_t px = sizeof(float) * std::size_t(n), row = px * std::size_t(w);
+            char* base = reinterpret_cast<char*>(img.data()) - std::ptrdiff_t(b.min.x) * std::ptrdiff_t(px) -
+                         std::ptrdiff_t(b.min.y) * std::ptrdiff_t(row);
+            for (int c = 0; c < n; ++c)
+                fb.insert(names[std::size_t(c)], Imf::Slice(Imf::FLOAT, base + sizeof(float) * std::size_t(c), px, row));
+            part.setFrameBuffer(fb);
+            part.readTiles(0, part.numXTiles(l) - 1, 0, part.numYTiles(l) - 1, l);
+            levels.push_back(std::move(img));
+        }
+        return true;
+    } catch (const std::bad_alloc&) {
+        throw;
     } catch (const std::exception& e) {
         error = e.what();
         return false;

@@ -141,6 +141,13 @@ private:
         if (o.material == PreviewMaterial::Matcap) r = cam.toEye(r);
         const Vec3d r1 = ripple(r, h.uv, o.ripple, f.time, s_.blend ? f.blend : 1.0);
         const Vec3d r2 = s_.blend ? ripple(r, h.uv, o.ripple, f.time, 1.0 - f.blend) : r1;
+        if (o.material == PreviewMaterial::Ggx) {
+            // The split sum (Karis 2013): the prefiltered radiance, times F0 A + B with SplitSum.
+            const Vec3d l = s_.spec.lookup(r1, s_.lod);
+            if (o.brdf == PreviewBrdf::None) return l;
+            const Vec2d ab = dfgLookup(s_.dfg, cosTheta, o.roughness);
+            return (o.specularF0 * ab.x + Vec3d(ab.y)) * l;
+        }
         const Vec3d l = env(r1, r2, s_.lod, f.blend);
         if (o.material == PreviewMaterial::Fresnel) return schlick(o.baseColor, cosTheta) * l;
         return l;

@@ -48,8 +48,15 @@ private:
         if (o.width > maxTex || o.height > maxTex || s.env.levels.front().faceWidth() > maxTex)
             throw Error(Error::Kind::Unsupported, "preview --device gpu: the image or the map exceeds this GPU's texture limit of " +
                                                       std::to_string(maxTex));
-        env_ = upload(s.env, rim_);
-        if (s.blend) env2_ = upload(s.env2, rim2_);
+        env_ = upload(s.env, rim_, levelSize_);
+        if (s.blend) env2_ = upload(s.env2, rim2_, levelSize_);
+        const bool ggx = o.material == PreviewMaterial::Ggx, brdf = ggx && o.brdf == PreviewBrdf::SplitSum;
+        if (ggx) {
+            std::vector<Vec3d> rim;
+            std::vector<std::pair<int, int>> sizes;
+            spec_ = upload(s.spec, rim, sizes);
+        }
+        if (brdf) dfg_ = uploadDfg(s.dfg);
 
         const std::string format = std::to_string(int(s.format)), blend = s.blend ? "1" : "0";
         gpu::ProgramDesc sky;
@@ -63,7 +70,8 @@ private:
                        {"MATERIAL", std::to_string(int(o.material))},
                        {"MASK", o.mask ? "1" : "0"},
                        {"DISPLACE", o.displacement ? "1" : "0"},
-                       {"RIPPLE", o.ripple.enabled() ? "1" : "0"}};
+                       {"RIPPLE", o.ripple.enabled() ? "1" : "0"},
+                       {"BRDF", brdf ? "1" : "0"}};
         double compile = 0;
         if (o.skybox) {
             skyProg_ = ctx_.program(sky, &compile);
@@ -117,6 +125,8 @@ private:
     void release() {
         env_ = {};
         env2_ = {};
+        spec_ = {};
+        dfg_ = {};
         mask_ = {};
         displace_ = {};
         color_ = {};
@@ -177,6 +187,13 @@ public:
         g.ProgramUniform3f(p, loc(p, "uRipple"), float(o.ripple.amplitude), float(o.ripple.frequency), float(o.ripple.speed));
         g.ProgramUniform3f(p, loc(p, "uF0"), float(o.baseColor.x), float(o.baseColor.y), float(o.baseColor.z));
         g.ProgramUniform1f(p, loc(p, "uAmount"), float(o.displaceAmount));
+        if (spec_) {
+            g.ProgramUniform1i(p, loc(p, "uSpecLevels"), GLint(s_.spec.levels.size()));
+            g.ProgramUniform1f(p, loc(p, "uRoughness"), float(o.roughness));
+            g.ProgramUniform3f(p, loc(p, "uSpecF0"), float(o.specularF0.x), float(o.specularF0.y), float(o.specularF0.z));
+            g.BindTextureUnit(4, spec_.id());
+        }
+        if (dfg_) g.BindTextureUnit(5, dfg_.id());
         if (mask_) g.BindTextureUnit(2, mask_.id());
         if (displace_) g.BindTextureUnit(3, displace_.id());
         g.UseProgram(p);
@@ -202,7 +219,7 @@ public:
 private:
     static GLint loc(GLuint prog, const char* name) { return gpu::gl().GetUniformLocation(prog, name); }
 
-    gpu::Texture upload(const EnvChain& chain, std::vector<Vec3d>& rim) {
+    gpu::Texture upload(const EnvChain& chain, std::vector<Vec3d>& rim, std::vector<std::pair<int, int>>& levelSize) {
         const gpu::GlApi& g = gpu::gl();
         const EnvMap& base = chain.levels.front();
         const int levels = int(chain.levels.size()), faces = base.faceCount();
@@ -217,11 +234,11 @@ private:
             const float zero[4] = {0, 0, 0, 0};
             g.ClearTexImage(t.id(), 0, GL_RGBA, GL_FLOAT, zero);
         }
-        levelSize_.clear();
+        levelSize.clear();
         for (int k = 0; k < levels; ++k) {
             const EnvMap& m = chain.levels[std::size_t(k)];
             const EnvSampler& sm = *chain.samplers[std::size_t(k)];
-            levelSize_.push_back({m.faceWidth(), m.faceHeight()});
+            levelSize.push_back({m.faceWidth(), m.faceHeight()});
             // Every face texel as EnvSampler::fetch reads it (guard values outside a disk),
             // non-finite values as 0 (the sampler's repair), RGBA (grey maps replicated, as
             // EnvChain::lookup reads them).
@@ -263,6 +280,21 @@ private:
         return t;
     }
 
+    // The DFG table's A and B (channels 0 and 1), read by texelFetch in object.frag.
+    gpu::Texture uploadDfg(const Image& img) {
+        const gpu::GlApi& g = gpu::gl();
+        std::vector<float> v(img.pixelCount() * 2);
+        for (std::size_t i = 0; i < img.pixelCount(); ++i)
+            for (std::size_t k = 0; k < 2; ++k) v[i * 2 + k] = img.data()[i * std::size_t(img.channels()) + k];
+        gpu::Texture t = gpu::makeTexture(GL_TEXTURE_2D);
+        g.TextureStorage2D(t.id(), 1, GL_RG32F, img.width(), img.height());
+        g.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        g.TextureSubImage2D(t.id(), 0, 0, 0, img.width(), img.height(), GL_RG, GL_FLOAT, v.data());
+        g.TextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        g.TextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        return t;
+    }
+
     void bindEnv(const gpu::GlApi& g) {
         g.BindTextureUnit(0, env_.id());
         if (env2_) g.BindTextureUnit(1, env2_.id());
@@ -287,7 +319,7 @@ private:
     Scene& s_;
     gpu::Context& ctx_;
     GLuint skyProg_ = 0, objProg_ = 0;
-    gpu::Texture env_, env2_, mask_, displace_, color_;
+    gpu::Texture env_, env2_, spec_, dfg_, mask_, displace_, color_;
     std::vector<Vec3d> rim_, rim2_;
     std::vector<std::pair<int, int>> levelSize_;  // the same for both maps
     gpu::Renderbuffer depth_;

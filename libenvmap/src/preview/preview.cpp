@@ -4,6 +4,7 @@
 
 #include "envmap/convert.h"
 #include "envmap/error.h"
+#include "envmap/ibl.h"
 
 #include <algorithm>
 #include <chrono>
@@ -56,6 +57,13 @@ void validate(const PreviewOptions& o) {
     if (!(o.roughness >= 0.0 && o.roughness <= 1.0)) usage("the glossy roughness must lie in [0, 1]");
     for (int k = 0; k < 3; ++k)
         if (!(o.baseColor[k] >= 0.0 && o.baseColor[k] <= 1.0)) usage("the Fresnel base colour must lie in [0, 1]");
+    for (int k = 0; k < 3; ++k)
+        if (!(o.specularF0[k] >= 0.0 && o.specularF0[k] <= 1.0)) usage("the ggx F0 must lie in [0, 1]");
+    if (o.specularSize != 0 && (o.specularSize < 4 || o.specularSize > 4096 || (o.specularSize & (o.specularSize - 1)) != 0))
+        usage("the ggx chain's size must be a power of two in [4, 4096], got " + std::to_string(o.specularSize));
+    if (o.material != PreviewMaterial::Ggx && (o.specular || o.specularSize != 0 || o.brdf != PreviewBrdf::None))
+        usage("a specular chain, its size and the split-sum BRDF belong to the ggx material");
+    if (o.specular && o.specularSize != 0) usage("a given specular chain has its own size");
     if (!std::isfinite(o.displaceAmount)) usage("--amount must be finite");
     if (!std::isfinite(o.ripple.amplitude) || !std::isfinite(o.ripple.frequency) || !std::isfinite(o.ripple.speed))
         usage("--ripple values must be finite");
@@ -100,6 +108,50 @@ double lodForRoughness(double roughness, double texelAngle, int levels) {
     if (!(roughness > 0.0) || levels <= 1) return 0.0;
     const double lobe = roughness * kPi<double> / 2.0;
     return std::clamp(std::log2(lobe / texelAngle), 0.0, double(levels - 1));
+}
+
+double lodForLevelRoughness(const std::vector<double>& r, double roughness) {
+    if (r.size() < 2 || !(roughness > r.front())) return 0.0;
+    const std::size_t last = r.size() - 1;
+    if (roughness >= r[last]) return double(last);
+    std::size_t k = 0;
+    while (k + 1 < last && roughness >= r[k + 1]) ++k;
+    return double(k) + (roughness - r[k]) / (r[k + 1] - r[k]);
+}
+
+void buildSpecularChain(EnvChain& env, const SpecularChain& chain, int threads) {
+    auto usage = [](const std::string& m) { throw Error(Error::Kind::Usage, "preview: the specular chain " + m); };
+    if (chain.levels.empty()) usage("has no levels");
+    if (chain.info.size() != chain.levels.size()) usage("needs one roughness per level");
+    if (int(chain.levels.size()) > shared::PREVIEW_MAX_LEVELS)
+        usage("has " + std::to_string(chain.levels.size()) + " levels, at most " + std::to_string(shared::PREVIEW_MAX_LEVELS));
+    const int n0 = chain.levels.front().size();
+    for (std::size_t l = 0; l < chain.levels.size(); ++l) {
+        const EnvMap& m = chain.levels[l];
+        const double r = chain.info[l].roughness;
+        if (m.format() != Format::Cube || m.size() != n0 >> l || m.size() < 1)
+            usage("level " + std::to_string(l) + " is not a cube of face " + std::to_string(n0 >> l));
+        if (m.channels() != chain.levels.front().channels()) usage("levels differ in their channels");
+        if (!(r >= 0.0 && r <= 1.0)) usage("level " + std::to_string(l) + ": roughness " + std::to_string(r) + " is outside [0, 1]");
+        if (l > 0 && !(r > chain.info[l - 1].roughness))
+            usage("level " + std::to_string(l) + ": the roughness must increase from level to level");
+    }
+    env.levels.clear();
+    env.samplers.clear();
+    for (const EnvMap& m : chain.levels) {
+        if (m.grid() == Grid::Cell && m.convention() == Convention::OpenGl) {
+            env.levels.push_back(m);
+            continue;
+        }
+        ConvertOptions co;  // node-grid texels, or another convention's, brought into libenvmap's cell grid and frame
+        co.to = Format::Cube;
+        co.size = m.size();
+        co.grid = Grid::Cell;
+        co.threads = threads;
+        env.levels.push_back(convert(m, co));
+    }
+    for (const EnvMap& m : env.levels) env.samplers.push_back(std::make_unique<EnvSampler>(m, Filter::Bilinear, true));
+    env.texelAngle = nominalTexelAngle(Format::Cube, n0);
 }
 
 void buildChain(EnvChain& chain, const EnvMap& map, int levels, int threads) {
@@ -172,6 +224,35 @@ void prepare(Scene& s, const EnvMap& env, const PreviewOptions& o, PreviewDevice
     s.format = base->format();
     const int levels = o.material == PreviewMaterial::Glossy ? chainLevels(s.format, base->size()) : 1;
     buildChain(s.env, *base, levels, o.threads);
+    const bool ggx = o.material == PreviewMaterial::Ggx;
+    if (ggx && blend) throw Error(Error::Kind::Usage, "preview: the ggx material takes no --blend map");
+    if (ggx) {
+        std::shared_ptr<const SpecularChain> chain = o.specular;
+        if (!chain) {
+            SpecularOptions so;
+            int n = o.specularSize;
+            if (n == 0) {
+                const int cube = defaultSize(env.format(), env.size(), Format::Cube);
+                n = 8;
+                while (n < 128 && n * 2 <= cube) n *= 2;
+            }
+            so.size = n;
+            so.threads = o.threads;
+            chain = std::make_shared<const SpecularChain>(prefilterSpecular(env, so));
+            s.info.notes.push_back("ggx: the GGX chain was computed from the map (importance sampling, " +
+                                   std::to_string(so.samples) + " samples, face " + std::to_string(n) + ", " +
+                                   std::to_string(chain->levels.size()) + " levels)");
+        }
+        buildSpecularChain(s.spec, *chain, o.threads);
+        for (const SpecularLevel& l : chain->info) s.info.levelRoughness.push_back(l.roughness);
+        if (o.brdf == PreviewBrdf::SplitSum) {
+            DfgOptions dopt;
+            dopt.size = 64;
+            dopt.samples = 512;
+            dopt.threads = o.threads;
+            s.dfg = dfgTable(dopt);
+        }
+    }
     if (blend) {
         if (blend->empty()) throw Error(Error::Kind::Usage, "preview: the --blend map is empty");
         s.blend = true;
@@ -186,8 +267,11 @@ void prepare(Scene& s, const EnvMap& env, const PreviewOptions& o, PreviewDevice
     }
     s.info.format = s.format;
     s.info.envSize = base->size();
-    s.info.glossyLevels = levels;
-    s.lod = o.material == PreviewMaterial::Glossy ? lodForRoughness(o.roughness, s.env.texelAngle, levels) : 0.0;
+    s.info.glossyLevels = ggx ? int(s.spec.levels.size()) : levels;
+    s.lod = o.material == PreviewMaterial::Glossy ? lodForRoughness(o.roughness, s.env.texelAngle, levels)
+            : ggx                                 ? lodForLevelRoughness(s.info.levelRoughness, o.roughness)
+                                                  : 0.0;
+    s.info.lod = s.lod;
 
     // Geometry.
     const bool displaced = o.displacement != nullptr;

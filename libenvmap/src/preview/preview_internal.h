@@ -82,6 +82,25 @@ void buildChain(EnvChain& chain, const EnvMap& map, int levels, int threads);
 int chainLevels(Format f, int size);
 double nominalTexelAngle(Format f, int size);
 double lodForRoughness(double roughness, double texelAngle, int levels);
+// The Ggx material's level: l0 + (r - r_l0) / (r_l1 - r_l0) between the two levels whose
+// roughness brackets r (`levelRoughness` increasing), clamped to the first and the last.
+double lodForLevelRoughness(const std::vector<double>& levelRoughness, double roughness);
+// The Ggx chain as the renderers read it: `chain`'s levels on the cell grid in libenvmap's
+// frame (bilinear conversion otherwise). Error(Usage) unless they are cubes of halving faces
+// with increasing roughness in [0, 1], one per level, at most PREVIEW_MAX_LEVELS.
+void buildSpecularChain(EnvChain& env, const SpecularChain& chain, int threads);
+// Bilinear lookup of channels 0 and 1 (A, B) of the DFG table (dfgTable, ibl.h) at
+// x = n.v, y = perceptual roughness, texel centres at (i + 1/2) / size, clamped to the edge
+// texels (the GLSL in object.frag mirrors it with float weights).
+inline Vec2d dfgLookup(const Image& t, double nv, double roughness) {
+    const int w = t.width(), h = t.height();
+    const double x = std::clamp(nv, 0.0, 1.0) * w - 0.5, y = std::clamp(roughness, 0.0, 1.0) * h - 0.5;
+    const double fx0 = std::floor(x), fy0 = std::floor(y), fx = x - fx0, fy = y - fy0;
+    const int x0 = std::clamp(int(fx0), 0, w - 1), x1 = std::clamp(int(fx0) + 1, 0, w - 1);
+    const int y0 = std::clamp(int(fy0), 0, h - 1), y1 = std::clamp(int(fy0) + 1, 0, h - 1);
+    auto at = [&](int i, int j) { return Vec2d(t.at(i, j)[0], t.at(i, j)[1]); };
+    return (1.0 - fy) * ((1.0 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1.0 - fx) * at(x0, y1) + fx * at(x1, y1));
+}
 
 // Reflection, Fresnel, ripple: the shading shared by both renderers.
 inline Vec3d reflectDir(const Vec3d& d, const Vec3d& n) { return d - 2.0 * glm::dot(d, n) * n; }
@@ -115,7 +134,9 @@ struct Scene {
     Analytic analytic = Analytic::None;
     Mesh mesh;     // the object (None), or the GPU's proxy (Sphere, Torus); displaced already for the CPU
     Mesh gpuMesh;  // what the GPU draws: undisplaced (its vertex shader displaces) or the proxy
-    double lod = 0;  // glossy level
+    double lod = 0;  // glossy level, or the ggx chain's
+    EnvChain spec;   // ggx: the GGX chain (cubes), empty otherwise
+    Image dfg;       // ggx with PreviewBrdf::SplitSum: the DFG table (A, B, A + B)
     PreviewInfo info;
 };
 
