@@ -742,3 +742,43 @@ TEST(Ibl, SpecularChainWritesAMipMappedOpenExrCube) {
     EXPECT_EQ(back.grid(), Grid::Cell);
     EXPECT_EQ(back.storage().pixels(), chain.levels[0].storage().pixels());
 }
+
+TEST(Ibl, CubeMipChainReadsBackTheLevelsWritten) {
+    const SpecularChain chain = chainForFiles();
+    test::TempDir dir;
+    writeCubeMipChain(chain.levels, dir / "s.exr");
+    // envmap:levels (3) of OpenEXR's 7, bit for bit, in libenvmap's convention.
+    const std::vector<EnvMap> back = readCubeMipChain(dir / "s.exr");
+    ASSERT_EQ(back.size(), chain.levels.size());
+    for (std::size_t l = 0; l < back.size(); ++l) {
+        EXPECT_EQ(back[l].format(), Format::Cube);
+        EXPECT_EQ(back[l].grid(), Grid::Cell);
+        EXPECT_EQ(back[l].size(), chain.levels[l].size()) << l;
+        EXPECT_EQ(back[l].convention(), Convention::OpenGl);
+        EXPECT_EQ(back[l].storage().pixels(), chain.levels[l].storage().pixels()) << l;
+    }
+    // A chain stored in another convention comes back tagged with it, its texels as stored.
+    std::vector<EnvMap> stored;
+    for (const EnvMap& m : chain.levels) stored.push_back(inConvention(m, Convention::Direct3d));
+    writeCubeMipChain(stored, dir / "d.exr");
+    const std::vector<EnvMap> d3d = readCubeMipChain(dir / "d.exr");
+    ASSERT_EQ(d3d.size(), stored.size());
+    EXPECT_EQ(d3d[1].convention(), Convention::Direct3d);
+    EXPECT_EQ(d3d[1].storage().pixels(), stored[1].storage().pixels());
+    // A file that is not a mip-mapped cube is an input error; KTX2 chains are not read yet.
+    writeEnvMap(chain.levels[0], dir / "flat.exr");
+    try {
+        readCubeMipChain(dir / "flat.exr");
+        ADD_FAILURE() << "a scanline file was read as a chain";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Input);
+        EXPECT_NE(std::string(e.what()).find("MIPMAP_LEVELS"), std::string::npos) << e.what();
+    }
+    writeCubeMipChain(chain.levels, dir / "s.ktx2");
+    try {
+        readCubeMipChain(dir / "s.ktx2");
+        ADD_FAILURE() << "a KTX2 chain was read";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Unsupported);
+    }
+}

@@ -654,16 +654,26 @@ TEST(PreviewCpu, GgxChainReadFromAFileEqualsTheChainComputedInProcess) {
     writeCubeMipChain(chain.levels, path);  // float texels (WriteOptions::half is false)
     auto read = std::make_shared<SpecularChain>();
     read->levels = readCubeMipChain(path);
-    std::filesystem::remove(path);
     ASSERT_EQ(read->levels.size(), chain.levels.size());
     read->info = chain.info;  // the roughness of each level, r_l = l / (L - 1)
+    // The chain stored in Direct3D's convention (envmap ibl --convention direct3d) is brought
+    // back into libenvmap's frame.
+    std::vector<EnvMap> stored;
+    for (const EnvMap& m : chain.levels) stored.push_back(inConvention(m, Convention::Direct3d));
+    writeCubeMipChain(stored, path);
+    auto d3d = std::make_shared<SpecularChain>();
+    d3d->levels = readCubeMipChain(path);
+    d3d->info = chain.info;
+    std::filesystem::remove(path);
     for (double rough : {0.0, 0.3, 0.75}) {
         PreviewOptions computed = ggxOptions(rough);
         computed.specularSize = 16;
         PreviewOptions given = ggxOptions(rough);
         given.specular = read;
-        EXPECT_EQ(maxDiff(renderPreview(env, computed, PreviewDevice::Cpu), renderPreview(env, given, PreviewDevice::Cpu)), 0.0)
-            << rough;
+        const Image want = renderPreview(env, computed, PreviewDevice::Cpu);
+        EXPECT_EQ(maxDiff(want, renderPreview(env, given, PreviewDevice::Cpu)), 0.0) << rough;
+        given.specular = d3d;
+        EXPECT_EQ(maxDiff(want, renderPreview(env, given, PreviewDevice::Cpu)), 0.0) << rough << " direct3d";
     }
 }
 
