@@ -743,7 +743,8 @@ textures=False uses material factors only (--no-textures). progress as in conver
 
 Returns linear RGB, float32 (height, width, 3), with the exposure (stops) applied and no tone
 curve (what the CLI writes to .exr). size: N or (width, height). object: sphere, torus, teapot
-or a mesh file. material: mirror, fresnel (base_color is F0), glossy (roughness) or matcap.
+or a mesh file. material: mirror, fresnel (base_color is F0), glossy (roughness), matcap or ggx (roughness;
+the GGX chain computed from the map, the radiance alone).
 camera=(yaw, pitch, distance) in degrees and object radii; fov vertical, degrees. device: gpu,
 cpu or auto (gpu if a context can be made). skybox=False: black behind the object.)");
 
