@@ -239,9 +239,6 @@ void prepare(Scene& s, const EnvMap& env, const PreviewOptions& o, PreviewDevice
             so.size = n;
             so.threads = o.threads;
             chain = std::make_shared<const SpecularChain>(prefilterSpecular(env, so));
-            s.info.notes.push_back("ggx: the GGX chain was computed from the map (importance sampling, " +
-                                   std::to_string(so.samples) + " samples, face " + std::to_string(n) + ", " +
-                                   std::to_string(chain->levels.size()) + " levels)");
         }
         buildSpecularChain(s.spec, *chain, o.threads);
         for (const SpecularLevel& l : chain->info) s.info.levelRoughness.push_back(l.roughness);
