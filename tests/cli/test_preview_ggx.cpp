@@ -76,6 +76,21 @@ TEST(CliPreviewGgx, ChainWrittenByIblGivesThePictureOfTheChainComputedInProcess)
                         dir);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(maxDiff(readImage(dir / "list.exr"), read), 0.0);
+
+    // The chain as KTX2 (ibl's default there: half floats) and DDS (float): the same picture
+    // within half's rounding, and bit for bit.
+    r = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "s.ktx2") + " --size 16 --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = test::runEnvmap("ibl " + q(in) + " --specular " + q(dir / "s.dds") + " --size 16 --pixel-type float --quiet", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = test::runEnvmap(base + q(dir / "ktx2.exr") + opts + " --specular " + q(dir / "s.ktx2"), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const double half = maxDiff(readImage(dir / "ktx2.exr"), read);
+    EXPECT_GT(half, 0.0);
+    EXPECT_LT(half, 2e-3 * 30);  // relative 2^-11 of values up to the lobe's peak 30
+    r = test::runEnvmap(base + q(dir / "dds.exr") + opts + " --specular " + q(dir / "s.dds"), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(maxDiff(readImage(dir / "dds.exr"), read), 0.0);
 }
 
 TEST(CliPreviewGgx, UsageErrors) {
@@ -96,6 +111,7 @@ TEST(CliPreviewGgx, UsageErrors) {
                           Case{"--material ggx --specular " + q(dir / "s.exr") + " --specular-size 16", "--specular-size"},
                           Case{"--material ggx --specular-size 12", "power of two"},
                           Case{"--material ggx --specular " + q(in), "not a mip-mapped OpenEXR cube"},
+                          Case{"--material ggx --specular " + q(dir / "none.ktx2"), "none.ktx2"},
                           Case{"--material ggx --brdf lambert", "--brdf"}}) {
         const auto r = test::runEnvmap(base + c.args, dir);
         EXPECT_NE(r.code, 0) << c.args;

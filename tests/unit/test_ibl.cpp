@@ -765,7 +765,7 @@ TEST(Ibl, CubeMipChainReadsBackTheLevelsWritten) {
     ASSERT_EQ(d3d.size(), stored.size());
     EXPECT_EQ(d3d[1].convention(), Convention::Direct3d);
     EXPECT_EQ(d3d[1].storage().pixels(), stored[1].storage().pixels());
-    // A file that is not a mip-mapped cube is an input error; KTX2 chains are not read yet.
+    // A file that is not a mip-mapped cube is an input error.
     writeEnvMap(chain.levels[0], dir / "flat.exr");
     try {
         readCubeMipChain(dir / "flat.exr");
@@ -774,11 +774,28 @@ TEST(Ibl, CubeMipChainReadsBackTheLevelsWritten) {
         EXPECT_EQ(e.kind(), Error::Kind::Input);
         EXPECT_NE(std::string(e.what()).find("MIPMAP_LEVELS"), std::string::npos) << e.what();
     }
-    writeCubeMipChain(chain.levels, dir / "s.ktx2");
-    try {
-        readCubeMipChain(dir / "s.ktx2");
-        ADD_FAILURE() << "a KTX2 chain was read";
-    } catch (const Error& e) {
-        EXPECT_EQ(e.kind(), Error::Kind::Unsupported);
+    // KTX2 and DDS chains, float: their levels bit for bit; half: within half's rounding.
+    WriteOptions f;  // float
+    for (const char* name : {"s.ktx2", "s.dds"}) {
+        writeCubeMipChain(chain.levels, dir / name, f);
+        const std::vector<EnvMap> c = readCubeMipChain(dir / name);
+        ASSERT_EQ(c.size(), chain.levels.size()) << name;
+        for (std::size_t l = 0; l < c.size(); ++l) {
+            EXPECT_EQ(c[l].size(), chain.levels[l].size()) << name << " " << l;
+            EXPECT_EQ(c[l].storage().pixels(), chain.levels[l].storage().pixels()) << name << " " << l;
+        }
     }
+    WriteOptions half;
+    half.half = true;
+    writeCubeMipChain(chain.levels, dir / "h.ktx2", half);
+    const std::vector<EnvMap> h = readCubeMipChain(dir / "h.ktx2");
+    ASSERT_EQ(h.size(), chain.levels.size());
+    double worst = 0;
+    for (std::size_t l = 0; l < h.size(); ++l)
+        for (std::size_t i = 0; i < h[l].storage().pixels().size(); ++i) {
+            const double a = h[l].storage().pixels()[i], b = chain.levels[l].storage().pixels()[i];
+            worst = std::max(worst, std::abs(a - b) / std::max(std::abs(b), 1e-3));
+        }
+    EXPECT_GT(worst, 0.0);
+    EXPECT_LT(worst, 1.0 / 1024);  // half: 11 significant bits
 }

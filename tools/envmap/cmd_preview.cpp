@@ -30,8 +30,8 @@ std::vector<OptionSpec> spec() {
         {"material", true, "mirror (default) | fresnel[:R,G,B] (Schlick, F0; default 0.04) | glossy[:ROUGHNESS] "
                            "(default 0.3) | matcap (sphere map as view-space lighting) | ggx[:ROUGHNESS] (a GGX "
                            "split-sum chain read at the roughness, default 0.3)", "M"},
-        {"specular", true, "ggx: the prefiltered chain: a mip-mapped OpenEXR cube written by envmap ibl --specular, or its "
-                           "levels as cube files, comma-separated (default: computed from ENV)", "FILE[,..]"},
+        {"specular", true, "ggx: the prefiltered chain: a mip-mapped cube written by envmap ibl --specular (.exr, .ktx2, "
+                           ".dds), or its levels as cube files, comma-separated (default: computed from ENV)", "FILE[,..]"},
         {"specular-roughness", true, "ggx --specular: the roughness of each level: linear (r = l / (L - 1), envmap ibl's "
                                      "default) | filament (cmgen's r = 1 - sqrt(1 - l / (L - 1))) | r0,r1,.. (default linear)", "R"},
         {"specular-size", true, "ggx: face size of the chain computed from ENV, a power of two (default: ENV's cube "

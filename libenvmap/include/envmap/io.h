@@ -219,8 +219,9 @@ ENVMAP_API std::vector<EnvMap> cubeMipPyramid(const EnvMap& cube, int levels = 0
 // Reads back what writeCubeMipChain writes to OpenEXR: the envmap:levels levels of a tiled
 // MIPMAP_LEVELS file tagged envmap:format cube, each unpacked by its envmap:layout and
 // envmap:grid tags, in the convention of its envmap:convention tag (libenvmap's without one).
-// Without envmap:levels, every level whose faces the layout can hold. Error(Input) for other
-// files; Error(Unsupported) for .ktx2 and .dds (their mip levels are not read yet).
+// Without envmap:levels, every level whose faces the layout can hold. A KTX2 or DDS cube map
+// (by its magic number) gives its mip levels, RGB, in libenvmap's convention (what those
+// containers store). Error(Input) for other files.
 ENVMAP_API std::vector<EnvMap> readCubeMipChain(const std::string& path, int threads = 0);
 
 ENVMAP_API WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string& path,

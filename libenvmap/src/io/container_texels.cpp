@@ -156,7 +156,7 @@ bool readContainerRows(std::istream& in, ContainerTexel type, std::uint32_t widt
         for (std::uint32_t y = 0; y < height; ++y) {
             in.seekg(std::streamoff(rowOffset(f, y)));
             if (!in.read(reinterpret_cast<char*>(row.data()), std::streamsize(row.size()))) {
-                error = "the file ends inside level 0";
+                error = "the file ends inside the level";
                 return false;
             }
             const std::uint32_t outY = f * height + (flipRows ? height - 1 - y : y);

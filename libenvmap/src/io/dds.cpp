@@ -95,12 +95,13 @@ std::vector<unsigned char> encodeDds(const std::vector<CubeLevel>& chain, int n,
 // ---------------------------------------------------------------------------------------------
 // Reading: the DX10 header's float formats above, or the legacy FourCCs 113 and 116
 // (D3DFMT_A16B16G16R16F, D3DFMT_A32B32G32R32F: the same texels); level 0 of the first array
-// element. Mip levels follow dwMipMapCount (0 read as 1, as Microsoft's DDSTextureLoader does).
+// element (or the level asked for). Mip levels follow dwMipMapCount (0 read as 1, as Microsoft's
+// DDSTextureLoader does).
 
 bool isDds(const Magic& magic) { return magic.size >= 4 && le32(magic.bytes) == 0x20534444u; }  // "DDS "
 
 bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
-             std::string& error, bool& handled) {
+             std::string& error, bool& handled, std::uint32_t level, std::uint32_t* levelCount) {
     opened = false;
     handled = true;
     std::ifstream in(path, std::ios::binary);
@@ -171,7 +172,16 @@ bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate
         return false;
     }
 
-    containerHeader(header, "dds", width, height, faces, *type);
+    if (levelCount) *levelCount = mips;
+    if (level >= mips) {
+        error = "no level " + std::to_string(level) + " (dwMipMapCount " + std::to_string(mips) + ")";
+        return false;
+    }
+    std::uint64_t levelStart = 0;  // within a face's chain
+    for (std::uint32_t l = 0; l < level; ++l)
+        levelStart += std::uint64_t(std::max(width >> l, 1u)) * std::max(height >> l, 1u) * texel;
+    const std::uint32_t w = std::max(width >> level, 1u), hl = std::max(height >> level, 1u);
+    containerHeader(header, "dds", w, hl, faces, *type);
     if (arraySize > 1)
         header.notes.push_back("an array of " + std::to_string(arraySize) + (cube ? " cube maps" : " textures") +
                                ": the first read");
@@ -179,8 +189,9 @@ bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate
     float* out = allocate(header, channels);
     if (!out) return true;
     return readContainerRows(
-        in, *type, width, height, faces, channels, out,
-        [&](std::uint32_t f, std::uint32_t y) { return dataStart + f * chain + std::uint64_t(y) * width * texel; }, false,
+        in, *type, w, hl, faces, channels, out,
+        [&](std::uint32_t f, std::uint32_t y) { return dataStart + f * chain + levelStart + std::uint64_t(y) * w * texel; },
+        false,
         error);
 }
 

@@ -371,11 +371,40 @@ WriteReport writeCubeMipChain(std::span<const EnvMap> levels, const std::string&
     return report;
 }
 
+namespace {
+
+// The levels of a KTX2 or DDS cube map, RGB, as stored (io/ktx2.cpp, io/dds.cpp).
+std::vector<EnvMap> readContainerChain(const std::string& path, bool ktx2) {
+    std::vector<EnvMap> levels;
+    std::uint32_t count = 1;
+    for (std::uint32_t l = 0; l < count; ++l) {
+        oiio::Header h;
+        bool opened = false, handled = true;
+        std::string error;
+        Image img;
+        const oiio::Allocate allocate = [&](const oiio::Header& header, int& channels) -> float* {
+            if (header.get("envmap:format") != "cube")
+                throw Error(Error::Kind::Input, quoted(path) + ": a 2D texture, not a cube map with mip levels");
+            channels = 3;
+            img = Image(header.width, header.height, 3);
+            return img.data();
+        };
+        const bool ok = ktx2 ? io::readKtx2(path, h, allocate, opened, error, l, &count)
+                             : io::readDds(path, h, allocate, opened, error, handled, l, &count);
+        if (!ok)
+            throw Error(Error::Kind::Input, quoted(path) + ": mip level " + std::to_string(l) + " of this " +
+                                                (ktx2 ? "KTX2" : "DDS") + " file cannot be read (" +
+                                                (handled ? error : "a texel format libenvmap does not read") + ")");
+        levels.push_back(unpackLayout(img.view(), Format::Cube, Layout::VStrip, Grid::Cell));
+    }
+    return levels;
+}
+
+}  // namespace
+
 std::vector<EnvMap> readCubeMipChain(const std::string& path, int threads) {
-    const std::string ext = extension(path);
-    if (ext == ".ktx2" || ext == ".dds")
-        throw Error(Error::Kind::Unsupported, quoted(path) + ": reading the mip levels of a KTX2 or DDS cube is not "
-                                                             "implemented (an OpenEXR chain is read)");
+    const io::Magic magic = io::readMagic(path);
+    if (io::isKtx2(magic) || io::isDds(magic)) return readContainerChain(path, io::isKtx2(magic));
     std::vector<Image> images;
     std::vector<std::pair<std::string, std::string>> tags;
     std::string error;

@@ -157,7 +157,7 @@ private:
 // RGBA floats from a stored texel (alpha 1 where the type has none).
 void decodeTexel(ContainerTexel type, const unsigned char* in, float* rgba);
 
-// What the two readers share: the header of the image they make, and level 0 read row by row
+// What the two readers share: the header of the image they make, and one level read row by row
 // (row y of face f at rowOffset(f, y) in the file, stored as image row f * height + y, or
 // f * height + height - 1 - y with `flipRows`), decoded to the first `channels` of RGBA.
 void containerHeader(oiio::Header& header, const char* fileFormat, std::uint32_t width, std::uint32_t height,
@@ -170,13 +170,15 @@ bool readContainerRows(std::istream& in, ContainerTexel type, std::uint32_t widt
 // vertical strip (+X .. -Z, each face as stored) with the tags envmap:format cube, layout
 // vstrip, grid cell, or a 2D texture as its image. They follow oiio::Api::read. readDds returns
 // false with `handled` false for a DDS whose texel format is not one of those above (block
-// compressed and 8-bit ones), for the OpenImageIO module to read.
+// compressed and 8-bit ones), for the OpenImageIO module to read. `level` reads that mip level
+// instead (faces max(1, size >> level); readCubeMipChain), and `levelCount`, when given,
+// receives the file's number of levels once the header is read.
 bool isKtx2(const Magic& magic);
 bool isDds(const Magic& magic);
 bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
-              std::string& error);
+              std::string& error, std::uint32_t level = 0, std::uint32_t* levelCount = nullptr);
 bool readDds(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
-             std::string& error, bool& handled);
+             std::string& error, bool& handled, std::uint32_t level = 0, std::uint32_t* levelCount = nullptr);
 
 // The DDS file (DX10 header) of a cube map's levels (io/dds.cpp): `chain[0]` has n0 x n0 faces;
 // `hasAlpha`: the map had an alpha channel (a packed format leaves it out, and says so).

@@ -202,12 +202,12 @@ std::vector<unsigned char> encodeKtx2(const std::vector<CubeLevel>& chain, int n
 
 // ---------------------------------------------------------------------------------------------
 // Reading: uncompressed (supercompressionScheme 0) 2D textures and cube maps of the float
-// formats above and the RGB half and float ones, level 0 of layer 0.
+// formats above and the RGB half and float ones, level 0 (or the level asked for) of layer 0.
 
 bool isKtx2(const Magic& magic) { return magic.size >= 12 && std::memcmp(magic.bytes, kIdentifier, 12) == 0; }
 
 bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocate& allocate, bool& opened,
-              std::string& error) {
+              std::string& error, std::uint32_t level, std::uint32_t* levelCount) {
     opened = false;
     std::ifstream in(path, std::ios::binary);
     in.seekg(0, std::ios::end);
@@ -251,15 +251,21 @@ bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocat
         error = "levelCount " + std::to_string(levels) + " does not fit the file; it is truncated or corrupt";
         return false;
     }
+    if (levelCount) *levelCount = levels;
+    if (level >= levels) {
+        error = "no level " + std::to_string(level) + " (levelCount " + std::to_string(levels) + ")";
+        return false;
+    }
+    const std::uint32_t w = std::max(width >> level, 1u), hl = std::max(height >> level, 1u);
     unsigned char entry[24];
-    in.seekg(80);
+    in.seekg(80 + std::streamoff(level) * 24);
     in.read(reinterpret_cast<char*>(entry), 24);
     const std::uint64_t offset = le64(entry), length = le64(entry + 8);
     const std::uint64_t texel = std::uint64_t(texelBytes(*type));
-    const std::uint64_t faceBytes = std::uint64_t(width) * height * texel;
+    const std::uint64_t faceBytes = std::uint64_t(w) * hl * texel;
     const std::uint64_t layerCount = std::max(layers, 1u);
     if (offset > fileSize || length > fileSize - offset || length != faceBytes * faces * layerCount) {
-        error = "level 0 holds " + std::to_string(length) + " bytes at offset " + std::to_string(offset) + " of " +
+        error = "level " + std::to_string(level) + " holds " + std::to_string(length) + " bytes at offset " + std::to_string(offset) + " of " +
                 std::to_string(fileSize) + "; expected " + std::to_string(faceBytes * faces * layerCount) +
                 " bytes within the file; it is truncated or corrupt";
         return false;
@@ -282,7 +288,7 @@ bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocat
             }
     }
 
-    containerHeader(header, "ktx2", width, height, faces, *type);
+    containerHeader(header, "ktx2", w, hl, faces, *type);
     if (faces == 6 && rowsUp)
         header.notes.push_back("KTXorientation says rows go up; cube faces are read as stored (KTX and Vulkan's face table)");
     if (layers > 1) header.notes.push_back("an array of " + std::to_string(layers) + " layers: layer 0 read");
@@ -290,8 +296,8 @@ bool readKtx2(const std::string& path, oiio::Header& header, const oiio::Allocat
     float* out = allocate(header, channels);
     if (!out) return true;
     return readContainerRows(
-        in, *type, width, height, faces, channels, out,
-        [&](std::uint32_t f, std::uint32_t y) { return offset + (std::uint64_t(f) * height + y) * width * texel; },
+        in, *type, w, hl, faces, channels, out,
+        [&](std::uint32_t f, std::uint32_t y) { return offset + (std::uint64_t(f) * hl + y) * w * texel; },
         faces == 1 && rowsUp, error);
 }
 
