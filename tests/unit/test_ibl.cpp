@@ -698,3 +698,60 @@ TEST(Ibl, SpecularChainWritesAMipMappedOpenExrCube) {
     EXPECT_EQ(back.grid(), Grid::Cell);
     EXPECT_EQ(back.storage().pixels(), chain.levels[0].storage().pixels());
 }
+
+TEST(Ibl, CubeMipChainReadsBackTheLevelsWritten) {
+    const SpecularChain chain = chainForFiles();
+    test::TempDir dir;
+    writeCubeMipChain(chain.levels, dir / "s.exr");
+    // envmap:levels (3) of OpenEXR's 7, bit for bit, in libenvmap's convention.
+    const std::vector<EnvMap> back = readCubeMipChain(dir / "s.exr");
+    ASSERT_EQ(back.size(), chain.levels.size());
+    for (std::size_t l = 0; l < back.size(); ++l) {
+        EXPECT_EQ(back[l].format(), Format::Cube);
+        EXPECT_EQ(back[l].grid(), Grid::Cell);
+        EXPECT_EQ(back[l].size(), chain.levels[l].size()) << l;
+        EXPECT_EQ(back[l].convention(), Convention::OpenGl);
+        EXPECT_EQ(back[l].storage().pixels(), chain.levels[l].storage().pixels()) << l;
+    }
+    // A chain stored in another convention comes back tagged with it, its texels as stored.
+    std::vector<EnvMap> stored;
+    for (const EnvMap& m : chain.levels) stored.push_back(inConvention(m, Convention::Direct3d));
+    writeCubeMipChain(stored, dir / "d.exr");
+    const std::vector<EnvMap> d3d = readCubeMipChain(dir / "d.exr");
+    ASSERT_EQ(d3d.size(), stored.size());
+    EXPECT_EQ(d3d[1].convention(), Convention::Direct3d);
+    EXPECT_EQ(d3d[1].storage().pixels(), stored[1].storage().pixels());
+    // A file that is not a mip-mapped cube is an input error.
+    writeEnvMap(chain.levels[0], dir / "flat.exr");
+    try {
+        readCubeMipChain(dir / "flat.exr");
+        ADD_FAILURE() << "a scanline file was read as a chain";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), Error::Kind::Input);
+        EXPECT_NE(std::string(e.what()).find("MIPMAP_LEVELS"), std::string::npos) << e.what();
+    }
+    // KTX2 and DDS chains, float: their levels bit for bit; half: within half's rounding.
+    WriteOptions f;  // float
+    for (const char* name : {"s.ktx2", "s.dds"}) {
+        writeCubeMipChain(chain.levels, dir / name, f);
+        const std::vector<EnvMap> c = readCubeMipChain(dir / name);
+        ASSERT_EQ(c.size(), chain.levels.size()) << name;
+        for (std::size_t l = 0; l < c.size(); ++l) {
+            EXPECT_EQ(c[l].size(), chain.levels[l].size()) << name << " " << l;
+            EXPECT_EQ(c[l].storage().pixels(), chain.levels[l].storage().pixels()) << name << " " << l;
+        }
+    }
+    WriteOptions half;
+    half.half = true;
+    writeCubeMipChain(chain.levels, dir / "h.ktx2", half);
+    const std::vector<EnvMap> h = readCubeMipChain(dir / "h.ktx2");
+    ASSERT_EQ(h.size(), chain.levels.size());
+    double worst = 0;
+    for (std::size_t l = 0; l < h.size(); ++l)
+        for (std::size_t i = 0; i < h[l].storage().pixels().size(); ++i) {
+            const double a = h[l].storage().pixels()[i], b = chain.levels[l].storage().pixels()[i];
+            worst = std::max(worst, std::abs(a - b) / std::max(std::abs(b), 1e-3));
+        }
+    EXPECT_GT(worst, 0.0);
+    EXPECT_LT(worst, 1.0 / 1024);  // half: 11 significant bits
+}
