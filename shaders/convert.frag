@@ -3,8 +3,8 @@
 //
 // Variant defines: FORMAT_IN, GRID_IN, FILTER (see sampler.glsl; FILTER_AREA: the area
 // filter over bilinear lookups), FORMAT_OUT, GRID_OUT, OUTSIDE_ZERO (1: output texels
-// outside a disk format's domain are zero). The area filter's AREA_OVERSAMPLE, AREA_MAX and
-// AREA_RIM_MIN come from libenvmap/src/shared_constants.h (generated/constants.glsl).
+// outside a disk format's domain are zero). The area filter's AREA_OVERSAMPLE, AREA_MAX,
+// AREA_POLE and AREA_RIM_MIN come from libenvmap/src/shared_constants.h (generated/constants.glsl).
 #define FILTER_AREA 3
 #include "sampler.glsl"
 #include "mapping/jacobian.glsl"
@@ -31,31 +31,79 @@ vec3 areaDirection(float u, float v) {
     return d;
 }
 
-// areaTexel in convert.cpp, step for step: the same k, the same midpoint sub-samples and
-// weights. Sums in float (the CPU's are double).
+// countFor in convert/area.cpp: ceil(ratio) within [1, AREA_MAX], clamped before the
+// conversion to int (the ratio is ~1e13 at a lat-long pole or the sphere rim; NaN: the cap).
+int areaCount(float ratio) { return ratio < float(AREA_MAX) ? max(1, int(ceil(ratio))) : AREA_MAX; }
+
+#define AREA_SEVERAL_FACES (FORMAT_IN == FORMAT_CUBE || FORMAT_IN == FORMAT_EAC || FORMAT_IN == FORMAT_PARABOLOID)
+
+// SourcePoint in convert/area.cpp: a footprint point's direction, its place in the source and
+// (sources of several faces) the source's densest texels per radian there.
+struct SourcePoint {
+    vec3 d;
+    FaceUV p;
+    float density;
+};
+
+// sourceChord in convert/area.cpp: the chord between two source points in source texels
+// (one-face sources: texel coordinates, a lat-long's columns wrapped and a pole taking the
+// other point's column, an octahedral map's images across its edges and corners; several
+// faces: the angle times the denser end's density).
+float sourceChord(SourcePoint a, SourcePoint b) {
+#if AREA_SEVERAL_FACES
+    return atan(length(cross(a.d, b.d)), dot(a.d, b.d)) * max(a.density, b.density);
+#else
+    vec2 s = GRID_IN == GRID_CELL ? vec2(uSourceSize) : max(vec2(uSourceSize - 1), vec2(1.0));
+    float du = b.p.u - a.p.u, dv = b.p.v - a.p.v;
+#if FORMAT_IN == FORMAT_LATLONG
+    if (min(a.p.v, b.p.v) <= AREA_POLE || max(a.p.v, b.p.v) >= 1.0 - AREA_POLE) du = 0.0;
+    du -= floor(du + 0.5);
+#endif
+    float len = length(vec2(du, dv) * s);
+#if FORMAT_IN == FORMAT_OCTAHEDRAL || FORMAT_IN == FORMAT_OCTAHEDRAL_EQUAL_AREA
+    float u = b.p.u, v = b.p.v;
+    vec2 image[8] = vec2[8](vec2(-u, 1.0 - v), vec2(2.0 - u, 1.0 - v), vec2(1.0 - u, -v), vec2(1.0 - u, 2.0 - v),
+                            vec2(u - 1.0, v - 1.0), vec2(u + 1.0, v - 1.0), vec2(u - 1.0, v + 1.0), vec2(u + 1.0, v + 1.0));
+    for (int i = 0; i < 8; ++i) len = min(len, length((image[i] - vec2(a.p.u, a.p.v)) * s));
+#endif
+    return len;
+#endif
+}
+
+// areaTexel in convert/area.cpp, step for step: the same counts (subSamples), the same
+// midpoint sub-samples and weights. Sums in float (the CPU's are double).
 vec4 areaTexel(int x, int y) {
     vec2 bu = gridTexelBounds(GRID_OUT, x, uOutSize.x), bv = gridTexelBounds(GRID_OUT, y, uOutSize.y);
     float uc = gridCentre(GRID_OUT, x, uOutSize.x), vc = gridCentre(GRID_OUT, y, uOutSize.y);
-    float srcDensity = 0.0;
-    float pu[5] = float[5](uc, bu.x, bu.y, bu.x, bu.y), pv[5] = float[5](vc, bv.x, bv.x, bv.y, bv.y);
-    for (int i = 0; i < 5; ++i) {
-        FaceUV sp = envToFace(FORMAT_IN, areaDirection(pu[i], pv[i]));
-        srcDensity = max(srcDensity, texelDensity(FORMAT_IN, uSourceSize.x, uSourceSize.y, sp.u, sp.v).x);
+    float pu[3] = float[3](bu.x, uc, bu.y), pv[3] = float[3](bv.x, vc, bv.y);
+    SourcePoint p[9];  // [v * 3 + u]
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            vec3 d = areaDirection(pu[i], pv[j]);
+            FaceUV q = envToFace(FORMAT_IN, d);
+            float density = 0.0;
+#if AREA_SEVERAL_FACES
+            density = texelDensity(FORMAT_IN, uSourceSize.x, uSourceSize.y, q.u, q.v).x;
+#endif
+            p[j * 3 + i] = SourcePoint(d, q, density);
+        }
+    float lu = 0.0, lv = 0.0;
+    for (int r = 0; r < 3; ++r) {
+        lu = max(lu, sourceChord(p[r * 3], p[r * 3 + 1]) + sourceChord(p[r * 3 + 1], p[r * 3 + 2]));
+        lv = max(lv, sourceChord(p[r], p[3 + r]) + sourceChord(p[3 + r], p[6 + r]));
     }
-    float outDensity = texelDensity(FORMAT_OUT, uOutSize.x, uOutSize.y, uc, vc).y;
-    // Clamped before the conversion to int: the ratio is ~1e13 at a lat-long pole or the sphere rim.
-    int k = int(clamp(ceil(AREA_OVERSAMPLE * srcDensity / outDensity), 1.0, float(AREA_MAX)));
+    ivec2 k = ivec2(areaCount(AREA_OVERSAMPLE * lu), areaCount(AREA_OVERSAMPLE * lv));
 #if FORMAT_OUT == FORMAT_SPHERE || FORMAT_OUT == FORMAT_PARABOLOID
     bool c0 = envInDomain(FORMAT_OUT, bu.x, bv.x), c1 = envInDomain(FORMAT_OUT, bu.y, bv.x),
          c2 = envInDomain(FORMAT_OUT, bu.x, bv.y), c3 = envInDomain(FORMAT_OUT, bu.y, bv.y);
-    if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || envInDomain(FORMAT_OUT, uc, vc))) k = max(k, AREA_RIM_MIN);
+    if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || envInDomain(FORMAT_OUT, uc, vc))) k = max(k, ivec2(AREA_RIM_MIN));
 #endif
     vec4 acc = vec4(0.0);
     float total = 0.0;
-    for (int j = 0; j < k; ++j) {
-        float sv = bv.x + (float(j) + 0.5) / float(k) * (bv.y - bv.x);
-        for (int i = 0; i < k; ++i) {
-            float su = bu.x + (float(i) + 0.5) / float(k) * (bu.y - bu.x);
+    for (int j = 0; j < k.y; ++j) {
+        float sv = bv.x + (float(j) + 0.5) / float(k.y) * (bv.y - bv.x);
+        for (int i = 0; i < k.x; ++i) {
+            float su = bu.x + (float(i) + 0.5) / float(k.x) * (bu.y - bu.x);
             float wt = solidAngleDensity(FORMAT_OUT, su, sv);
             if (wt <= 0.0) continue;
             acc += wt * sampleDirection(areaDirection(su, sv));

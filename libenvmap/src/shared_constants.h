@@ -26,10 +26,13 @@
     /* texels of border on every side of the GPU conversion's source (convert/gl.cpp,      */ \
     /* shaders/sampler.glsl): the bicubic footprint's reach                                */ \
     X(int, SOURCE_PAD, 2)                                                                     \
-    /* area filter: sub-samples per axis k = clamp(ceil(AREA_OVERSAMPLE * source texels/rad */ \
-    /* / output texels/rad), 1, AREA_MAX) (convert.cpp, shaders/convert.frag)               */ \
+    /* area filter: sub-samples along each axis of an output texel k = clamp(ceil(          */ \
+    /* AREA_OVERSAMPLE * the footprint's length along it in source texels), 1, AREA_MAX)    */ \
+    /* (convert/area.cpp, shaders/convert.frag)                                            */ \
     X(double, AREA_OVERSAMPLE, 2.0)                                                           \
     X(int, AREA_MAX, 32)                                                                      \
+    /* ... where a lat-long source's v is within AREA_POLE of 0 or 1, the point is the pole */ \
+    X(double, AREA_POLE, 1e-6)                                                                \
     /* ... and at least AREA_RIM_MIN where a disk's rim cuts the output texel             */ \
     X(int, AREA_RIM_MIN, 8)                                                                   \
     /* levels of the preview's glossy chain (preview/preview.cpp, shaders/preview/lookup.glsl) */ \

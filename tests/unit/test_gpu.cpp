@@ -483,36 +483,81 @@ TEST(GpuConvert, NanPoliciesMatchCpu) {
     }
 }
 
-// The area filter's sub-sample count for one output texel as convert.cpp decides it, and
-// whether float rounding could decide it otherwise: the density ratio within 1e-4 of an
+// The area filter's sub-sample counts along u and v for one output texel as convert/area.cpp
+// decides them (subSamples: the footprint's chords in source texels along each axis), and
+// whether float rounding could decide them otherwise: a count's ratio within 2e-3 of an
 // integer (ceil flips), or a disk rule corner within 1e-5 of the rim.
 struct AreaK {
-    int k = 1;
+    int ku = 1, kv = 1;
     bool fragile = false;
 };
 AreaK areaK(const EnvMap& src, const ConvertOptions& o, int fw, int fh, int face, int x, int y) {
     const Vec2d bu = gridTexelBounds<double>(o.grid, x, fw), bv = gridTexelBounds<double>(o.grid, y, fh);
     const double uc = gridCentre<double>(o.grid, x, fw), vc = gridCentre<double>(o.grid, y, fh);
     const Mat3d inv = glm::transpose(o.rotation);
-    const double pu[5] = {uc, bu.x, bu.y, bu.x, bu.y}, pv[5] = {vc, bv.x, bv.x, bv.y, bv.y};
-    double sd = 0;
-    for (int i = 0; i < 5; ++i) {
-        const FaceUV<double> sp = directionToFace(src.format(), inv * faceToDirection(o.to, face, pu[i], pv[i]));
-        sd = std::max(sd, texelDensity(src.format(), src.faceWidth(), src.faceHeight(), sp.u, sp.v).maxPerRad);
-    }
-    const double ratio = 2.0 * sd / texelDensity(o.to, fw, fh, uc, vc).minPerRad;
+    const Format from = src.format();
+    const bool cell = src.grid() == Grid::Cell, severalFaces = faceCount(from) > 1;
+    const double sx = cell ? src.faceWidth() : std::max(src.faceWidth() - 1, 1);
+    const double sy = cell ? src.faceHeight() : std::max(src.faceHeight() - 1, 1);
     AreaK r;
-    r.k = int(std::clamp(std::ceil(ratio), 1.0, 32.0));
-    r.fragile = ratio < 33 && std::abs(ratio - std::round(ratio)) < 1e-4 * ratio;
+    auto ceilOf = [&r](double ratio) {
+        r.fragile |= ratio < 33 && std::abs(ratio - std::round(ratio)) < 2e-3;
+        return int(std::clamp(std::ceil(ratio), 1.0, 32.0));
+    };
+    const double pu[3] = {bu.x, uc, bu.y}, pv[3] = {bv.x, vc, bv.y};
+    Vec3d d[3][3];
+    FaceUV<double> p[3][3];
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            d[j][i] = inv * faceToDirection(o.to, face, pu[i], pv[j]);
+            p[j][i] = directionToFace(from, d[j][i]);
+        }
+    // Several faces: angle times the denser end's density; one face: texel coordinates, with
+    // the lat-long's wrap and poles and the octahedral maps' images across edges and corners.
+    auto chord = [&](int j0, int i0, int j1, int i1) {
+        const FaceUV<double> a = p[j0][i0], b = p[j1][i1];
+        if (severalFaces) {
+            const Vec3d& da = d[j0][i0];
+            const Vec3d& db = d[j1][i1];
+            const double density = std::max(texelDensity(from, src.faceWidth(), src.faceHeight(), a.u, a.v).maxPerRad,
+                                            texelDensity(from, src.faceWidth(), src.faceHeight(), b.u, b.v).maxPerRad);
+            return std::atan2(glm::length(glm::cross(da, db)), glm::dot(da, db)) * density;
+        }
+        double du = b.u - a.u;
+        const double dv = b.v - a.v;
+        if (from == Format::LatLong) {
+            if (std::min(a.v, b.v) <= 1e-6 || std::max(a.v, b.v) >= 1 - 1e-6) du = 0;
+            du -= std::floor(du + 0.5);
+        }
+        double len = std::hypot(du * sx, dv * sy);
+        if (from == Format::Octahedral || from == Format::OctahedralEqualArea) {
+            const double u = b.u, v = b.v;
+            const Vec2d image[8] = {{-u, 1 - v},     {2 - u, 1 - v}, {1 - u, -v},    {1 - u, 2 - v},
+                                    {u - 1, v - 1}, {u + 1, v - 1}, {u - 1, v + 1}, {u + 1, v + 1}};
+            for (const Vec2d& q : image) len = std::min(len, std::hypot((q.x - a.u) * sx, (q.y - a.v) * sy));
+        }
+        return len;
+    };
+    double lu = 0, lv = 0;
+    for (int i = 0; i < 3; ++i) {
+        lu = std::max(lu, chord(i, 0, i, 1) + chord(i, 1, i, 2));
+        lv = std::max(lv, chord(0, i, 1, i) + chord(1, i, 2, i));
+    }
+    r.ku = ceilOf(2.0 * lu);
+    r.kv = ceilOf(2.0 * lv);
     if (isDisk(o.to)) {
         bool cut = false, any = false, all = true;
-        for (int i = 1; i < 5; ++i) {
-            const double X = 2 * pu[i] - 1, Y = 1 - 2 * pv[i], q = X * X + Y * Y;
-            cut |= std::abs(q - 1) < 1e-5;
-            any |= q <= 1;
-            all &= q <= 1;
+        for (int i = 0; i < 3; i += 2)
+            for (int j = 0; j < 3; j += 2) {
+                const double X = 2 * pu[i] - 1, Y = 1 - 2 * pv[j], q = X * X + Y * Y;
+                cut |= std::abs(q - 1) < 1e-5;
+                any |= q <= 1;
+                all &= q <= 1;
+            }
+        if (!all && any) {
+            r.ku = std::max(r.ku, 8);
+            r.kv = std::max(r.kv, 8);
         }
-        if (!all && any) r.k = std::max(r.k, 8);
         r.fragile |= cut;
     }
     return r;
@@ -530,7 +575,7 @@ AreaAgreement compareArea(const EnvMap& src, const EnvMap& gpu, const EnvMap& cp
             for (int x = 0; x < cpu.faceWidth(); ++x) {
                 ++a.texels;
                 const AreaK k = areaK(src, o, cpu.faceWidth(), cpu.faceHeight(), face, x, y);
-                a.subSamples += std::int64_t(k.k) * k.k;
+                a.subSamples += std::int64_t(k.ku) * k.kv;
                 const float* g = gpu.face(face).at(x, y);
                 const float* r = cpu.face(face).at(x, y);
                 double rel = 0;

@@ -3,18 +3,19 @@
 // output texel:
 //
 // Footprint integral (mild ratios, enlargements): the source's bilinear reconstruction is
-// integrated with a k x k midpoint rule in the output texel's (u, v). k follows how many
-// source texels the footprint spans along its longest side: sub-samples are at most
-// 1/kOversample of the source's smallest texel extent apart,
-//     k = ceil(kOversample * (source texels per radian, densest direction)
-//                          / (output texels per radian, sparsest direction)),
-// with the source density taken at the footprint's centre and corners, up to kMaxArea.
-// Weights are the output mapping's dOmega/(du dv) at each sub-sample (the rule's error is
-// O(1/k^2)); normalising by their sum keeps a constant map constant to rounding. Texels that
-// a disk's rim cuts get at least AREA_RIM_MIN^2 sub-samples, and only the inside ones count.
-// shaders/convert.frag mirrors this on the GPU with the same k, sub-samples and weights.
-// Its cost is O(output * k^2): it grows with the source at large reductions (k^2 ~ 4 x the
-// source texels per output texel, and up to kMaxArea^2 near a lat-long source's poles).
+// integrated with a k.u x k.v midpoint rule in the output texel's (u, v). Each count follows
+// how many source texels the footprint spans along that axis: sub-samples are at most
+// 1/kOversample of a source texel apart along the lines they are taken on,
+//     k.u = ceil(kOversample * (the footprint's length along u, in source texels)),
+// measured by chords between the source texel coordinates of the texel's corners, edge
+// midpoints and centre, up to kMaxArea (subSamples). Weights are the output mapping's
+// dOmega/(du dv) at each sub-sample (the rule's error is O(1/k^2)); normalising by their sum
+// keeps a constant map constant to rounding. Texels that a disk's rim cuts get at least
+// AREA_RIM_MIN sub-samples per axis, and only the inside ones count. shaders/convert.frag
+// mirrors this on the GPU with the same counts, sub-samples and weights. Its cost is
+// O(output * k.u * k.v): about kOversample^2 sub-samples per source texel the footprints
+// cover, plus a few per output texel; k.u or k.v reaches kMaxArea only across the parallels
+// next to a lat-long source's poles, whose columns all meet there.
 //
 // Conservative remapping (reductions): where every source texel is at most 1/kSplatRatio of
 // the output texel's extent (the source's sparsest density over the output's densest) and the
@@ -63,35 +64,98 @@ constexpr int kHardSplit = 4;             // sub-cells per axis of a texel that 
 constexpr int kSplatChunks = 8;           // fixed chunks of source rows, each with its own sums...
 constexpr std::size_t kSplatBudget = std::size_t(128) << 20;  // ... fewer when they would pass 128 MiB
 
-// Sub-samples per axis for output texel [bu] x [bv] of format M read from source format S.
-template <class M, class S>
-int subSamples(const ConvertJob& job, int face, Vec2d bu, Vec2d bv, double uc, double vc) {
-    const int fw = job.dst.faceWidth(), fh = job.dst.faceHeight();
-    const int sw = job.source.faceWidth(), sh = job.source.faceHeight();
-    double srcDensity = 0;
-    const double pu[5] = {uc, bu.x, bu.y, bu.x, bu.y}, pv[5] = {vc, bv.x, bv.x, bv.y, bv.y};
-    for (int i = 0; i < 5; ++i) {
-        const FaceUV<double> sp = S::toFace(job.sourceDirection(M::toDirection(face, pu[i], pv[i])));
-        srcDensity = std::max(srcDensity, S::texelDensity(sw, sh, sp.u, sp.v).maxPerRad);
+// Sub-samples along an output texel's u and v.
+struct AreaCounts {
+    int u = 1, v = 1;
+};
+
+// ceil(ratio) within [1, kMaxArea]; the ratio is clamped before the conversion to int: it
+// reaches ~1e13 at a lat-long pole or the sphere map's rim, where int(ratio) would be
+// undefined behaviour (and a NaN from a degenerate point takes the cap).
+inline int countFor(double ratio) { return ratio < kMaxArea ? std::max(1, int(std::ceil(ratio))) : kMaxArea; }
+
+// A point of an output texel's footprint in the source: its direction, where it falls there,
+// and (sources of several faces) the source's densest texels per radian at that place.
+struct SourcePoint {
+    Vec3d d;
+    FaceUV<double> p;
+    double density = 0;
+};
+
+// Length in source texels of the chord between two points of the source. One-face sources:
+// between their texel coordinates; a lat-long's columns wrap and a pole is a whole row (a
+// point there takes the other's column); each half of an octahedral map's outer edge
+// continues on the other half (a half-turn about the edge's midpoint) and its four corners
+// are one point, so the chord is the shortest to b or to one of its images across the edges
+// and corners. Sources of several faces (cube, EAC, paraboloid): the angle between the two
+// directions times the denser end's densest texels per radian, which does not depend on
+// which face a point on an edge or rim was given to.
+template <class S> double sourceChord(const SourcePoint& a, const SourcePoint& b, double sx, double sy) {
+    if constexpr (S::faces > 1) {
+        return std::atan2(glm::length(glm::cross(a.d, b.d)), glm::dot(a.d, b.d)) * std::max(a.density, b.density);
+    } else {
+        double du = b.p.u - a.p.u;
+        const double dv = b.p.v - a.p.v;
+        if constexpr (S::seams == Seams::Wrap) {
+            if (std::min(a.p.v, b.p.v) <= shared::AREA_POLE || std::max(a.p.v, b.p.v) >= 1 - shared::AREA_POLE) du = 0;
+            du -= std::floor(du + 0.5);
+        }
+        double len = std::hypot(du * sx, dv * sy);
+        if constexpr (S::seams == Seams::OctahedralFold) {
+            const double u = b.p.u, v = b.p.v;
+            const Vec2d image[8] = {{-u, 1 - v},     {2 - u, 1 - v}, {1 - u, -v},    {1 - u, 2 - v},
+                                    {u - 1, v - 1}, {u + 1, v - 1}, {u - 1, v + 1}, {u + 1, v + 1}};
+            for (const Vec2d& q : image) len = std::min(len, std::hypot((q.x - a.p.u) * sx, (q.y - a.p.v) * sy));
+        }
+        return len;
     }
-    const double outDensity = M::texelDensity(fw, fh, uc, vc).minPerRad;
-    // Clamped before the conversion to int: the ratio reaches ~1e13 at a lat-long pole or
-    // the sphere map's rim, where int(ratio) would be undefined behaviour.
-    int k = int(std::clamp(std::ceil(kOversample * srcDensity / outDensity), 1.0, double(kMaxArea)));
+}
+
+// Sub-samples along u and v for output texel [bu] x [bv] of format M read from source format
+// S: along each axis, the footprint's length in source texels times kOversample (so that
+// sub-samples are at most 1/kOversample of a source texel apart along the rows and columns
+// they are taken on), up to kMaxArea. The length along u is the longest of the texel's
+// bottom edge, middle line and top edge, each measured as two chords (sourceChord: edge to
+// centre line and on) between the points' places in the source; along v likewise. The count
+// follows the footprint's extent along each axis, as anisotropic texture filtering measures
+// a pixel's footprint by the lengths of its two edges in texels (P. S. Heckbert,
+// "Fundamentals of Texture Mapping and Image Warping", UC Berkeley, 1989; OpenGL's
+// EXT_texture_filter_anisotropic, Px and Py).
+template <class M, class S>
+AreaCounts subSamples(const ConvertJob& job, int face, Vec2d bu, Vec2d bv, double uc, double vc) {
+    const int sw = job.source.faceWidth(), sh = job.source.faceHeight();
+    const bool cell = job.source.grid() == Grid::Cell;
+    const double sx = cell ? sw : std::max(sw - 1, 1), sy = cell ? sh : std::max(sh - 1, 1);
+    const double pu[3] = {bu.x, uc, bu.y}, pv[3] = {bv.x, vc, bv.y};
+    SourcePoint p[3][3];  // [v][u]
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            SourcePoint& q = p[j][i];
+            q.d = job.sourceDirection(M::toDirection(face, pu[i], pv[j]));
+            q.p = S::toFace(q.d);
+            if constexpr (S::faces > 1) q.density = S::texelDensity(sw, sh, q.p.u, q.p.v).maxPerRad;
+        }
+    double lu = 0, lv = 0;
+    for (int r = 0; r < 3; ++r) {
+        lu = std::max(lu, sourceChord<S>(p[r][0], p[r][1], sx, sy) + sourceChord<S>(p[r][1], p[r][2], sx, sy));
+        lv = std::max(lv, sourceChord<S>(p[0][r], p[1][r], sx, sy) + sourceChord<S>(p[1][r], p[2][r], sx, sy));
+    }
+    AreaCounts k{countFor(kOversample * lu), countFor(kOversample * lv)};
     if constexpr (M::disk) {  // a texel the rim cuts is integrated over its inside part only
         const bool c0 = M::inDomain(bu.x, bv.x), c1 = M::inDomain(bu.y, bv.x), c2 = M::inDomain(bu.x, bv.y),
                    c3 = M::inDomain(bu.y, bv.y);
-        if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || M::inDomain(uc, vc))) k = std::max(k, shared::AREA_RIM_MIN);
+        if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || M::inDomain(uc, vc)))
+            k = {std::max(k.u, shared::AREA_RIM_MIN), std::max(k.v, shared::AREA_RIM_MIN)};
     }
     return k;
 }
 
-// Weighted sum over the k x k sub-samples at su[i] x sv[j]; returns the total weight. Each
+// Weighted sum over the k.u x k.v sub-samples at su[i] x sv[j]; returns the total weight. Each
 // row of sub-samples is looked up as one batch (EnvSampler::locateRow and sampleRow: SIMD
 // places for a lat-long source, the same values as sample()'s to 1 ulp of the place).
 // `rows` is the worker's scratch for formats with RowsOf.
 template <class M>
-double integrate(const ConvertJob& job, int face, int k, const double* su, const double* sv, RowsOf<M>& rows,
+double integrate(const ConvertJob& job, int face, AreaCounts k, const double* su, const double* sv, RowsOf<M>& rows,
                  double* acc) {
     const int channels = job.dst.channels();
     double total = 0;
@@ -112,21 +176,21 @@ double integrate(const ConvertJob& job, int face, int k, const double* su, const
         }
     };
     if constexpr (requires { typename M::Rows; }) {
-        // Separable formats (lat-long): the trigonometry of each column and row once (2k, not
-        // 2k^2), and a weight that depends on the row alone (its constant factor cancels in
-        // the normalisation).
-        rows.assign(su, k);
-        for (int j = 0; j < k; ++j) {
+        // Separable formats (lat-long): the trigonometry of each column and row once (k.u + k.v,
+        // not k.u k.v), and a weight that depends on the row alone (its constant factor cancels
+        // in the normalisation).
+        rows.assign(su, k.u);
+        for (int j = 0; j < k.v; ++j) {
             const double wt = M::Rows::rowWeight(sv[j]);
             if (wt <= 0) continue;
             rows.directions(face, sv[j], dirs);
-            std::fill_n(wts, k, wt);
-            addRow(k);
+            std::fill_n(wts, k.u, wt);
+            addRow(k.u);
         }
     } else {
-        for (int j = 0; j < k; ++j) {
+        for (int j = 0; j < k.v; ++j) {
             int n = 0;
-            for (int i = 0; i < k; ++i) {
+            for (int i = 0; i < k.u; ++i) {
                 const double wt = M::solidAngleDensity(su[i], sv[j]);
                 if (wt > 0) {
                     dirs[n] = M::toDirection(face, su[i], sv[j]);
@@ -145,12 +209,10 @@ void areaTexel(const ConvertJob& job, int face, int x, int y, RowsOf<M>& rows, f
     const int fw = job.dst.faceWidth(), fh = job.dst.faceHeight(), channels = job.dst.channels();
     const Vec2d bu = gridTexelBounds<double>(o.grid, x, fw), bv = gridTexelBounds<double>(o.grid, y, fh);
     const double uc = gridCentre<double>(o.grid, x, fw), vc = gridCentre<double>(o.grid, y, fh);
-    const int k = subSamples<M, S>(job, face, bu, bv, uc, vc);
+    const AreaCounts k = subSamples<M, S>(job, face, bu, bv, uc, vc);
     double su[kMaxArea], sv[kMaxArea];
-    for (int i = 0; i < k; ++i) {
-        su[i] = bu.x + (i + 0.5) / k * (bu.y - bu.x);
-        sv[i] = bv.x + (i + 0.5) / k * (bv.y - bv.x);
-    }
+    for (int i = 0; i < k.u; ++i) su[i] = bu.x + (i + 0.5) / k.u * (bu.y - bu.x);
+    for (int j = 0; j < k.v; ++j) sv[j] = bv.x + (j + 0.5) / k.v * (bv.y - bv.x);
     double acc[4] = {0, 0, 0, 0};
     const double total = integrate<M>(job, face, k, su, sv, rows, acc);
     if (total > 0) {
