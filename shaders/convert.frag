@@ -48,10 +48,10 @@ struct SourcePoint {
 // sourceChord in convert/area.cpp: the chord between two source points in source texels
 // (one-face sources: texel coordinates, a lat-long's columns wrapped and a pole taking the
 // other point's column, an octahedral map's images across its edges and corners; several
-// faces: the angle times the denser end's density).
+// faces: the unit directions' chord times the denser end's density).
 float sourceChord(SourcePoint a, SourcePoint b) {
 #if AREA_SEVERAL_FACES
-    return atan(length(cross(a.d, b.d)), dot(a.d, b.d)) * max(a.density, b.density);
+    return length(a.d - b.d) * max(a.density, b.density);
 #else
     vec2 s = GRID_IN == GRID_CELL ? vec2(uSourceSize) : max(vec2(uSourceSize - 1), vec2(1.0));
     float du = b.p.u - a.p.u, dv = b.p.v - a.p.v;
@@ -70,7 +70,7 @@ float sourceChord(SourcePoint a, SourcePoint b) {
 #endif
 }
 
-// areaTexel in convert/area.cpp, step for step: the same counts (subSamples), the same
+// areaTexel in convert/area.cpp, step for step: the same counts (RowCounts), the same
 // midpoint sub-samples and weights. Sums in float (the CPU's are double).
 vec4 areaTexel(int x, int y) {
     vec2 bu = gridTexelBounds(GRID_OUT, x, uOutSize.x), bv = gridTexelBounds(GRID_OUT, y, uOutSize.y);
@@ -83,6 +83,7 @@ vec4 areaTexel(int x, int y) {
             FaceUV q = envToFace(FORMAT_IN, d);
             float density = 0.0;
 #if AREA_SEVERAL_FACES
+            d = normalize(d);
             density = texelDensity(FORMAT_IN, uSourceSize.x, uSourceSize.y, q.u, q.v).x;
 #endif
             p[j * 3 + i] = SourcePoint(d, q, density);

@@ -484,7 +484,7 @@ TEST(GpuConvert, NanPoliciesMatchCpu) {
 }
 
 // The area filter's sub-sample counts along u and v for one output texel as convert/area.cpp
-// decides them (subSamples: the footprint's chords in source texels along each axis), and
+// decides them (RowCounts: the footprint's chords in source texels along each axis), and
 // whether float rounding could decide them otherwise: a count's ratio within 2e-3 of an
 // integer (ceil flips), or a disk rule corner within 1e-5 of the rim.
 struct AreaK {
@@ -512,21 +512,20 @@ AreaK areaK(const EnvMap& src, const ConvertOptions& o, int fw, int fh, int face
             d[j][i] = inv * faceToDirection(o.to, face, pu[i], pv[j]);
             p[j][i] = directionToFace(from, d[j][i]);
         }
-    // Several faces: angle times the denser end's density; one face: texel coordinates, with
+    // Several faces: the unit directions' chord times the denser end's density; one face: texel coordinates, with
     // the lat-long's wrap and poles and the octahedral maps' images across edges and corners.
     auto chord = [&](int j0, int i0, int j1, int i1) {
         const FaceUV<double> a = p[j0][i0], b = p[j1][i1];
         if (severalFaces) {
-            const Vec3d& da = d[j0][i0];
-            const Vec3d& db = d[j1][i1];
+            const Vec3d da = glm::normalize(d[j0][i0]), db = glm::normalize(d[j1][i1]);
             const double density = std::max(texelDensity(from, src.faceWidth(), src.faceHeight(), a.u, a.v).maxPerRad,
                                             texelDensity(from, src.faceWidth(), src.faceHeight(), b.u, b.v).maxPerRad);
-            return std::atan2(glm::length(glm::cross(da, db)), glm::dot(da, db)) * density;
+            return glm::length(da - db) * density;
         }
         double du = b.u - a.u;
         const double dv = b.v - a.v;
         if (from == Format::LatLong) {
-            if (std::min(a.v, b.v) <= 1e-6 || std::max(a.v, b.v) >= 1 - 1e-6) du = 0;
+            if (std::min(a.v, b.v) <= shared::AREA_POLE || std::max(a.v, b.v) >= 1 - shared::AREA_POLE) du = 0;
             du -= std::floor(du + 0.5);
         }
         double len = std::hypot(du * sx, dv * sy);
@@ -543,8 +542,8 @@ AreaK areaK(const EnvMap& src, const ConvertOptions& o, int fw, int fh, int face
         lu = std::max(lu, chord(i, 0, i, 1) + chord(i, 1, i, 2));
         lv = std::max(lv, chord(0, i, 1, i) + chord(1, i, 2, i));
     }
-    r.ku = ceilOf(2.0 * lu);
-    r.kv = ceilOf(2.0 * lv);
+    r.ku = ceilOf(shared::AREA_OVERSAMPLE * lu);
+    r.kv = ceilOf(shared::AREA_OVERSAMPLE * lv);
     if (isDisk(o.to)) {
         bool cut = false, any = false, all = true;
         for (int i = 0; i < 3; i += 2)
@@ -671,6 +670,7 @@ TEST(GpuShader, SharedConstantsReachTheShaders) {
         {"SOURCE_PAD", shared::SOURCE_PAD},
         {"AREA_OVERSAMPLE", shared::AREA_OVERSAMPLE},
         {"AREA_MAX", shared::AREA_MAX},
+        {"AREA_POLE", shared::AREA_POLE},
         {"AREA_RIM_MIN", shared::AREA_RIM_MIN},
         {"PREVIEW_MAX_LEVELS", shared::PREVIEW_MAX_LEVELS},
         {"TORUS_MAJOR", shared::TORUS_MAJOR},

@@ -8,7 +8,7 @@
 // 1/kOversample of a source texel apart along the lines they are taken on,
 //     k.u = ceil(kOversample * (the footprint's length along u, in source texels)),
 // measured by chords between the source texel coordinates of the texel's corners, edge
-// midpoints and centre, up to kMaxArea (subSamples). Weights are the output mapping's
+// midpoints and centre, up to kMaxArea (RowCounts). Weights are the output mapping's
 // dOmega/(du dv) at each sub-sample (the rule's error is O(1/k^2)); normalising by their sum
 // keeps a constant map constant to rounding. Texels that a disk's rim cuts get at least
 // AREA_RIM_MIN sub-samples per axis, and only the inside ones count. shaders/convert.frag
@@ -74,7 +74,7 @@ struct AreaCounts {
 // undefined behaviour (and a NaN from a degenerate point takes the cap).
 inline int countFor(double ratio) { return ratio < kMaxArea ? std::max(1, int(std::ceil(ratio))) : kMaxArea; }
 
-// A point of an output texel's footprint in the source: its direction, where it falls there,
+// A point of an output texel's footprint in the source: its unit direction, where it falls there,
 // and (sources of several faces) the source's densest texels per radian at that place.
 struct SourcePoint {
     Vec3d d;
@@ -87,12 +87,12 @@ struct SourcePoint {
 // point there takes the other's column); each half of an octahedral map's outer edge
 // continues on the other half (a half-turn about the edge's midpoint) and its four corners
 // are one point, so the chord is the shortest to b or to one of its images across the edges
-// and corners. Sources of several faces (cube, EAC, paraboloid): the angle between the two
-// directions times the denser end's densest texels per radian, which does not depend on
-// which face a point on an edge or rim was given to.
+// and corners. Sources of several faces (cube, EAC, paraboloid): the chord between the two
+// unit directions (the angle to 1 + angle^2 / 24) times the denser end's densest texels per
+// radian, which does not depend on which face a point on an edge or rim was given to.
 template <class S> double sourceChord(const SourcePoint& a, const SourcePoint& b, double sx, double sy) {
     if constexpr (S::faces > 1) {
-        return std::atan2(glm::length(glm::cross(a.d, b.d)), glm::dot(a.d, b.d)) * std::max(a.density, b.density);
+        return glm::length(a.d - b.d) * std::max(a.density, b.density);
     } else {
         double du = b.p.u - a.p.u;
         const double dv = b.p.v - a.p.v;
@@ -111,44 +111,103 @@ template <class S> double sourceChord(const SourcePoint& a, const SourcePoint& b
     }
 }
 
-// Sub-samples along u and v for output texel [bu] x [bv] of format M read from source format
-// S: along each axis, the footprint's length in source texels times kOversample (so that
-// sub-samples are at most 1/kOversample of a source texel apart along the rows and columns
-// they are taken on), up to kMaxArea. The length along u is the longest of the texel's
-// bottom edge, middle line and top edge, each measured as two chords (sourceChord: edge to
-// centre line and on) between the points' places in the source; along v likewise. The count
-// follows the footprint's extent along each axis, as anisotropic texture filtering measures
-// a pixel's footprint by the lengths of its two edges in texels (P. S. Heckbert,
+// Sub-samples along u and v for the output texels of one row of format M read from source
+// format S: along each axis, the footprint's length in source texels times kOversample (so
+// that sub-samples are at most 1/kOversample of a source texel apart along the rows and
+// columns they are taken on), up to kMaxArea. The length along u is the longest of the
+// texel's top edge, middle line and bottom edge, each measured as two chords (sourceChord:
+// edge to centre and on) between the points' places in the source; along v likewise. The
+// count follows the footprint's extent along each axis, as anisotropic texture filtering
+// measures a pixel's footprint by the lengths of its two edges in texels (P. S. Heckbert,
 // "Fundamentals of Texture Mapping and Image Warping", UC Berkeley, 1989; OpenGL's
-// EXT_texture_filter_anisotropic, Px and Py).
-template <class M, class S>
-AreaCounts subSamples(const ConvertJob& job, int face, Vec2d bu, Vec2d bv, double uc, double vc) {
-    const int sw = job.source.faceWidth(), sh = job.source.faceHeight();
-    const bool cell = job.source.grid() == Grid::Cell;
-    const double sx = cell ? sw : std::max(sw - 1, 1), sy = cell ? sh : std::max(sh - 1, 1);
-    const double pu[3] = {bu.x, uc, bu.y}, pv[3] = {bv.x, vc, bv.y};
-    SourcePoint p[3][3];  // [v][u]
-    for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 3; ++i) {
-            SourcePoint& q = p[j][i];
-            q.d = job.sourceDirection(M::toDirection(face, pu[i], pv[j]));
-            q.p = S::toFace(q.d);
-            if constexpr (S::faces > 1) q.density = S::texelDensity(sw, sh, q.p.u, q.p.v).maxPerRad;
+// EXT_texture_filter_anisotropic, Px and Py). Neighbours share their points: the edges are
+// the grid's texel bounds taken once per line of the grid (texel x's left edge, the last
+// texel's right edge), so a texel's right edge is its neighbour's left one and a row's
+// bottom edge is the next row's top one, and the counts do not depend on where a worker's
+// rows begin.
+template <class M, class S> class RowCounts {
+public:
+    explicit RowCounts(const ConvertJob& job) : job_(job) {
+        const Grid g = job.options.grid;
+        const int fw = job.dst.faceWidth(), fh = job.dst.faceHeight(), sw = job.source.faceWidth(), sh = job.source.faceHeight();
+        const bool cell = job.source.grid() == Grid::Cell;
+        sx_ = cell ? sw : std::max(sw - 1, 1);
+        sy_ = cell ? sh : std::max(sh - 1, 1);
+        // u of the points along a line: texel x's left edge at 2x, its centre at 2x + 1.
+        u_.resize(2 * std::size_t(fw) + 1);
+        for (int x = 0; x < fw; ++x) {
+            u_[2 * std::size_t(x)] = gridTexelBounds<double>(g, x, fw).x;
+            u_[2 * std::size_t(x) + 1] = gridCentre<double>(g, x, fw);
         }
-    double lu = 0, lv = 0;
-    for (int r = 0; r < 3; ++r) {
-        lu = std::max(lu, sourceChord<S>(p[r][0], p[r][1], sx, sy) + sourceChord<S>(p[r][1], p[r][2], sx, sy));
-        lv = std::max(lv, sourceChord<S>(p[0][r], p[1][r], sx, sy) + sourceChord<S>(p[1][r], p[2][r], sx, sy));
+        u_.back() = gridTexelBounds<double>(g, fw - 1, fw).y;
+        edgeV_.resize(std::size_t(fh) + 1);
+        for (int y = 0; y < fh; ++y) edgeV_[std::size_t(y)] = gridTexelBounds<double>(g, y, fh).x;
+        edgeV_.back() = gridTexelBounds<double>(g, fh - 1, fh).y;
+        for (Line* l : {&top_, &mid_, &bottom_}) {
+            l->p.resize(u_.size());
+            l->h.resize(u_.size() - 1);
+        }
+        k_.resize(std::size_t(fw));
     }
-    AreaCounts k{countFor(kOversample * lu), countFor(kOversample * lv)};
-    if constexpr (M::disk) {  // a texel the rim cuts is integrated over its inside part only
-        const bool c0 = M::inDomain(bu.x, bv.x), c1 = M::inDomain(bu.y, bv.x), c2 = M::inDomain(bu.x, bv.y),
-                   c3 = M::inDomain(bu.y, bv.y);
-        if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || M::inDomain(uc, vc)))
-            k = {std::max(k.u, shared::AREA_RIM_MIN), std::max(k.v, shared::AREA_RIM_MIN)};
+
+    // The counts of row y of `face`, one per texel; consecutive rows reuse the top edge.
+    const std::vector<AreaCounts>& row(int face, int y) {
+        const ConvertOptions& o = job_.options;
+        const int fw = job_.dst.faceWidth(), fh = job_.dst.faceHeight();
+        if (face == face_ && y == y_ + 1) std::swap(top_, bottom_);
+        else line(face, edgeV_[std::size_t(y)], top_);
+        line(face, gridCentre<double>(o.grid, y, fh), mid_);
+        line(face, edgeV_[std::size_t(y) + 1], bottom_);
+        face_ = face;
+        y_ = y;
+        for (int x = 0; x < fw; ++x) {
+            const std::size_t i = 2 * std::size_t(x);
+            double lu = 0, lv = 0;
+            for (const Line* l : {&top_, &mid_, &bottom_}) lu = std::max(lu, l->h[i] + l->h[i + 1]);
+            for (std::size_t c = i; c <= i + 2; ++c)
+                lv = std::max(lv, sourceChord<S>(top_.p[c], mid_.p[c], sx_, sy_) + sourceChord<S>(mid_.p[c], bottom_.p[c], sx_, sy_));
+            AreaCounts k{countFor(kOversample * lu), countFor(kOversample * lv)};
+            if constexpr (M::disk) {  // a texel the rim cuts is integrated over its inside part only
+                const Vec2d bu = gridTexelBounds<double>(o.grid, x, fw), bv = gridTexelBounds<double>(o.grid, y, fh);
+                const bool c0 = M::inDomain(bu.x, bv.x), c1 = M::inDomain(bu.y, bv.x), c2 = M::inDomain(bu.x, bv.y),
+                           c3 = M::inDomain(bu.y, bv.y);
+                if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || M::inDomain(u_[i + 1], mid_.v)))
+                    k = {std::max(k.u, shared::AREA_RIM_MIN), std::max(k.v, shared::AREA_RIM_MIN)};
+            }
+            k_[std::size_t(x)] = k;
+        }
+        return k_;
     }
-    return k;
-}
+
+private:
+    // The points of one line of the grid (v fixed) and the chords between neighbours.
+    struct Line {
+        double v = 0;
+        std::vector<SourcePoint> p;
+        std::vector<double> h;
+    };
+    void line(int face, double v, Line& l) const {
+        const int sw = job_.source.faceWidth(), sh = job_.source.faceHeight();
+        l.v = v;
+        for (std::size_t i = 0; i < u_.size(); ++i) {
+            SourcePoint& q = l.p[i];
+            q.d = job_.sourceDirection(M::toDirection(face, u_[i], v));
+            q.p = S::toFace(q.d);
+            if constexpr (S::faces > 1) {
+                q.d = glm::normalize(q.d);
+                q.density = S::texelDensity(sw, sh, q.p.u, q.p.v).maxPerRad;
+            }
+        }
+        for (std::size_t i = 0; i + 1 < u_.size(); ++i) l.h[i] = sourceChord<S>(l.p[i], l.p[i + 1], sx_, sy_);
+    }
+
+    const ConvertJob& job_;
+    double sx_ = 1, sy_ = 1;
+    std::vector<double> u_, edgeV_;
+    Line top_, mid_, bottom_;
+    std::vector<AreaCounts> k_;
+    int face_ = -1, y_ = -1;
+};
 
 // Weighted sum over the k.u x k.v sub-samples at su[i] x sv[j]; returns the total weight. Each
 // row of sub-samples is looked up as one batch (EnvSampler::locateRow and sampleRow: SIMD
@@ -204,12 +263,11 @@ double integrate(const ConvertJob& job, int face, AreaCounts k, const double* su
 }
 
 template <class M, class S>
-void areaTexel(const ConvertJob& job, int face, int x, int y, RowsOf<M>& rows, float* out) {
+void areaTexel(const ConvertJob& job, int face, int x, int y, AreaCounts k, RowsOf<M>& rows, float* out) {
     const ConvertOptions& o = job.options;
     const int fw = job.dst.faceWidth(), fh = job.dst.faceHeight(), channels = job.dst.channels();
     const Vec2d bu = gridTexelBounds<double>(o.grid, x, fw), bv = gridTexelBounds<double>(o.grid, y, fh);
     const double uc = gridCentre<double>(o.grid, x, fw), vc = gridCentre<double>(o.grid, y, fh);
-    const AreaCounts k = subSamples<M, S>(job, face, bu, bv, uc, vc);
     double su[kMaxArea], sv[kMaxArea];
     for (int i = 0; i < k.u; ++i) su[i] = bu.x + (i + 0.5) / k.u * (bu.y - bu.x);
     for (int j = 0; j < k.v; ++j) sv[j] = bv.x + (j + 0.5) / k.v * (bv.y - bv.x);
@@ -474,10 +532,12 @@ template <class M, class S> RowRange areaRows(const ConvertJob& job, bool allowR
         EnvMap& dst = job.dst;
         const int fw = dst.faceWidth(), fh = dst.faceHeight(), channels = dst.channels();
         RowsOf<M> rows;
+        RowCounts<M, S> counts(job);
         for (std::int64_t r = begin; r < end; ++r) {
             const int face = int(r / fh), y = int(r % fh);
             float* out = dst.face(face).row(y);
             const double vc = gridCentre<double>(job.options.grid, y, fh);
+            const std::vector<AreaCounts>& k = counts.row(face, y);
             for (int x = 0; x < fw; ++x, out += channels) {
                 if (remap) {
                     const double* s = remap->at(std::size_t(r) * fw + std::size_t(x));
@@ -486,7 +546,7 @@ template <class M, class S> RowRange areaRows(const ConvertJob& job, bool allowR
                         continue;
                     }
                 }
-                areaTexel<M, S>(job, face, x, y, rows, out);
+                areaTexel<M, S>(job, face, x, y, k[std::size_t(x)], rows, out);
             }
         }
     };
