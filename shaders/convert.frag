@@ -95,14 +95,6 @@ vec4 areaTexel(int x, int y) {
     }
     ivec2 k = ivec2(areaCount(AREA_OVERSAMPLE * lu), areaCount(AREA_OVERSAMPLE * lv));
 #if FORMAT_OUT == FORMAT_SPHERE || FORMAT_OUT == FORMAT_PARABOLOID
-    // isotropicCount in convert/area.cpp: disk outputs' floor for both counts.
-    float srcDensity = 0.0;
-    float qu[5] = float[5](uc, bu.x, bu.y, bu.x, bu.y), qv[5] = float[5](vc, bv.x, bv.x, bv.y, bv.y);
-    for (int i = 0; i < 5; ++i) {
-        FaceUV sp = envToFace(FORMAT_IN, areaDirection(qu[i], qv[i]));
-        srcDensity = max(srcDensity, texelDensity(FORMAT_IN, uSourceSize.x, uSourceSize.y, sp.u, sp.v).x);
-    }
-    k = max(k, ivec2(areaCount(AREA_OVERSAMPLE * srcDensity / texelDensity(FORMAT_OUT, uOutSize.x, uOutSize.y, uc, vc).y)));
     bool c0 = envInDomain(FORMAT_OUT, bu.x, bv.x), c1 = envInDomain(FORMAT_OUT, bu.y, bv.x),
          c2 = envInDomain(FORMAT_OUT, bu.x, bv.y), c3 = envInDomain(FORMAT_OUT, bu.y, bv.y);
     if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || envInDomain(FORMAT_OUT, uc, vc))) k = max(k, ivec2(AREA_RIM_MIN));

@@ -545,17 +545,6 @@ AreaK areaK(const EnvMap& src, const ConvertOptions& o, int fw, int fh, int face
     r.ku = ceilOf(shared::AREA_OVERSAMPLE * lu);
     r.kv = ceilOf(shared::AREA_OVERSAMPLE * lv);
     if (isDisk(o.to)) {
-        // Disk outputs: at least the isotropic count (the source's densest direction at the
-        // centre and corners against the output's sparsest) along both axes.
-        const double qu[5] = {uc, bu.x, bu.y, bu.x, bu.y}, qv[5] = {vc, bv.x, bv.x, bv.y, bv.y};
-        double sd = 0;
-        for (int i = 0; i < 5; ++i) {
-            const FaceUV<double> sp = directionToFace(from, inv * faceToDirection(o.to, face, qu[i], qv[i]));
-            sd = std::max(sd, texelDensity(from, src.faceWidth(), src.faceHeight(), sp.u, sp.v).maxPerRad);
-        }
-        const int iso = ceilOf(shared::AREA_OVERSAMPLE * sd / texelDensity(o.to, fw, fh, uc, vc).minPerRad);
-        r.ku = std::max(r.ku, iso);
-        r.kv = std::max(r.kv, iso);
         bool cut = false, any = false, all = true;
         for (int i = 0; i < 3; i += 2)
             for (int j = 0; j < 3; j += 2) {

@@ -111,24 +111,6 @@ template <class S> double sourceChord(const SourcePoint& a, const SourcePoint& b
     }
 }
 
-// Disk outputs' floor for both counts: sub-samples at most 1/kOversample of the source's
-// smallest texel extent apart in every direction, from the source's densest direction (at the
-// footprint's centre and corners) against the output's sparsest. Next to a disk's rim the
-// output's dOmega/(du dv) varies fastest within a texel (the sphere map's is singular at the
-// rim), and the midpoint rule integrates the weight itself with this finer count: the counts
-// per axis alone raised the accuracy bench's rmse for the 64 sphere maps by 3.5%.
-template <class M, class S> int isotropicCount(const ConvertJob& job, int face, Vec2d bu, Vec2d bv, double uc, double vc) {
-    const int fw = job.dst.faceWidth(), fh = job.dst.faceHeight();
-    const int sw = job.source.faceWidth(), sh = job.source.faceHeight();
-    double srcDensity = 0;
-    const double pu[5] = {uc, bu.x, bu.y, bu.x, bu.y}, pv[5] = {vc, bv.x, bv.x, bv.y, bv.y};
-    for (int i = 0; i < 5; ++i) {
-        const FaceUV<double> sp = S::toFace(job.sourceDirection(M::toDirection(face, pu[i], pv[i])));
-        srcDensity = std::max(srcDensity, S::texelDensity(sw, sh, sp.u, sp.v).maxPerRad);
-    }
-    return countFor(kOversample * srcDensity / M::texelDensity(fw, fh, uc, vc).minPerRad);
-}
-
 // Sub-samples along u and v for the output texels of one row of format M read from source
 // format S: along each axis, the footprint's length in source texels times kOversample (so
 // that sub-samples are at most 1/kOversample of a source texel apart along the rows and
@@ -185,11 +167,8 @@ public:
             for (std::size_t c = i; c <= i + 2; ++c)
                 lv = std::max(lv, sourceChord<S>(top_.p[c], mid_.p[c], sx_, sy_) + sourceChord<S>(mid_.p[c], bottom_.p[c], sx_, sy_));
             AreaCounts k{countFor(kOversample * lu), countFor(kOversample * lv)};
-            if constexpr (M::disk) {
+            if constexpr (M::disk) {  // a texel the rim cuts is integrated over its inside part only
                 const Vec2d bu = gridTexelBounds<double>(o.grid, x, fw), bv = gridTexelBounds<double>(o.grid, y, fh);
-                const int iso = isotropicCount<M, S>(job_, face, bu, bv, u_[i + 1], mid_.v);
-                k = {std::max(k.u, iso), std::max(k.v, iso)};
-                // A texel the rim cuts is integrated over its inside part only.
                 const bool c0 = M::inDomain(bu.x, bv.x), c1 = M::inDomain(bu.y, bv.x), c2 = M::inDomain(bu.x, bv.y),
                            c3 = M::inDomain(bu.y, bv.y);
                 if (!(c0 && c1 && c2 && c3) && (c0 || c1 || c2 || c3 || M::inDomain(u_[i + 1], mid_.v)))
