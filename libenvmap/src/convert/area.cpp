@@ -74,8 +74,9 @@ struct AreaCounts {
 // undefined behaviour (and a NaN from a degenerate point takes the cap).
 inline int countFor(double ratio) { return ratio < kMaxArea ? std::max(1, int(std::ceil(ratio))) : kMaxArea; }
 
-// A point of an output texel's footprint in the source: its unit direction, where it falls there,
-// and (sources of several faces) the source's densest texels per radian at that place.
+// A point of an output texel's footprint in the source: its direction (unit length for sources
+// of several faces), where it falls there, and (sources of several faces) the source's densest
+// texels per radian at that place.
 struct SourcePoint {
     Vec3d d;
     FaceUV<double> p;
@@ -88,8 +89,9 @@ struct SourcePoint {
 // continues on the other half (a half-turn about the edge's midpoint) and its four corners
 // are one point, so the chord is the shortest to b or to one of its images across the edges
 // and corners. Sources of several faces (cube, EAC, paraboloid): the chord between the two
-// unit directions (the angle to 1 + angle^2 / 24) times the denser end's densest texels per
-// radian, which does not depend on which face a point on an edge or rim was given to.
+// unit directions (2 sin(angle / 2), short of the angle by angle^2 / 24 of it) times the
+// denser end's densest texels per radian, which does not depend on which face a point on an
+// edge or rim was given to.
 template <class S> double sourceChord(const SourcePoint& a, const SourcePoint& b, double sx, double sy) {
     if constexpr (S::faces > 1) {
         return glm::length(a.d - b.d) * std::max(a.density, b.density);
