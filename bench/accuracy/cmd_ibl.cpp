@@ -69,20 +69,6 @@ struct Input {
     std::string about;
 };
 
-// A constant sky of 1 with a 0.5-degree sun of radiance 1e5, its energy in the texel of a 1024
-// x 512 lat-long that holds its direction (docs/ibl.md; the unit tests' sun).
-EnvMap sunMap() {
-    EnvMap m(Format::LatLong, 1024, 3, Grid::Cell);
-    std::fill(m.storage().pixels().begin(), m.storage().pixels().end(), 1.0f);
-    const Vec3d sun = glm::normalize(Vec3d(0.4, 0.6, -0.7));
-    const FaceUV<double> p = directionToFace(Format::LatLong, sun);
-    const int sx = int(p.u * 1024), sy = int(p.v * 512);
-    const double sunOmega = 2 * kPi<double> * (1 - std::cos(0.25 * kPi<double> / 180));
-    const double texel = latlong::Mapping::texelSolidAngle(Grid::Cell, 1024, sx, sy);
-    std::fill_n(m.face(0).at(sx, sy), 3, float(1.0 + 1e5 * sunOmega / texel));
-    return m;
-}
-
 Input makeInput(const std::string& name, const std::string& dataDir) {
     if (name == "forest" || name == "courtyard") {
         const std::string path = dataDir + "/" + name + ".exr";
@@ -96,7 +82,7 @@ Input makeInput(const std::string& name, const std::string& dataDir) {
         return {name, makeAnalytic(Format::LatLong, 1024, AnalyticEnv{}),
                 "the smooth analytic environment of bench/accuracy/synthetic.h (no lobe), 1024 x 512"};
     if (name == "sun")
-        return {name, sunMap(), "a sky of 1 with a 0.5-degree sun of radiance 1e5 in one texel of 1024 x 512"};
+        return {name, makeSmallBrightSun(), "a sky of 1 with a 0.5-degree sun of radiance 1e5 in one texel of 1024 x 512"};
     throw Error(Error::Kind::Usage, "--inputs: expected forest, courtyard, smooth or sun, got '" + name + "'");
 }
 

@@ -5,8 +5,10 @@
 #pragma once
 
 #include <envmap/envmap.h>
+#include <envmap/mapping/latlong.h>
 #include <envmap/parallel.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace envmap {
@@ -61,6 +63,21 @@ struct AnalyticEnv {
 inline EnvMap makeAnalytic(Format f, int size, const AnalyticEnv& env, int channels = 3, Grid grid = Grid::Cell) {
     EnvMap m(f, size, channels, grid);
     env.fill(m);
+    return m;
+}
+
+// A constant sky of 1 with a 0.5-degree sun of radiance 1e5 in direction normalize(0.4, 0.6,
+// -0.7), its energy in the texel of a 1024 x 512 lat-long that holds the direction: the small
+// bright source prefiltered lighting is measured on (docs/ibl.md; envmap-bench ibl and the tests).
+inline EnvMap makeSmallBrightSun() {
+    EnvMap m(Format::LatLong, 1024, 3, Grid::Cell);
+    std::fill(m.storage().pixels().begin(), m.storage().pixels().end(), 1.0f);
+    const Vec3d sun = glm::normalize(Vec3d(0.4, 0.6, -0.7));
+    const FaceUV<double> p = latlong::toFace(sun);
+    const int sx = int(p.u * 1024), sy = int(p.v * 512);
+    const double sunOmega = 2 * kPi<double> * (1 - std::cos(0.25 * kPi<double> / 180));
+    const double texel = latlong::texelSolidAngle(Grid::Cell, 1024, sx, sy);
+    std::fill_n(m.face(0).at(sx, sy), 3, float(1.0 + 1e5 * sunOmega / texel));
     return m;
 }
 

@@ -18,13 +18,7 @@ using test::TempDir;
 
 namespace {
 
-std::string smallInput(const TempDir& dir) {
-    AnalyticEnv env;
-    env.lobePeak = 30.0;
-    const std::string path = dir / "in.exr";
-    writeEnvMap(makeAnalytic(Format::LatLong, 64, env), path);
-    return path;
-}
+std::string smallInput(const TempDir& dir) { return test::writeSmallLobeInput(dir / "in.exr"); }
 
 double maxDiff(const Image& a, const Image& b) {
     double m = 0;

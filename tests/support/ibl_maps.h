@@ -3,6 +3,8 @@
 // the continuity of a cube across its face edges.
 #pragma once
 
+#include "synthetic.h"
+
 #include <envmap/envmap.h>
 #include <envmap/formats.h>
 #include <envmap/mapping/cube.h>
@@ -26,18 +28,10 @@ inline double maxRelativeDeviation(const EnvMap& m, double value) {
     return worst;
 }
 
-// A sky of 1 with a 0.5-degree sun of radiance 1e5 in direction normalize(0.4, 0.6, -0.7), its
-// energy in the one texel of a 1024-wide lat-long that holds the direction.
-inline EnvMap smallBrightSun() {
-    EnvMap src = constantMap(Format::LatLong, 1024, 1.0f);
-    const Vec3d sun = glm::normalize(Vec3d(0.4, 0.6, -0.7));
-    const FaceUV<double> p = directionToFace(Format::LatLong, sun);
-    const int sx = int(p.u * 1024), sy = int(p.v * 512);
-    const double sunOmega = 2 * kPi<double> * (1 - std::cos(0.25 * kPi<double> / 180));
-    const double texel = latlong::Mapping::texelSolidAngle(Grid::Cell, 1024, sx, sy);
-    std::fill_n(src.face(0).at(sx, sy), 3, float(1.0 + 1e5 * sunOmega / texel));
-    return src;
-}
+// The small bright sun of bench/accuracy/synthetic.h (a 0.5-degree sun of radiance 1e5 over a
+// sky of 1, its energy in one texel of a 1024-wide lat-long).
+inline EnvMap smallBrightSun() { return makeSmallBrightSun(); }
+
 
 // Seams: the RMS difference between each face's edge texels and the texel on the adjacent
 // face beyond the edge, over the RMS difference between the edge texels and their inward

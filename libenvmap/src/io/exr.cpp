@@ -32,6 +32,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <memory>
 #include <utility>
 #include <cctype>
 #include <cerrno>
@@ -298,18 +299,27 @@ std::string headerSizesProblem(const std::string& path) {
     return "";
 }
 
+// OpenEXR's reader of `path` on a pool of `threads` workers, once the header's declared sizes
+// have been checked against the file (headerSizesProblem: OpenEXR allocates them before it
+// reads); nullptr with `error` set for a corrupt header.
+std::unique_ptr<Imf::MultiPartInputFile> openChecked(const std::string& path, int threads, std::string& error) {
+    Imf::setGlobalThreadCount(poolSize(threads));
+    if (const std::string problem = headerSizesProblem(path); !problem.empty()) {
+        error = "a corrupt header: " + problem;
+        return nullptr;
+    }
+    return std::make_unique<Imf::MultiPartInputFile>(path.c_str());
+}
+
 }  // namespace
 
 bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& allocate, int threads, bool& opened,
              std::string& error, const std::string& wantedPart) {
     opened = false;
     try {
-        Imf::setGlobalThreadCount(poolSize(threads));
-        if (const std::string problem = headerSizesProblem(path); !problem.empty()) {
-            error = "a corrupt header: " + problem;
-            return false;
-        }
-        Imf::MultiPartInputFile file(path.c_str());
+        const std::unique_ptr<Imf::MultiPartInputFile> checked = openChecked(path, threads, error);
+        if (!checked) return false;
+        Imf::MultiPartInputFile& file = *checked;
         opened = true;
         const int partIndex = choosePart(file, path, wantedPart, h.notes);
         const Imf::Header& header = file.header(partIndex);
@@ -453,12 +463,9 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
 bool readExrMipLevels(const std::string& path, std::vector<Image>& levels,
                       std::vector<std::pair<std::string, std::string>>& strings, int threads, std::string& error) {
     try {
-        Imf::setGlobalThreadCount(poolSize(threads));
-        if (const std::string problem = headerSizesProblem(path); !problem.empty()) {
-            error = "a corrupt header: " + problem;
-            return false;
-        }
-        Imf::MultiPartInputFile file(path.c_str());
+        const std::unique_ptr<Imf::MultiPartInputFile> checked = openChecked(path, threads, error);
+        if (!checked) return false;
+        Imf::MultiPartInputFile& file = *checked;
         const Imf::Header& header = file.header(0);
         if (!header.hasTileDescription() || header.tileDescription().mode != Imf::MIPMAP_LEVELS) {
             error = "not a tiled file with mip levels (OpenEXR's MIPMAP_LEVELS)";
