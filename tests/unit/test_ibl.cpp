@@ -430,8 +430,14 @@ TEST(Ibl, SunIsExtractedAsADirectionalLightAndTheMapKeepsItsIntegral) {
     Vec3d centroid;
     const Vec3d truth = skyWithSun(m, dir, 0.5, radiance, &centroid);
     const Vec3d before = latlongIntegral(m);
+    const Sun found = findSun(m);  // the same sun, the map left as it is
+    EXPECT_EQ(latlongIntegral(m), before);
     const Sun sun = extractSun(m);
     ASSERT_TRUE(sun.found);
+    EXPECT_TRUE(found.found);
+    EXPECT_EQ(found.irradiance, sun.irradiance);
+    EXPECT_EQ(found.direction, sun.direction);
+    EXPECT_EQ(found.texels, sun.texels);
     // The disk covers about 80 texels of 0.14 x 0.18 degrees: the light's direction is their
     // centroid (within a third of a texel of the disk's centre), its solid angle theirs.
     auto degreesBetween = [](const Vec3d& a, const Vec3d& b) {

@@ -206,10 +206,7 @@ int cmdIbl(const std::vector<std::string>& argv) {
     sunOptions.radius = a.getDouble("sun-radius", 5.0);
     sunOptions.threshold = a.getDouble("sun-threshold", 20.0);
     sunOptions.threads = so.threads;
-    if (!(sunOptions.radius > 0 && sunOptions.radius <= 45))
-        throw Error(Error::Kind::Usage, "--sun-radius must lie in (0, 45] degrees");
-    if (!(sunOptions.threshold > 1 && std::isfinite(sunOptions.threshold)))
-        throw Error(Error::Kind::Usage, "--sun-threshold must be a finite number above 1");
+    checkSunOptions(sunOptions);  // before the input is read
     DfgOptions dop;
     dop.size = positiveInt(a, "dfg-size", 128);
     dop.samples = positiveInt(a, "dfg-samples", 1024);
@@ -256,9 +253,7 @@ int cmdIbl(const std::vector<std::string>& argv) {
     nlohmann::json seconds = {{"read", readSeconds}};
 
     if (wantSun) {
-        EnvMap copy;
-        EnvMap& target = a.has("keep-sun") ? (copy = src) : src;
-        const Sun sun = extractSun(target, sunOptions);
+        const Sun sun = a.has("keep-sun") ? findSun(src, sunOptions) : extractSun(src, sunOptions);
         seconds["sun"] = clock.lap();
         auto rgb = [](const Vec3d& v) { return nlohmann::json::array({v.x, v.y, v.z}); };
         j["sun"] = {{"found", sun.found}, {"removed", sun.found && !a.has("keep-sun")},

@@ -237,6 +237,10 @@ struct Sun {
 // Finds the sun in `map` (any format and convention; a map in another convention is brought
 // into libenvmap's frame first) and removes it. Error(Usage) for options out of range.
 ENVMAP_API Sun extractSun(EnvMap& map, const SunOptions& options = {});
+// The same sun, the map left as it is.
+ENVMAP_API Sun findSun(const EnvMap& map, const SunOptions& options = {});
+// Error(Usage) for options out of range (what extractSun and findSun check first).
+ENVMAP_API void checkSunOptions(const SunOptions& options);
 
 // ---- DFG table ---------------------------------------------------------------------------
 
