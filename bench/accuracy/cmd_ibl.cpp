@@ -375,53 +375,52 @@ void specularRows(const Input& in, int size, const std::string& levels, const Pl
     auto t0 = std::chrono::steady_clock::now();
     const SpecularChain ref = prefilterSpecular(in.map, eo);
     const double refSeconds = since(t0);
-    for (const Prefilter& pf : p.prefilters) {
-        // exact (the cpu's is the reference itself), then fast at each sample count
-        std::vector<int> configs{0};
-        for (int s : p.samples) configs.push_back(s);
-        for (int s : configs) {
-            SpecularOptions o = base;
-            o.method = s == 0 ? PrefilterMethod::Exact : PrefilterMethod::Importance;
-            if (s) o.samples = s;
-            SpecularChain own;
-            double chainSeconds = refSeconds;
-            if (s == 0 && pf.device != "cpu") continue;  // the exact sum is the CPU's
-            if (!(s == 0 && pf.device == "cpu")) {
-                try {
-                    t0 = std::chrono::steady_clock::now();
-                    own = pf.run(in.map, o);
-                    chainSeconds = since(t0);
-                } catch (const Error& e) {
-                    if (e.kind() != Error::Kind::Unsupported) throw;
-                    continue;  // a device without this method
-                }
+    // The rows of one chain of libenvmap's: `samples` 0 for the exact chain (the reference
+    // itself, so not scored against itself), else the fast chain at that count.
+    auto chainRows = [&](const SpecularChain& c, const std::string& device, const std::string& timing, int samples,
+                         double chainSeconds) {
+        for (std::size_t l = 0; l < c.levels.size(); ++l) {
+            if (c.info[l].alpha == 0) continue;  // the mirror: a resampling
+            Row r = row(c.info[l], l);
+            r.tool = "libenvmap";
+            r.method = samples == 0 ? "exact" : "fast";
+            r.device = device;
+            r.samples = samples;
+            r.levelSamples = c.info[l].samples;
+            r.timing = timing;
+            r.seconds = c.info[l].seconds;
+            r.chainSeconds = chainSeconds;
+            if (samples == 0) {
+                std::ostringstream os;
+                os << "cutoff " << fmt(c.info[l].cutoffAngle * 180 / kPi<double>, 4) << " deg, dropped energy "
+                   << c.info[l].droppedEnergy;
+                r.note = "the reference; " + os.str();
+                r.options = "method=exact cutoff=0.001";
+            } else {
+                score(r, c.levels[l], ref.levels[l]);
+                r.options = "method=importance samples=" + std::to_string(samples) + " lod_bias=1";
             }
-            const SpecularChain& c = s == 0 && pf.device == "cpu" ? ref : own;
-            for (std::size_t l = 0; l < c.levels.size(); ++l) {
-                if (c.info[l].alpha == 0) continue;  // the mirror: a resampling
-                Row r = row(c.info[l], l);
-                r.tool = "libenvmap";
-                r.method = s == 0 ? "exact" : "fast";
-                r.device = pf.device;
-                r.samples = s;
-                r.levelSamples = c.info[l].samples;
-                r.timing = pf.timing;
-                r.seconds = c.info[l].seconds;
-                r.chainSeconds = chainSeconds;
-                if (&c != &ref) score(r, c.levels[l], ref.levels[l]);
-                if (s == 0) {
-                    std::ostringstream os;
-                    os << "cutoff " << fmt(c.info[l].cutoffAngle * 180 / kPi<double>, 4) << " deg, dropped energy "
-                       << c.info[l].droppedEnergy;
-                    r.note = &c == &ref ? "the reference; " + os.str() : os.str();
-                    r.options = "method=exact cutoff=0.001";
-                } else {
-                    r.options = "method=importance samples=" + std::to_string(s) + " lod_bias=1";
-                }
-                rows.push_back(r);
-            }
+            rows.push_back(r);
         }
-    }
+    };
+    // The exact sum runs on the CPU only: its rows, with the cpu's, are the reference's.
+    if (std::any_of(p.prefilters.begin(), p.prefilters.end(), [](const Prefilter& pf) { return pf.device == "cpu"; }))
+        chainRows(ref, "cpu", "kernel", 0, refSeconds);
+    for (const Prefilter& pf : p.prefilters)
+        for (int s : p.samples) {
+            SpecularOptions o = base;
+            o.method = PrefilterMethod::Importance;
+            o.samples = s;
+            SpecularChain own;
+            try {
+                t0 = std::chrono::steady_clock::now();
+                own = pf.run(in.map, o);
+            } catch (const Error& e) {
+                if (e.kind() != Error::Kind::Unsupported) throw;
+                continue;  // a request this device cannot take (a texture over its limit)
+            }
+            chainRows(own, pf.device, pf.timing, s, since(t0));
+        }
     if (levels != "cmgen" || !p.cmgen) return;
     for (int s : p.samples) {
         CmgenIbl cm;
