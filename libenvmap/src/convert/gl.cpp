@@ -180,13 +180,7 @@ EnvMap convertGpu(GpuContext& context, const EnvMap& src, const ConvertOptions& 
 }
 
 EnvMap convertGpu(const EnvMap& src, const ConvertOptions& options, GpuTimings* timings) {
-    const auto t0 = Clock::now();
-    GpuContext& ctx = GpuContext::shared();
-    GpuTimings t;
-    EnvMap r = convertGpu(ctx, src, options, &t);
-    t.total = since(t0);
-    if (timings) *timings = t;
-    return r;
+    return gpu::onSharedContext(timings, [&](GpuContext& ctx, GpuTimings* t) { return convertGpu(ctx, src, options, t); });
 }
 
 }  // namespace envmap

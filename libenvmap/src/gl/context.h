@@ -9,6 +9,7 @@
 #include "gl/resources.h"
 #include "gl/shader.h"
 
+#include <chrono>
 #include <map>
 #include <mutex>
 #include <string>
@@ -56,5 +57,16 @@ private:
     std::map<std::string, Program> programs_;
     VertexArray emptyVao_;
 };
+
+// The entry points on GpuContext::shared(): run(context, timings) on the shared context, with
+// timings->total counted from this call (the shared context's creation included).
+template <class Run> auto onSharedContext(GpuTimings* timings, Run&& run) {
+    const auto t0 = std::chrono::steady_clock::now();
+    GpuTimings t;
+    auto result = run(GpuContext::shared(), &t);
+    t.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (timings) *timings = t;
+    return result;
+}
 
 }  // namespace envmap::gpu

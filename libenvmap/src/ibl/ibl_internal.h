@@ -123,18 +123,16 @@ struct SourceTexels {
 };
 SourceTexels sourceTexels(const EnvMap& cube);
 
-// The sample count of a level from SpecularOptions::targetError: from 32 samples (or the
-// wide-lobe minimum) doubled until the error of filtered importance sampling at
-// SpecularOptions::probes texels of the level (faces of `size`), against the exact sum over
-// `texels` there, is within the target, stops falling by a tenth per doubling, or reaches
-// 65536. `samplers` read the source's solid-angle pyramid, as the CPU chain does.
-struct ChosenCount {
-    int samples = 0;
-    double estimatedError = 0;
-    bool targetMet = false;
-};
-ChosenCount chooseSampleCount(const SourceTexels& texels, const std::vector<std::unique_ptr<EnvSampler>>& samplers,
-                              int sourceSize, int size, double alpha, const SpecularOptions& options);
+// The samples of a fast level (`info`: its alpha and face size given) on either device:
+// SpecularLevel::samples from lobeSampleCount of SpecularOptions::samples, or with
+// SpecularOptions::targetError the count chosen against the exact sum at probe texels (from 32
+// samples or the wide-lobe minimum, doubled until the error of filtered importance sampling
+// there is within the target, stops falling by a tenth per doubling, or reaches 65536), with
+// estimatedError and targetMet. The probes read `pyramid` through `samplers` as the CPU chain
+// does and the exact sum reads `texels`; both are made on first use when empty.
+void fastLevelSamples(SpecularLevel& info, const SpecularOptions& options, const EnvMap& source,
+                      const std::vector<EnvMap>& pyramid, std::vector<std::unique_ptr<EnvSampler>>& samplers,
+                      SourceTexels& texels);
 
 // The map as a cell-grid cube of RGB at face size `size`: the area filter where the map is
 // at least as fine as the cube, bilinear where it is coarser (NaN/Inf read as 0); one or two

@@ -238,24 +238,33 @@ std::vector<LobeSample> lobeSamples(double alpha, int samples, double lodBias, i
     return set;
 }
 
-// From 32 samples (or the wide-lobe minimum), doubled until the error at the probes, against
-// the exact sum there, is within the target, or until doubling no longer lowers it by a tenth
-// (the pyramid's reconstruction error, which more samples do not remove), or at 65536.
-ChosenCount chooseSampleCount(const SourceTexels& texels, const std::vector<std::unique_ptr<EnvSampler>>& samplers,
-                              int sourceSize, int size, double alpha, const SpecularOptions& o) {
+void fastLevelSamples(SpecularLevel& info, const SpecularOptions& o, const EnvMap& source, const std::vector<EnvMap>& pyramid,
+                      std::vector<std::unique_ptr<EnvSampler>>& samplers, SourceTexels& texels) {
+    const int sourceSize = source.faceWidth();
+    if (samplers.empty())
+        for (const EnvMap& m : pyramid) samplers.push_back(std::make_unique<EnvSampler>(m, Filter::Bilinear));
     const double maxLod = coarsestLod(samplers.size(), sourceSize);
-    const std::vector<Probe> probes = probesOf(texels, size, alpha, lobeCutoffAngle(alpha, o.cutoff), o.probes, o.threads);
-    int n = lobeSampleCount(alpha, 32, o.lodBias, sourceSize, maxLod);
-    double err = probeError(probes, samplers, sampleSet(samplers.size(), sourceSize, alpha, n, o.lodBias), o.threads);
+    if (o.targetError <= 0) {
+        info.samples = lobeSampleCount(info.alpha, o.samples, o.lodBias, sourceSize, maxLod);
+        return;
+    }
+    if (texels.dir.empty()) texels = sourceTexels(source);
+    const std::vector<Probe> probes =
+        probesOf(texels, info.size, info.alpha, lobeCutoffAngle(info.alpha, o.cutoff), o.probes, o.threads);
+    int n = lobeSampleCount(info.alpha, 32, o.lodBias, sourceSize, maxLod);
+    double err = probeError(probes, samplers, sampleSet(samplers.size(), sourceSize, info.alpha, n, o.lodBias), o.threads);
     while (err > o.targetError && n < 65536) {
         const int next = std::min(65536, 2 * n);
-        const double e2 = probeError(probes, samplers, sampleSet(samplers.size(), sourceSize, alpha, next, o.lodBias), o.threads);
+        const double e2 =
+            probeError(probes, samplers, sampleSet(samplers.size(), sourceSize, info.alpha, next, o.lodBias), o.threads);
         const bool stalled = e2 > 0.9 * err;
         n = next;
         err = e2;
         if (stalled) break;
     }
-    return {n, err, err <= o.targetError};
+    info.samples = n;
+    info.estimatedError = err;
+    info.targetMet = err <= o.targetError;
 }
 
 }  // namespace ibl
@@ -328,15 +337,8 @@ SpecularChain prefilterSpecular(const EnvMap& src, const SpecularOptions& o) {
             const double full = ibl::lobeEnergy(info.alpha, 0.5 * kPi<double>);
             info.droppedEnergy = std::max(0.0, 1.0 - ibl::lobeEnergy(info.alpha, info.cutoffAngle) / full);
             exactLevel(texels, level, info.alpha, info.cutoffAngle, o.threads);
-        } else if (o.targetError > 0) {
-            if (texels.dir.empty()) texels = ibl::sourceTexels(source);
-            const ibl::ChosenCount chosen = ibl::chooseSampleCount(texels, samplers, sourceSize, size, info.alpha, o);
-            info.samples = chosen.samples;
-            info.estimatedError = chosen.estimatedError;
-            info.targetMet = chosen.targetMet;
-            importanceLevel(samplers, sourceSize, level, info.alpha, info.samples, o.lodBias, o.threads);
         } else {
-            info.samples = ibl::lobeSampleCount(info.alpha, o.samples, o.lodBias, sourceSize, ibl::coarsestLod(samplers.size(), sourceSize));
+            ibl::fastLevelSamples(info, o, source, pyramid, samplers, texels);
             importanceLevel(samplers, sourceSize, level, info.alpha, info.samples, o.lodBias, o.threads);
         }
         info.seconds = now() - t0;

@@ -172,8 +172,8 @@ SpecularChain ibl::prefilterSpecularGpu(GpuContext& context, const EnvMap& src, 
 
     double total = 0, done = 0;
     for (std::size_t l = 0; l < roughness.size(); ++l) total += std::ldexp(1.0, -2 * int(l));
-    SourceTexels texels;                                  // with a target error: the exact sum's source
-    std::vector<std::unique_ptr<EnvSampler>> samplers;    // and the CPU's lookups of the pyramid
+    std::vector<std::unique_ptr<EnvSampler>> samplers;  // the CPU's lookups of the pyramid (fastLevelSamples)
+    SourceTexels texels;                                // with a target error: the exact sum's source
     SpecularChain chain;
     for (std::size_t l = 0; l < roughness.size(); ++l) {
         const auto tl = Clock::now();
@@ -188,20 +188,9 @@ SpecularChain ibl::prefilterSpecularGpu(GpuContext& context, const EnvMap& src, 
             level = size == sourceSize ? source : rgbCube(src, size, o.threads);
             info.device = Device::Cpu;
         } else {
-            if (o.targetError > 0) {
-                // The count from the requested error, chosen on the CPU as prefilterSpecular
-                // chooses it (the GPU's levels equal the CPU's to float rounding).
-                if (samplers.empty()) {
-                    texels = sourceTexels(source);
-                    for (const EnvMap& m : pyramid) samplers.push_back(std::make_unique<EnvSampler>(m, Filter::Bilinear));
-                }
-                const ChosenCount chosen = chooseSampleCount(texels, samplers, sourceSize, size, info.alpha, o);
-                info.samples = chosen.samples;
-                info.estimatedError = chosen.estimatedError;
-                info.targetMet = chosen.targetMet;
-            } else {
-                info.samples = lobeSampleCount(info.alpha, o.samples, o.lodBias, sourceSize, maxLod);
-            }
+            // The count as prefilterSpecular chooses it, on the CPU (with a target error, the
+            // GPU's levels equal the CPU's to float rounding, so the CPU's probes stand for them).
+            fastLevelSamples(info, o, source, pyramid, samplers, texels);
             drawLevel(ctx, prog, pyramidTex.id(), sourceSize, maxLod, lobeSamples(info.alpha, info.samples, o.lodBias, sourceSize),
                       level, t);
             info.device = Device::Gpu;
@@ -223,14 +212,9 @@ SpecularChain prefilterSpecularGpu(GpuContext& context, const EnvMap& src, const
 }
 
 SpecularChain prefilterSpecularGpu(const EnvMap& src, const SpecularOptions& options, GpuTimings* timings) {
-    const auto t0 = Clock::now();
-    checkedRoughness(src, options);
-    GpuContext& ctx = GpuContext::shared();
-    GpuTimings t;
-    SpecularChain chain = prefilterSpecularGpu(ctx, src, options, &t);
-    t.total = since(t0);
-    if (timings) *timings = t;
-    return chain;
+    checkedRoughness(src, options);  // usage errors before the shared context is made
+    return gpu::onSharedContext(
+        timings, [&](GpuContext& ctx, GpuTimings* t) { return prefilterSpecularGpu(ctx, src, options, t); });
 }
 
 }  // namespace envmap
