@@ -539,7 +539,9 @@ template <class M, class S> RowRange areaRows(const ConvertJob& job, bool allowR
             const int face = int(r / fh), y = int(r % fh);
             float* out = dst.face(face).row(y);
             const double vc = gridCentre<double>(job.options.grid, y, fh);
-            const std::vector<AreaCounts>& k = counts.row(face, y);
+            // The row's sub-sample counts, made once its first texel needs the footprint
+            // integral (rows the remapping fills whole need none).
+            const std::vector<AreaCounts>* k = nullptr;
             for (int x = 0; x < fw; ++x, out += channels) {
                 if (remap) {
                     const double* s = remap->at(std::size_t(r) * fw + std::size_t(x));
@@ -548,7 +550,8 @@ template <class M, class S> RowRange areaRows(const ConvertJob& job, bool allowR
                         continue;
                     }
                 }
-                areaTexel<M, S>(job, face, x, y, k[std::size_t(x)], rows, out);
+                if (!k) k = &counts.row(face, y);
+                areaTexel<M, S>(job, face, x, y, (*k)[std::size_t(x)], rows, out);
             }
         }
     };
