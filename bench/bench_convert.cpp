@@ -100,6 +100,8 @@ void convertArgs(benchmark::internal::Benchmark* b) {
     // Cost grows linearly with the output texels: 16x the texels per step, same source.
     for (int filter : {int(Filter::Bilinear), int(Filter::Area)})
         for (int outSize : {64, 256, 1024}) b->Args({L, C, 4096, outSize, filter, 1});
+    // The speed target's case: lat-long 4096 -> cube 1024, bilinear, on two threads.
+    b->Args({L, C, 4096, 1024, int(Filter::Bilinear), 2});
 }
 
 }  // namespace

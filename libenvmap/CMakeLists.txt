@@ -151,6 +151,10 @@ if(ENVMAP_HAS_HWY)
   list(APPEND ENVMAP_PRIVATE_LIBS hwy::hwy)
   target_compile_definitions(envmap_objects PRIVATE ENVMAP_HAS_HWY=1)
 endif()
+# The SIMD kernels give the scalar functions' results to the bit only if no product and sum
+# is fused into one rounding (FMA) that the scalar code does not make.
+file(GLOB ENVMAP_SIMD_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} src/simd/*.cpp)
+set_source_files_properties(${ENVMAP_SIMD_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 foreach(_lib IN LISTS ENVMAP_LIBRARIES)
   target_link_libraries(${_lib} PRIVATE ${ENVMAP_PRIVATE_LIBS})
 endforeach()

@@ -420,12 +420,42 @@ void EnvSampler::locateRow(int n, const Vec3d* dirs, FaceUV<double>* where) cons
     });
 }
 
+// Faces stacked as rows of one image (EnvMap's storage), under 2^31 floats in all: the
+// layout and the int32 offsets of the SIMD lookups.
+static bool stackedFaces(const EnvMap& m) {
+    const float* base = m.face(0).data;
+    const std::ptrdiff_t stride = m.face(0).rowStride, h = m.faceHeight();
+    if (double(m.faceCount()) * double(h) * double(stride) >= 2147483647.0) return false;
+    for (int f = 0; f < m.faceCount(); ++f)
+        if (m.face(f).data != base + f * h * stride) return false;
+    return true;
+}
+
 // The direct path of sampleRow for C channels (0: any count). A footprint inside the face
 // is read without the border tables, in the arithmetic of footprint() and bilinear(), so
-// the result is the same float; the rest (borders, seams) goes through sample().
+// the result is the same float; the rest (borders, seams) goes through sample(). Bilinear
+// lookups of 1, 3 or 4 channels run in SIMD lanes (simd/bilinear_row.cpp).
 template <int C>
 void EnvSampler::sampleRowDirect(int n, const Vec3d* dirs, const FaceUV<double>* where, float* out) const {
     const int c = C > 0 ? C : c_;
+    if (filter_ == Filter::Bilinear && C > 0 && stackedFaces(map_)) {
+        // Prefetching pays where the source is larger than the caches nearest the core
+        // (measured: lat-long 2048 -> cube 256 0.84x the time, cube 256 -> lat-long 1024 1.14x).
+        constexpr double kPrefetchBytes = 8 << 20;
+        const bool far = double(map_.faceCount()) * h_ * double(stride_) * sizeof(float) > kPrefetchBytes;
+        const detail::BilinearSource s{base_[0], stride_, w_, h_, c_, repair_, far};
+        constexpr int kBatch = 1024;
+        int rest[kBatch];
+        for (int begin = 0; begin < n; begin += kBatch) {
+            const int count = std::min(kBatch, n - begin);
+            const int others = detail::bilinearRow(s, count, where + begin, out + std::ptrdiff_t(begin) * c, rest);
+            for (int j = 0; j < others; ++j) {
+                const int i = begin + rest[j];
+                sample(dirs[i], where[i], out + std::ptrdiff_t(i) * c);
+            }
+        }
+        return;
+    }
     const double wd = w_, hd = h_, xEnd = w_ - 1, yEnd = h_ - 1;
     const bool nearest = filter_ == Filter::Nearest;
     for (int i = 0; i < n; ++i, out += c) {

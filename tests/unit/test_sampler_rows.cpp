@@ -2,13 +2,16 @@
 // stand for: locateRow's SIMD lat-long places within a few ulps of latlong::toFace on
 // ordinary and special vectors (seam, poles, zero, denormal, huge, non-finite), and
 // sampleRow's results the same floats as sample() for every format, point filter, channel
-// count and grid, on directions that reach every face edge, seam and pole.
+// count and grid, on directions that reach every face edge, seam and pole; the SIMD
+// bilinear kernel and normalizeRows on every instruction set this CPU runs, and the cube's
+// row directions, to the bit.
 #include "support/analytic_env.h"
 #include "simd/rows.h"
 
 #include <envmap/filter.h>
 #include <envmap/formats.h>
 #include <envmap/modes.h>
+#include <envmap/mapping/cube.h>
 #include <envmap/mapping/latlong.h>
 #include <envmap/sampler.h>
 
@@ -19,6 +22,7 @@
 #endif
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -138,6 +142,98 @@ TEST(SamplerRows, LocateRowEqualsLocateForEveryFormat) {
             EXPECT_LE(std::abs(rows[i].u - one.u), tol) << formatLabel(f) << " " << i;
             EXPECT_LE(std::abs(rows[i].v - one.v), tol) << formatLabel(f) << " " << i;
         }
+    }
+}
+
+// The SIMD bilinear kernel on every compiled instruction set, with and without its prefetch
+// pass: the lookups it keeps are sample()'s floats, the ones it hands back are exactly those
+// whose 2 x 2 texels leave the face, and it leaves their outputs alone.
+TEST(SamplerRows, BilinearRowEqualsSampleOnEveryTarget) {
+    const std::vector<Vec3d> dirs = testDirections(4000, 17);
+    for (std::int64_t target : simdTargets()) {
+        useTarget(target);
+        for (Format f : {Format::LatLong, Format::Cube, Format::Octahedral})
+            for (int channels : {1, 3, 4}) {
+                const int size = f == Format::LatLong ? 32 : 16;
+                EnvMap map(f, size, channels);
+                std::mt19937 rng(unsigned(size * channels));
+                std::uniform_real_distribution<float> val(-1, 4);
+                for (float& p : map.storage().pixels()) p = val(rng);
+                map.storage().pixels()[std::size_t(5 * channels + 1)] = std::numeric_limits<float>::infinity();
+                for (bool repair : {false, true})
+                    for (bool prefetch : {false, true}) {
+                        const EnvSampler s(map, Filter::Bilinear, repair);
+                        std::vector<FaceUV<double>> where(dirs.size());
+                        for (std::size_t i = 0; i < dirs.size(); ++i) where[i] = s.locate(dirs[i]);
+                        const detail::BilinearSource src{map.face(0).data, map.face(0).rowStride, map.faceWidth(),
+                                                         map.faceHeight(), channels, repair, prefetch};
+                        std::vector<float> out(dirs.size() * std::size_t(channels), -7.0f);
+                        std::vector<int> rest(dirs.size());
+                        const int others = detail::bilinearRow(src, int(dirs.size()), where.data(), out.data(), rest.data());
+                        std::vector<bool> handedBack(dirs.size());
+                        for (int j = 0; j < others; ++j) handedBack[std::size_t(rest[std::size_t(j)])] = true;
+                        int mismatches = 0, wrongRest = 0;
+                        for (std::size_t i = 0; i < dirs.size(); ++i) {
+                            const double tx = where[i].u * size - 0.5, ty = where[i].v * map.faceHeight() - 0.5;
+                            const bool interior = tx >= 0 && tx < size - 1 && ty >= 0 && ty < map.faceHeight() - 1;
+                            wrongRest += interior == handedBack[i];
+                            float one[4];
+                            s.sample(dirs[i], where[i], one);
+                            for (int c = 0; c < channels; ++c) {
+                                const float a = out[i * std::size_t(channels) + std::size_t(c)];
+                                if (handedBack[i]) mismatches += a != -7.0f;
+                                else mismatches += !(a == one[c] || (std::isnan(a) && std::isnan(one[c])));
+                            }
+                        }
+                        EXPECT_GT(others, 0);
+                        EXPECT_LT(others, int(dirs.size()) / 2);
+                        EXPECT_EQ(wrongRest, 0) << detail::simdTarget() << " " << formatLabel(f) << " channels " << channels;
+                        EXPECT_EQ(mismatches, 0) << detail::simdTarget() << " " << formatLabel(f) << " channels "
+                                                 << channels << " repair " << repair << " prefetch " << prefetch;
+                    }
+            }
+    }
+    useTarget(0);
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// normalizeRows is glm::normalize to the bit on every instruction set, the zero, huge and
+// denormal vectors included.
+TEST(SamplerRows, NormalizeRowsIsGlmNormalize) {
+    std::vector<Vec3d> dirs = testDirections(3000, 19);
+    for (Vec3d& d : dirs)  // the test's non-finite vectors stay as they are
+        if (std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z)) d *= 0.37;
+    for (std::int64_t target : simdTargets()) {
+        useTarget(target);
+        std::vector<Vec3d> rows = dirs;
+        normalizeRows(int(rows.size()), rows.data());
+        int mismatches = 0;
+        for (std::size_t i = 0; i < dirs.size(); ++i) {
+            const Vec3d one = glm::normalize(dirs[i]);
+            for (int k = 0; k < 3; ++k) mismatches += !(sameBits(rows[i][k], one[k]) || (std::isnan(rows[i][k]) && std::isnan(one[k])));
+        }
+        EXPECT_EQ(mismatches, 0) << detail::simdTarget();
+    }
+    useTarget(0);
+}
+
+// The cube's row directions are toDirection's, to the bit, on every face.
+TEST(SamplerRows, CubeRowsAreToDirection) {
+    for (int width : {1, 7, 64}) {
+        std::vector<double> u(static_cast<std::size_t>(width));
+        for (int x = 0; x < width; ++x) u[std::size_t(x)] = gridCentre<double>(Grid::Cell, x, width);
+        const cube::Mapping::Rows rows(u.data(), width);
+        std::vector<Vec3d> out(u.size());
+        for (int face = 0; face < 6; ++face)
+            for (double v : {0.0, 0.5 / width, 0.5, 1.0 - 0.5 / width, 1.0}) {
+                rows.directions(face, v, out.data());
+                for (int x = 0; x < width; ++x) {
+                    const Vec3d one = cube::toDirection(face, u[std::size_t(x)], v);
+                    for (int k = 0; k < 3; ++k)
+                        EXPECT_TRUE(sameBits(out[std::size_t(x)][k], one[k])) << "face " << face << " x " << x << " v " << v;
+                }
+            }
     }
 }
 

@@ -236,7 +236,7 @@ double integrate(const ConvertJob& job, int face, AreaCounts k, const double* su
             total += wts[i];
         }
     };
-    if constexpr (requires { typename M::Rows; }) {
+    if constexpr (requires { M::Rows::rowWeight(0.0); }) {
         // Separable formats (lat-long): the trigonometry of each column and row once (k.u + k.v,
         // not k.u k.v), and a weight that depends on the row alone (its constant factor cancels
         // in the normalisation).

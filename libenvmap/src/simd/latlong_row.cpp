@@ -28,7 +28,9 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <class D, class V> V atan2Lanes(D d, V y, V x) {
     const V ay = hn::Abs(y), ax = hn::Abs(x);
     const auto steep = hn::Gt(ay, ax);
-    const V a0 = hn::Atan(d, hn::Div(hn::Min(ax, ay), hn::Max(ax, ay)));
+    // Highway's atan polynomial on [0, 1] itself: hn::Atan gives the same value there, after
+    // a division it does for every lane (for arguments above 1) that this one never needs.
+    const V a0 = hn::impl::AtanImpl<double>().AtanPoly(d, hn::Div(hn::Min(ax, ay), hn::Max(ax, ay)));
     const V a1 = hn::IfThenElse(steep, hn::Sub(hn::Set(d, kPi<double> / 2), a0), a0);
     const V a2 = hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, kPi<double>), a1), a1);
     return hn::CopySign(a2, y);

@@ -112,6 +112,9 @@ inline TexelDensity densityFromJacobian(double f, double det, int w) {
     return {0.5 * w / std::max(small, 1e-300), 0.5 * w / std::max(big, 1e-300)};
 }
 
+// glm::normalize of v[0 .. n), in place and to the bit (SIMD lanes where built with Highway).
+ENVMAP_API void normalizeRows(int n, Vec3d* v);
+
 ENVMAP_API std::string_view toString(Grid g);
 ENVMAP_API std::optional<Grid> parseGrid(std::string_view s);
 

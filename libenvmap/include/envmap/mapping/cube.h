@@ -33,6 +33,7 @@
 #include "envmap/mapping/solid_angle.h"
 
 #include <array>
+#include <vector>
 
 namespace envmap::cube {
 
@@ -122,6 +123,35 @@ struct Mapping : SquareFaces {
     static constexpr int smallestLevel = 2;
 
     template <class T> static FaceUV<T> toFace(Vec3<T> d) { return cube::toFace(d); }
+    // Directions of the texel centres of whole rows of a face (formats.h, RowsOf): the
+    // columns' 2u - 1 once, the face's axes once per row; the same vectors as toDirection.
+    class Rows {
+    public:
+        Rows() = default;
+        Rows(const double* u, int n) { assign(u, n); }
+        void assign(const double* u, int n) {
+            sc_.resize(std::size_t(n));
+            for (int i = 0; i < n; ++i) sc_[std::size_t(i)] = 2.0 * u[i] - 1.0;
+        }
+        void directions(int face, double v, Vec3d* out) const {
+            switch (face) {
+                case PosX: return row<PosX>(v, out);
+                case NegX: return row<NegX>(v, out);
+                case PosY: return row<PosY>(v, out);
+                case NegY: return row<NegY>(v, out);
+                case PosZ: return row<PosZ>(v, out);
+                default: return row<NegZ>(v, out);
+            }
+        }
+
+    private:
+        template <int F> void row(double v, Vec3d* out) const {
+            const double tc = 2.0 * v - 1.0;
+            for (std::size_t i = 0; i < sc_.size(); ++i) out[i] = pointOfFaceCoordinates(F, sc_[i], tc);
+            normalizeRows(int(sc_.size()), out);
+        }
+        std::vector<double> sc_;
+    };
     template <class T> static Vec3<T> toDirection(int face, T u, T v) { return cube::toDirection(face, u, v); }
     // Formats with Seams::CubeEdges: a vector in the direction of (face, u, v), defined past
     // the face's edges (here the face plane continued), for the texels beyond an edge.
