@@ -66,6 +66,17 @@ struct EnvSampler::Tables {
     std::vector<float> rimMean;       // DiskRimPoint: mean of the outermost texel ring
 };
 
+// Faces stacked as rows of one image (EnvMap's storage), under 2^31 floats in all: the
+// layout and the int32 offsets of the SIMD lookups.
+static bool stackedFaces(const EnvMap& m) {
+    const float* base = m.face(0).data;
+    const std::ptrdiff_t stride = m.face(0).rowStride, h = m.faceHeight();
+    if (double(m.faceCount()) * double(h) * double(stride) >= 2147483647.0) return false;
+    for (int f = 0; f < m.faceCount(); ++f)
+        if (m.face(f).data != base + f * h * stride) return false;
+    return true;
+}
+
 EnvSampler::~EnvSampler() = default;
 
 inline bool EnvSampler::inside(int x, int y) const {
@@ -84,8 +95,12 @@ EnvSampler::EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite)
     stride_ = map.face(0).rowStride;
     if (isDisk(map.format())) buildGuards();
     if (seams_ == Seams::CubeEdges && map.grid() == Grid::Cell) buildCubeBorders();
+    // Node grids: a bilinear footprint of these formats never leaves the face (their texel
+    // centres lie on its edges); the SIMD lookups read them (C = 1, 3, 4).
+    const bool simdNode = map.grid() == Grid::Node && filter == Filter::Bilinear && (c_ == 1 || c_ == 3 || c_ == 4) &&
+                          stackedFaces(map);
     direct_ = (seams_ == Seams::CubeEdges || seams_ == Seams::Wrap || seams_ == Seams::OctahedralFold) &&
-              map.grid() == Grid::Cell && filter != Filter::Bicubic;
+              ((map.grid() == Grid::Cell && filter != Filter::Bicubic) || simdNode);
 }
 
 std::size_t EnvSampler::borderSlot(int face, int x, int y) const {
@@ -420,17 +435,6 @@ void EnvSampler::locateRow(int n, const Vec3d* dirs, FaceUV<double>* where) cons
     });
 }
 
-// Faces stacked as rows of one image (EnvMap's storage), under 2^31 floats in all: the
-// layout and the int32 offsets of the SIMD lookups.
-static bool stackedFaces(const EnvMap& m) {
-    const float* base = m.face(0).data;
-    const std::ptrdiff_t stride = m.face(0).rowStride, h = m.faceHeight();
-    if (double(m.faceCount()) * double(h) * double(stride) >= 2147483647.0) return false;
-    for (int f = 0; f < m.faceCount(); ++f)
-        if (m.face(f).data != base + f * h * stride) return false;
-    return true;
-}
-
 // The direct path of sampleRow for C channels (0: any count). A footprint inside the face
 // is read without the border tables, in the arithmetic of footprint() and bilinear(), so
 // the result is the same float; the rest (borders, seams) goes through sample(). Bilinear
@@ -438,12 +442,22 @@ static bool stackedFaces(const EnvMap& m) {
 template <int C>
 void EnvSampler::sampleRowDirect(int n, const Vec3d* dirs, const FaceUV<double>* where, float* out) const {
     const int c = C > 0 ? C : c_;
-    if (filter_ == Filter::Bilinear && C > 0 && stackedFaces(map_)) {
+    if (filter_ == Filter::Bilinear && C > 0 && (map_.grid() == Grid::Node || stackedFaces(map_))) {
         // Prefetching pays where the source is larger than the caches nearest the core
         // (measured: lat-long 2048 -> cube 256 0.84x the time, cube 256 -> lat-long 1024 1.14x).
         constexpr double kPrefetchBytes = 8 << 20;
         const bool far = double(map_.faceCount()) * h_ * double(stride_) * sizeof(float) > kPrefetchBytes;
-        const detail::BilinearSource s{base_[0], stride_, w_, h_, c_, repair_, far};
+        const bool node = map_.grid() == Grid::Node;
+        const detail::BilinearSource s{base_[0],
+                                       stride_,
+                                       w_,
+                                       h_,
+                                       c_,
+                                       node ? (w_ > 1 ? double(w_ - 1) : 0.0) : double(w_),
+                                       node ? (h_ > 1 ? double(h_ - 1) : 0.0) : double(h_),
+                                       node ? 0.0 : 0.5,
+                                       repair_,
+                                       far};
         constexpr int kBatch = 1024;
         int rest[kBatch];
         for (int begin = 0; begin < n; begin += kBatch) {

@@ -145,17 +145,18 @@ TEST(SamplerRows, LocateRowEqualsLocateForEveryFormat) {
     }
 }
 
-// The SIMD bilinear kernel on every compiled instruction set, with and without its prefetch
-// pass: the lookups it keeps are sample()'s floats, the ones it hands back are exactly those
+// The SIMD bilinear kernel on every compiled instruction set, both grids, with and without
+// its prefetch pass: the lookups it keeps are sample()'s floats, the ones it hands back are exactly those
 // whose 2 x 2 texels leave the face, and it leaves their outputs alone.
 TEST(SamplerRows, BilinearRowEqualsSampleOnEveryTarget) {
     const std::vector<Vec3d> dirs = testDirections(4000, 17);
     for (std::int64_t target : simdTargets()) {
         useTarget(target);
         for (Format f : {Format::LatLong, Format::Cube, Format::Octahedral})
+            for (Grid grid : {Grid::Cell, Grid::Node})
             for (int channels : {1, 3, 4}) {
                 const int size = f == Format::LatLong ? 32 : 16;
-                EnvMap map(f, size, channels);
+                EnvMap map(f, size, channels, grid);
                 std::mt19937 rng(unsigned(size * channels));
                 std::uniform_real_distribution<float> val(-1, 4);
                 for (float& p : map.storage().pixels()) p = val(rng);
@@ -165,8 +166,18 @@ TEST(SamplerRows, BilinearRowEqualsSampleOnEveryTarget) {
                         const EnvSampler s(map, Filter::Bilinear, repair);
                         std::vector<FaceUV<double>> where(dirs.size());
                         for (std::size_t i = 0; i < dirs.size(); ++i) where[i] = s.locate(dirs[i]);
-                        const detail::BilinearSource src{map.face(0).data, map.face(0).rowStride, map.faceWidth(),
-                                                         map.faceHeight(), channels, repair, prefetch};
+                        const bool node = grid == Grid::Node;
+                        detail::BilinearSource src;
+                        src.data = map.face(0).data;
+                        src.stride = map.face(0).rowStride;
+                        src.width = map.faceWidth();
+                        src.height = map.faceHeight();
+                        src.channels = channels;
+                        src.scaleX = node ? src.width - 1 : src.width;
+                        src.scaleY = node ? src.height - 1 : src.height;
+                        src.offset = node ? 0.0 : 0.5;
+                        src.repair = repair;
+                        src.prefetch = prefetch;
                         std::vector<float> out(dirs.size() * std::size_t(channels), -7.0f);
                         std::vector<int> rest(dirs.size());
                         const int others = detail::bilinearRow(src, int(dirs.size()), where.data(), out.data(), rest.data());
@@ -174,7 +185,7 @@ TEST(SamplerRows, BilinearRowEqualsSampleOnEveryTarget) {
                         for (int j = 0; j < others; ++j) handedBack[std::size_t(rest[std::size_t(j)])] = true;
                         int mismatches = 0, wrongRest = 0;
                         for (std::size_t i = 0; i < dirs.size(); ++i) {
-                            const double tx = where[i].u * size - 0.5, ty = where[i].v * map.faceHeight() - 0.5;
+                            const double tx = gridToTexel(grid, where[i].u, size), ty = gridToTexel(grid, where[i].v, map.faceHeight());
                             const bool interior = tx >= 0 && tx < size - 1 && ty >= 0 && ty < map.faceHeight() - 1;
                             wrongRest += interior == handedBack[i];
                             float one[4];
@@ -187,9 +198,11 @@ TEST(SamplerRows, BilinearRowEqualsSampleOnEveryTarget) {
                         }
                         EXPECT_GT(others, 0);
                         EXPECT_LT(others, int(dirs.size()) / 2);
-                        EXPECT_EQ(wrongRest, 0) << detail::simdTarget() << " " << formatLabel(f) << " channels " << channels;
-                        EXPECT_EQ(mismatches, 0) << detail::simdTarget() << " " << formatLabel(f) << " channels "
-                                                 << channels << " repair " << repair << " prefetch " << prefetch;
+                        EXPECT_EQ(wrongRest, 0) << detail::simdTarget() << " " << formatLabel(f) << " grid " << int(grid)
+                                                << " channels " << channels;
+                        EXPECT_EQ(mismatches, 0) << detail::simdTarget() << " " << formatLabel(f) << " grid " << int(grid)
+                                                 << " channels " << channels << " repair " << repair << " prefetch "
+                                                 << prefetch;
                     }
             }
     }

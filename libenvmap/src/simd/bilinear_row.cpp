@@ -5,7 +5,7 @@
 //
 // The arithmetic is EnvSampler::bilinear's, operation for operation, so each result is the
 // same float as the scalar lookup's:
-//     tx = u w - 1/2,  x0 = floor(tx),  fx = (double) (float) (tx - x0)      (likewise y)
+//     tx = u w - 1/2 (node grid: u (w - 1)),  x0 = floor(tx),  fx = (double) (float) (tx - x0)
 //     out = (float) (((w00 a + w10 b) + w01 c) + w11 d),
 //     w00 = (1 - fx)(1 - fy), w10 = fx (1 - fy), w01 = (1 - fx) fy, w11 = fx fy,
 // with a, b, c, d the texels at (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1), read
@@ -31,7 +31,7 @@ namespace {
 // The scalar lookup of one place (also the lanes' tail and the path without Highway).
 // Returns false when the footprint leaves the face.
 template <int C> inline bool bilinearOne(const BilinearSource& s, const FaceUV<double>& p, float* out) {
-    const double tx = p.u * double(s.width) - 0.5, ty = p.v * double(s.height) - 0.5;
+    const double tx = p.u * s.scaleX - s.offset, ty = p.v * s.scaleY - s.offset;
     if (!(tx >= 0 && tx < double(s.width - 1) && ty >= 0 && ty < double(s.height - 1))) return false;  // also NaN
     const int x0 = int(tx), y0 = int(ty);
     const double fx = float(tx - x0), fy = float(ty - y0);
@@ -83,9 +83,10 @@ int BilinearRowC(const BilinearSource& s, int n, const FaceUV<double>* where, fl
     const auto lowWord = hn::Set(du, 0xffffffffull);
     HWY_ALIGN float res[C][hn::MaxLanes(d)];
     HWY_ALIGN double ok[hn::MaxLanes(d)];
-    const auto width = hn::Set(d, double(s.width)), height = hn::Set(d, double(s.height));
+    const auto scaleX = hn::Set(d, s.scaleX), scaleY = hn::Set(d, s.scaleY), offset = hn::Set(d, s.offset);
+    const auto height = hn::Set(d, double(s.height));
     const auto xEnd = hn::Set(d, double(s.width - 1)), yEnd = hn::Set(d, double(s.height - 1));
-    const auto half = hn::Set(d, 0.5), one = hn::Set(d, 1.0), zero = hn::Zero(d);
+    const auto one = hn::Set(d, 1.0), zero = hn::Zero(d);
     const auto stride = hn::Set(d, double(s.stride)), channels = hn::Set(d, double(C));
     const float* base = s.data;
     const float* below = s.data + s.stride;
@@ -95,7 +96,7 @@ int BilinearRowC(const BilinearSource& s, int n, const FaceUV<double>* where, fl
         const int chunkEnd = std::min(n, chunk + kChunk);
         for (int j = chunk; j < (s.prefetch ? chunkEnd : chunk); ++j) {  // each footprint's rows, into the cache
             const FaceUV<double>& p = where[j];
-            const double tx = p.u * double(s.width) - 0.5, ty = p.v * double(s.height) - 0.5;
+            const double tx = p.u * s.scaleX - s.offset, ty = p.v * s.scaleY - s.offset;
             if (!(tx >= 0 && tx < double(s.width - 1) && ty >= 0 && ty < double(s.height - 1))) continue;
             const float* a = s.data + (std::ptrdiff_t(p.face) * s.height + int(ty)) * s.stride + std::ptrdiff_t(int(tx)) * C;
             __builtin_prefetch(a);
@@ -106,8 +107,8 @@ int BilinearRowC(const BilinearSource& s, int n, const FaceUV<double>* where, fl
             hn::Vec<decltype(d)> faceWord, u, v;
             hn::LoadInterleaved3(d, reinterpret_cast<const double*>(where + i), faceWord, u, v);
             const auto face = hn::ConvertTo(d, hn::And(hn::BitCast(du, faceWord), lowWord));
-            const auto tx = hn::Sub(hn::Mul(u, width), half);
-            const auto ty = hn::Sub(hn::Mul(v, height), half);
+            const auto tx = hn::Sub(hn::Mul(u, scaleX), offset);
+            const auto ty = hn::Sub(hn::Mul(v, scaleY), offset);
             const auto inside = hn::And(hn::And(hn::Ge(tx, zero), hn::Lt(tx, xEnd)), hn::And(hn::Ge(ty, zero), hn::Lt(ty, yEnd)));
             if (hn::AllFalse(d, inside)) {
                 for (int j = 0; j < lanes; ++j) rest[restCount++] = i + j;
