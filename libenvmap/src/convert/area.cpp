@@ -47,6 +47,7 @@
 #include "envmap/parallel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -346,10 +347,13 @@ inline double clippedArea(const Vec2d (&quad)[4], int i, int j, Vec2d& centroid)
 // Inverse of texelCoord.
 inline double texelToUv(Grid g, double t, int n) { return g == Grid::Cell ? t / n : n > 1 ? (t - 0.5) / (n - 1) : 0.5; }
 
-// The conservative remapping's sums: per output texel, sum(w * value) per channel, then sum(w).
+// The conservative remapping's sums: per output texel, sum(w * value) per channel, then sum(w);
+// and whether the texel takes them (remapHere), which also tells the remapping which source
+// texels it may pass over.
 struct SplatSums {
     int stride = 0;
     std::vector<double> sums;
+    std::vector<std::uint8_t> here;
     const double* at(std::size_t texel) const { return sums.data() + texel * std::size_t(stride); }
 };
 
@@ -367,8 +371,11 @@ template <class M, class S> bool remapHere(const ConvertJob& job, int face, doub
 }
 
 // One chunk of source rows [begin, end) distributed into `acc`.
+// A source texel whose footprint reaches only texels that keep the footprint integral is
+// passed over: no texel that reads the sums would receive any of it, so they come out the same.
 template <class M, class S>
-void remapChunk(const ConvertJob& job, const std::vector<double>& omega, std::int64_t begin, std::int64_t end, double* acc) {
+void remapChunk(const ConvertJob& job, const std::vector<double>& omega, const std::vector<std::uint8_t>& here,
+                std::int64_t begin, std::int64_t end, double* acc) {
     const EnvMap& src = job.source;
     const Grid sg = src.grid(), og = job.options.grid;
     const int sw = src.faceWidth(), sh = src.faceHeight(), channels = src.channels(), stride = channels + 1;
@@ -425,7 +432,14 @@ void remapChunk(const ConvertJob& job, const std::vector<double>& omega, std::in
             const double tv0 = std::clamp(texelCoord(og, v0, fh), 0.0, double(fh)), tv1 = std::clamp(texelCoord(og, v1, fh), 0.0, double(fh));
             const int x0 = std::min(fw - 1, int(tu0)), x1 = std::min(fw - 1, int(tu1));
             const int y0 = std::min(fh - 1, int(tv0)), y1 = std::min(fh - 1, int(tv1));
-            if (!split || x1 - x0 >= kMaxSpan || y1 - y0 >= kMaxSpan) {
+            const bool clipped = split && x1 - x0 < kMaxSpan && y1 - y0 < kMaxSpan;
+            if (clipped) {  // it adds to texels (i, j) of [x0, x1] x [y0, y1] of centre.face only
+                bool needed = false;
+                for (int j = y0; j <= y1 && !needed; ++j)
+                    for (int i = x0; i <= x1; ++i) needed |= here[std::size_t(centre.face * fh + j) * fw + std::size_t(i)] != 0;
+                if (!needed) continue;
+            }
+            if (!clipped) {
                 // Whole sub-cells (kHardSplit^2 of them) to the texels holding their centres.
                 const double su = (ub[std::size_t(x) + 1] - ub[std::size_t(x)]) / kHardSplit, sv = (bv.y - bv.x) / kHardSplit;
                 for (int j = 0; j < kHardSplit; ++j)
@@ -493,6 +507,26 @@ template <class M, class S> std::shared_ptr<const SplatSums> remapSums(const Con
     const double ratio = S::cubeEquivalent(src.size()) / M::cubeEquivalent(job.dst.size());
     if (ratio < kSplatRatio) return nullptr;
     const int sw = src.faceWidth(), sh = src.faceHeight(), stride = src.channels() + 1;
+    auto out = std::make_shared<SplatSums>();
+    out->stride = stride;
+    // Which output texels take the sums; none: no pass over the source at all.
+    const int fw = job.dst.faceWidth(), fh = job.dst.faceHeight();
+    out->here.assign(job.dst.texelCount(), 0);
+    std::atomic<bool> any{false};
+    parallelFor(std::int64_t(fh) * job.dst.faceCount(), job.options.threads, [&](std::int64_t b, std::int64_t e, int) {
+        bool found = false;
+        for (std::int64_t r = b; r < e; ++r) {
+            const int face = int(r / fh), y = int(r % fh);
+            const double vc = gridCentre<double>(job.options.grid, y, fh);
+            for (int x = 0; x < fw; ++x) {
+                const bool h = remapHere<M, S>(job, face, gridCentre<double>(job.options.grid, x, fw), vc);
+                out->here[std::size_t(r) * fw + std::size_t(x)] = h;
+                found |= h;
+            }
+        }
+        if (found) any = true;
+    });
+    if (!any) return nullptr;
     // Exact solid angles of one face's texels (every face has the same ones).
     std::vector<double> omega(std::size_t(sw) * sh);
     parallelFor(sh, job.options.threads, [&](std::int64_t b, std::int64_t e, int) {
@@ -503,8 +537,6 @@ template <class M, class S> std::shared_ptr<const SplatSums> remapSums(const Con
                 for (int x = 0; x < sw; ++x) row[x] = S::texelSolidAngle(src.grid(), src.size(), x, int(y));
         }
     });
-    auto out = std::make_shared<SplatSums>();
-    out->stride = stride;
     const std::size_t size = job.dst.texelCount() * std::size_t(stride);
     const std::int64_t rows = std::int64_t(sh) * src.faceCount();
     const int chunks = int(std::clamp<std::int64_t>(std::int64_t(kSplatBudget / (size * sizeof(double))), 1,
@@ -516,7 +548,7 @@ template <class M, class S> std::shared_ptr<const SplatSums> remapSums(const Con
             for (std::int64_t i = b; i < e; ++i) {
                 std::vector<double>& acc = partial[std::size_t(i)];
                 acc.assign(size, 0.0);
-                remapChunk<M, S>(job, omega, rows * i / chunks, rows * (i + 1) / chunks, acc.data());
+                remapChunk<M, S>(job, omega, out->here, rows * i / chunks, rows * (i + 1) / chunks, acc.data());
             }
         },
         1);
@@ -538,14 +570,14 @@ template <class M, class S> RowRange areaRows(const ConvertJob& job, bool allowR
         for (std::int64_t r = begin; r < end; ++r) {
             const int face = int(r / fh), y = int(r % fh);
             float* out = dst.face(face).row(y);
-            const double vc = gridCentre<double>(job.options.grid, y, fh);
             // The row's sub-sample counts, made once its first texel needs the footprint
             // integral (rows the remapping fills whole need none).
             const std::vector<AreaCounts>* k = nullptr;
             for (int x = 0; x < fw; ++x, out += channels) {
                 if (remap) {
-                    const double* s = remap->at(std::size_t(r) * fw + std::size_t(x));
-                    if (s[channels] > 0 && remapHere<M, S>(job, face, gridCentre<double>(job.options.grid, x, fw), vc)) {
+                    const std::size_t t = std::size_t(r) * fw + std::size_t(x);
+                    const double* s = remap->at(t);
+                    if (s[channels] > 0 && remap->here[t]) {
                         for (int c = 0; c < channels; ++c) out[c] = float(s[c] / s[channels]);
                         continue;
                     }
