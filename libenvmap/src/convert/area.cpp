@@ -386,9 +386,18 @@ void remapChunk(const ConvertJob& job, const std::vector<double>& omega, const s
         const Vec3d d = S::toDirection(face, u, v);
         return M::toFace(job.rotate ? toOutput * d : d);
     };
-    std::vector<FaceUV<double>> top(std::size_t(sw) + 1), bottom(std::size_t(sw) + 1);
-    std::vector<double> ub(std::size_t(sw) + 1);
+    std::vector<FaceUV<double>> top(std::size_t(sw) + 1), bottom(std::size_t(sw) + 1), centres(static_cast<std::size_t>(sw));
+    std::vector<double> ub(std::size_t(sw) + 1), uc(static_cast<std::size_t>(sw));
     for (int x = 0; x <= sw; ++x) ub[std::size_t(x)] = x < sw ? gridTexelBounds<double>(sg, x, sw).x : gridTexelBounds<double>(sg, sw - 1, sw).y;
+    for (int x = 0; x < sw; ++x) uc[std::size_t(x)] = gridCentre<double>(sg, x, sw);
+    // The corners' and centres' directions a row at a time (S's RowsOf: the same vectors as
+    // S::toDirection), then their places in the output.
+    const RowsOf<S> edgeRows(ub.data(), sw + 1), centreRows(uc.data(), sw);
+    std::vector<Vec3d> dirs(std::size_t(sw) + 1);
+    auto place = [&](const RowsOf<S>& rows, int face, double v, std::vector<FaceUV<double>>& to) {
+        rows.directions(face, v, dirs.data());
+        for (std::size_t i = 0; i < to.size(); ++i) to[i] = M::toFace(job.rotate ? toOutput * dirs[i] : dirs[i]);
+    };
     float value[4];
     for (std::int64_t r = begin; r < end; ++r) {
         const int face = int(r / sh), y = int(r % sh);
@@ -396,10 +405,9 @@ void remapChunk(const ConvertJob& job, const std::vector<double>& omega, const s
         const double vc = gridCentre<double>(sg, y, sh);
         // The corners of the row's top edge are the previous row's bottom edge.
         if (r > begin && y > 0) std::swap(top, bottom);
-        for (int x = 0; x <= sw; ++x) {
-            if (!(r > begin && y > 0)) top[std::size_t(x)] = target(face, ub[std::size_t(x)], bv.x);
-            bottom[std::size_t(x)] = target(face, ub[std::size_t(x)], bv.y);
-        }
+        else place(edgeRows, face, bv.x, top);
+        place(edgeRows, face, bv.y, bottom);
+        place(centreRows, face, vc, centres);
         const ConstImageView in = src.face(face);
         const double* om = omega.data() + std::size_t(y) * sw;
         for (int x = 0; x < sw; ++x) {
@@ -413,7 +421,7 @@ void remapChunk(const ConvertJob& job, const std::vector<double>& omega, const s
                 a[channels] += wt;
             };
             const FaceUV<double> c[4] = {top[std::size_t(x)], top[std::size_t(x) + 1], bottom[std::size_t(x)], bottom[std::size_t(x) + 1]};
-            const FaceUV<double> centre = target(face, gridCentre<double>(sg, x, sw), vc);
+            const FaceUV<double>& centre = centres[std::size_t(x)];
             double u0 = centre.u, u1 = centre.u, v0 = centre.v, v1 = centre.v;
             bool split = true;
             for (const FaceUV<double>& q : c) {

@@ -91,6 +91,72 @@ int BilinearRowC(const BilinearSource& s, int n, const FaceUV<double>* where, fl
     const float* base = s.data;
     const float* below = s.data + s.stride;
     int restCount = 0;
+    // Lanes [from, to) of the `lanes` places at w (place `first` + j of the row): their values
+    // go to out, the ones whose footprint leaves the face to rest.
+    const auto group = [&](const FaceUV<double>* w, int first, int from, int to) {
+        float* o = out + std::ptrdiff_t(first) * C;
+        // A FaceUV<double> is three 8-byte words: the face (an int and 4 bytes of padding), u, v.
+        hn::Vec<decltype(d)> faceWord, u, v;
+        hn::LoadInterleaved3(d, reinterpret_cast<const double*>(w), faceWord, u, v);
+        const auto face = hn::ConvertTo(d, hn::And(hn::BitCast(du, faceWord), lowWord));
+        const auto tx = hn::Sub(hn::Mul(u, scaleX), offset);
+        const auto ty = hn::Sub(hn::Mul(v, scaleY), offset);
+        const auto inside = hn::And(hn::And(hn::Ge(tx, zero), hn::Lt(tx, xEnd)), hn::And(hn::Ge(ty, zero), hn::Lt(ty, yEnd)));
+        if (hn::AllFalse(d, inside)) {
+            for (int j = from; j < to; ++j) rest[restCount++] = first + j;
+            return;
+        }
+        // Lanes outside read texel 0 (their results are not kept).
+        const auto x0 = hn::IfThenElseZero(inside, hn::Floor(tx)), y0 = hn::IfThenElseZero(inside, hn::Floor(ty));
+        const auto fx = hn::PromoteTo(d, hn::DemoteTo(df, hn::IfThenElseZero(inside, hn::Sub(tx, x0))));
+        const auto fy = hn::PromoteTo(d, hn::DemoteTo(df, hn::IfThenElseZero(inside, hn::Sub(ty, y0))));
+        const auto gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
+        const auto w00 = hn::Mul(gx, gy), w10 = hn::Mul(fx, gy), w01 = hn::Mul(gx, fy), w11 = hn::Mul(fx, fy);
+        // Exact integers below 2^31 in double, then the int32 offsets of the gathers.
+        const auto row = hn::Add(hn::Mul(hn::IfThenElseZero(inside, face), height), y0);
+        const auto at = hn::DemoteTo(di, hn::Add(hn::Mul(row, stride), hn::Mul(x0, channels)));
+        auto finite = hn::Eq(one, one);
+        for (int k = 0; k < C; ++k) {
+            auto ta = hn::GatherIndex(df, base + k, at), tb = hn::GatherIndex(df, base + C + k, at);
+            auto tc = hn::GatherIndex(df, below + k, at), td = hn::GatherIndex(df, below + C + k, at);
+            if (s.repair) {
+                ta = hn::IfThenElseZero(hn::IsFinite(ta), ta);
+                tb = hn::IfThenElseZero(hn::IsFinite(tb), tb);
+                tc = hn::IfThenElseZero(hn::IsFinite(tc), tc);
+                td = hn::IfThenElseZero(hn::IsFinite(td), td);
+            }
+            auto sum = hn::Mul(w00, hn::PromoteTo(d, ta));
+            sum = hn::Add(sum, hn::Mul(w10, hn::PromoteTo(d, tb)));
+            sum = hn::Add(sum, hn::Mul(w01, hn::PromoteTo(d, tc)));
+            sum = hn::Add(sum, hn::Mul(w11, hn::PromoteTo(d, td)));
+            finite = hn::And(finite, hn::IsFinite(sum));
+            hn::Store(hn::DemoteTo(df, sum), df, res[k]);
+        }
+        if (!hn::AllTrue(d, finite)) {  // Inf and NaN: the scalar rounding (some targets' DemoteTo clamps)
+            for (int j = from; j < to; ++j)
+                if (!bilinearOne<C>(s, w[j], o + j * C)) rest[restCount++] = first + j;
+            return;
+        }
+        if (from == 0 && to == lanes && hn::AllTrue(d, inside)) {
+            if constexpr (C == 3) {
+                hn::StoreInterleaved3(hn::Load(df, res[0]), hn::Load(df, res[1]), hn::Load(df, res[2]), df, o);
+            } else if constexpr (C == 4) {
+                hn::StoreInterleaved4(hn::Load(df, res[0]), hn::Load(df, res[1]), hn::Load(df, res[2]),
+                                      hn::Load(df, res[3]), df, o);
+            } else {
+                hn::StoreU(hn::Load(df, res[0]), df, o);
+            }
+            return;
+        }
+        hn::Store(hn::VecFromMask(d, inside), d, ok);
+        for (int j = from; j < to; ++j) {
+            if (ok[j] == 0.0) {
+                rest[restCount++] = first + j;
+                continue;
+            }
+            for (int k = 0; k < C; ++k) o[j * C + k] = res[k][j];
+        }
+    };
     int i = 0;
     for (int chunk = 0; chunk < n; chunk += kChunk) {
         const int chunkEnd = std::min(n, chunk + kChunk);
@@ -102,72 +168,18 @@ int BilinearRowC(const BilinearSource& s, int n, const FaceUV<double>* where, fl
             __builtin_prefetch(a);
             __builtin_prefetch(a + s.stride);
         }
-        for (; i + lanes <= chunkEnd; i += lanes) {
-            // A FaceUV<double> is three 8-byte words: the face (an int and 4 bytes of padding), u, v.
-            hn::Vec<decltype(d)> faceWord, u, v;
-            hn::LoadInterleaved3(d, reinterpret_cast<const double*>(where + i), faceWord, u, v);
-            const auto face = hn::ConvertTo(d, hn::And(hn::BitCast(du, faceWord), lowWord));
-            const auto tx = hn::Sub(hn::Mul(u, scaleX), offset);
-            const auto ty = hn::Sub(hn::Mul(v, scaleY), offset);
-            const auto inside = hn::And(hn::And(hn::Ge(tx, zero), hn::Lt(tx, xEnd)), hn::And(hn::Ge(ty, zero), hn::Lt(ty, yEnd)));
-            if (hn::AllFalse(d, inside)) {
-                for (int j = 0; j < lanes; ++j) rest[restCount++] = i + j;
-                continue;
-            }
-            // Lanes outside read texel 0 (their results are not kept).
-            const auto x0 = hn::IfThenElseZero(inside, hn::Floor(tx)), y0 = hn::IfThenElseZero(inside, hn::Floor(ty));
-            const auto fx = hn::PromoteTo(d, hn::DemoteTo(df, hn::IfThenElseZero(inside, hn::Sub(tx, x0))));
-            const auto fy = hn::PromoteTo(d, hn::DemoteTo(df, hn::IfThenElseZero(inside, hn::Sub(ty, y0))));
-            const auto gx = hn::Sub(one, fx), gy = hn::Sub(one, fy);
-            const auto w00 = hn::Mul(gx, gy), w10 = hn::Mul(fx, gy), w01 = hn::Mul(gx, fy), w11 = hn::Mul(fx, fy);
-            // Exact integers below 2^31 in double, then the int32 offsets of the gathers.
-            const auto row = hn::Add(hn::Mul(hn::IfThenElseZero(inside, face), height), y0);
-            const auto at = hn::DemoteTo(di, hn::Add(hn::Mul(row, stride), hn::Mul(x0, channels)));
-            auto finite = hn::Eq(one, one);
-            for (int k = 0; k < C; ++k) {
-                auto ta = hn::GatherIndex(df, base + k, at), tb = hn::GatherIndex(df, base + C + k, at);
-                auto tc = hn::GatherIndex(df, below + k, at), td = hn::GatherIndex(df, below + C + k, at);
-                if (s.repair) {
-                    ta = hn::IfThenElseZero(hn::IsFinite(ta), ta);
-                    tb = hn::IfThenElseZero(hn::IsFinite(tb), tb);
-                    tc = hn::IfThenElseZero(hn::IsFinite(tc), tc);
-                    td = hn::IfThenElseZero(hn::IsFinite(td), td);
-                }
-                auto sum = hn::Mul(w00, hn::PromoteTo(d, ta));
-                sum = hn::Add(sum, hn::Mul(w10, hn::PromoteTo(d, tb)));
-                sum = hn::Add(sum, hn::Mul(w01, hn::PromoteTo(d, tc)));
-                sum = hn::Add(sum, hn::Mul(w11, hn::PromoteTo(d, td)));
-                finite = hn::And(finite, hn::IsFinite(sum));
-                hn::Store(hn::DemoteTo(df, sum), df, res[k]);
-            }
-            float* o = out + std::ptrdiff_t(i) * C;
-            if (!hn::AllTrue(d, finite)) {  // Inf and NaN: the scalar rounding (some targets' DemoteTo clamps)
-                for (int j = 0; j < lanes; ++j)
-                    if (!bilinearOne<C>(s, where[i + j], o + j * C)) rest[restCount++] = i + j;
-                continue;
-            }
-            if (hn::AllTrue(d, inside)) {
-                if constexpr (C == 3) {
-                    hn::StoreInterleaved3(hn::Load(df, res[0]), hn::Load(df, res[1]), hn::Load(df, res[2]), df, o);
-                } else if constexpr (C == 4) {
-                    hn::StoreInterleaved4(hn::Load(df, res[0]), hn::Load(df, res[1]), hn::Load(df, res[2]),
-                                          hn::Load(df, res[3]), df, o);
-                } else {
-                    hn::StoreU(hn::Load(df, res[0]), df, o);
-                }
-                continue;
-            }
-            hn::Store(hn::VecFromMask(d, inside), d, ok);
-            for (int j = 0; j < lanes; ++j) {
-                if (ok[j] == 0.0) {
-                    rest[restCount++] = i + j;
-                    continue;
-                }
-                for (int k = 0; k < C; ++k) o[j * C + k] = res[k][j];
-            }
-        }
+        for (; i + lanes <= chunkEnd; i += lanes) group(where + i, i, 0, lanes);
     }
-    return bilinearRowScalar<C>(s, i, n, where, out, rest, restCount);
+    // The last places: the last whole group again, keeping the lanes not yet done; or, in a row
+    // shorter than a group, the row padded with its first place.
+    if (i < n && n >= lanes) {
+        group(where + (n - lanes), n - lanes, i - (n - lanes), lanes);
+    } else if (i < n) {
+        FaceUV<double> pad[hn::MaxLanes(d)];
+        for (int j = 0; j < lanes; ++j) pad[j] = where[j < n ? j : 0];
+        group(pad, 0, 0, n);
+    }
+    return restCount;
 }
 
 int BilinearRow(const BilinearSource& s, int n, const FaceUV<double>* where, float* out, int* rest) {

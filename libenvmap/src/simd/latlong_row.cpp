@@ -42,10 +42,10 @@ void LocateLatLongRow(int n, const Vec3d* dirs, FaceUV<double>* where) {
     HWY_ALIGN double us[hn::MaxLanes(d)], vs[hn::MaxLanes(d)];
     const auto lo = hn::Set(d, 1e-140), hi = hn::Set(d, 1e140), zero = hn::Zero(d);
     const auto half = hn::Set(d, 0.5), twoPi = hn::Set(d, 2 * kPi<double>), pi = hn::Set(d, kPi<double>);
-    int i = 0;
-    for (; i + lanes <= n; i += lanes) {
+    // Lanes [from, to) of the `lanes` directions at v, into w.
+    const auto group = [&](const Vec3d* v, FaceUV<double>* w, int from, int to) {
         hn::Vec<decltype(d)> x, y, z;
-        hn::LoadInterleaved3(d, &dirs[i].x, x, y, z);
+        hn::LoadInterleaved3(d, &v[0].x, x, y, z);
         // Each component 0 or in [1e-140, 1e140] (NaN is neither): their squares neither
         // overflow nor underflow, and some component is not 0.
         const auto ordinary = [&](auto c) {
@@ -55,8 +55,8 @@ void LocateLatLongRow(int n, const Vec3d* dirs, FaceUV<double>* where) {
         const auto m = hn::Max(hn::Abs(x), hn::Max(hn::Abs(y), hn::Abs(z)));
         const auto ok = hn::And(hn::And(ordinary(x), ordinary(y)), hn::And(ordinary(z), hn::Gt(m, zero)));
         if (!hn::AllTrue(d, ok)) {
-            for (int j = 0; j < lanes; ++j) where[i + j] = latlong::toFace(dirs[i + j]);
-            continue;
+            for (int j = from; j < to; ++j) w[j] = latlong::toFace(v[j]);
+            return;
         }
         const auto r = hn::Sqrt(hn::MulAdd(x, x, hn::Mul(z, z)));
         const auto pole = hn::Eq(r, zero);
@@ -64,9 +64,19 @@ void LocateLatLongRow(int n, const Vec3d* dirs, FaceUV<double>* where) {
         const auto lon = hn::IfThenZeroElse(pole, atan2Lanes(d, x, z));
         hn::Store(hn::Sub(half, hn::Div(lon, twoPi)), d, us);
         hn::Store(hn::Sub(half, hn::Div(lat, pi)), d, vs);
-        for (int j = 0; j < lanes; ++j) where[i + j] = {0, us[j], vs[j]};
+        for (int j = from; j < to; ++j) w[j] = {0, us[j], vs[j]};
+    };
+    int i = 0;
+    for (; i + lanes <= n; i += lanes) group(dirs + i, where + i, 0, lanes);
+    // The last directions: the last whole group again, keeping the lanes not yet done; or, in
+    // a row shorter than a group, the row padded with an ordinary direction.
+    if (i < n && n >= lanes) {
+        group(dirs + (n - lanes), where + (n - lanes), i - (n - lanes), lanes);
+    } else if (i < n) {
+        Vec3d pad[hn::MaxLanes(d)];
+        for (int j = 0; j < lanes; ++j) pad[j] = j < n ? dirs[j] : Vec3d(0.0, 0.0, 1.0);
+        group(pad, where, 0, n);
     }
-    for (; i < n; ++i) where[i] = latlong::toFace(dirs[i]);
 }
 
 const char* TargetHere() { return hwy::TargetName(HWY_TARGET); }
