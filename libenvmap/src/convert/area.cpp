@@ -215,7 +215,7 @@ private:
 // Weighted sum over the k.u x k.v sub-samples at su[i] x sv[j]; returns the total weight. Each
 // row of sub-samples is looked up as one batch (EnvSampler::locateRow and sampleRow: SIMD
 // places for a lat-long source, the same values as sample()'s to 1 ulp of the place).
-// `rows` is the worker's scratch for formats with RowsOf.
+// `rows` is the worker's scratch for formats with M::Rows.
 template <class M>
 double integrate(const ConvertJob& job, int face, AreaCounts k, const double* su, const double* sv, RowsOf<M>& rows,
                  double* acc) {
@@ -247,6 +247,15 @@ double integrate(const ConvertJob& job, int face, AreaCounts k, const double* su
             if (wt <= 0) continue;
             rows.directions(face, sv[j], dirs);
             std::fill_n(wts, k.u, wt);
+            addRow(k.u);
+        }
+    } else if constexpr (requires { typename M::Rows; } && !M::disk) {
+        // Formats with row directions (the cube): the row's directions at once, every weight
+        // positive.
+        rows.assign(su, k.u);
+        for (int j = 0; j < k.v; ++j) {
+            rows.directions(face, sv[j], dirs);
+            for (int i = 0; i < k.u; ++i) wts[i] = M::solidAngleDensity(su[i], sv[j]);
             addRow(k.u);
         }
     } else {
