@@ -93,7 +93,7 @@ int BilinearRowC(const BilinearSource& s, int n, const FaceUV<double>* where, fl
     int restCount = 0;
     // Lanes [from, to) of the `lanes` places at w (place `first` + j of the row): their values
     // go to out, the ones whose footprint leaves the face to rest.
-    const auto group = [&](const FaceUV<double>* w, int first, int from, int to) {
+    const auto group = [&](const FaceUV<double>* w, int first, int from, int to) HWY_ATTR __attribute__((always_inline)) {
         float* o = out + std::ptrdiff_t(first) * C;
         // A FaceUV<double> is three 8-byte words: the face (an int and 4 bytes of padding), u, v.
         hn::Vec<decltype(d)> faceWord, u, v;

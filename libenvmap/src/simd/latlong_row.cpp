@@ -43,7 +43,7 @@ void LocateLatLongRow(int n, const Vec3d* dirs, FaceUV<double>* where) {
     const auto lo = hn::Set(d, 1e-140), hi = hn::Set(d, 1e140), zero = hn::Zero(d);
     const auto half = hn::Set(d, 0.5), twoPi = hn::Set(d, 2 * kPi<double>), pi = hn::Set(d, kPi<double>);
     // Lanes [from, to) of the `lanes` directions at v, into w.
-    const auto group = [&](const Vec3d* v, FaceUV<double>* w, int from, int to) {
+    const auto group = [&](const Vec3d* v, FaceUV<double>* w, int from, int to) HWY_ATTR __attribute__((always_inline)) {
         hn::Vec<decltype(d)> x, y, z;
         hn::LoadInterleaved3(d, &v[0].x, x, y, z);
         // Each component 0 or in [1e-140, 1e140] (NaN is neither): their squares neither
