@@ -64,6 +64,10 @@ struct EnvSampler::Tables {
     std::vector<float> guardValues;   // [face][guard texel][channel]
     std::size_t guardCount = 0;
     std::vector<float> rimMean;       // DiskRimPoint: mean of the outermost texel ring
+    // sampleRow's SIMD bilinear lookups (simd/rows.h), set up once per source; `simd` is false
+    // where they do not apply (other filters, channel counts or layouts).
+    bool simd = false;
+    detail::BilinearSource bilinear;
 };
 
 // Faces stacked as rows of one image (EnvMap's storage), under 2^31 floats in all: the
@@ -95,12 +99,29 @@ EnvSampler::EnvSampler(const EnvMap& map, Filter filter, bool repairNonFinite)
     stride_ = map.face(0).rowStride;
     if (isDisk(map.format())) buildGuards();
     if (seams_ == Seams::CubeEdges && map.grid() == Grid::Cell) buildCubeBorders();
+    // Bilinear lookups of 1, 3 or 4 channels run in SIMD lanes (simd/bilinear_row.cpp).
+    // Prefetching pays where the source is larger than the caches nearest the core
+    // (measured: lat-long 2048 -> cube 256 0.84x the time, cube 256 -> lat-long 1024 1.14x).
+    t_->simd = filter == Filter::Bilinear && (c_ == 1 || c_ == 3 || c_ == 4) && stackedFaces(map);
+    if (t_->simd) {
+        constexpr double kPrefetchBytes = 8 << 20;
+        const bool node = map.grid() == Grid::Node;
+        detail::BilinearSource& b = t_->bilinear;
+        b.data = base_[0];
+        b.stride = stride_;
+        b.width = w_;
+        b.height = h_;
+        b.channels = c_;
+        b.scaleX = node ? (w_ > 1 ? double(w_ - 1) : 0.0) : double(w_);
+        b.scaleY = node ? (h_ > 1 ? double(h_ - 1) : 0.0) : double(h_);
+        b.offset = node ? 0.0 : 0.5;
+        b.repair = repair_;
+        b.prefetch = double(map.faceCount()) * h_ * double(stride_) * sizeof(float) > kPrefetchBytes;
+    }
     // Node grids: a bilinear footprint of these formats never leaves the face (their texel
-    // centres lie on its edges); the SIMD lookups read them (C = 1, 3, 4).
-    const bool simdNode = map.grid() == Grid::Node && filter == Filter::Bilinear && (c_ == 1 || c_ == 3 || c_ == 4) &&
-                          stackedFaces(map);
+    // centres lie on its edges); only the SIMD lookups read them directly.
     direct_ = (seams_ == Seams::CubeEdges || seams_ == Seams::Wrap || seams_ == Seams::OctahedralFold) &&
-              ((map.grid() == Grid::Cell && filter != Filter::Bicubic) || simdNode);
+              ((map.grid() == Grid::Cell && filter != Filter::Bicubic) || (map.grid() == Grid::Node && t_->simd));
 }
 
 std::size_t EnvSampler::borderSlot(int face, int x, int y) const {
@@ -438,31 +459,16 @@ void EnvSampler::locateRow(int n, const Vec3d* dirs, FaceUV<double>* where) cons
 // The direct path of sampleRow for C channels (0: any count). A footprint inside the face
 // is read without the border tables, in the arithmetic of footprint() and bilinear(), so
 // the result is the same float; the rest (borders, seams) goes through sample(). Bilinear
-// lookups of 1, 3 or 4 channels run in SIMD lanes (simd/bilinear_row.cpp).
+// lookups of 1, 3 or 4 channels run in SIMD lanes (Tables::bilinear, simd/bilinear_row.cpp).
 template <int C>
 void EnvSampler::sampleRowDirect(int n, const Vec3d* dirs, const FaceUV<double>* where, float* out) const {
     const int c = C > 0 ? C : c_;
-    if (filter_ == Filter::Bilinear && C > 0 && (map_.grid() == Grid::Node || stackedFaces(map_))) {
-        // Prefetching pays where the source is larger than the caches nearest the core
-        // (measured: lat-long 2048 -> cube 256 0.84x the time, cube 256 -> lat-long 1024 1.14x).
-        constexpr double kPrefetchBytes = 8 << 20;
-        const bool far = double(map_.faceCount()) * h_ * double(stride_) * sizeof(float) > kPrefetchBytes;
-        const bool node = map_.grid() == Grid::Node;
-        const detail::BilinearSource s{base_[0],
-                                       stride_,
-                                       w_,
-                                       h_,
-                                       c_,
-                                       node ? (w_ > 1 ? double(w_ - 1) : 0.0) : double(w_),
-                                       node ? (h_ > 1 ? double(h_ - 1) : 0.0) : double(h_),
-                                       node ? 0.0 : 0.5,
-                                       repair_,
-                                       far};
+    if (C > 0 && t_->simd) {
         constexpr int kBatch = 1024;
         int rest[kBatch];
         for (int begin = 0; begin < n; begin += kBatch) {
             const int count = std::min(kBatch, n - begin);
-            const int others = detail::bilinearRow(s, count, where + begin, out + std::ptrdiff_t(begin) * c, rest);
+            const int others = detail::bilinearRow(t_->bilinear, count, where + begin, out + std::ptrdiff_t(begin) * c, rest);
             for (int j = 0; j < others; ++j) {
                 const int i = begin + rest[j];
                 sample(dirs[i], where[i], out + std::ptrdiff_t(i) * c);

@@ -449,14 +449,7 @@ void remapChunk(const ConvertJob& job, const std::vector<double>& omega, const s
             const double tv0 = std::clamp(texelCoord(og, v0, fh), 0.0, double(fh)), tv1 = std::clamp(texelCoord(og, v1, fh), 0.0, double(fh));
             const int x0 = std::min(fw - 1, int(tu0)), x1 = std::min(fw - 1, int(tu1));
             const int y0 = std::min(fh - 1, int(tv0)), y1 = std::min(fh - 1, int(tv1));
-            const bool clipped = split && x1 - x0 < kMaxSpan && y1 - y0 < kMaxSpan;
-            if (clipped) {  // it adds to texels (i, j) of [x0, x1] x [y0, y1] of centre.face only
-                bool needed = false;
-                for (int j = y0; j <= y1 && !needed; ++j)
-                    for (int i = x0; i <= x1; ++i) needed |= here[std::size_t(centre.face * fh + j) * fw + std::size_t(i)] != 0;
-                if (!needed) continue;
-            }
-            if (!clipped) {
+            if (!split || x1 - x0 >= kMaxSpan || y1 - y0 >= kMaxSpan) {
                 // Whole sub-cells (kHardSplit^2 of them) to the texels holding their centres.
                 const double su = (ub[std::size_t(x) + 1] - ub[std::size_t(x)]) / kHardSplit, sv = (bv.y - bv.x) / kHardSplit;
                 for (int j = 0; j < kHardSplit; ++j)
@@ -467,6 +460,11 @@ void remapChunk(const ConvertJob& job, const std::vector<double>& omega, const s
                     }
                 continue;
             }
+            // From here it adds to texels of [x0, x1] x [y0, y1] of centre.face only.
+            bool needed = false;
+            for (int j = y0; j <= y1 && !needed; ++j)
+                for (int i = x0; i <= x1; ++i) needed |= here[std::size_t(centre.face * fh + j) * fw + std::size_t(i)] != 0;
+            if (!needed) continue;
             if (x0 == x1 && y0 == y1) {
                 add(centre.face, x0, y0, w);
                 continue;

@@ -406,15 +406,11 @@ std::vector<EnvMap> readCubeMipChain(const std::string& path, int threads) {
     const io::Magic magic = io::readMagic(path);
     if (io::isKtx2(magic) || io::isDds(magic)) return readContainerChain(path, io::isKtx2(magic));
     std::vector<Image> images;
-    std::vector<std::pair<std::string, std::string>> tags;
+    oiio::Header header;  // its strings: the file's string attributes
     std::string error;
-    if (!io::readExrMipLevels(path, images, tags, threads, error))
+    if (!io::readExrMipLevels(path, images, header.strings, threads, error))
         throw Error(Error::Kind::Input, quoted(path) + ": not a mip-mapped OpenEXR cube: " + error);
-    auto tag = [&](const char* name) -> std::string {
-        for (const auto& [k, v] : tags)
-            if (k == name) return v;
-        return "";
-    };
+    auto tag = [&](const char* name) { return header.get(name); };
     if (tag("envmap:format") != "cube")
         throw Error(Error::Kind::Input, quoted(path) + ": no envmap:format cube tag (a chain of writeCubeMipChain, "
                                                        "envmap ibl --specular, is expected)");

@@ -311,6 +311,16 @@ std::unique_ptr<Imf::MultiPartInputFile> openChecked(const std::string& path, in
     return std::make_unique<Imf::MultiPartInputFile>(path.c_str());
 }
 
+// The header's string attributes, OpenEXR's `comments` named as OpenImageIO names it
+// (ImageDescription).
+oiio::Strings stringAttributes(const Imf::Header& header) {
+    oiio::Strings strings;
+    for (auto it = header.begin(); it != header.end(); ++it)
+        if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+            strings.emplace_back(std::string(it.name()) == "comments" ? "ImageDescription" : it.name(), s->value());
+    return strings;
+}
+
 }  // namespace
 
 bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& allocate, int threads, bool& opened,
@@ -396,9 +406,7 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
         h.integer = type == Imf::UINT;
         if (const auto* env = header.findTypedAttribute<Imf::EnvmapAttribute>("envmap"))
             h.exrEnvmap = env->value() == Imf::ENVMAP_LATLONG ? "latlong" : env->value() == Imf::ENVMAP_CUBE ? "cube" : "";
-        for (auto it = header.begin(); it != header.end(); ++it)
-            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
-                h.strings.emplace_back(std::string(it.name()) == "comments" ? "ImageDescription" : it.name(), s->value());
+        h.strings = stringAttributes(header);
 
         int n = 0;
         float* data = allocate(h, n);
@@ -460,8 +468,8 @@ bool readExr(const std::string& path, oiio::Header& h, const oiio::Allocate& all
     }
 }
 
-bool readExrMipLevels(const std::string& path, std::vector<Image>& levels,
-                      std::vector<std::pair<std::string, std::string>>& strings, int threads, std::string& error) {
+bool readExrMipLevels(const std::string& path, std::vector<Image>& levels, oiio::Strings& strings, int threads,
+                      std::string& error) {
     try {
         const std::unique_ptr<Imf::MultiPartInputFile> checked = openChecked(path, threads, error);
         if (!checked) return false;
@@ -480,9 +488,7 @@ bool readExrMipLevels(const std::string& path, std::vector<Image>& levels,
             return false;
         }
         if (cl.findChannel("A")) names.push_back("A");
-        for (auto it = header.begin(); it != header.end(); ++it)
-            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
-                strings.emplace_back(it.name(), s->value());
+        strings = stringAttributes(header);
         Imf::TiledInputPart part(file, 0);
         const int n = int(names.size());
         levels.clear();

@@ -56,8 +56,8 @@ bool readExr(const std::string& path, oiio::Header& header, const oiio::Allocate
 // Every level of the first part of a tiled MIPMAP_LEVELS OpenEXR file as float images (R, G,
 // B and A where present, else Y and A), with the header's string attributes; false with
 // `error` for other files (readCubeMipChain, io.h).
-bool readExrMipLevels(const std::string& path, std::vector<Image>& levels,
-                      std::vector<std::pair<std::string, std::string>>& strings, int threads, std::string& error);
+bool readExrMipLevels(const std::string& path, std::vector<Image>& levels, oiio::Strings& strings, int threads,
+                      std::string& error);
 // writeExr writes to request.fd (request.name in messages); `options` give the thread count,
 // compression and its level (WriteOptions). The pixels are request.pixels, or where that is
 // null `rows` (converted to the file's pixel type a block of rows at a time).

@@ -56,7 +56,7 @@ private:
             std::vector<std::pair<int, int>> sizes;
             spec_ = upload(s.spec, rim, sizes);
         }
-        if (brdf) dfg_ = uploadDfg(s.dfg);
+        if (brdf) dfg_ = uploadChannels(s.dfg, 2);
 
         const std::string format = std::to_string(int(s.format)), blend = s.blend ? "1" : "0";
         gpu::ProgramDesc sky;
@@ -108,8 +108,8 @@ private:
             g.VertexArrayAttribBinding(vao_.id(), a, 0);
         }
         indexCount_ = GLsizei(m.indices.size());
-        if (o.mask) mask_ = uploadScalar(*o.mask);
-        if (o.displacement) displace_ = uploadScalar(*o.displacement);
+        if (o.mask) mask_ = uploadChannels(*o.mask, 1);
+        if (o.displacement) displace_ = uploadChannels(*o.displacement, 1);
 
         color_ = gpu::makeTexture(GL_TEXTURE_2D);
         g.TextureStorage2D(color_.id(), 1, GL_RGBA32F, o.width, o.height);
@@ -267,29 +267,18 @@ private:
         return t;
     }
 
-    gpu::Texture uploadScalar(const Image& img) {
+    // The first `n` channels (1 or 2) of `img` as an R32F or RG32F texture, nearest texels:
+    // masks and displacement (1), the DFG table's A and B (2, read by texelFetch in object.frag).
+    gpu::Texture uploadChannels(const Image& img, int n) {
         const gpu::GlApi& g = gpu::gl();
-        std::vector<float> v(img.pixelCount());
-        for (std::size_t i = 0; i < v.size(); ++i) v[i] = img.data()[i * std::size_t(img.channels())];
-        gpu::Texture t = gpu::makeTexture(GL_TEXTURE_2D);
-        g.TextureStorage2D(t.id(), 1, GL_R32F, img.width(), img.height());
-        g.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-        g.TextureSubImage2D(t.id(), 0, 0, 0, img.width(), img.height(), GL_RED, GL_FLOAT, v.data());
-        g.TextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        g.TextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        return t;
-    }
-
-    // The DFG table's A and B (channels 0 and 1), read by texelFetch in object.frag.
-    gpu::Texture uploadDfg(const Image& img) {
-        const gpu::GlApi& g = gpu::gl();
-        std::vector<float> v(img.pixelCount() * 2);
+        std::vector<float> v(img.pixelCount() * std::size_t(n));
         for (std::size_t i = 0; i < img.pixelCount(); ++i)
-            for (std::size_t k = 0; k < 2; ++k) v[i * 2 + k] = img.data()[i * std::size_t(img.channels()) + k];
+            for (std::size_t k = 0; k < std::size_t(n); ++k)
+                v[i * std::size_t(n) + k] = img.data()[i * std::size_t(img.channels()) + k];
         gpu::Texture t = gpu::makeTexture(GL_TEXTURE_2D);
-        g.TextureStorage2D(t.id(), 1, GL_RG32F, img.width(), img.height());
+        g.TextureStorage2D(t.id(), 1, n == 1 ? GL_R32F : GL_RG32F, img.width(), img.height());
         g.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-        g.TextureSubImage2D(t.id(), 0, 0, 0, img.width(), img.height(), GL_RG, GL_FLOAT, v.data());
+        g.TextureSubImage2D(t.id(), 0, 0, 0, img.width(), img.height(), n == 1 ? GL_RED : GL_RG, GL_FLOAT, v.data());
         g.TextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         g.TextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
         return t;
